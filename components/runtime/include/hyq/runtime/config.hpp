@@ -1,0 +1,76 @@
+#pragma once
+// YAML configuration with errors that name the file and the key.
+#include <yaml-cpp/yaml.h>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace hyq::runtime {
+
+// Thrown for any configuration problem; what() is one line:
+// "<file>: <problem>".
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Config {
+ public:
+  Config() = default;
+  // Loads a YAML file; throws ConfigError naming the file on a read or parse error.
+  static Config load(const std::string& path);
+  static Config from_string(const std::string& text, const std::string& origin);
+
+  // Applies "a.b.c=value" overrides (value parsed as YAML).
+  void apply_override(const std::string& assignment);
+
+  bool has(const std::string& key) const;
+  // Typed access to a dotted key; throws ConfigError naming file and key
+  // when missing or of the wrong type.
+  template <class T>
+  T get(const std::string& key) const;
+  template <class T>
+  T get(const std::string& key, const T& fallback) const;
+  // A fixed-size list of numbers.
+  std::vector<double> get_vector(const std::string& key, std::size_t size) const;
+  std::vector<double> get_vector(const std::string& key, std::size_t size,
+                                 const std::vector<double>& fallback) const;
+  // A sub-tree, keeping the file name for errors.
+  Config child(const std::string& key) const;
+
+  const std::string& origin() const { return origin_; }
+  const YAML::Node& root() const { return root_; }
+  [[noreturn]] void fail(const std::string& key, const std::string& problem) const;
+
+ private:
+  YAML::Node find(const std::string& key) const;
+  std::string prefixed(const std::string& key) const;
+  YAML::Node root_;
+  std::string origin_ = "<none>";
+  std::string prefix_;
+};
+
+template <class T>
+T Config::get(const std::string& key) const {
+  YAML::Node node = find(key);
+  if (!node) fail(key, "missing");
+  try {
+    return node.as<T>();
+  } catch (const YAML::Exception&) {
+    fail(key, "has the wrong type (value '" + YAML::Dump(node) + "')");
+  }
+}
+
+template <class T>
+T Config::get(const std::string& key, const T& fallback) const {
+  YAML::Node node = find(key);
+  if (!node) return fallback;
+  try {
+    return node.as<T>();
+  } catch (const YAML::Exception&) {
+    fail(key, "has the wrong type (value '" + YAML::Dump(node) + "')");
+  }
+}
+
+}  // namespace hyq::runtime

@@ -1,0 +1,131 @@
+#pragma once
+// The one runtime every process of the system is built on: command line,
+// configuration, logging, DDS participant and endpoints from XML profiles,
+// status reporting and clean shutdown on SIGINT/SIGTERM.
+//
+//   int main(int argc, char** argv) {
+//     return hyq::runtime::run_process("hyq_x", argc, argv, add_options,
+//                                      [&](hyq::runtime::Process& p) { ...; return 0; });
+//   }
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "hyq/runtime/config.hpp"
+#include "hyq/runtime/pubsub.hpp"
+#include "hyq/runtime/status.hpp"
+#include "hyq/runtime/topics.hpp"
+
+namespace CLI {
+class App;
+}
+namespace spdlog {
+class logger;
+}
+
+namespace hyq::runtime {
+
+// A problem that stops a process at start (bad file, profile, URDF, ...):
+// what() is one line naming the file and the problem.
+class StartupError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct CommandLine {
+  std::string name;                    // instance name (default: the process kind)
+  std::string config_path;             // --config
+  std::vector<std::string> overrides;  // --set KEY=VALUE
+  int domain = -1;                     // --domain (default: $HYQ_DOMAIN or 0)
+  std::string profile = "hyq";         // --profile: participant profile name
+  std::string qos_file;                // --qos-file (default: config/dds/hyq_qos.xml)
+  std::string log_level = "info";      // --log-level
+  std::optional<std::uint32_t> strength;  // --strength: ownership strength of this instance's writers
+};
+
+class Process {
+ public:
+  Process(std::string kind, const CommandLine& cli);
+  ~Process();
+  Process(const Process&) = delete;
+  Process& operator=(const Process&) = delete;
+
+  const std::string& kind() const { return kind_; }
+  const std::string& name() const { return cli_.name; }
+  const Config& config() const { return config_; }
+  spdlog::logger& log() const { return *log_; }
+  StatusBoard& status() { return status_; }
+  int domain() const { return domain_; }
+  eprosima::fastdds::dds::DomainParticipant& participant() { return *participant_; }
+
+  // Endpoints from the topic's profile family: "<family>.writer" and
+  // "<family>.<reader_suffix>" ("reader" or "record.reader").
+  eprosima::fastdds::dds::DataWriter* create_writer(const TopicInfo& topic,
+                                                    eprosima::fastdds::dds::TypeSupport type);
+  eprosima::fastdds::dds::DataReader* create_reader(const TopicInfo& topic,
+                                                    eprosima::fastdds::dds::TypeSupport type,
+                                                    const std::string& reader_suffix = "reader");
+  template <class PubSub>
+  Writer<PubSub> make_writer(const TopicInfo& topic) {
+    return Writer<PubSub>(create_writer(topic, eprosima::fastdds::dds::TypeSupport(new PubSub())));
+  }
+  template <class PubSub>
+  eprosima::fastdds::dds::DataReader* reader_for(const TopicInfo& topic,
+                                                 const std::string& suffix = "reader") {
+    return create_reader(topic, eprosima::fastdds::dds::TypeSupport(new PubSub()), suffix);
+  }
+
+  bool stop_requested() const { return stop_.load(std::memory_order_relaxed); }
+  void request_stop() { stop_.store(true); }
+  // Publishes the status now (also done at 2 Hz by the status thread).
+  void publish_status();
+  // Resolves a path relative to the configuration directory.
+  static std::string config_path(const std::string& relative);
+
+ private:
+  eprosima::fastdds::dds::Topic* topic_for(const TopicInfo& topic,
+                                           eprosima::fastdds::dds::TypeSupport& type);
+  void status_loop();
+
+  std::string kind_;
+  CommandLine cli_;
+  Config config_;
+  std::shared_ptr<spdlog::logger> log_;
+  int domain_ = 0;
+  std::string qos_file_;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+  StatusBoard status_;
+  eprosima::fastdds::dds::DataWriter* status_writer_ = nullptr;
+  std::unique_ptr<hyq::msg::Status> status_msg_;
+  std::string host_;
+  std::atomic<bool> stop_{false};
+  std::atomic<bool> status_thread_stop_{false};
+  std::thread status_thread_;
+};
+
+// Parses the command line (the common options plus the process's own, added
+// by add_options), builds the Process and runs body. Returns the exit code:
+// body's, 0 for --help, 1 for a command-line error, 2 for a StartupError or
+// ConfigError (printed as one line: "<kind>: error: <file>: <problem>").
+int run_process(const std::string& kind, int argc, char** argv,
+                const std::function<void(CLI::App&)>& add_options,
+                const std::function<int(Process&)>& body);
+
+// Nanoseconds of the monotonic wall clock (for pacing and exec-time
+// statistics only; control never steps on it).
+std::uint64_t wall_ns();
+
+}  // namespace hyq::runtime

@@ -1,0 +1,87 @@
+#pragma once
+// Typed writers and readers over Fast DDS, created from XML profiles by
+// hyq::runtime::Process. T is a fastddsgen PubSubType (T::type the message).
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <fastdds/dds/core/condition/StatusCondition.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+#include <chrono>
+#include <cstdint>
+
+namespace hyq::runtime {
+
+template <class PubSub>
+class Writer {
+ public:
+  using Msg = typename PubSub::type;
+  Writer() = default;
+  explicit Writer(eprosima::fastdds::dds::DataWriter* w) : writer_(w) {}
+
+  // Stamps the per-writer sequence number into the header and publishes.
+  bool write(Msg& msg) {
+    msg.header().seq(++seq_);
+    return writer_->write(&msg);
+  }
+  // Readers currently matched.
+  int matched() const {
+    eprosima::fastdds::dds::PublicationMatchedStatus s;
+    writer_->get_publication_matched_status(s);
+    return s.current_count;
+  }
+  std::uint64_t sequence() const { return seq_; }
+  eprosima::fastdds::dds::DataWriter* raw() const { return writer_; }
+  explicit operator bool() const { return writer_ != nullptr; }
+
+ private:
+  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+  std::uint64_t seq_ = 0;
+};
+
+template <class PubSub>
+class Reader {
+ public:
+  using Msg = typename PubSub::type;
+  Reader() = default;
+  explicit Reader(eprosima::fastdds::dds::DataReader* r) : reader_(r) {
+    auto& cond = reader_->get_statuscondition();
+    cond.set_enabled_statuses(eprosima::fastdds::dds::StatusMask::data_available());
+    waitset_.attach_condition(cond);
+  }
+  Reader(Reader&&) = delete;  // the waitset holds the condition: keep in place
+
+  // Takes the next valid sample; false when there is none.
+  bool take(Msg& out) {
+    eprosima::fastdds::dds::SampleInfo info;
+    while (reader_->take_next_sample(&out, &info) == ReturnCode_t::RETCODE_OK)
+      if (info.valid_data) return true;
+    return false;
+  }
+  // Takes everything pending and keeps the newest; false when there was none.
+  bool take_latest(Msg& out) {
+    bool any = false;
+    while (take(out)) any = true;
+    return any;
+  }
+  // Blocks until data is available or the timeout passes.
+  bool wait(std::chrono::nanoseconds timeout) {
+    eprosima::fastdds::dds::ConditionSeq active;
+    const auto secs = std::chrono::duration_cast<std::chrono::seconds>(timeout);
+    eprosima::fastrtps::Duration_t d(static_cast<std::int32_t>(secs.count()),
+                                     static_cast<std::uint32_t>((timeout - secs).count()));
+    return waitset_.wait(active, d) == ReturnCode_t::RETCODE_OK;
+  }
+  int matched() const {
+    eprosima::fastdds::dds::SubscriptionMatchedStatus s;
+    reader_->get_subscription_matched_status(s);
+    return s.current_count;
+  }
+  eprosima::fastdds::dds::DataReader* raw() const { return reader_; }
+
+ private:
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  eprosima::fastdds::dds::WaitSet waitset_;
+};
+
+}  // namespace hyq::runtime

@@ -1,0 +1,257 @@
+#include "hyq/runtime/process.hpp"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <hyq/msgs/StatusPubSubTypes.h>
+#include <pthread.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+
+#ifndef HYQ_CONFIG_DIR
+#error "HYQ_CONFIG_DIR must be defined by the build"
+#endif
+
+namespace hyq::runtime {
+
+namespace dds = eprosima::fastdds::dds;
+
+std::uint64_t wall_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull + static_cast<std::uint64_t>(ts.tv_nsec);
+}
+
+namespace {
+
+// Fast DDS's own log goes through spdlog so a process has one log format.
+class SpdlogConsumer : public dds::LogConsumer {
+ public:
+  explicit SpdlogConsumer(std::shared_ptr<spdlog::logger> log) : log_(std::move(log)) {}
+  void Consume(const dds::Log::Entry& entry) override {
+    const auto level = entry.kind == dds::Log::Kind::Error     ? spdlog::level::err
+                       : entry.kind == dds::Log::Kind::Warning ? spdlog::level::warn
+                                                               : spdlog::level::debug;
+    log_->log(level, "fastdds [{}] {}", entry.context.category ? entry.context.category : "",
+              entry.message);
+  }
+
+ private:
+  std::shared_ptr<spdlog::logger> log_;
+};
+
+std::atomic<Process*> g_signal_target{nullptr};
+
+// SIGINT/SIGTERM are blocked in every thread (the mask is set before DDS
+// creates its threads) and taken by this one thread with sigwait.
+void start_signal_thread() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &set, nullptr);
+    std::thread([set] {
+      for (;;) {
+        int sig = 0;
+        if (sigwait(&set, &sig) != 0) continue;
+        if (Process* p = g_signal_target.load()) p->request_stop();
+      }
+    }).detach();
+  });
+}
+
+std::string hostname() {
+  char buf[256] = {};
+  if (gethostname(buf, sizeof(buf) - 1) != 0) return "unknown";
+  return buf;
+}
+
+}  // namespace
+
+std::string Process::config_path(const std::string& relative) {
+  if (const char* dir = std::getenv("HYQ_CONFIG_DIR"))
+    return (std::filesystem::path(dir) / relative).string();
+  return (std::filesystem::path(HYQ_CONFIG_DIR) / relative).string();
+}
+
+Process::Process(std::string kind, const CommandLine& cli) : kind_(std::move(kind)), cli_(cli) {
+  start_signal_thread();
+  if (cli_.name.empty()) cli_.name = kind_;
+
+  log_ = spdlog::stderr_color_mt(cli_.name);
+  log_->set_pattern("%H:%M:%S.%e %n %^%l%$: %v");
+  log_->set_level(spdlog::level::from_str(cli_.log_level));
+
+  // Configuration: the process's YAML, then --set overrides.
+  const std::string config_file =
+      cli_.config_path.empty() ? config_path(kind_.substr(kind_.find('_') + 1) + ".yaml") : cli_.config_path;
+  if (!cli_.config_path.empty() || std::filesystem::exists(config_file)) {
+    config_ = Config::load(config_file);
+  } else {
+    config_ = Config::from_string("{}", config_file);
+  }
+  for (const auto& o : cli_.overrides) config_.apply_override(o);
+
+  domain_ = cli_.domain;
+  if (domain_ < 0) {
+    const char* env = std::getenv("HYQ_DOMAIN");
+    domain_ = env ? std::atoi(env) : config_.get<int>("dds.domain", 0);
+  }
+  if (domain_ < 0 || domain_ > 232) throw StartupError("--domain " + std::to_string(domain_) + ": must be 0..232");
+
+  // QoS: the XML profiles. Fast DDS reports XML problems on its own log in
+  // several lines; keep it quiet here and give one line instead.
+  qos_file_ = cli_.qos_file.empty() ? config_.get<std::string>("dds.qos_file", config_path("dds/hyq_qos.xml"))
+                                    : cli_.qos_file;
+  dds::Log::ClearConsumers();
+  dds::Log::SetVerbosity(dds::Log::Kind::Error);
+  if (!std::filesystem::exists(qos_file_)) throw StartupError(qos_file_ + ": cannot open the file");
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  if (factory->load_XML_profiles_file(qos_file_) != ReturnCode_t::RETCODE_OK)
+    throw StartupError(qos_file_ + ": not a valid Fast DDS XML profile file");
+  dds::Log::RegisterConsumer(std::make_unique<SpdlogConsumer>(log_));
+  dds::Log::SetVerbosity(dds::Log::Kind::Warning);
+
+  dds::DomainParticipantQos pqos;
+  if (factory->get_participant_qos_from_profile(cli_.profile, pqos) != ReturnCode_t::RETCODE_OK)
+    throw StartupError(qos_file_ + ": no participant profile '" + cli_.profile + "'");
+  pqos.name(cli_.name);
+  participant_ = factory->create_participant(static_cast<dds::DomainId_t>(domain_), pqos);
+  if (!participant_) throw StartupError(qos_file_ + ": participant profile '" + cli_.profile + "' cannot be created");
+  publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+
+  host_ = hostname();
+  status_msg_ = std::make_unique<hyq::msg::Status>();
+  status_writer_ = create_writer(topic::status, dds::TypeSupport(new hyq::msg::StatusPubSubType()));
+  g_signal_target.store(this);
+  log_->info("up: domain {}, participant profile '{}', qos {}", domain_, cli_.profile, qos_file_);
+  status_thread_ = std::thread([this] { status_loop(); });
+}
+
+Process::~Process() {
+  status_.set_state(ProcessState::stopping);
+  status_thread_stop_.store(true);
+  if (status_thread_.joinable()) status_thread_.join();
+  publish_status();
+  g_signal_target.store(nullptr);
+  if (participant_) {
+    participant_->delete_contained_entities();
+    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  }
+  dds::Log::Flush();
+  dds::Log::ClearConsumers();
+  log_->flush();
+  spdlog::drop(cli_.name);
+}
+
+dds::Topic* Process::topic_for(const TopicInfo& topic, dds::TypeSupport& type) {
+  const std::string name(topic.name);
+  auto it = topics_.find(name);
+  if (it != topics_.end()) return it->second;
+  if (type.get_type_name() != std::string(topic.type_name))
+    throw StartupError("topic " + name + ": type " + type.get_type_name() + " is not " + std::string(topic.type_name));
+  type.register_type(participant_);
+  dds::Topic* t = participant_->create_topic(name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+  if (!t) throw StartupError("topic " + name + ": cannot be created");
+  topics_.emplace(name, t);
+  return t;
+}
+
+dds::DataWriter* Process::create_writer(const TopicInfo& topic, dds::TypeSupport type) {
+  const std::string profile = std::string(topic.family) + ".writer";
+  dds::DataWriterQos qos;
+  if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
+    throw StartupError(qos_file_ + ": no data_writer profile '" + profile + "' (topic " + std::string(topic.name) + ")");
+  if (qos.ownership().kind == dds::EXCLUSIVE_OWNERSHIP_QOS) {
+    std::optional<std::uint32_t> strength = cli_.strength;
+    if (!strength && config_.has("dds.ownership_strength"))
+      strength = config_.get<std::uint32_t>("dds.ownership_strength");
+    if (strength) qos.ownership_strength().value = *strength;
+    status_.set_ownership_strength(qos.ownership_strength().value);
+  }
+  dds::DataWriter* w = publisher_->create_datawriter(topic_for(topic, type), qos);
+  if (!w) throw StartupError(qos_file_ + ": profile '" + profile + "' cannot make a writer for " + std::string(topic.name));
+  return w;
+}
+
+dds::DataReader* Process::create_reader(const TopicInfo& topic, dds::TypeSupport type,
+                                        const std::string& reader_suffix) {
+  const std::string profile = std::string(topic.family) + "." + reader_suffix;
+  dds::DataReaderQos qos;
+  if (subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
+    throw StartupError(qos_file_ + ": no data_reader profile '" + profile + "' (topic " + std::string(topic.name) + ")");
+  dds::DataReader* r = subscriber_->create_datareader(topic_for(topic, type), qos);
+  if (!r) throw StartupError(qos_file_ + ": profile '" + profile + "' cannot make a reader for " + std::string(topic.name));
+  return r;
+}
+
+void Process::publish_status() {
+  if (!status_writer_) return;
+  hyq::msg::Status& m = *status_msg_;
+  status_.fill(m);
+  m.name(cli_.name);
+  m.host(host_);
+  m.pid(static_cast<std::uint32_t>(getpid()));
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  m.wall_time_ns(static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull + static_cast<std::uint64_t>(ts.tv_nsec));
+  m.header().seq(m.header().seq() + 1);
+  status_writer_->write(&m);
+}
+
+void Process::status_loop() {
+  // 2 Hz, on the wall clock: status is for people and monitors, not control.
+  while (!status_thread_stop_.load()) {
+    publish_status();
+    for (int i = 0; i < 10 && !status_thread_stop_.load(); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+}
+
+int run_process(const std::string& kind, int argc, char** argv,
+                const std::function<void(CLI::App&)>& add_options,
+                const std::function<int(Process&)>& body) {
+  CLI::App app{kind + " — a process of the HyQ line-walking system"};
+  CommandLine cli;
+  app.add_option("--config", cli.config_path, "YAML configuration file (default: config/<name>.yaml)");
+  app.add_option("--set", cli.overrides, "Override a configuration key: KEY=VALUE (repeatable)");
+  app.add_option("--domain", cli.domain, "DDS domain id (default: $HYQ_DOMAIN, dds.domain, or 0)");
+  app.add_option("--profile", cli.profile, "Fast DDS participant profile name")->capture_default_str();
+  app.add_option("--qos-file", cli.qos_file, "Fast DDS XML profile file (default: config/dds/hyq_qos.xml)");
+  app.add_option("--log-level", cli.log_level, "trace, debug, info, warn, error, critical, off")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+  app.add_option("--name", cli.name, "Instance name in status and logs (default: the process kind)");
+  app.add_option("--strength", cli.strength, "Ownership strength of this instance's writers");
+  if (add_options) add_options(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    Process process(kind, cli);
+    return body(process);
+  } catch (const ConfigError& e) {
+    std::cerr << kind << ": error: " << e.what() << std::endl;
+  } catch (const StartupError& e) {
+    std::cerr << kind << ": error: " << e.what() << std::endl;
+  }
+  return 2;
+}
+
+}  // namespace hyq::runtime
