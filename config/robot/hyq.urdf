@@ -4,8 +4,8 @@
      Apache-2.0). SI units. Every actuated joint rotates about its local z axis.
      Collision shapes of the trunk, hip assemblies and upper legs are simple
      primitives sized to the links (the lab uses meshes); the lower legs and the
-     point feet are as published. Contact settings of the lab's Gazebo model are
-     given in <gazebo> blocks and read by hyq_sim as defaults. -->
+     point feet are as published. Contact settings (friction, stiffness) are
+     the simulator's, in config/sim.yaml. -->
 <robot name="hyq">
   <link name="base_link"/>
   <joint name="floating_base_to_trunk" type="fixed">
@@ -304,19 +304,4 @@
       <geometry><sphere radius="0.02175"/></geometry>
     </collision>
   </link>
-
-  <!-- Contact settings of the lab's Gazebo model (hyq-parameters.md). -->
-  <gazebo reference="lf_foot"><mu1>1.0</mu1><mu2>1.0</mu2><kp>1000000.0</kp><kd>100.0</kd></gazebo>
-  <gazebo reference="lf_lowerleg"><mu1>1.0</mu1><mu2>1.0</mu2><kp>1000000.0</kp><kd>100.0</kd></gazebo>
-  <gazebo reference="lf_upperleg"><mu1>1.5</mu1><mu2>1.5</mu2><kp>1000000.0</kp><kd>100.0</kd></gazebo>
-  <gazebo reference="rf_foot"><mu1>1.0</mu1><mu2>1.0</mu2><kp>1000000.0</kp><kd>100.0</kd></gazebo>
-  <gazebo reference="rf_lowerleg"><mu1>1.0</mu1><mu2>1.0</mu2><kp>1000000.0</kp><kd>100.0</kd></gazebo>
-  <gazebo reference="rf_upperleg"><mu1>1.5</mu1><mu2>1.5</mu2><kp>1000000.0</kp><kd>100.0</kd></gazebo>
-  <gazebo reference="lh_foot"><mu1>1.0</mu1><mu2>1.0</mu2><kp>1000000.0</kp><kd>100.0</kd></gazebo>
-  <gazebo reference="lh_lowerleg"><mu1>1.0</mu1><mu2>1.0</mu2><kp>1000000.0</kp><kd>100.0</kd></gazebo>
-  <gazebo reference="lh_upperleg"><mu1>1.5</mu1><mu2>1.5</mu2><kp>1000000.0</kp><kd>100.0</kd></gazebo>
-  <gazebo reference="rh_foot"><mu1>1.0</mu1><mu2>1.0</mu2><kp>1000000.0</kp><kd>100.0</kd></gazebo>
-  <gazebo reference="rh_lowerleg"><mu1>1.0</mu1><mu2>1.0</mu2><kp>1000000.0</kp><kd>100.0</kd></gazebo>
-  <gazebo reference="rh_upperleg"><mu1>1.5</mu1><mu2>1.5</mu2><kp>1000000.0</kp><kd>100.0</kd></gazebo>
-  <gazebo reference="trunk"><mu1>1.5</mu1><mu2>1.5</mu2><kp>1000000.0</kp><kd>100.0</kd></gazebo>
 </robot>
