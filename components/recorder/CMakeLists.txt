@@ -1,7 +1,7 @@
 # The recorder process and its libraries: the MCAP writer/reader (mcap/),
 # the trace tool with its IDL/CDR decoder (trace/).
 foreach(dir mcap trace)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt AND NOT "components/recorder/${dir}" IN_LIST HYQ_SKIP)
     add_subdirectory(${dir})
   endif()
 endforeach()

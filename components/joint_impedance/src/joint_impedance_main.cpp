@@ -1,0 +1,140 @@
+// hyq_joint_impedance: runs the joint-impedance law on every joint state
+// (data-driven: the state's stamp is the clock) and answers it with a torque
+// command stamped like the state.
+#include <hyq/msgs/ImpedanceReferencePubSubTypes.h>
+#include <hyq/msgs/JointStatePubSubTypes.h>
+#include <hyq/msgs/TorqueCommandPubSubTypes.h>
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+
+#include "hyq/joint_impedance/joint_impedance.hpp"
+#include "hyq/runtime/process.hpp"
+#include "hyq/sim/robot_description.hpp"
+
+namespace {
+
+using hyq::joint_impedance::Vec12;
+using hyq::runtime::Process;
+using hyq::runtime::ProcessState;
+namespace topic = hyq::runtime::topic;
+
+Vec12 vec12(const hyq::runtime::Config& cfg, const std::string& key) {
+  const auto v = cfg.get_vector(key, 12);
+  return Eigen::Map<const Vec12>(v.data());
+}
+
+template <class A>
+Vec12 from_array(const A& a) {
+  return Eigen::Map<const Vec12>(a.data());
+}
+
+int run(Process& p) {
+  const auto& cfg = p.config();
+  auto& log = p.log();
+  std::string urdf = cfg.get<std::string>("urdf", "robot/hyq.urdf");
+  if (!std::filesystem::path(urdf).is_absolute()) urdf = Process::config_path(urdf);
+  hyq::sim::RobotDescription robot;
+  try {
+    robot = hyq::sim::RobotDescription::from_urdf_file(urdf, cfg.get<std::vector<std::string>>("joints"),
+                                                       cfg.get<std::vector<std::string>>("feet"));
+  } catch (const std::runtime_error& e) {
+    throw hyq::runtime::StartupError(e.what());
+  }
+
+  hyq::joint_impedance::Params params;
+  for (int i = 0; i < 12; ++i) {
+    params.limits.lower[i] = robot.joints[i].lower;
+    params.limits.upper[i] = robot.joints[i].upper;
+    params.limits.effort[i] = robot.joints[i].effort;
+  }
+  params.q_stand = vec12(cfg, "standing_posture");
+  params.kp_default = vec12(cfg, "kp_default");
+  params.kd_default = vec12(cfg, "kd_default");
+  params.kp_max = cfg.get<double>("kp_max", params.kp_max);
+  params.kd_max = cfg.get<double>("kd_max", params.kd_max);
+  params.q_margin = cfg.get<double>("q_margin", params.q_margin);
+  params.stale_after_ns = static_cast<std::uint64_t>(cfg.get<double>("stale_after_s", 0.02) * 1e9);
+  params.fallback_after_ns = static_cast<std::uint64_t>(cfg.get<double>("fallback_after_s", 0.5) * 1e9);
+  params.fallback_ramp_s = cfg.get<double>("fallback_ramp_s", 1.0);
+  if ((params.q_stand.array() < params.limits.lower.array()).any() ||
+      (params.q_stand.array() > params.limits.upper.array()).any())
+    cfg.fail("standing_posture", "is outside the URDF's joint limits");
+  if ((params.kp_default.array() < 0).any() || (params.kd_default.array() < 0).any())
+    cfg.fail("kp_default", "gains must not be negative");
+  hyq::joint_impedance::JointImpedance law(params);
+
+  hyq::runtime::Reader<hyq::msg::JointStatePubSubType> js_reader{
+      p.reader_for<hyq::msg::JointStatePubSubType>(topic::joint_state)};
+  hyq::runtime::Reader<hyq::msg::ImpedanceReferencePubSubType> ref_reader{
+      p.reader_for<hyq::msg::ImpedanceReferencePubSubType>(topic::impedance_reference)};
+  auto cmd_writer = p.make_writer<hyq::msg::TorqueCommandPubSubType>(topic::torque_command);
+
+  auto& st = p.status();
+  const auto c_steps = st.add_counter("steps");
+  const auto c_nan = st.add_counter("rejected_nan");
+  const auto c_range = st.add_counter("rejected_out_of_range");
+  const auto c_stale = st.add_counter("rejected_stale");
+  const auto c_session = st.add_counter("rejected_session");
+  const auto c_bad_state = st.add_counter("rejected_joint_state");
+  const auto c_refs = st.add_counter("references");
+
+  hyq::msg::JointState js;
+  hyq::msg::ImpedanceReference ref_msg;
+  hyq::msg::TorqueCommand cmd;
+  hyq::joint_impedance::Reference ref;
+  hyq::joint_impedance::Source last_source = hyq::joint_impedance::Source::standing;
+  st.set_state(ProcessState::waiting, "waiting for joint states");
+  bool running = false;
+
+  while (!p.stop_requested()) {
+    if (!js_reader.wait(std::chrono::milliseconds(50))) continue;
+    while (js_reader.take(js)) {
+      const std::uint64_t t0 = hyq::runtime::wall_ns();
+      const Vec12 q = from_array(js.q()), qd = from_array(js.qd());
+      if (!q.allFinite() || !qd.allFinite()) {
+        st.increment(c_bad_state);
+        continue;
+      }
+      const std::uint64_t stamp = js.header().stamp_ns(), session = js.header().session_id();
+      st.set_session(session);
+      while (ref_reader.take(ref_msg)) {
+        ref.stamp_ns = ref_msg.header().stamp_ns();
+        ref.session_id = ref_msg.header().session_id();
+        ref.q_des = from_array(ref_msg.q_des());
+        ref.qd_des = from_array(ref_msg.qd_des());
+        ref.tau_ff = from_array(ref_msg.tau_ff());
+        ref.kp = from_array(ref_msg.kp());
+        ref.kd = from_array(ref_msg.kd());
+        using V = hyq::joint_impedance::Verdict;
+        switch (law.offer(ref, stamp, session)) {
+          case V::ok: st.increment(c_refs); break;
+          case V::not_finite: st.increment(c_nan); break;
+          case V::out_of_range: st.increment(c_range); break;
+          case V::stale: st.increment(c_stale); break;
+          case V::wrong_session: st.increment(c_session); break;
+        }
+      }
+      const Vec12& tau = law.step(stamp, session, q, qd);
+      cmd.header().stamp_ns(stamp);
+      cmd.header().session_id(session);
+      for (int i = 0; i < 12; ++i) cmd.tau()[i] = tau[i];
+      cmd_writer.write(cmd);
+      st.increment(c_steps);
+      st.record_step(stamp, (hyq::runtime::wall_ns() - t0) * 1e-3);
+      if (!running || law.source() != last_source) {
+        running = true;
+        last_source = law.source();
+        st.set_state(ProcessState::running, hyq::joint_impedance::to_string(last_source));
+        log.info("t = {:.3f} s: {}", stamp * 1e-9, hyq::joint_impedance::to_string(last_source));
+      }
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return hyq::runtime::run_process("hyq_joint_impedance", argc, argv, {}, run);
+}

@@ -1,0 +1,57 @@
+# hyq_sim: the ODE simulator of HyQ (robot backend).
+urdf: robot/hyq.urdf            # relative to config/, or absolute
+joints: [lf_haa_joint, lf_hfe_joint, lf_kfe_joint, rf_haa_joint, rf_hfe_joint, rf_kfe_joint,
+         lh_haa_joint, lh_hfe_joint, lh_kfe_joint, rh_haa_joint, rh_hfe_joint, rh_kfe_joint]
+feet: [lf_foot, rf_foot, lh_foot, rh_foot]
+
+mode: lockstep                  # lockstep | realtime (also --lockstep / --realtime)
+control_period_s: 0.001         # 1 kHz
+physics_substeps: 1
+solver: step                    # step (ODE's exact LCP) | quickstep
+stop_after_s: 0                 # > 0: stop stepping at this robot time (scenarios)
+start_paused: false             # true: wait for a SIM_RESUME on hyq/sim/control
+
+lockstep:
+  # Wall time to wait for the torque command answering a state before the
+  # step goes ahead without it (counted as missed).
+  timeout_s: 0.5
+  # After a miss, wait only this long per step until commands return.
+  degraded_timeout_s: 0.001
+
+watchdog:
+  timeout_s: 0.010              # no torque command for 10 ms of robot time -> damping only
+  damping: 40.0                 # N m s / rad, every joint, while the watchdog holds
+
+world:
+  kind: flat                    # flat | bridge
+  bridge:                       # paper, Fig. 1
+    height: 0.6                 # platform and bridge top above the pit floor, m
+    length: 1.5
+    width: 0.06
+    start_x: 0.0
+    platform_length: 2.0
+    platform_width: 2.0
+
+# Contact settings of the lab's Gazebo model (reference/hyq-parameters.md).
+contact:
+  foot:     {mu: 1.0, kp: 1.0e6, kd: 100.0}
+  lowerleg: {mu: 1.0, kp: 1.0e6, kd: 100.0}
+  other:    {mu: 1.5, kp: 1.0e6, kd: 100.0}
+
+initial_posture:                # home posture, standing slightly above flat ground
+  base_position: [0.0, 0.0, 0.62]
+  base_orientation: [1.0, 0.0, 0.0, 0.0]   # w x y z
+  q: [-0.2, 0.75, -1.5,  -0.2, 0.75, -1.5,  -0.2, -0.75, 1.5,  -0.2, -0.75, 1.5]
+
+# Sensor noise and bias (off by default); Gaussian, seeded by `seed`.
+seed: 1
+noise:
+  enabled: false
+  encoder_q_std: 0.0            # rad
+  encoder_qd_std: 0.0           # rad/s
+  gyro_std: 0.0                 # rad/s
+  gyro_bias: [0.0, 0.0, 0.0]    # rad/s
+  accel_std: 0.0                # m/s^2
+  accel_bias: [0.0, 0.0, 0.0]   # m/s^2
+  orientation_std: 0.0          # rad, on the IMU's own orientation estimate
+imu_has_orientation: true

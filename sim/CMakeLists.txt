@@ -1,0 +1,8 @@
+# hyq_sim_world: HyQ in ODE, built from the URDF (no DDS). hyq_sim: the process.
+add_library(hyq_sim_world STATIC src/robot_description.cpp src/sim_world.cpp)
+target_include_directories(hyq_sim_world PUBLIC include)
+target_link_libraries(hyq_sim_world PUBLIC Eigen3::Eigen PRIVATE PkgConfig::ODE ${urdfdom_LIBRARIES})
+target_include_directories(hyq_sim_world PRIVATE ${urdfdom_INCLUDE_DIRS})
+
+add_executable(hyq_sim src/sim_main.cpp)
+target_link_libraries(hyq_sim PRIVATE hyq_sim_world hyq_runtime CLI11::CLI11)

@@ -1,0 +1,466 @@
+// hyq_sim: the robot backend in simulation. Publishes joint state, IMU and
+// ground truth every 1 ms of robot time and applies the torque command that
+// answers them (architecture note, "Time"): in lockstep each step waits for
+// that command (deterministic, faster than real time); in real time steps
+// are paced by the wall clock. A robot-time watchdog falls back to joint
+// damping when commands stop, as a real robot's low-level controller does.
+#include <hyq/msgs/DisturbancePubSubTypes.h>
+#include <hyq/msgs/GroundTruthPubSubTypes.h>
+#include <hyq/msgs/ImuPubSubTypes.h>
+#include <hyq/msgs/JointStatePubSubTypes.h>
+#include <hyq/msgs/SimControlPubSubTypes.h>
+#include <hyq/msgs/TorqueCommandPubSubTypes.h>
+#include <spdlog/spdlog.h>
+#include <time.h>
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <filesystem>
+#include <optional>
+#include <random>
+
+#include "hyq/runtime/process.hpp"
+#include "hyq/runtime/validate.hpp"
+#include "hyq/sim/sim_world.hpp"
+#include "sensor_noise.hpp"
+
+namespace {
+
+using hyq::runtime::Process;
+using hyq::runtime::ProcessState;
+using hyq::runtime::StartupError;
+namespace topic = hyq::runtime::topic;
+using Vec12 = Eigen::Matrix<double, 12, 1>;
+
+struct CliExtras {
+  bool lockstep = false, realtime = false;
+  std::optional<std::uint64_t> seed;
+  std::string world;
+};
+
+hyq::sim::ContactParams read_contact(const hyq::runtime::Config& c, const std::string& key,
+                                     const hyq::sim::ContactParams& d) {
+  hyq::sim::ContactParams p;
+  p.mu = c.get<double>(key + ".mu", d.mu);
+  p.kp = c.get<double>(key + ".kp", d.kp);
+  p.kd = c.get<double>(key + ".kd", d.kd);
+  if (!(p.mu >= 0 && p.kp > 0 && p.kd >= 0)) c.fail(key, "needs mu >= 0, kp > 0, kd >= 0");
+  return p;
+}
+
+hyq::sim::Posture read_posture(const hyq::runtime::Config& c, const std::string& key) {
+  hyq::sim::Posture p;
+  const auto pos = c.get_vector(key + ".base_position", 3);
+  const auto ori = c.get_vector(key + ".base_orientation", 4, {1, 0, 0, 0});
+  const auto q = c.get_vector(key + ".q", 12);
+  p.base_position = Eigen::Vector3d(pos[0], pos[1], pos[2]);
+  p.base_orientation = Eigen::Quaterniond(ori[0], ori[1], ori[2], ori[3]);
+  if (p.base_orientation.norm() < 1e-6) c.fail(key + ".base_orientation", "is not a rotation");
+  p.base_orientation.normalize();
+  p.q = Eigen::Map<const Eigen::VectorXd>(q.data(), 12);
+  return p;
+}
+
+std::uint64_t random_session_id() {
+  std::random_device rd;
+  return (static_cast<std::uint64_t>(rd()) << 32) ^ rd() ^ 0x9e3779b97f4a7c15ull;
+}
+
+void sleep_until_ns(std::uint64_t wall_deadline_ns) {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(wall_deadline_ns / 1000000000ull);
+  ts.tv_nsec = static_cast<long>(wall_deadline_ns % 1000000000ull);
+  clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+}
+
+template <std::size_t N>
+void put(std::array<double, N>& dst, std::size_t offset, const Eigen::Vector3d& v) {
+  dst[offset] = v.x();
+  dst[offset + 1] = v.y();
+  dst[offset + 2] = v.z();
+}
+
+int run(Process& p, const CliExtras& extras) {
+  const auto& cfg = p.config();
+  auto& log = p.log();
+
+  // --- the robot and the world
+  std::string urdf = cfg.get<std::string>("urdf", "robot/hyq.urdf");
+  if (!std::filesystem::path(urdf).is_absolute()) urdf = Process::config_path(urdf);
+  const auto joints = cfg.get<std::vector<std::string>>("joints");
+  const auto feet = cfg.get<std::vector<std::string>>("feet");
+  if (joints.size() != 12) cfg.fail("joints", "must name the 12 joints");
+  if (feet.size() != 4) cfg.fail("feet", "must name the 4 feet");
+  hyq::sim::RobotDescription robot;
+  try {
+    robot = hyq::sim::RobotDescription::from_urdf_file(urdf, joints, feet);
+  } catch (const std::runtime_error& e) {
+    throw StartupError(e.what());
+  }
+
+  hyq::sim::SimParams sp;
+  sp.dt = cfg.get<double>("control_period_s", 0.001);
+  sp.substeps = cfg.get<int>("physics_substeps", 1);
+  if (!(sp.dt > 0 && sp.dt <= 0.01)) cfg.fail("control_period_s", "must be in (0, 0.01]");
+  if (sp.substeps < 1 || sp.substeps > 100) cfg.fail("physics_substeps", "must be 1..100");
+  const auto solver = cfg.get<std::string>("solver", "step");
+  if (solver != "step" && solver != "quickstep") cfg.fail("solver", "must be step or quickstep");
+  sp.quickstep = solver == "quickstep";
+  sp.foot = read_contact(cfg, "contact.foot", {1.0, 1e6, 100});
+  sp.leg = read_contact(cfg, "contact.lowerleg", {1.0, 1e6, 100});
+  sp.body = read_contact(cfg, "contact.other", {1.5, 1e6, 100});
+  const std::string world_kind = extras.world.empty() ? cfg.get<std::string>("world.kind", "flat") : extras.world;
+  if (world_kind == "bridge") {
+    sp.world.kind = hyq::sim::WorldParams::Kind::bridge;
+  } else if (world_kind != "flat") {
+    cfg.fail("world.kind", "must be flat or bridge");
+  }
+  sp.world.height = cfg.get<double>("world.bridge.height", sp.world.height);
+  sp.world.bridge_length = cfg.get<double>("world.bridge.length", sp.world.bridge_length);
+  sp.world.bridge_width = cfg.get<double>("world.bridge.width", sp.world.bridge_width);
+  sp.world.bridge_start_x = cfg.get<double>("world.bridge.start_x", sp.world.bridge_start_x);
+  sp.world.platform_length = cfg.get<double>("world.bridge.platform_length", sp.world.platform_length);
+  sp.world.platform_width = cfg.get<double>("world.bridge.platform_width", sp.world.platform_width);
+
+  hyq::sim::SimWorld world(robot, sp);
+  const hyq::sim::Posture initial = read_posture(cfg, "initial_posture");
+  world.reset(initial);
+
+  // --- modes and safety
+  bool lockstep = cfg.get<std::string>("mode", "lockstep") == "lockstep";
+  if (extras.lockstep) lockstep = true;
+  if (extras.realtime) lockstep = false;
+  const double lockstep_timeout_s = cfg.get<double>("lockstep.timeout_s", 0.5);
+  const double degraded_timeout_s = cfg.get<double>("lockstep.degraded_timeout_s", 0.001);
+  const auto watchdog_ns = static_cast<std::uint64_t>(std::llround(cfg.get<double>("watchdog.timeout_s", 0.010) * 1e9));
+  const double watchdog_damping = cfg.get<double>("watchdog.damping", 40.0);
+  const double stop_after_s = cfg.get<double>("stop_after_s", 0.0);
+  bool paused = cfg.get<bool>("start_paused", false);
+  const auto dt_ns = static_cast<std::uint64_t>(std::llround(sp.dt * 1e9));
+  const std::uint64_t stop_after_ns =
+      stop_after_s > 0 ? static_cast<std::uint64_t>(std::llround(stop_after_s * 1e9)) : 0;
+
+  hyq::sim::NoiseParams np;
+  np.enabled = cfg.get<bool>("noise.enabled", false);
+  np.encoder_q_std = cfg.get<double>("noise.encoder_q_std", 0.0);
+  np.encoder_qd_std = cfg.get<double>("noise.encoder_qd_std", 0.0);
+  np.gyro_std = cfg.get<double>("noise.gyro_std", 0.0);
+  np.accel_std = cfg.get<double>("noise.accel_std", 0.0);
+  np.orientation_std = cfg.get<double>("noise.orientation_std", 0.0);
+  const auto gb = cfg.get_vector("noise.gyro_bias", 3, {0, 0, 0});
+  const auto ab = cfg.get_vector("noise.accel_bias", 3, {0, 0, 0});
+  np.gyro_bias = Eigen::Vector3d(gb[0], gb[1], gb[2]);
+  np.accel_bias = Eigen::Vector3d(ab[0], ab[1], ab[2]);
+  const std::uint64_t seed = extras.seed ? *extras.seed : cfg.get<std::uint64_t>("seed", 1);
+  hyq::sim::SensorNoise noise(np, seed);
+  const bool imu_has_orientation = cfg.get<bool>("imu_has_orientation", true);
+
+  const std::uint64_t session = random_session_id();
+  p.status().set_session(session);
+
+  // --- DDS
+  auto js_writer = p.make_writer<hyq::msg::JointStatePubSubType>(topic::joint_state);
+  auto imu_writer = p.make_writer<hyq::msg::ImuPubSubType>(topic::imu);
+  auto gt_writer = p.make_writer<hyq::msg::GroundTruthPubSubType>(topic::ground_truth);
+  hyq::runtime::Reader<hyq::msg::TorqueCommandPubSubType> cmd_reader{
+      p.reader_for<hyq::msg::TorqueCommandPubSubType>(topic::torque_command)};
+  hyq::runtime::Reader<hyq::msg::DisturbancePubSubType> dist_reader{
+      p.reader_for<hyq::msg::DisturbancePubSubType>(topic::disturbance)};
+  hyq::runtime::Reader<hyq::msg::SimControlPubSubType> ctl_reader{
+      p.reader_for<hyq::msg::SimControlPubSubType>(topic::sim_control)};
+
+  auto& st = p.status();
+  const auto c_steps = st.add_counter("sim_steps");
+  const auto c_missed = st.add_counter("torque_commands_missed");
+  const auto c_nan = st.add_counter("rejected_nan");
+  const auto c_session = st.add_counter("rejected_session");
+  const auto c_future = st.add_counter("rejected_future_stamp");
+  const auto c_watchdog = st.add_counter("watchdog_trips");
+  const auto c_dist = st.add_counter("disturbances");
+  const auto c_dist_rejected = st.add_counter("rejected_disturbances");
+  const auto c_resync = st.add_counter("startup_resends");
+
+  log.info("{} mode, world '{}', dt {} s x {} substeps, session {:016x}, seed {}",
+           lockstep ? "lockstep" : "realtime", world_kind, sp.dt, sp.substeps, session, seed);
+
+  hyq::msg::JointState js;
+  hyq::msg::Imu imu;
+  hyq::msg::GroundTruth gt;
+  hyq::msg::TorqueCommand cmd;
+  hyq::msg::Disturbance dist;
+  hyq::msg::SimControl ctl;
+  js.header().session_id(session);
+  imu.header().session_id(session);
+  gt.header().session_id(session);
+
+  struct ActiveWrench {
+    int body;
+    Eigen::Vector3d force, torque;
+    std::uint64_t start_ns, end_ns;
+  };
+  std::vector<ActiveWrench> wrenches;
+  wrenches.reserve(16);
+
+  std::uint64_t t_ns = 0;
+  Eigen::VectorXd tau_cmd = Eigen::VectorXd::Zero(12);
+  Eigen::VectorXd tau_applied = Eigen::VectorXd::Zero(12);
+  std::optional<std::uint64_t> last_cmd_stamp;
+  bool damping = true;      // until the first command
+  bool degraded = false;    // lockstep after a miss: short waits
+  bool finished = false;
+  hyq::msg::BackendMode last_mode = hyq::msg::BACKEND_DAMPING;
+
+  auto publish_state = [&](std::uint64_t stamp) {
+    const auto& s = world.state();
+    js.header().stamp_ns(stamp);
+    js.mode(last_mode);
+    for (int i = 0; i < 12; ++i) {
+      js.q()[i] = s.q[i] + noise.gauss(np.enabled ? np.encoder_q_std : 0);
+      js.qd()[i] = s.qd[i] + noise.gauss(np.enabled ? np.encoder_qd_std : 0);
+      js.tau()[i] = tau_applied[i];
+    }
+    const Eigen::Matrix3d R = s.base_orientation.toRotationMatrix();
+    Eigen::Vector3d gyro = R.transpose() * s.base_angular_velocity;
+    Eigen::Vector3d acc = R.transpose() * (s.base_linear_acceleration + Eigen::Vector3d(0, 0, 9.81));
+    Eigen::Quaterniond qimu = s.base_orientation;
+    if (np.enabled) {
+      gyro += np.gyro_bias + noise.gauss3(np.gyro_std);
+      acc += np.accel_bias + noise.gauss3(np.accel_std);
+      const Eigen::Vector3d e = noise.gauss3(np.orientation_std);
+      if (e.norm() > 0) qimu = qimu * Eigen::Quaterniond(Eigen::AngleAxisd(e.norm(), e.normalized()));
+    }
+    imu.header().stamp_ns(stamp);
+    imu.has_orientation(imu_has_orientation);
+    imu.orientation() = {qimu.w(), qimu.x(), qimu.y(), qimu.z()};
+    if (!imu_has_orientation) imu.orientation() = {1, 0, 0, 0};
+    imu.angular_velocity() = {gyro.x(), gyro.y(), gyro.z()};
+    imu.linear_acceleration() = {acc.x(), acc.y(), acc.z()};
+
+    gt.header().stamp_ns(stamp);
+    put(gt.base_position(), 0, s.base_position);
+    gt.base_orientation() = {s.base_orientation.w(), s.base_orientation.x(), s.base_orientation.y(),
+                             s.base_orientation.z()};
+    put(gt.base_linear_velocity(), 0, s.base_linear_velocity);
+    put(gt.base_angular_velocity(), 0, s.base_angular_velocity);
+    put(gt.com_position(), 0, s.com);
+    put(gt.com_velocity(), 0, s.com_velocity);
+    for (int f = 0; f < 4; ++f) {
+      put(gt.feet_position(), 3 * f, s.feet[f]);
+      put(gt.foot_force(), 3 * f, s.foot_force[f]);
+      gt.foot_contact()[f] = s.foot_contact[f];
+    }
+    gt.non_foot_contact(s.non_foot_contact);
+    gt.non_foot_contact_links(s.non_foot_contact_bodies);
+    js_writer.write(js);
+    imu_writer.write(imu);
+    gt_writer.write(gt);
+    p.status().set_stamp(stamp);
+  };
+
+  // A command is applied only when it is whole, finite, ours and not from the future.
+  auto accept = [&](const hyq::msg::TorqueCommand& c) {
+    if (c.header().session_id() != session) {
+      st.increment(c_session);
+      return false;
+    }
+    if (!hyq::runtime::all_finite(c.tau())) {
+      st.increment(c_nan);
+      return false;
+    }
+    if (c.header().stamp_ns() > t_ns) {
+      st.increment(c_future);
+      return false;
+    }
+    return true;
+  };
+
+  auto handle_events = [&] {
+    while (ctl_reader.take(ctl)) {
+      switch (ctl.command()) {
+        case hyq::msg::SIM_PAUSE:
+          paused = true;
+          log.info("paused at t = {:.3f} s", t_ns * 1e-9);
+          break;
+        case hyq::msg::SIM_RESUME:
+          paused = false;
+          log.info("resumed at t = {:.3f} s", t_ns * 1e-9);
+          break;
+        case hyq::msg::SIM_RESET: {
+          hyq::sim::Posture post = initial;
+          if (ctl.has_posture()) {
+            const auto& bp = ctl.base_position();
+            const auto& bo = ctl.base_orientation();
+            if (!hyq::runtime::all_finite(ctl.q()) || !hyq::runtime::all_finite(bp) ||
+                !hyq::runtime::all_finite(bo)) {
+              log.warn("reset with a non-finite posture rejected");
+              break;
+            }
+            post.base_position = Eigen::Vector3d(bp[0], bp[1], bp[2]);
+            post.base_orientation = Eigen::Quaterniond(bo[0], bo[1], bo[2], bo[3]).normalized();
+            post.q = Eigen::Map<const Eigen::VectorXd>(ctl.q().data(), 12);
+          }
+          world.reset(post);
+          wrenches.clear();
+          log.info("reset at t = {:.3f} s", t_ns * 1e-9);
+          break;
+        }
+      }
+    }
+    while (dist_reader.take(dist)) {
+      const int body = world.robot().body_of_link(dist.body().to_string());
+      if (body < 0 || !hyq::runtime::all_finite(dist.force()) || !hyq::runtime::all_finite(dist.torque())) {
+        st.increment(c_dist_rejected);
+        log.warn("disturbance on '{}' rejected (unknown link or non-finite wrench)", dist.body().to_string());
+        continue;
+      }
+      const std::uint64_t start = dist.start_ns() == 0 ? t_ns : dist.start_ns();
+      if (wrenches.size() == wrenches.capacity()) wrenches.erase(wrenches.begin());
+      wrenches.push_back({body, Eigen::Vector3d(dist.force()[0], dist.force()[1], dist.force()[2]),
+                          Eigen::Vector3d(dist.torque()[0], dist.torque()[1], dist.torque()[2]), start,
+                          start + dist.duration_ns()});
+      st.increment(c_dist);
+      log.info("disturbance on '{}': force ({:.1f}, {:.1f}, {:.1f}) N from t = {:.3f} s for {:.3f} s",
+               dist.body().to_string(), dist.force()[0], dist.force()[1], dist.force()[2], start * 1e-9,
+               dist.duration_ns() * 1e-9);
+    }
+  };
+
+  // Lockstep needs its controller before the first step.
+  if (lockstep) {
+    st.set_state(ProcessState::waiting, "waiting for a torque-command writer");
+    while (!p.stop_requested() && (cmd_reader.matched() < 1 || js_writer.matched() < 1))
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  st.set_state(ProcessState::running, lockstep ? "lockstep" : "realtime");
+
+  std::uint64_t wall_tick = hyq::runtime::wall_ns();
+  bool published = false;   // state t_ns already out
+  while (!p.stop_requested()) {
+    handle_events();
+    if (paused || finished) {
+      if (paused) st.set_state(ProcessState::waiting, "paused");
+      ctl_reader.wait(std::chrono::milliseconds(20));
+      wall_tick = hyq::runtime::wall_ns();
+      continue;
+    }
+    if (!published) {
+      publish_state(t_ns);
+      published = true;
+    }
+    const std::uint64_t step_start = hyq::runtime::wall_ns();
+
+    // --- the command answering state t_ns
+    bool answered = false;
+    if (lockstep) {
+      const double wait_s = degraded ? degraded_timeout_s : lockstep_timeout_s;
+      const std::uint64_t deadline = hyq::runtime::wall_ns() + static_cast<std::uint64_t>(wait_s * 1e9);
+      for (;;) {
+        while (cmd_reader.take(cmd)) {
+          if (!accept(cmd)) continue;
+          if (cmd.header().stamp_ns() == t_ns) {
+            answered = true;
+            for (int i = 0; i < 12; ++i) tau_cmd[i] = cmd.tau()[i];
+          }
+        }
+        if (answered || p.stop_requested()) break;
+        const std::uint64_t now = hyq::runtime::wall_ns();
+        if (now >= deadline) break;
+        cmd_reader.wait(std::chrono::nanoseconds(deadline - now));
+      }
+      if (!answered && !last_cmd_stamp && !p.stop_requested()) {
+        // Nothing answered yet since start: the controller may still be
+        // discovering us. Send state 0 again rather than step without it.
+        st.increment(c_resync);
+        published = false;
+        continue;
+      }
+    } else {
+      wall_tick += dt_ns;
+      sleep_until_ns(wall_tick);
+      const std::uint64_t now = hyq::runtime::wall_ns();
+      if (now > wall_tick + 50 * dt_ns) wall_tick = now;  // fell far behind: do not try to catch up
+      while (cmd_reader.take(cmd)) {
+        if (!accept(cmd)) continue;
+        if (!last_cmd_stamp || cmd.header().stamp_ns() >= *last_cmd_stamp) {
+          for (int i = 0; i < 12; ++i) tau_cmd[i] = cmd.tau()[i];
+          last_cmd_stamp = cmd.header().stamp_ns();
+          answered = cmd.header().stamp_ns() == t_ns;
+        }
+      }
+    }
+    if (answered) {
+      last_cmd_stamp = t_ns;
+      degraded = false;
+    } else if (last_cmd_stamp) {
+      st.increment(c_missed);
+      if (lockstep && !degraded) {
+        degraded = true;
+        log.warn("no torque command for t = {:.3f} s within {:.3f} s wall time", t_ns * 1e-9, lockstep_timeout_s);
+      }
+    }
+
+    // --- watchdog (robot time)
+    const bool stale = !last_cmd_stamp || t_ns - *last_cmd_stamp >= watchdog_ns;
+    if (stale && !damping) {
+      damping = true;
+      st.increment(c_watchdog);
+      st.set_state(ProcessState::degraded, "watchdog: no torque command, damping only");
+      log.warn("watchdog: no torque command for {:.1f} ms of robot time at t = {:.3f} s: joint damping only",
+               watchdog_ns * 1e-6, t_ns * 1e-9);
+    } else if (!stale && damping) {
+      damping = false;
+      st.set_state(ProcessState::running, lockstep ? "lockstep" : "realtime");
+      log.info("torque commands at t = {:.3f} s: control resumed", t_ns * 1e-9);
+    }
+    if (damping) {
+      tau_applied = -watchdog_damping * world.state().qd;
+      last_mode = hyq::msg::BACKEND_DAMPING;
+    } else {
+      tau_applied = tau_cmd;
+      last_mode = hyq::msg::BACKEND_TORQUE;
+    }
+    for (int i = 0; i < 12; ++i) {
+      const double lim = world.robot().joints[i].effort;
+      tau_applied[i] = std::clamp(tau_applied[i], -lim, lim);
+    }
+
+    // --- disturbances active during this step
+    for (auto it = wrenches.begin(); it != wrenches.end();) {
+      if (t_ns >= it->end_ns) {
+        it = wrenches.erase(it);
+        continue;
+      }
+      if (t_ns >= it->start_ns) world.add_wrench(it->body, it->force, it->torque);
+      ++it;
+    }
+
+    world.step(tau_applied);
+    t_ns += dt_ns;
+    st.increment(c_steps);
+    st.record_step(t_ns, (hyq::runtime::wall_ns() - step_start) * 1e-3);
+    publish_state(t_ns);
+    if (stop_after_ns && t_ns >= stop_after_ns) {
+      finished = true;
+      st.set_state(ProcessState::waiting, "finished");
+      p.publish_status();
+      log.info("stopped stepping at t = {:.3f} s ({} steps)", t_ns * 1e-9, st.counter(c_steps));
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CliExtras extras;
+  return hyq::runtime::run_process(
+      "hyq_sim", argc, argv,
+      [&](CLI::App& app) {
+        auto* ls = app.add_flag("--lockstep", extras.lockstep, "Each step waits for the command answering the last state");
+        auto* rt = app.add_flag("--realtime", extras.realtime, "Steps paced at the wall-clock control rate");
+        ls->excludes(rt);
+        app.add_option("--seed", extras.seed, "Seed of the sensor noise");
+        app.add_option("--world", extras.world, "flat or bridge");
+      },
+      [&](Process& p) { return run(p, extras); });
+}
