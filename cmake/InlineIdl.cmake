@@ -7,7 +7,7 @@ cmake_minimum_required(VERSION 3.22)
 
 function(hyq_inline_idl file out_var)
   set(seen "${ARGN}")
-  file(STRINGS "${IDL_DIR}/${file}" lines)
+  file(STRINGS "${IDL_DIR}/${file}" lines ENCODING UTF-8)
   set(body "")
   set(deps "")
   foreach(line IN LISTS lines)

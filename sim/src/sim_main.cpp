@@ -19,6 +19,7 @@
 #include <optional>
 #include <random>
 
+#include "hyq/runtime/latency_histogram.hpp"
 #include "hyq/runtime/process.hpp"
 #include "hyq/runtime/validate.hpp"
 #include "hyq/sim/sim_world.hpp"
@@ -179,6 +180,8 @@ int run(Process& p, const CliExtras& extras) {
   const auto c_dist = st.add_counter("disturbances");
   const auto c_dist_rejected = st.add_counter("rejected_disturbances");
   const auto c_resync = st.add_counter("startup_resends");
+  const auto c_rt_median = st.add_counter("round_trip_median_ns");
+  const auto c_rt_p99 = st.add_counter("round_trip_p99_ns");
 
   log.info("{} mode, world '{}', dt {} s x {} substeps, session {:016x}, seed {}",
            lockstep ? "lockstep" : "realtime", world_kind, sp.dt, sp.substeps, session, seed);
@@ -208,7 +211,7 @@ int run(Process& p, const CliExtras& extras) {
   bool damping = true;      // until the first command
   bool degraded = false;    // lockstep after a miss: short waits
   bool finished = false;
-  hyq::msg::BackendMode last_mode = hyq::msg::BACKEND_DAMPING;
+  std::uint8_t last_mode = hyq::msg::BACKEND_DAMPING;
 
   auto publish_state = [&](std::uint64_t stamp) {
     const auto& s = world.state();
@@ -283,6 +286,7 @@ int run(Process& p, const CliExtras& extras) {
           break;
         case hyq::msg::SIM_RESUME:
           paused = false;
+          st.set_state(damping ? ProcessState::degraded : ProcessState::running, lockstep ? "lockstep" : "realtime");
           log.info("resumed at t = {:.3f} s", t_ns * 1e-9);
           break;
         case hyq::msg::SIM_RESET: {
@@ -335,6 +339,8 @@ int run(Process& p, const CliExtras& extras) {
 
   std::uint64_t wall_tick = hyq::runtime::wall_ns();
   bool published = false;   // state t_ns already out
+  std::uint64_t published_at = 0;
+  auto round_trip = std::make_unique<hyq::runtime::LatencyHistogram>();  // state out -> its command in
   while (!p.stop_requested()) {
     handle_events();
     if (paused || finished) {
@@ -344,6 +350,7 @@ int run(Process& p, const CliExtras& extras) {
       continue;
     }
     if (!published) {
+      published_at = hyq::runtime::wall_ns();
       publish_state(t_ns);
       published = true;
     }
@@ -389,6 +396,7 @@ int run(Process& p, const CliExtras& extras) {
       }
     }
     if (answered) {
+      if (lockstep) round_trip->add((hyq::runtime::wall_ns() - published_at) * 1e-3);
       last_cmd_stamp = t_ns;
       degraded = false;
     } else if (last_cmd_stamp) {
@@ -438,12 +446,18 @@ int run(Process& p, const CliExtras& extras) {
     t_ns += dt_ns;
     st.increment(c_steps);
     st.record_step(t_ns, (hyq::runtime::wall_ns() - step_start) * 1e-3);
+    published_at = hyq::runtime::wall_ns();
     publish_state(t_ns);
+    if ((st.counter(c_steps) & 1023) == 0 || (stop_after_ns && t_ns >= stop_after_ns)) {
+      st.set(c_rt_median, static_cast<std::uint64_t>(round_trip->percentile(0.5) * 1e3));
+      st.set(c_rt_p99, static_cast<std::uint64_t>(round_trip->percentile(0.99) * 1e3));
+    }
     if (stop_after_ns && t_ns >= stop_after_ns) {
       finished = true;
       st.set_state(ProcessState::waiting, "finished");
       p.publish_status();
-      log.info("stopped stepping at t = {:.3f} s ({} steps)", t_ns * 1e-9, st.counter(c_steps));
+      log.info("stopped stepping at t = {:.3f} s ({} steps); lockstep round trip median {:.0f} us, p99 {:.0f} us",
+               t_ns * 1e-9, st.counter(c_steps), round_trip->percentile(0.5), round_trip->percentile(0.99));
     }
   }
   return 0;

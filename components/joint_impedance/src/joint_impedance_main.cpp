@@ -87,8 +87,8 @@ int run(Process& p) {
   st.set_state(ProcessState::waiting, "waiting for joint states");
   bool running = false;
 
-  while (!p.stop_requested()) {
-    if (!js_reader.wait(std::chrono::milliseconds(50))) continue;
+  // Each joint state is answered in the thread that delivered it.
+  js_reader.on_data([&] {
     while (js_reader.take(js)) {
       const std::uint64_t t0 = hyq::runtime::wall_ns();
       const Vec12 q = from_array(js.q()), qd = from_array(js.qd());
@@ -129,7 +129,9 @@ int run(Process& p) {
         log.info("t = {:.3f} s: {}", stamp * 1e-9, hyq::joint_impedance::to_string(last_source));
       }
     }
-  }
+  });
+  while (!p.stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  js_reader.raw()->set_listener(nullptr);
   return 0;
 }
 

@@ -123,7 +123,7 @@ Process::Process(std::string kind, const CommandLine& cli) : kind_(std::move(kin
   if (factory->load_XML_profiles_file(qos_file_) != ReturnCode_t::RETCODE_OK)
     throw StartupError(qos_file_ + ": not a valid Fast DDS XML profile file");
   dds::Log::RegisterConsumer(std::make_unique<SpdlogConsumer>(log_));
-  dds::Log::SetVerbosity(dds::Log::Kind::Warning);
+  dds::Log::SetVerbosity(dds::Log::Kind::Error);
 
   dds::DomainParticipantQos pqos;
   if (factory->get_participant_qos_from_profile(cli_.profile, pqos) != ReturnCode_t::RETCODE_OK)
@@ -224,7 +224,8 @@ void Process::status_loop() {
 
 int run_process(const std::string& kind, int argc, char** argv,
                 const std::function<void(CLI::App&)>& add_options,
-                const std::function<int(Process&)>& body) {
+                const std::function<int(Process&)>& body,
+                const std::function<void(CommandLine&)>& adjust) {
   CLI::App app{kind + " — a process of the HyQ line-walking system"};
   CommandLine cli;
   app.add_option("--config", cli.config_path, "YAML configuration file (default: config/<name>.yaml)");
@@ -244,11 +245,14 @@ int run_process(const std::string& kind, int argc, char** argv,
     return app.exit(e);
   }
   try {
+    if (adjust) adjust(cli);
     Process process(kind, cli);
     return body(process);
   } catch (const ConfigError& e) {
     std::cerr << kind << ": error: " << e.what() << std::endl;
   } catch (const StartupError& e) {
+    std::cerr << kind << ": error: " << e.what() << std::endl;
+  } catch (const std::exception& e) {
     std::cerr << kind << ": error: " << e.what() << std::endl;
   }
   return 2;

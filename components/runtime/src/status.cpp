@@ -55,7 +55,7 @@ void StatusBoard::fill(hyq::msg::Status& msg) const {
   std::lock_guard<std::mutex> lock(mutex_);
   msg.header().stamp_ns(stamp_ns_.load(std::memory_order_relaxed));
   msg.header().session_id(session_id_.load(std::memory_order_relaxed));
-  msg.state(static_cast<hyq::msg::ProcessState>(state_));
+  msg.state(static_cast<std::uint8_t>(state_));
   msg.detail(detail_.data());
   msg.ownership_strength(strength_);
   msg.loop_count(loop_.count());

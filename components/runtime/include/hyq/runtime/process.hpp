@@ -120,9 +120,12 @@ class Process {
 // by add_options), builds the Process and runs body. Returns the exit code:
 // body's, 0 for --help, 1 for a command-line error, 2 for a StartupError or
 // ConfigError (printed as one line: "<kind>: error: <file>: <problem>").
+// adjust, if given, may change the parsed common options before the Process
+// is built (e.g. a runner choosing its own domain).
 int run_process(const std::string& kind, int argc, char** argv,
                 const std::function<void(CLI::App&)>& add_options,
-                const std::function<int(Process&)>& body);
+                const std::function<int(Process&)>& body,
+                const std::function<void(CommandLine&)>& adjust = {});
 
 // Nanoseconds of the monotonic wall clock (for pacing and exec-time
 // statistics only; control never steps on it).

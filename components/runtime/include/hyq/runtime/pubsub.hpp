@@ -5,10 +5,13 @@
 #include <fastdds/dds/core/condition/StatusCondition.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
+#include <memory>
 
 namespace hyq::runtime {
 
@@ -37,6 +40,17 @@ class Writer {
  private:
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
   std::uint64_t seq_ = 0;
+};
+
+// Calls a function when a reader has data, in the DDS thread that delivered
+// it (no hand-over to another thread: one wake-up less per message).
+class DataCallback : public eprosima::fastdds::dds::DataReaderListener {
+ public:
+  explicit DataCallback(std::function<void()> f) : f_(std::move(f)) {}
+  void on_data_available(eprosima::fastdds::dds::DataReader*) override { f_(); }
+
+ private:
+  std::function<void()> f_;
 };
 
 template <class PubSub>
@@ -72,6 +86,15 @@ class Reader {
                                      static_cast<std::uint32_t>((timeout - secs).count()));
     return waitset_.wait(active, d) == ReturnCode_t::RETCODE_OK;
   }
+  // Runs f in the delivering DDS thread whenever data arrives (instead of
+  // wait()); f must take the samples.
+  void on_data(std::function<void()> f) {
+    callback_ = std::make_unique<DataCallback>(std::move(f));
+    reader_->set_listener(callback_.get(), eprosima::fastdds::dds::StatusMask::data_available());
+  }
+  ~Reader() {
+    if (reader_ && callback_) reader_->set_listener(nullptr);
+  }
   int matched() const {
     eprosima::fastdds::dds::SubscriptionMatchedStatus s;
     reader_->get_subscription_matched_status(s);
@@ -82,6 +105,7 @@ class Reader {
  private:
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   eprosima::fastdds::dds::WaitSet waitset_;
+  std::unique_ptr<DataCallback> callback_;
 };
 
 }  // namespace hyq::runtime

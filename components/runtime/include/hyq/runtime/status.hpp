@@ -31,6 +31,8 @@ class StatusBoard {
   void increment(CounterId id, std::uint64_t n = 1) {
     counters_[id].fetch_add(n, std::memory_order_relaxed);
   }
+  // For gauges reported beside the counters (e.g. a latency percentile).
+  void set(CounterId id, std::uint64_t value) { counters_[id].store(value, std::memory_order_relaxed); }
   std::uint64_t counter(CounterId id) const { return counters_[id].load(std::memory_order_relaxed); }
   // Value of a counter by name; 0 when there is none.
   std::uint64_t counter(std::string_view name) const;

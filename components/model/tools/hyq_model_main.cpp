@@ -1,0 +1,175 @@
+// hyq_model: inspect the HyQ rigid-body model from the command line.
+//   hyq_model [--urdf PATH] info
+//   hyq_model [--urdf PATH] eval --q Q0..Q17 [--qd QD0..QD17] [--json]
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "hyq/model/hyq_model.hpp"
+
+namespace hm = hyq::model;
+
+namespace {
+
+std::string defaultUrdf() {
+  const std::string local = "config/robot/hyq.urdf";
+  std::error_code ec;
+  if (std::filesystem::exists(local, ec)) return local;
+  return HYQ_DEFAULT_URDF;
+}
+
+// --- minimal JSON output ---
+std::string num(double x) {
+  if (!std::isfinite(x)) return "null";
+  std::ostringstream os;
+  os << std::setprecision(17) << x;
+  return os.str();
+}
+template <typename Derived>
+std::string vec(const Eigen::MatrixBase<Derived>& v) {
+  std::string s = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + num(v(i));
+  return s + "]";
+}
+template <typename Derived>
+std::string mat(const Eigen::MatrixBase<Derived>& m) {
+  std::string s = "[";
+  for (Eigen::Index r = 0; r < m.rows(); ++r) s += (r ? ", " : "") + vec(m.row(r).transpose());
+  return s + "]";
+}
+std::string str(const std::string& x) {
+  std::string s = "\"";
+  for (char c : x) {
+    if (c == '"' || c == '\\') s += '\\';
+    s += c;
+  }
+  return s + "\"";
+}
+
+void printInfo(const hm::Model& model, const std::string& path) {
+  hm::Data data(model);
+  hm::ConfigVector q = hm::makeConfiguration(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(),
+                                             hm::homeJointPositions());
+  hm::computeCenterOfMass(model, data, q);
+  std::printf("model: %s (%s)\n", model.name().c_str(), path.c_str());
+  std::printf("bodies: %d, joints: %d, nq: %d, nv: %d\n", model.numBodies(), hm::kNumJoints, hm::kNq, hm::kNv);
+  std::printf("mass: %.4f kg\n", model.totalMass());
+  std::printf("home posture (base at the origin, level; joints lf_haa lf_hfe lf_kfe rf_* lh_* rh_*):\n  ");
+  for (int j = 0; j < hm::kNumJoints; ++j) std::printf("%s%.2f", j ? " " : "", q[hm::qIndexOfJoint(j)]);
+  std::printf("\n");
+  std::printf("CoM (base frame) [m]: %+.5f %+.5f %+.5f\n", data.com.x(), data.com.y(), data.com.z());
+  std::printf("feet (base frame) [m]:\n");
+  for (hm::Leg leg : hm::kAllLegs) {
+    const Eigen::Vector3d& p = data.foot_pos_base[hm::legIndex(leg)];
+    std::printf("  %s: %+.5f %+.5f %+.5f\n", hm::legName(leg), p.x(), p.y(), p.z());
+  }
+}
+
+void printEval(const hm::Model& model, const std::string& path, const hm::ConfigVector& q,
+               const hm::TangentVector& v, bool json) {
+  hm::Data data(model);
+  hm::computeAllTerms(model, data, q, v);
+  hm::updateFramePlacements(model, data);
+  const hm::SE3& base = data.oMi[0];
+  const Eigen::Vector3d L_base = hm::momentumAboutPoint(data, base.p).angular;
+  if (!json) {
+    std::printf("base position [m]: %+.6f %+.6f %+.6f\n", base.p.x(), base.p.y(), base.p.z());
+    const Eigen::Vector3d rpy = hm::rotationToRpy(base.R);
+    std::printf("base rpy [rad]: %+.6f %+.6f %+.6f\n", rpy.x(), rpy.y(), rpy.z());
+    std::printf("CoM (world) [m]: %+.6f %+.6f %+.6f\n", data.com.x(), data.com.y(), data.com.z());
+    for (hm::Leg leg : hm::kAllLegs) {
+      const Eigen::Vector3d& p = data.foot_pos_world[hm::legIndex(leg)];
+      std::printf("foot %s (world) [m]: %+.6f %+.6f %+.6f\n", hm::legName(leg), p.x(), p.y(), p.z());
+    }
+    std::printf("angular momentum about the base origin (world axes): %+.6f %+.6f %+.6f\n", L_base.x(), L_base.y(),
+                L_base.z());
+    std::printf("(use --json for H, the bias vector and the Jacobians)\n");
+    return;
+  }
+  std::ostringstream o;
+  o << "{\n";
+  o << "  \"urdf\": " << str(path) << ",\n";
+  o << "  \"conventions\": " << str("q = [p_world(3), quaternion w x y z (4), 12 joints]; v = [base linear "
+                                    "velocity (base frame), base angular velocity (base frame), 12 joint rates]; "
+                                    "matrices row-major as arrays of rows") << ",\n";
+  o << "  \"q\": " << vec(q) << ",\n";
+  o << "  \"v\": " << vec(v) << ",\n";
+  o << "  \"mass\": " << num(model.totalMass()) << ",\n";
+  o << "  \"base\": {\"position\": " << vec(base.p) << ", \"rpy\": " << vec(hm::rotationToRpy(base.R))
+    << ", \"quaternion_wxyz\": " << vec(q.segment<4>(3)) << ", \"rotation\": " << mat(base.R) << "},\n";
+  o << "  \"feet\": {\n";
+  for (hm::Leg leg : hm::kAllLegs) {
+    const int k = hm::legIndex(leg);
+    const hm::SE3& F = data.oMf[static_cast<size_t>(model.footFrame(leg))];
+    o << "    " << str(hm::legName(leg)) << ": {\"position_world\": " << vec(F.p)
+      << ", \"rotation_world\": " << mat(F.R) << ", \"position_base\": " << vec(data.foot_pos_base[k])
+      << ", \"velocity_world\": " << vec(data.foot_vel_world[k])
+      << ", \"jacobian_world\": " << mat(data.J_foot_world[k]) << ", \"jacobian_base\": " << mat(data.J_foot_base[k])
+      << ", \"jdot_v_world\": " << vec(data.foot_Jdot_v_world[k]) << "}" << (k + 1 < hm::kNumLegs ? "," : "")
+      << "\n";
+  }
+  o << "  },\n";
+  o << "  \"com\": {\"position\": " << vec(data.com) << ", \"velocity\": " << vec(data.com_vel)
+    << ", \"jacobian\": " << mat(data.J_com) << "},\n";
+  o << "  \"H\": " << mat(data.M) << ",\n";
+  o << "  \"bias\": " << vec(data.nle) << ",\n";
+  o << "  \"gravity\": " << vec(data.g) << ",\n";
+  o << "  \"linear_momentum\": " << vec(data.h_world.lin) << ",\n";
+  o << "  \"angular_momentum_base_origin\": " << vec(L_base) << "\n";
+  o << "}\n";
+  std::fputs(o.str().c_str(), stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"HyQ rigid-body model: mass, CoM, feet, dynamics terms from the URDF"};
+  std::string urdf;
+  app.add_option("--urdf", urdf, "URDF file (default: config/robot/hyq.urdf if present, else " HYQ_DEFAULT_URDF ")");
+  app.require_subcommand(1);
+  CLI::App* info = app.add_subcommand("info", "mass, CoM and feet positions in the home posture");
+  CLI::App* eval = app.add_subcommand("eval", "kinematics and dynamics terms at a configuration");
+  std::vector<double> qv, qdv;
+  bool json = false;
+  eval->add_option("--q", qv,
+                   "18 numbers: base position x y z [m] (world), base roll pitch yaw [rad] (URDF convention "
+                   "R = Rz(yaw) Ry(pitch) Rx(roll)), 12 joint angles [rad] lf_haa lf_hfe lf_kfe rf_* lh_* rh_*")
+      ->expected(18)
+      ->required();
+  eval->add_option("--qd", qdv,
+                   "18 numbers: base linear velocity [m/s] and angular velocity [rad/s], both in the BASE frame, "
+                   "then 12 joint rates [rad/s] (default: zero)")
+      ->expected(18);
+  eval->add_flag("--json", json, "print JSON: base and feet poses, CoM, H, bias vector C(q,v)v+g, foot Jacobians, "
+                                 "angular momentum about the base origin (world axes)");
+  CLI11_PARSE(app, argc, argv);
+
+  if (urdf.empty()) urdf = defaultUrdf();
+  try {
+    const hm::Model model = hm::Model::fromUrdfFile(urdf);
+    if (*info) {
+      printInfo(model, urdf);
+    } else if (*eval) {
+      hm::RpyConfigVector x;
+      for (int i = 0; i < 18; ++i) x[i] = qv[static_cast<size_t>(i)];
+      hm::TangentVector v = hm::TangentVector::Zero();
+      if (!qdv.empty())
+        for (int i = 0; i < 18; ++i) v[i] = qdv[static_cast<size_t>(i)];
+      if (!x.allFinite() || !v.allFinite()) {
+        std::fprintf(stderr, "hyq_model: error: --q/--qd must be finite numbers\n");
+        return 2;
+      }
+      printEval(model, urdf, hm::configurationFromRpy(x), v, json);
+    }
+  } catch (const hm::ModelError& e) {
+    std::fprintf(stderr, "hyq_model: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

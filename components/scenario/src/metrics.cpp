@@ -1,0 +1,95 @@
+#include "hyq/scenario/metrics.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace hyq::scenario {
+
+void StandMetrics::add(const TruthSample& s) {
+  ++n_total_;
+  last_stamp_ = s.stamp_ns;
+  const double h = s.base_position.z();
+  if (s.non_foot_contact) ++non_foot_samples_;
+  if (h < fall_height_ || s.non_foot_contact) fell_ = true;
+  if (static_cast<double>(s.stamp_ns) < settle_ns_) return;
+  ++n_;
+  const double d = h - mean_;
+  mean_ += d / static_cast<double>(n_);
+  m2_ += d * (h - mean_);
+  min_ = std::min(min_, h);
+  max_ = std::max(max_, h);
+}
+
+void StandMetrics::write(Metrics& m) const {
+  m["fell"] = fell_;
+  m["non_foot_contact_samples"] = static_cast<double>(non_foot_samples_);
+  m["trunk_height_mean_m"] = mean_;
+  m["trunk_height_std_m"] = n_ > 1 ? std::sqrt(m2_ / static_cast<double>(n_ - 1)) : 0.0;
+  m["trunk_height_min_m"] = n_ ? min_ : 0.0;
+  m["trunk_height_max_m"] = n_ ? max_ : 0.0;
+  m["ground_truth_samples"] = static_cast<double>(n_total_);
+}
+
+std::string to_string(const Value& v) {
+  if (const bool* b = std::get_if<bool>(&v)) return *b ? "true" : "false";
+  if (const double* d = std::get_if<double>(&v)) {
+    char buf[64];
+    if (std::isfinite(*d) && *d == std::floor(*d) && std::fabs(*d) < 1e15)
+      std::snprintf(buf, sizeof buf, "%.0f", *d);
+    else if (std::isfinite(*d))
+      std::snprintf(buf, sizeof buf, "%.9g", *d);
+    else
+      std::snprintf(buf, sizeof buf, "null");
+    return buf;
+  }
+  const std::string& s = std::get<std::string>(v);
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string to_json(const Metrics& m) {
+  std::ostringstream os;
+  os << "{\n";
+  std::size_t i = 0;
+  for (const auto& [k, v] : m) {
+    os << "  \"" << k << "\": " << to_string(v) << (++i < m.size() ? ",\n" : "\n");
+  }
+  os << "}\n";
+  return os.str();
+}
+
+Verdict evaluate(const Metrics& m, const std::vector<Criterion>& criteria) {
+  Verdict verdict;
+  for (const Criterion& c : criteria) {
+    const auto it = m.find(c.metric);
+    if (it == m.end()) {
+      verdict.pass = false;
+      verdict.failures.push_back(c.metric + ": no such metric");
+      continue;
+    }
+    bool ok = false;
+    if (c.op == "equals") {
+      ok = it->second == c.value;
+    } else if (const double* x = std::get_if<double>(&it->second)) {
+      const double* lim = std::get_if<double>(&c.value);
+      ok = lim && (c.op == "max" ? *x <= *lim : c.op == "min" ? *x >= *lim : false);
+    }
+    if (!ok) {
+      verdict.pass = false;
+      verdict.failures.push_back(c.metric + " = " + to_string(it->second) + ", required " + c.op + " " +
+                                 to_string(c.value));
+    }
+  }
+  return verdict;
+}
+
+}  // namespace hyq::scenario

@@ -1,0 +1,387 @@
+// hyq_scenario: runs a scenario (config/scenarios/NAME.yaml): starts the
+// processes it names on a DDS domain of its own, plays its timeline, shows
+// progress, stops every process cleanly, and writes DIR/trace.mcap (by the
+// recorder) and DIR/metrics.json. Exit status 0 iff the pass criteria hold
+// and every process exited 0.
+#include <hyq/msgs/DisturbancePubSubTypes.h>
+#include <hyq/msgs/GroundTruthPubSubTypes.h>
+#include <hyq/msgs/SimControlPubSubTypes.h>
+#include <hyq/msgs/StatusPubSubTypes.h>
+#include <signal.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "hyq/launcher/process_group.hpp"
+#include "hyq/runtime/process.hpp"
+#include "hyq/scenario/metrics.hpp"
+#include "hyq/sim/robot_description.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using hyq::runtime::Config;
+using hyq::runtime::Process;
+using hyq::runtime::StartupError;
+namespace topic = hyq::runtime::topic;
+
+struct Options {
+  std::string scenario;
+  std::string out;
+  bool lockstep = false, realtime = false;
+  std::optional<std::uint64_t> seed;
+  std::optional<double> duration;
+  bool quiet = false;
+};
+
+struct ProcessEntry {
+  std::string key, executable, config;
+  std::vector<std::string> sets;
+  std::vector<std::string> args;
+};
+
+std::string yaml_inline(const YAML::Node& n) {
+  YAML::Emitter e;
+  e.SetMapFormat(YAML::Flow);
+  e.SetSeqFormat(YAML::Flow);
+  e << n;
+  return e.c_str();
+}
+
+// Trunk height over flat ground in a posture: the lowest foot's depth below
+// the base plus the foot radius.
+double standing_height(const std::string& urdf, const std::vector<double>& q) {
+  const std::vector<std::string> joints{"lf_haa_joint", "lf_hfe_joint", "lf_kfe_joint", "rf_haa_joint",
+                                        "rf_hfe_joint", "rf_kfe_joint", "lh_haa_joint", "lh_hfe_joint",
+                                        "lh_kfe_joint", "rh_haa_joint", "rh_hfe_joint", "rh_kfe_joint"};
+  const auto robot = hyq::sim::RobotDescription::from_urdf_file(urdf, joints, {"lf_foot", "rf_foot", "lh_foot", "rh_foot"});
+  std::vector<Eigen::Isometry3d> poses;
+  robot.forward_kinematics(Eigen::Isometry3d::Identity(), Eigen::Map<const Eigen::VectorXd>(q.data(), 12), poses);
+  double lowest = 1e9;
+  for (const auto& f : robot.feet) lowest = std::min(lowest, (poses[f.body] * f.centre_in_body).z() - f.radius);
+  return -lowest;
+}
+
+int run(Process& p, const Options& opt, const std::string& scenario_path) {
+  const Config& sc = p.config();
+  auto& log = p.log();
+  const std::string name = sc.get<std::string>("name", fs::path(scenario_path).stem().string());
+  const fs::path out_dir = opt.out.empty() ? fs::path("out") / name : fs::path(opt.out);
+  fs::create_directories(out_dir / "logs");
+  fs::remove(out_dir / "trace.mcap");
+  fs::remove(out_dir / "metrics.json");
+
+  const double duration = opt.duration ? *opt.duration : sc.get<double>("duration_s");
+  if (!(duration > 0)) sc.fail("duration_s", "must be positive");
+  std::string mode = sc.get<std::string>("mode", "lockstep");
+  if (opt.lockstep) mode = "lockstep";
+  if (opt.realtime) mode = "realtime";
+  const std::uint64_t seed = opt.seed ? *opt.seed : sc.get<std::uint64_t>("seed", 1);
+  const std::string world = sc.get<std::string>("world", "flat");
+
+  // --- the processes
+  std::vector<ProcessEntry> entries;
+  const YAML::Node procs = sc.root()["processes"];
+  if (!procs || !procs.IsSequence() || procs.size() == 0) sc.fail("processes", "must be a list of processes");
+  for (std::size_t i = 0; i < procs.size(); ++i) {
+    const YAML::Node n = procs[i];
+    ProcessEntry e;
+    if (!n["executable"]) sc.fail("processes[" + std::to_string(i) + "].executable", "missing");
+    e.executable = n["executable"].as<std::string>();
+    e.key = n["name"] ? n["name"].as<std::string>() : e.executable;
+    if (n["config"]) e.config = Process::config_path(n["config"].as<std::string>());
+    if (n["set"]) {
+      if (!n["set"].IsMap()) sc.fail("processes[" + std::to_string(i) + "].set", "must be a mapping");
+      for (const auto& kv : n["set"]) e.sets.push_back(kv.first.as<std::string>() + "=" + yaml_inline(kv.second));
+    }
+    entries.push_back(e);
+  }
+
+  const YAML::Node posture = sc.root()["initial_posture"];
+  const int domain = p.domain();
+  const std::string bin = hyq::launcher::bin_dir();
+  hyq::launcher::ProcessGroup group;
+  std::map<std::string, std::size_t> index;
+  std::string sim_name;
+
+  // The recorder first, so it hears everything; the robot backend last.
+  std::stable_sort(entries.begin(), entries.end(), [](const ProcessEntry& a, const ProcessEntry& b) {
+    auto rank = [](const ProcessEntry& e) { return e.executable == "hyq_recorder" ? 0 : e.executable == "hyq_sim" ? 2 : 1; };
+    return rank(a) < rank(b);
+  });
+  for (const ProcessEntry& e : entries) {
+    hyq::launcher::ChildSpec spec;
+    spec.name = e.key;
+    spec.executable = (fs::path(bin) / e.executable).string();
+    spec.log_path = (out_dir / "logs" / (e.key + ".log")).string();
+    spec.args = {"--domain", std::to_string(domain), "--name", e.key};
+    if (!e.config.empty()) spec.args.insert(spec.args.end(), {"--config", e.config});
+    for (const auto& s : e.sets) spec.args.insert(spec.args.end(), {"--set", s});
+    if (e.executable == "hyq_sim") {
+      sim_name = e.key;
+      spec.args.push_back(mode == "lockstep" ? "--lockstep" : "--realtime");
+      spec.args.insert(spec.args.end(), {"--seed", std::to_string(seed), "--world", world});
+      spec.args.insert(spec.args.end(), {"--set", "start_paused=true", "--set",
+                                         "stop_after_s=" + std::to_string(duration)});
+      if (posture) spec.args.insert(spec.args.end(), {"--set", "initial_posture=" + yaml_inline(posture)});
+    }
+    if (e.executable == "hyq_recorder")
+      spec.args.insert(spec.args.end(), {"--output", (out_dir / "trace.mcap").string()});
+    index[e.key] = group.start(spec);
+  }
+  if (sim_name.empty()) sc.fail("processes", "must include the simulator (hyq_sim)");
+
+  // --- DDS: status of every process, ground truth, sim control
+  hyq::runtime::Reader<hyq::msg::StatusPubSubType> status_reader{p.reader_for<hyq::msg::StatusPubSubType>(topic::status)};
+  hyq::runtime::Reader<hyq::msg::GroundTruthPubSubType> gt_reader{
+      p.reader_for<hyq::msg::GroundTruthPubSubType>(topic::ground_truth)};
+  auto ctl_writer = p.make_writer<hyq::msg::SimControlPubSubType>(topic::sim_control);
+  auto dist_writer = p.make_writer<hyq::msg::DisturbancePubSubType>(topic::disturbance);
+
+  std::map<std::string, hyq::msg::Status> last_status;
+  auto poll_status = [&] {
+    hyq::msg::Status s;
+    while (status_reader.take(s)) last_status[s.name().to_string()] = s;
+  };
+  auto any_exited = [&]() -> std::string {
+    for (std::size_t i = 0; i < group.size(); ++i)
+      if (!group.running(i)) return group.spec(i).name;
+    return {};
+  };
+  auto fail_early = [&](const std::string& why) {
+    log.error("{}", why);
+    for (std::size_t i = group.size(); i-- > 0;) group.stop(i, std::chrono::seconds(5));
+    return 3;
+  };
+
+  // Wait for every process to report, and for the sim to hear our control writer.
+  const auto start_wait = std::chrono::steady_clock::now();
+  for (;;) {
+    poll_status();
+    bool all = true;
+    for (const auto& [key, i] : index) all = all && last_status.count(key);
+    if (all && ctl_writer.matched() >= 1 && dist_writer.matched() >= 1) break;
+    if (const std::string dead = any_exited(); !dead.empty())
+      return fail_early(dead + " exited at start; see " + (out_dir / "logs" / (dead + ".log")).string());
+    if (std::chrono::steady_clock::now() - start_wait > std::chrono::seconds(30))
+      return fail_early("processes did not all come up within 30 s");
+    if (p.stop_requested()) return fail_early("interrupted");
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  // Endpoint discovery between the processes settles shortly after they are up.
+  std::this_thread::sleep_for(std::chrono::milliseconds(sc.get<int>("discovery_settle_ms", 1000)));
+
+  // --- the timeline: disturbances are sent ahead with their robot start
+  // time, so a lockstep run applies them at the same step every time.
+  std::vector<std::string> timeline_log;
+  const YAML::Node timeline = sc.root()["timeline"];
+  if (timeline && timeline.IsSequence()) {
+    for (std::size_t i = 0; i < timeline.size(); ++i) {
+      const YAML::Node ev = timeline[i];
+      const std::string where = "timeline[" + std::to_string(i) + "]";
+      if (ev["disturbance"]) {
+        const YAML::Node d = ev["disturbance"];
+        hyq::msg::Disturbance msg;
+        msg.body(d["body"] ? d["body"].as<std::string>() : std::string("trunk"));
+        const auto f = d["force"] ? d["force"].as<std::vector<double>>() : std::vector<double>{0, 0, 0};
+        const auto t = d["torque"] ? d["torque"].as<std::vector<double>>() : std::vector<double>{0, 0, 0};
+        if (f.size() != 3 || t.size() != 3) sc.fail(where, "force and torque need 3 numbers");
+        for (int k = 0; k < 3; ++k) {
+          msg.force()[k] = f[k];
+          msg.torque()[k] = t[k];
+        }
+        const double at = ev["at_s"] ? ev["at_s"].as<double>() : 0.0;
+        msg.start_ns(static_cast<std::uint64_t>(std::llround(std::max(at, 1e-9) * 1e9)));
+        msg.duration_ns(static_cast<std::uint64_t>(std::llround(d["duration_s"].as<double>() * 1e9)));
+        dist_writer.write(msg);
+      } else {
+        sc.fail(where, "unknown event (known: disturbance)");
+      }
+    }
+  }
+
+  hyq::msg::SimControl resume;
+  resume.command(hyq::msg::SIM_RESUME);
+  ctl_writer.write(resume);
+  const auto wall_start = std::chrono::steady_clock::now();
+  log.info("{}: {} on domain {}, {} s of robot time, seed {}", name, mode, domain, duration, seed);
+
+  // --- run: metrics from the ground truth, progress once a second
+  hyq::scenario::StandMetrics stand(sc.get<double>("metrics.settle_s", 2.0),
+                                    sc.get<double>("metrics.fall_height_m", 0.3));
+  hyq::msg::GroundTruth gt;
+  auto last_print = std::chrono::steady_clock::now();
+  bool finished = false;
+  std::string failure;
+  const auto duration_ns = static_cast<std::uint64_t>(std::llround(duration * 1e9));
+  while (!p.stop_requested()) {
+    gt_reader.wait(std::chrono::milliseconds(50));
+    while (gt_reader.take(gt)) {
+      hyq::scenario::TruthSample s;
+      s.stamp_ns = gt.header().stamp_ns();
+      s.base_position = Eigen::Vector3d(gt.base_position()[0], gt.base_position()[1], gt.base_position()[2]);
+      s.non_foot_contact = gt.non_foot_contact();
+      stand.add(s);
+    }
+    poll_status();
+    const auto& sim_status = last_status[sim_name];
+    if (sim_status.detail().to_string() == "finished" || stand.last_stamp_ns() >= duration_ns) {
+      // wait for the sim's final status, published when it stopped stepping
+      if (sim_status.detail().to_string() == "finished") {
+        finished = true;
+        break;
+      }
+    }
+    if (const std::string dead = any_exited(); !dead.empty()) {
+      failure = dead + " exited during the run";
+      break;
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (!opt.quiet && now - last_print >= std::chrono::seconds(1)) {
+      last_print = now;
+      const double wall = std::chrono::duration<double>(now - wall_start).count();
+      const double t = stand.last_stamp_ns() * 1e-9;
+      std::printf("[%s] t = %6.2f / %.1f s   real-time factor %.1f\n", name.c_str(), t, duration, t / wall);
+      std::fflush(stdout);
+    }
+  }
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  // drain what is still in flight
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  while (gt_reader.take(gt)) {
+    hyq::scenario::TruthSample s;
+    s.stamp_ns = gt.header().stamp_ns();
+    s.base_position = Eigen::Vector3d(gt.base_position()[0], gt.base_position()[1], gt.base_position()[2]);
+    s.non_foot_contact = gt.non_foot_contact();
+    stand.add(s);
+  }
+  poll_status();
+
+  // --- stop: the backend first, the recorder last; each must exit 0
+  std::vector<std::string> exit_problems;
+  std::vector<std::size_t> order;
+  for (std::size_t i = group.size(); i-- > 0;) order.push_back(i);  // reverse start order: recorder last
+  for (std::size_t i : order) {
+    const auto info = group.stop(i, std::chrono::seconds(15));
+    if (info.killed || info.code != 0)
+      exit_problems.push_back(group.spec(i).name + (info.killed ? " had to be killed" : " exited with " + std::to_string(info.code)));
+  }
+
+  // --- metrics
+  hyq::scenario::Metrics m;
+  stand.write(m);
+  const double sim_time = stand.last_stamp_ns() * 1e-9;
+  m["scenario"] = name;
+  m["mode"] = mode;
+  m["seed"] = static_cast<double>(seed);
+  m["sim_time_s"] = sim_time;
+  m["wall_time_s"] = wall_s;
+  m["rtf"] = wall_s > 0 ? sim_time / wall_s : 0.0;
+  m["completed"] = finished;
+  const auto& ss = last_status[sim_name];
+  auto counter = [](const hyq::msg::Status& s, const std::string& n) {
+    for (const auto& c : s.counters())
+      if (c.name().to_string() == n) return static_cast<double>(c.value());
+    return -1.0;
+  };
+  m["sim_steps"] = counter(ss, "sim_steps");
+  m["torque_commands_missed"] = counter(ss, "torque_commands_missed");
+  m["watchdog_trips"] = counter(ss, "watchdog_trips");
+  m["loop_round_trip_median_us"] = counter(ss, "round_trip_median_ns") / 1e3;
+  m["loop_round_trip_p99_us"] = counter(ss, "round_trip_p99_ns") / 1e3;
+  std::uint64_t rejected = 0;
+  for (const auto& [key, s] : last_status)
+    for (const auto& c : s.counters())
+      if (c.name().to_string().rfind("rejected", 0) == 0) rejected += c.value();
+  m["rejected_inputs"] = static_cast<double>(rejected);
+  if (sc.has("metrics.target_trunk_height_m")) {
+    m["target_trunk_height_m"] = sc.get<double>("metrics.target_trunk_height_m");
+  } else if (posture && posture["q"]) {
+    m["target_trunk_height_m"] = standing_height(Process::config_path("robot/hyq.urdf"), posture["q"].as<std::vector<double>>());
+  }
+  if (m.count("target_trunk_height_m"))
+    m["trunk_height_error_m"] = std::fabs(std::get<double>(m["trunk_height_mean_m"]) - std::get<double>(m["target_trunk_height_m"]));
+  m["processes_exited_cleanly"] = exit_problems.empty();
+
+  std::vector<hyq::scenario::Criterion> criteria;
+  const YAML::Node pass = sc.root()["pass"];
+  if (pass && pass.IsMap()) {
+    for (const auto& kv : pass) {
+      const std::string key = kv.first.as<std::string>();
+      const YAML::Node v = kv.second;
+      hyq::scenario::Criterion c;
+      if (v.IsMap()) {
+        if (v["max"]) c = {key, "max", v["max"].as<double>()};
+        else if (v["min"]) c = {key, "min", v["min"].as<double>()};
+        else sc.fail("pass." + key, "needs max or min");
+      } else {
+        bool b;
+        if (YAML::convert<bool>::decode(v, b)) c = {key, "equals", b};
+        else c = {key, "equals", v.as<double>()};
+      }
+      criteria.push_back(c);
+    }
+  }
+  criteria.push_back({"completed", "equals", true});
+  criteria.push_back({"processes_exited_cleanly", "equals", true});
+  const auto verdict = hyq::scenario::evaluate(m, criteria);
+  m["passed"] = verdict.pass && failure.empty();
+  {
+    std::ofstream f(out_dir / "metrics.json");
+    f << hyq::scenario::to_json(m);
+  }
+
+  std::printf("\n%s — %s, %.1f s of robot time in %.1f s (real-time factor %.1f)\n", name.c_str(), mode.c_str(),
+              sim_time, wall_s, wall_s > 0 ? sim_time / wall_s : 0.0);
+  for (const auto& [k, v] : m) std::printf("  %-28s %s\n", k.c_str(), hyq::scenario::to_string(v).c_str());
+  for (const auto& e : exit_problems) std::printf("  process: %s\n", e.c_str());
+  if (!failure.empty()) std::printf("  failure: %s\n", failure.c_str());
+  for (const auto& f : verdict.failures) std::printf("  FAILED: %s\n", f.c_str());
+  std::printf("  trace: %s\n  metrics: %s\n  %s\n", (out_dir / "trace.mcap").string().c_str(),
+              (out_dir / "metrics.json").string().c_str(), std::get<bool>(m["passed"]) ? "PASSED" : "FAILED");
+  return std::get<bool>(m["passed"]) ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  std::string scenario_path;
+  // The scenario file is this process's configuration; a name is looked up
+  // in config/scenarios/.
+  std::vector<char*> args(argv, argv + argc);
+  std::unique_ptr<hyq::launcher::DomainLease> lease;
+  std::string domain_arg;
+  return hyq::runtime::run_process(
+      "hyq_scenario", argc, argv,
+      [&](CLI::App& app) {
+        app.add_option("scenario", opt.scenario, "Scenario name (config/scenarios/NAME.yaml) or file")->required();
+        app.add_option("--out", opt.out, "Output folder (default: out/NAME)");
+        auto* ls = app.add_flag("--lockstep", opt.lockstep, "Run in lockstep (deterministic)");
+        auto* rt = app.add_flag("--realtime", opt.realtime, "Run paced at wall-clock rate");
+        ls->excludes(rt);
+        app.add_option("--seed", opt.seed, "Seed of the simulator's noise");
+        app.add_option("--duration", opt.duration, "Robot time to run, s (default: the scenario's)");
+        app.add_flag("--quiet", opt.quiet, "No progress lines");
+        app.callback([&] {
+          scenario_path = opt.scenario;
+          if (!fs::exists(scenario_path)) scenario_path = Process::config_path("scenarios/" + opt.scenario + ".yaml");
+        });
+      },
+      [&](Process& p) { return run(p, opt, scenario_path); },
+      [&](hyq::runtime::CommandLine& cli) {
+        // the scenario is the configuration; a domain of its own unless given
+        cli.config_path = scenario_path;
+        if (cli.domain < 0 && !std::getenv("HYQ_DOMAIN")) {
+          lease = std::make_unique<hyq::launcher::DomainLease>();
+          cli.domain = lease->domain();
+        }
+      });
+}
