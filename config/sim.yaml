@@ -12,6 +12,10 @@ stop_after_s: 0                 # > 0: stop stepping at this robot time (scenari
 start_paused: false             # true: wait for a SIM_RESUME on hyq/sim/control
 
 lockstep:
+  # 1: the command answering state k drives the step after state k+1 (one
+  # control period of actuation delay, as on the real robot); physics and
+  # control then overlap. 0: it drives the very next step.
+  command_delay_steps: 1
   # Wall time to wait for the torque command answering a state before the
   # step goes ahead without it (counted as missed).
   timeout_s: 0.5

@@ -107,6 +107,7 @@ int run(Process& p, const CliExtras& extras) {
   const auto solver = cfg.get<std::string>("solver", "step");
   if (solver != "step" && solver != "quickstep") cfg.fail("solver", "must be step or quickstep");
   sp.quickstep = solver == "quickstep";
+  sp.quickstep_iterations = cfg.get<int>("quickstep_iterations", sp.quickstep_iterations);
   sp.foot = read_contact(cfg, "contact.foot", {1.0, 1e6, 100});
   sp.leg = read_contact(cfg, "contact.lowerleg", {1.0, 1e6, 100});
   sp.body = read_contact(cfg, "contact.other", {1.5, 1e6, 100});
@@ -132,6 +133,8 @@ int run(Process& p, const CliExtras& extras) {
   if (extras.lockstep) lockstep = true;
   if (extras.realtime) lockstep = false;
   const double lockstep_timeout_s = cfg.get<double>("lockstep.timeout_s", 0.5);
+  const int command_delay = cfg.get<int>("lockstep.command_delay_steps", 1);
+  if (command_delay != 0 && command_delay != 1) cfg.fail("lockstep.command_delay_steps", "must be 0 or 1");
   const double degraded_timeout_s = cfg.get<double>("lockstep.degraded_timeout_s", 0.001);
   const auto watchdog_ns = static_cast<std::uint64_t>(std::llround(cfg.get<double>("watchdog.timeout_s", 0.010) * 1e9));
   const double watchdog_damping = cfg.get<double>("watchdog.damping", 40.0);
@@ -338,76 +341,29 @@ int run(Process& p, const CliExtras& extras) {
   st.set_state(ProcessState::running, lockstep ? "lockstep" : "realtime");
 
   std::uint64_t wall_tick = hyq::runtime::wall_ns();
-  bool published = false;   // state t_ns already out
-  std::uint64_t published_at = 0;
+  std::uint64_t wall_first_step = 0;
+  bool published = false;  // state t_ns is out
+  std::uint64_t published_at = 0;       // monotonic, for the lockstep timeout
+  std::uint64_t published_at_utc = 0;   // system clock, as DDS stamps receptions
+  eprosima::fastdds::dds::SampleInfo cmd_info;
   auto round_trip = std::make_unique<hyq::runtime::LatencyHistogram>();  // state out -> its command in
-  while (!p.stop_requested()) {
-    handle_events();
-    if (paused || finished) {
-      if (paused) st.set_state(ProcessState::waiting, "paused");
-      ctl_reader.wait(std::chrono::milliseconds(20));
-      wall_tick = hyq::runtime::wall_ns();
-      continue;
-    }
-    if (!published) {
-      published_at = hyq::runtime::wall_ns();
-      publish_state(t_ns);
-      published = true;
-    }
-    const std::uint64_t step_start = hyq::runtime::wall_ns();
 
-    // --- the command answering state t_ns
-    bool answered = false;
-    if (lockstep) {
-      const double wait_s = degraded ? degraded_timeout_s : lockstep_timeout_s;
-      const std::uint64_t deadline = hyq::runtime::wall_ns() + static_cast<std::uint64_t>(wait_s * 1e9);
-      for (;;) {
-        while (cmd_reader.take(cmd)) {
-          if (!accept(cmd)) continue;
-          if (cmd.header().stamp_ns() == t_ns) {
-            answered = true;
-            for (int i = 0; i < 12; ++i) tau_cmd[i] = cmd.tau()[i];
-          }
-        }
-        if (answered || p.stop_requested()) break;
-        const std::uint64_t now = hyq::runtime::wall_ns();
-        if (now >= deadline) break;
-        cmd_reader.wait(std::chrono::nanoseconds(deadline - now));
-      }
-      if (!answered && !last_cmd_stamp && !p.stop_requested()) {
-        // Nothing answered yet since start: the controller may still be
-        // discovering us. Send state 0 again rather than step without it.
-        st.increment(c_resync);
-        published = false;
-        continue;
-      }
-    } else {
-      wall_tick += dt_ns;
-      sleep_until_ns(wall_tick);
-      const std::uint64_t now = hyq::runtime::wall_ns();
-      if (now > wall_tick + 50 * dt_ns) wall_tick = now;  // fell far behind: do not try to catch up
-      while (cmd_reader.take(cmd)) {
-        if (!accept(cmd)) continue;
-        if (!last_cmd_stamp || cmd.header().stamp_ns() >= *last_cmd_stamp) {
-          for (int i = 0; i < 12; ++i) tau_cmd[i] = cmd.tau()[i];
-          last_cmd_stamp = cmd.header().stamp_ns();
-          answered = cmd.header().stamp_ns() == t_ns;
-        }
-      }
-    }
-    if (answered) {
-      if (lockstep) round_trip->add((hyq::runtime::wall_ns() - published_at) * 1e-3);
-      last_cmd_stamp = t_ns;
-      degraded = false;
-    } else if (last_cmd_stamp) {
-      st.increment(c_missed);
-      if (lockstep && !degraded) {
-        degraded = true;
-        log.warn("no torque command for t = {:.3f} s within {:.3f} s wall time", t_ns * 1e-9, lockstep_timeout_s);
-      }
-    }
+  auto publish = [&] {
+    published_at = hyq::runtime::wall_ns();
+    eprosima::fastrtps::rtps::Time_t now_utc;
+    eprosima::fastrtps::rtps::Time_t::now(now_utc);
+    published_at_utc = static_cast<std::uint64_t>(now_utc.to_ns());
+    publish_state(t_ns);
+    published = true;
+  };
+  auto resend = [&] {  // the same state again, unchanged
+    js_writer.write(js);
+    imu_writer.write(imu);
+    gt_writer.write(gt);
+  };
 
-    // --- watchdog (robot time)
+  // One physics step from t_ns with the current command (or damping).
+  auto physics_step = [&] {
     const bool stale = !last_cmd_stamp || t_ns - *last_cmd_stamp >= watchdog_ns;
     if (stale && !damping) {
       damping = true;
@@ -431,8 +387,6 @@ int run(Process& p, const CliExtras& extras) {
       const double lim = world.robot().joints[i].effort;
       tau_applied[i] = std::clamp(tau_applied[i], -lim, lim);
     }
-
-    // --- disturbances active during this step
     for (auto it = wrenches.begin(); it != wrenches.end();) {
       if (t_ns >= it->end_ns) {
         it = wrenches.erase(it);
@@ -441,23 +395,106 @@ int run(Process& p, const CliExtras& extras) {
       if (t_ns >= it->start_ns) world.add_wrench(it->body, it->force, it->torque);
       ++it;
     }
-
     world.step(tau_applied);
     t_ns += dt_ns;
     st.increment(c_steps);
+  };
+
+  // Lockstep: waits (wall time) for the command answering state `stamp`.
+  auto await_answer = [&](std::uint64_t stamp) {
+    const double wait_s = degraded ? degraded_timeout_s : lockstep_timeout_s;
+    std::uint64_t deadline = hyq::runtime::wall_ns() + static_cast<std::uint64_t>(wait_s * 1e9);
+    bool answered = false;
+    std::uint64_t received_utc = 0;
+    for (;;) {
+      while (cmd_reader.take(cmd, cmd_info)) {
+        if (!accept(cmd) || cmd.header().stamp_ns() != stamp) continue;  // late answers to older states
+        answered = true;
+        received_utc = static_cast<std::uint64_t>(cmd_info.reception_timestamp.to_ns());
+        for (int i = 0; i < 12; ++i) tau_cmd[i] = cmd.tau()[i];
+      }
+      if (answered || p.stop_requested()) break;
+      const std::uint64_t now = hyq::runtime::wall_ns();
+      if (now >= deadline) {
+        if (last_cmd_stamp) break;
+        // Nothing answered since start: the controller may still be
+        // discovering us. Send the state again rather than go on without it.
+        st.increment(c_resync);
+        resend();
+        deadline = now + static_cast<std::uint64_t>(lockstep_timeout_s * 1e9);
+        continue;
+      }
+      cmd_reader.wait(std::chrono::nanoseconds(deadline - now));
+    }
+    if (answered) {
+      // from the state's write to the command's arrival in this process
+      round_trip->add(received_utc > published_at_utc ? (received_utc - published_at_utc) * 1e-3 : 0.0);
+      last_cmd_stamp = stamp;
+      degraded = false;
+    } else if (!p.stop_requested()) {
+      st.increment(c_missed);
+      if (!degraded) {
+        degraded = true;
+        log.warn("no torque command for t = {:.3f} s within {:.3f} s of wall time", stamp * 1e-9,
+                 lockstep_timeout_s);
+      }
+    }
+  };
+
+  while (!p.stop_requested()) {
+    handle_events();
+    if (paused || finished) {
+      if (paused) st.set_state(ProcessState::waiting, "paused");
+      ctl_reader.wait(std::chrono::milliseconds(20));
+      wall_tick = hyq::runtime::wall_ns();
+      continue;
+    }
+    if (!published) publish();
+    const std::uint64_t step_start = hyq::runtime::wall_ns();
+    if (wall_first_step == 0) wall_first_step = step_start;
+    const std::uint64_t stamp = t_ns;
+
+    if (lockstep && command_delay == 1) {
+      // The command answering the previous state drives this step, while the
+      // controller answers the state just sent: physics and control overlap.
+      physics_step();
+      await_answer(stamp);
+    } else if (lockstep) {
+      await_answer(stamp);
+      physics_step();
+    } else {
+      wall_tick += dt_ns;
+      sleep_until_ns(wall_tick);
+      const std::uint64_t now = hyq::runtime::wall_ns();
+      if (now > wall_tick + 50 * dt_ns) wall_tick = now;  // far behind: do not try to catch up
+      bool answered = false;
+      while (cmd_reader.take(cmd)) {
+        if (!accept(cmd)) continue;
+        if (!last_cmd_stamp || cmd.header().stamp_ns() >= *last_cmd_stamp) {
+          for (int i = 0; i < 12; ++i) tau_cmd[i] = cmd.tau()[i];
+          last_cmd_stamp = cmd.header().stamp_ns();
+          answered = cmd.header().stamp_ns() == stamp;
+        }
+      }
+      if (!answered && last_cmd_stamp) st.increment(c_missed);
+      physics_step();
+    }
     st.record_step(t_ns, (hyq::runtime::wall_ns() - step_start) * 1e-3);
-    published_at = hyq::runtime::wall_ns();
-    publish_state(t_ns);
+    publish();
+
     if ((st.counter(c_steps) & 1023) == 0 || (stop_after_ns && t_ns >= stop_after_ns)) {
       st.set(c_rt_median, static_cast<std::uint64_t>(round_trip->percentile(0.5) * 1e3));
       st.set(c_rt_p99, static_cast<std::uint64_t>(round_trip->percentile(0.99) * 1e3));
     }
     if (stop_after_ns && t_ns >= stop_after_ns) {
       finished = true;
+      const double wall_s = (hyq::runtime::wall_ns() - wall_first_step) * 1e-9;
       st.set_state(ProcessState::waiting, "finished");
       p.publish_status();
-      log.info("stopped stepping at t = {:.3f} s ({} steps); lockstep round trip median {:.0f} us, p99 {:.0f} us",
-               t_ns * 1e-9, st.counter(c_steps), round_trip->percentile(0.5), round_trip->percentile(0.99));
+      log.info("stopped stepping at t = {:.3f} s ({} steps) after {:.2f} s wall (real-time factor {:.1f}); "
+               "lockstep round trip median {:.0f} us, p99 {:.0f} us",
+               t_ns * 1e-9, st.counter(c_steps), wall_s, t_ns * 1e-9 / wall_s, round_trip->percentile(0.5),
+               round_trip->percentile(0.99));
     }
   }
   return 0;

@@ -4,7 +4,6 @@
 // receive time, publish time = the header stamp. The file is finalised on
 // SIGINT/SIGTERM; until then it is PATH.part, so a killed recorder never
 // leaves a half-written PATH.
-#include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <hyq/msgs/BalancerStatePubSubTypes.h>
@@ -94,7 +93,6 @@ int run(Process& p, const std::string& output_arg) {
 
   std::vector<Channel> channels;
   channels.reserve(hyq::runtime::kAllTopics.size());
-  dds::WaitSet waitset;
   for (const auto& topic : hyq::runtime::kAllTopics) {
     auto real = make_type(topic.type_name);
     const char* idl = hyq::msgs::idl_schema(std::string(topic.type_name).c_str());
@@ -114,9 +112,6 @@ int run(Process& p, const std::string& output_arg) {
     ch.reader = p.create_reader(topic, type, suffix);
     const auto schema = writer.add_schema(topic.type_name, "omgidl", idl);
     ch.channel_id = writer.add_channel(topic.name, "cdr", schema, {{"qos_profile", std::string(topic.family) + "." + suffix}});
-    auto& cond = ch.reader->get_statuscondition();
-    cond.set_enabled_statuses(dds::StatusMask::data_available());
-    waitset.attach_condition(cond);
     channels.push_back(std::move(ch));
   }
   st.set_state(ProcessState::running, "recording to " + output);
@@ -126,7 +121,6 @@ int run(Process& p, const std::string& output_arg) {
   sample.bytes.resize(1 << 16);
   eprosima::fastrtps::rtps::SerializedPayload_t payload(1 << 16);
   dds::SampleInfo info;
-  dds::ConditionSeq active;
   auto take = [&](Channel& ch) {
     if (!ch.real) return ch.reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK;
     if (ch.reader->take_next_sample(ch.real_sample, &info) != ReturnCode_t::RETCODE_OK) return false;
@@ -160,8 +154,12 @@ int run(Process& p, const std::string& output_arg) {
     }
   };
   auto last_check = std::chrono::steady_clock::now();
+  // Poll instead of waking on every sample: a wake-up per message costs the
+  // whole system more than the recorder's own work (4 topics at 1 kHz times
+  // the lockstep speed-up); the readers' histories hold what arrives between polls.
+  const auto poll = std::chrono::microseconds(static_cast<long>(p.config().get<double>("poll_period_s", 0.005) * 1e6));
   while (!p.stop_requested()) {
-    waitset.wait(active, eprosima::fastrtps::Duration_t(0, 100000000));
+    std::this_thread::sleep_for(poll);
     drain();
     const auto now = std::chrono::steady_clock::now();
     if (now - last_check > std::chrono::milliseconds(250)) {

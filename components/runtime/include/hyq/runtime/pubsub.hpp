@@ -68,6 +68,10 @@ class Reader {
   // Takes the next valid sample; false when there is none.
   bool take(Msg& out) {
     eprosima::fastdds::dds::SampleInfo info;
+    return take(out, info);
+  }
+  // The same, with the sample's DDS info (reception time, writer, ...).
+  bool take(Msg& out, eprosima::fastdds::dds::SampleInfo& info) {
     while (reader_->take_next_sample(&out, &info) == ReturnCode_t::RETCODE_OK)
       if (info.valid_data) return true;
     return false;
