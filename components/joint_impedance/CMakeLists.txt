@@ -3,4 +3,4 @@ target_include_directories(hyq_joint_impedance_law PUBLIC include)
 target_link_libraries(hyq_joint_impedance_law PUBLIC Eigen3::Eigen)
 
 add_executable(hyq_joint_impedance src/joint_impedance_main.cpp)
-target_link_libraries(hyq_joint_impedance PRIVATE hyq_joint_impedance_law hyq_runtime hyq_sim_world)
+target_link_libraries(hyq_joint_impedance PRIVATE hyq_joint_impedance_law hyq_runtime hyq_model)

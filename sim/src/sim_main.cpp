@@ -257,8 +257,10 @@ int run(Process& p, const CliExtras& extras) {
     }
     gt.non_foot_contact(s.non_foot_contact);
     gt.non_foot_contact_links(s.non_foot_contact_bodies);
-    js_writer.write(js);
+    // IMU first: a controller stepping on the joint state finds the IMU
+    // sample of the same stamp already there.
     imu_writer.write(imu);
+    js_writer.write(js);
     gt_writer.write(gt);
     p.status().set_stamp(stamp);
   };
@@ -357,8 +359,8 @@ int run(Process& p, const CliExtras& extras) {
     published = true;
   };
   auto resend = [&] {  // the same state again, unchanged
-    js_writer.write(js);
     imu_writer.write(imu);
+    js_writer.write(js);
     gt_writer.write(gt);
   };
 

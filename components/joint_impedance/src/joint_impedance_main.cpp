@@ -7,10 +7,12 @@
 #include <spdlog/spdlog.h>
 
 #include <filesystem>
+#include <optional>
 
 #include "hyq/joint_impedance/joint_impedance.hpp"
+#include "hyq/model/hyq_model.hpp"
 #include "hyq/runtime/process.hpp"
-#include "hyq/sim/robot_description.hpp"
+#include "hyq/runtime/validate.hpp"
 
 namespace {
 
@@ -34,20 +36,18 @@ int run(Process& p) {
   auto& log = p.log();
   std::string urdf = cfg.get<std::string>("urdf", "robot/hyq.urdf");
   if (!std::filesystem::path(urdf).is_absolute()) urdf = Process::config_path(urdf);
-  hyq::sim::RobotDescription robot;
+  std::optional<hyq::model::Model> model;
   try {
-    robot = hyq::sim::RobotDescription::from_urdf_file(urdf, cfg.get<std::vector<std::string>>("joints"),
-                                                       cfg.get<std::vector<std::string>>("feet"));
-  } catch (const std::runtime_error& e) {
+    model.emplace(hyq::model::Model::fromUrdfFile(urdf));
+  } catch (const std::exception& e) {
     throw hyq::runtime::StartupError(e.what());
   }
+  hyq::model::Data data(*model);
 
   hyq::joint_impedance::Params params;
-  for (int i = 0; i < 12; ++i) {
-    params.limits.lower[i] = robot.joints[i].lower;
-    params.limits.upper[i] = robot.joints[i].upper;
-    params.limits.effort[i] = robot.joints[i].effort;
-  }
+  params.limits.lower = model->lowerLimits();
+  params.limits.upper = model->upperLimits();
+  params.limits.effort = model->effortLimits();
   params.q_stand = vec12(cfg, "standing_posture");
   params.kp_default = vec12(cfg, "kp_default");
   params.kd_default = vec12(cfg, "kd_default");
@@ -63,6 +63,23 @@ int run(Process& p) {
   if ((params.kp_default.array() < 0).any() || (params.kd_default.array() < 0).any())
     cfg.fail("kp_default", "gains must not be negative");
   hyq::joint_impedance::JointImpedance law(params);
+
+  // Gravity compensation from the model as feedforward of the standing and
+  // hold postures: the robot's weight carried by the stance feet (the last
+  // reference's, else the configured ones). The trunk is taken as level: the
+  // 1 kHz loop steps on the joint state alone (deterministic in lockstep, no
+  // second input on its critical path); a tilt of a few degrees changes
+  // these torques by a few percent. References bring their own feedforward.
+  const bool gravity_compensation = cfg.get<bool>("gravity_compensation", true);
+  hyq::model::StanceSet stance_default{};
+  {
+    const auto v = cfg.get<std::vector<bool>>("stance_feet", {true, true, true, true});
+    if (v.size() != 4) cfg.fail("stance_feet", "must list 4 booleans (lf, rf, lh, rh)");
+    for (int i = 0; i < 4; ++i) stance_default[i] = v[i];
+  }
+  hyq::model::StanceSet stance = stance_default;
+  hyq::model::GravityCompensation gc;
+  const Eigen::Quaterniond level = Eigen::Quaterniond::Identity();
 
   hyq::runtime::Reader<hyq::msg::JointStatePubSubType> js_reader{
       p.reader_for<hyq::msg::JointStatePubSubType>(topic::joint_state)};
@@ -108,14 +125,24 @@ int run(Process& p) {
         ref.kd = from_array(ref_msg.kd());
         using V = hyq::joint_impedance::Verdict;
         switch (law.offer(ref, stamp, session)) {
-          case V::ok: st.increment(c_refs); break;
+          case V::ok:
+            st.increment(c_refs);
+            for (int f = 0; f < 4; ++f) stance[f] = ref_msg.stance()[f];
+            break;
           case V::not_finite: st.increment(c_nan); break;
           case V::out_of_range: st.increment(c_range); break;
           case V::stale: st.increment(c_stale); break;
           case V::wrong_session: st.increment(c_session); break;
         }
       }
-      const Vec12& tau = law.step(stamp, session, q, qd);
+      Vec12 gravity_ff = Vec12::Zero();
+      if (gravity_compensation) {
+        if (!law.has_reference()) stance = stance_default;
+        hyq::model::computeGravityCompensation(
+            *model, data, hyq::model::makeConfiguration(Eigen::Vector3d::Zero(), level, q), stance, gc);
+        gravity_ff = gc.tau;
+      }
+      const Vec12& tau = law.step(stamp, session, q, qd, gravity_ff);
       cmd.header().stamp_ns(stamp);
       cmd.header().session_id(session);
       for (int i = 0; i < 12; ++i) cmd.tau()[i] = tau[i];
