@@ -88,8 +88,11 @@ int run(Process& p, const CliExtras& extras) {
   // --- the robot and the world
   std::string urdf = cfg.get<std::string>("urdf", "robot/hyq.urdf");
   if (!std::filesystem::path(urdf).is_absolute()) urdf = Process::config_path(urdf);
-  const auto joints = cfg.get<std::vector<std::string>>("joints");
-  const auto feet = cfg.get<std::vector<std::string>>("feet");
+  // The system's joint and foot order (architecture note, "Topics").
+  const auto joints = cfg.get<std::vector<std::string>>(
+      "joints", {"lf_haa_joint", "lf_hfe_joint", "lf_kfe_joint", "rf_haa_joint", "rf_hfe_joint", "rf_kfe_joint",
+                 "lh_haa_joint", "lh_hfe_joint", "lh_kfe_joint", "rh_haa_joint", "rh_hfe_joint", "rh_kfe_joint"});
+  const auto feet = cfg.get<std::vector<std::string>>("feet", {"lf_foot", "rf_foot", "lh_foot", "rh_foot"});
   if (joints.size() != 12) cfg.fail("joints", "must name the 12 joints");
   if (feet.size() != 4) cfg.fail("feet", "must name the 4 feet");
   hyq::sim::RobotDescription robot;
@@ -185,6 +188,9 @@ int run(Process& p, const CliExtras& extras) {
   const auto c_resync = st.add_counter("startup_resends");
   const auto c_rt_median = st.add_counter("round_trip_median_ns");
   const auto c_rt_p99 = st.add_counter("round_trip_p99_ns");
+  // longest robot time a step was driven by a command older than the
+  // previous state's (0 when every step had its fresh command)
+  const auto c_gap = st.add_counter("longest_command_gap_ns");
 
   log.info("{} mode, world '{}', dt {} s x {} substeps, session {:016x}, seed {}",
            lockstep ? "lockstep" : "realtime", world_kind, sp.dt, sp.substeps, session, seed);
@@ -367,6 +373,10 @@ int run(Process& p, const CliExtras& extras) {
   // One physics step from t_ns with the current command (or damping).
   auto physics_step = [&] {
     const bool stale = !last_cmd_stamp || t_ns - *last_cmd_stamp >= watchdog_ns;
+    if (last_cmd_stamp) {
+      const std::uint64_t age = t_ns - *last_cmd_stamp, fresh = command_delay == 1 && lockstep ? dt_ns : 0;
+      if (age > fresh && age - fresh > st.counter(c_gap)) st.set(c_gap, age - fresh);
+    }
     if (stale && !damping) {
       damping = true;
       st.increment(c_watchdog);

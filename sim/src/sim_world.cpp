@@ -199,6 +199,8 @@ SimWorld::SimWorld(RobotDescription robot, const SimParams& params)
   }
   state_.q = Eigen::VectorXd::Zero(num_joints());
   state_.qd = Eigen::VectorXd::Zero(num_joints());
+  for (auto& f : state_.foot_force) f.setZero();
+  for (auto& f : state_.feet) f.setZero();
   qdd_ = Eigen::VectorXd::Zero(num_joints());
   read_state();
 }
@@ -232,6 +234,11 @@ void SimWorld::reset(const Posture& posture) {
   qdd_.setZero();
   read_state();
   state_.base_linear_acceleration.setZero();
+  // nothing touches the world yet (Eigen leaves vectors uninitialised)
+  for (auto& f : state_.foot_force) f.setZero();
+  state_.foot_contact = {};
+  state_.non_foot_contact = false;
+  state_.non_foot_contact_bodies = 0;
 }
 
 void SimWorld::add_wrench(int body, const Eigen::Vector3d& force, const Eigen::Vector3d& torque) {

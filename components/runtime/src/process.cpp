@@ -138,7 +138,7 @@ Process::Process(std::string kind, const CommandLine& cli) : kind_(std::move(kin
   status_msg_ = std::make_unique<hyq::msg::Status>();
   status_writer_ = create_writer(topic::status, dds::TypeSupport(new hyq::msg::StatusPubSubType()));
   g_signal_target.store(this);
-  log_->info("up: domain {}, participant profile '{}', qos {}", domain_, cli_.profile, qos_file_);
+  log_->debug("up: domain {}, participant profile '{}', qos {}", domain_, cli_.profile, qos_file_);
   status_thread_ = std::thread([this] { status_loop(); });
 }
 

@@ -1,0 +1,9 @@
+# Separate processes over real DDS on loopback, each test on a DDS domain of
+# its own (hyq::launcher::DomainLease), so ctest -j runs them side by side.
+add_executable(hyq_integration_tests test_system.cpp test_bad_input.cpp test_scenario.cpp)
+target_link_libraries(hyq_integration_tests PRIVATE hyq_runtime hyq_launcher hyq_mcap GTest::gtest_main)
+target_compile_definitions(hyq_integration_tests PRIVATE HYQ_CONFIG_DIR="${HYQ_CONFIG_DIR}"
+                           HYQ_SOURCE_DIR="${HYQ_SOURCE_DIR}")
+add_dependencies(hyq_integration_tests hyq_sim hyq_joint_impedance hyq_recorder hyq_scenario hyq_trace)
+gtest_discover_tests(hyq_integration_tests TEST_PREFIX "integration." PROPERTIES LABELS integration
+                     DISCOVERY_TIMEOUT 30)

@@ -1,0 +1,88 @@
+// Malformed files stop a process at start: non-zero exit, one line naming
+// the file and the problem.
+#include <fstream>
+#include <sstream>
+
+#include "harness.hpp"
+
+namespace {
+
+using hyq::test::System;
+using namespace std::chrono_literals;
+
+std::string write_file(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / ("hyq-bad-" + std::to_string(getpid()) + "-" + name);
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+std::vector<std::string> lines_of(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);)
+    if (!l.empty()) lines.push_back(l);
+  return lines;
+}
+
+struct Case {
+  std::string exe, file;
+  std::vector<std::string> args;
+};
+
+void expect_one_line_error(const Case& c) {
+  System sys("bad-" + c.exe);
+  const auto i = sys.start(c.exe, "p", c.args);
+  const auto info = sys.group().wait(i, 20s);
+  ASSERT_TRUE(info.exited) << c.exe << " kept running";
+  EXPECT_NE(info.code, 0);
+  const auto lines = lines_of(sys.log_path("p"));
+  ASSERT_EQ(lines.size(), 1u) << c.exe << " printed:\n" << [&] {
+    std::string all;
+    for (const auto& l : lines) all += l + "\n";
+    return all;
+  }();
+  EXPECT_NE(lines[0].find(c.file), std::string::npos) << lines[0];
+  EXPECT_NE(lines[0].find("error"), std::string::npos) << lines[0];
+}
+
+const char* kProcesses[] = {"hyq_sim", "hyq_joint_impedance", "hyq_recorder"};
+
+TEST(BadInput, MalformedYamlStopsEveryProcess) {
+  const std::string yaml = write_file("bad.yaml", "mode: [lockstep\nwatchdog: {timeout_s: 0.01\n");
+  for (const char* exe : kProcesses) expect_one_line_error({exe, yaml, {"--config", yaml}});
+}
+
+TEST(BadInput, WrongTypeInYamlNamesTheKey) {
+  const std::string yaml = write_file("wrongtype.yaml", "physics_substeps: many\n");
+  System sys("bad-type");
+  const auto i = sys.start("hyq_sim", "p", {"--config", yaml});
+  const auto info = sys.group().wait(i, 20s);
+  ASSERT_TRUE(info.exited);
+  EXPECT_NE(info.code, 0);
+  const auto lines = lines_of(sys.log_path("p"));
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_NE(lines[0].find(yaml), std::string::npos) << lines[0];
+  EXPECT_NE(lines[0].find("physics_substeps"), std::string::npos) << lines[0];
+}
+
+TEST(BadInput, MalformedUrdfStopsTheProcessesThatLoadIt) {
+  const std::string urdf = write_file("bad.urdf", "<robot name=\"hyq\"><link name=\"trunk\"><inertial>\n");
+  for (const char* exe : {"hyq_sim", "hyq_joint_impedance"})
+    expect_one_line_error({exe, urdf, {"--set", "urdf=" + urdf}});
+  const std::string missing_joint =
+      write_file("nojoint.urdf", "<robot name=\"hyq\"><link name=\"base_link\"/></robot>\n");
+  expect_one_line_error({"hyq_sim", missing_joint, {"--set", "urdf=" + missing_joint}});
+}
+
+TEST(BadInput, MalformedQosProfileStopsEveryProcess) {
+  const std::string xml = write_file("bad.xml", "<?xml version=\"1.0\"?><dds><profiles><participant profile_name=\"x\">");
+  for (const char* exe : kProcesses) expect_one_line_error({exe, xml, {"--qos-file", xml}});
+  // a valid file without the profiles the process needs
+  const std::string empty = write_file(
+      "empty.xml",
+      "<?xml version=\"1.0\"?><dds xmlns=\"http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles\"><profiles>"
+      "<participant profile_name=\"hyq\"><rtps/></participant></profiles></dds>");
+  expect_one_line_error({"hyq_sim", empty, {"--qos-file", empty}});
+}
+
+}  // namespace

@@ -1,0 +1,125 @@
+// The stand scenario end to end through the runner: its trace holds every
+// topic the run's processes publish at the right rates, opens in an
+// independent MCAP reader, and two lockstep runs with one seed give the
+// same ground truth.
+#include <hyq/msgs/StatusPubSubTypes.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "harness.hpp"
+#include "hyq/mcap/reader.hpp"
+
+namespace {
+
+using hyq::test::bin;
+namespace fs = std::filesystem;
+
+fs::path out_dir(const std::string& name) {
+  return fs::temp_directory_path() / ("hyq-scenario-" + name + "-" + std::to_string(getpid()));
+}
+
+int run_stand(const fs::path& out, double duration_s, int seed) {
+  const std::string cmd = bin("hyq_scenario") + " stand --lockstep --quiet --duration " + std::to_string(duration_s) +
+                          " --seed " + std::to_string(seed) + " --out " + out.string() + " > " +
+                          (out.string() + ".log") + " 2>&1";
+  fs::create_directories(out);
+  return std::system(cmd.c_str());
+}
+
+// Ground-truth payloads by stamp, without the session id (random per run).
+std::map<std::uint64_t, std::string> ground_truth(const fs::path& trace) {
+  hyq::mcap::Reader reader(trace.string());
+  const auto* ch = reader.find_channel("hyq/sim/ground_truth");
+  EXPECT_NE(ch, nullptr);
+  std::map<std::uint64_t, std::string> out;
+  if (!ch) return out;
+  std::set<std::uint16_t> ids{ch->id};
+  reader.read_messages(
+      [&](const hyq::mcap::MessageView& m) {
+        std::string bytes(reinterpret_cast<const char*>(m.data), m.size);
+        bytes.replace(4 + 16, 8, 8, '\0');  // header.session_id
+        out[m.publish_time] = bytes;
+      },
+      &ids);
+  return out;
+}
+
+TEST(Scenario, StandTraceHasEveryTopicAtItsRateAndOpensInAnIndependentReader) {
+  const auto out = out_dir("trace");
+  const double duration = 3.0;
+  ASSERT_EQ(run_stand(out, duration, 1), 0) << "see " << out << ".log";
+  const auto trace = out / "trace.mcap";
+  ASSERT_TRUE(fs::exists(trace));
+  ASSERT_TRUE(fs::exists(out / "metrics.json"));
+
+  hyq::mcap::Reader reader(trace.string());
+  ASSERT_TRUE(reader.statistics().has_value());
+  std::map<std::string, std::uint64_t> counts;
+  for (const auto& [id, ch] : reader.channels()) {
+    const auto it = reader.statistics()->channel_message_counts.find(id);
+    counts[ch.topic] = it == reader.statistics()->channel_message_counts.end() ? 0 : it->second;
+  }
+  // the 1 kHz topics: 1000 +- 10 per second of robot time (plus the state at t = 0)
+  for (const char* t : {"hyq/robot/joint_state", "hyq/robot/imu", "hyq/sim/ground_truth", "hyq/robot/torque_command"}) {
+    EXPECT_GE(counts[t], static_cast<std::uint64_t>(990 * duration)) << t;
+    EXPECT_LE(counts[t], static_cast<std::uint64_t>(1010 * duration) + 1) << t;
+  }
+  // every other topic the run's processes publish
+  EXPECT_GE(counts["hyq/system/status"], 3u);
+  EXPECT_GE(counts["hyq/sim/control"], 1u);
+  // which processes reported status
+  std::set<std::string> reporters;
+  const auto* st = reader.find_channel("hyq/system/status");
+  ASSERT_NE(st, nullptr);
+  std::set<std::uint16_t> ids{st->id};
+  hyq::msg::StatusPubSubType type;
+  reader.read_messages(
+      [&](const hyq::mcap::MessageView& m) {
+        eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(m.size));
+        std::memcpy(payload.data, m.data, m.size);
+        payload.length = static_cast<std::uint32_t>(m.size);
+        hyq::msg::Status s;
+        if (type.deserialize(&payload, &s)) reporters.insert(s.name().to_string());
+      },
+      &ids);
+  for (const char* p : {"hyq_sim", "hyq_joint_impedance", "hyq_recorder", "hyq_scenario"})
+    EXPECT_TRUE(reporters.count(p)) << p << " has no status in the trace";
+
+  // an independent reader (@mcap/core) opens it and agrees with the summary
+  const fs::path tools = fs::path(HYQ_SOURCE_DIR) / "test/tools";
+  if (!fs::exists(tools / "node_modules/@mcap/core")) GTEST_SKIP() << "npm test tools not installed";
+  const std::string cmd = "node " + (tools / "mcap_check.mjs").string() + " " + trace.string() + " > " +
+                          (out.string() + ".node.log") + " 2>&1";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << "see " << out << ".node.log";
+  // and the project's own tool exports it
+  const std::string csv = (out / "gt.csv").string();
+  ASSERT_EQ(std::system((bin("hyq_trace") + " csv " + trace.string() + " hyq/sim/ground_truth -o " + csv).c_str()), 0);
+  std::ifstream in(csv);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_NE(header.find("base_position[2]"), std::string::npos) << header;
+}
+
+TEST(Scenario, LockstepRunsWithOneSeedGiveIdenticalGroundTruth) {
+  const auto a = out_dir("det-a"), b = out_dir("det-b");
+  ASSERT_EQ(run_stand(a, 2.0, 7), 0) << "see " << a << ".log";
+  ASSERT_EQ(run_stand(b, 2.0, 7), 0) << "see " << b << ".log";
+  const auto ga = ground_truth(a / "trace.mcap"), gb = ground_truth(b / "trace.mcap");
+  ASSERT_GE(ga.size(), 2000u);
+  ASSERT_EQ(ga.size(), gb.size());
+  std::size_t differing = 0;
+  for (const auto& [stamp, bytes] : ga) {
+    const auto it = gb.find(stamp);
+    if (it == gb.end() || it->second != bytes) {
+      if (differing < 5) ADD_FAILURE() << "ground truth at t = " << stamp * 1e-9 << " s differs";
+      ++differing;
+    }
+  }
+  EXPECT_EQ(differing, 0u) << "of " << ga.size() << " ground-truth messages";
+}
+
+}  // namespace

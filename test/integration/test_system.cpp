@@ -1,0 +1,191 @@
+// The system as separate processes over DDS on loopback: standing, the
+// backend's watchdog when the joint impedance dies, a restarted impedance,
+// and a stronger impedance taking over.
+#include <hyq/msgs/GroundTruthPubSubTypes.h>
+#include <hyq/msgs/ImpedanceReferencePubSubTypes.h>
+#include <hyq/msgs/JointStatePubSubTypes.h>
+#include <hyq/msgs/TorqueCommandPubSubTypes.h>
+
+#include <cmath>
+
+#include "harness.hpp"
+
+namespace {
+
+using hyq::test::StatusWatch;
+using hyq::test::System;
+namespace topic = hyq::runtime::topic;
+using namespace std::chrono_literals;
+
+// Keeps the newest ground truth and joint state, and what the test needs of
+// the torque-command stream (which writer, which stamps).
+struct Watch {
+  explicit Watch(hyq::runtime::Process& p)
+      // deep histories: the test polls, and must see every sample
+      : gt_reader(p.reader_for<hyq::msg::GroundTruthPubSubType>(topic::ground_truth)),
+        js_reader(p.reader_for<hyq::msg::JointStatePubSubType>(topic::joint_state, "record.reader")),
+        cmd_reader(p.reader_for<hyq::msg::TorqueCommandPubSubType>(topic::torque_command, "record.reader")) {}
+
+  void poll() {
+    while (gt_reader.take(gt)) have_gt = true;
+    while (js_reader.take(js)) {
+      have_js = true;
+      if (js.mode() == hyq::msg::BACKEND_DAMPING && !first_damping_stamp && watch_damping)
+        first_damping_stamp = js.header().stamp_ns();
+      if (js.mode() == hyq::msg::BACKEND_TORQUE) last_torque_mode_stamp = js.header().stamp_ns();
+    }
+    eprosima::fastdds::dds::SampleInfo info;
+    while (cmd_reader.take(cmd, info)) {
+      const std::uint64_t s = cmd.header().stamp_ns();
+      if (have_cmd && s > last_cmd_stamp) max_cmd_gap_ns = std::max(max_cmd_gap_ns, s - last_cmd_stamp);
+      have_cmd = true;
+      last_cmd_stamp = s;
+      if (!(info.publication_handle == last_writer)) {
+        ++writer_changes;
+        last_writer = info.publication_handle;
+        writer_change_stamp = s;
+      }
+    }
+  }
+  double trunk_height() {
+    poll();
+    return have_gt ? gt.base_position()[2] : 0.0;
+  }
+  std::uint64_t robot_time() {
+    poll();
+    return have_js ? js.header().stamp_ns() : 0;
+  }
+
+  hyq::runtime::Reader<hyq::msg::GroundTruthPubSubType> gt_reader;
+  hyq::runtime::Reader<hyq::msg::JointStatePubSubType> js_reader;
+  hyq::runtime::Reader<hyq::msg::TorqueCommandPubSubType> cmd_reader;
+  hyq::msg::GroundTruth gt;
+  hyq::msg::JointState js;
+  hyq::msg::TorqueCommand cmd;
+  bool have_gt = false, have_js = false, have_cmd = false;
+  bool watch_damping = false;  // note the first damped state from now on
+  std::uint64_t last_cmd_stamp = 0, max_cmd_gap_ns = 0, writer_change_stamp = 0;
+  std::uint64_t first_damping_stamp = 0, last_torque_mode_stamp = 0;
+  eprosima::fastrtps::rtps::InstanceHandle_t last_writer;
+  int writer_changes = 0;
+};
+
+const double kStandingHeight = 0.5;  // m: the home posture stands at ~0.59
+
+TEST(System, RobotStands) {
+  System sys("stands");
+  Watch w(sys.dds());
+  sys.start("hyq_joint_impedance", "impedance");
+  sys.start("hyq_sim", "sim", {"--lockstep", "--set", "stop_after_s=3"});
+  ASSERT_TRUE(System::wait_until([&] { return w.robot_time() >= 2'900'000'000ull; }, 60s))
+      << "robot time reached " << w.robot_time() * 1e-9 << " s";
+  EXPECT_GT(w.trunk_height(), kStandingHeight);
+  EXPECT_FALSE(w.gt.non_foot_contact());
+  for (int f = 0; f < 4; ++f) EXPECT_TRUE(w.gt.foot_contact()[f]) << "foot " << f;
+  for (std::size_t i = 0; i < sys.group().size(); ++i) EXPECT_EQ(sys.group().stop(i).code, 0) << sys.group().spec(i).name;
+}
+
+TEST(System, WatchdogDampsWhenTheImpedanceDiesAndARestartedOneResumes) {
+  System sys("watchdog");
+  Watch w(sys.dds());
+  StatusWatch status(sys.dds());
+  const auto imp = sys.start("hyq_joint_impedance", "impedance");
+  // lockstep: what happens is a matter of robot time, whatever the load on the machine
+  const auto sim = sys.start("hyq_sim", "sim", {"--lockstep"});
+  ASSERT_TRUE(System::wait_until([&] { return w.robot_time() >= 2'000'000'000ull; }, 30s));
+  ASSERT_GT(w.trunk_height(), kStandingHeight);
+  w.poll();
+  w.watch_damping = true;
+
+  sys.group().kill(imp);  // as a crash would
+  ASSERT_TRUE(System::wait_until([&] { w.poll(); return w.first_damping_stamp != 0; }, 10s))
+      << "the simulator never reported damping";
+  // The last command drives one period; damping must follow within 10 ms of
+  // robot time without commands.
+  const double gap_ms = (w.first_damping_stamp - w.last_cmd_stamp) * 1e-6;
+  EXPECT_LE(gap_ms, 11.0 + 1e-9) << "damping " << gap_ms << " ms after the last command";
+  EXPECT_GE(gap_ms, 9.0) << "damping came before the watchdog's 10 ms";
+  EXPECT_TRUE(System::wait_until([&] { return status.counter("sim", "watchdog_trips") >= 1; }, 5s));
+
+  // A new impedance: the simulator, left running, resumes control.
+  const std::uint64_t restart_time = w.robot_time();
+  sys.start("hyq_joint_impedance", "impedance_2");
+  ASSERT_TRUE(System::wait_until([&] { w.poll(); return w.last_torque_mode_stamp > restart_time; }, 20s))
+      << "control did not resume";
+  const std::uint64_t resumed = w.last_torque_mode_stamp;
+  ASSERT_TRUE(System::wait_until([&] { return w.robot_time() > resumed + 3'000'000'000ull; }, 30s));
+  EXPECT_GT(w.trunk_height(), kStandingHeight) << "the robot did not stand up again";
+  EXPECT_TRUE(sys.group().running(sim)) << "the simulator must keep running";
+  for (std::size_t i = 0; i < sys.group().size(); ++i)
+    if (i != imp) EXPECT_EQ(sys.group().stop(i).code, 0) << sys.group().spec(i).name;
+}
+
+TEST(System, StrongerImpedanceTakesOverWithoutAGap) {
+  System sys("takeover");
+  Watch w(sys.dds());
+  StatusWatch status(sys.dds());
+  const auto weak = sys.start("hyq_joint_impedance", "impedance_weak", {"--strength", "10"});
+  sys.start("hyq_sim", "sim", {"--lockstep", "--set", "lockstep.timeout_s=0.05"});
+  ASSERT_TRUE(System::wait_until([&] { return w.robot_time() >= 1'500'000'000ull; }, 30s));
+  const int changes_before = w.writer_changes;
+  w.max_cmd_gap_ns = 0;
+  const std::uint64_t missed_before = status.counter("sim", "torque_commands_missed");
+
+  sys.start("hyq_joint_impedance", "impedance_strong", {"--strength", "20"});
+  ASSERT_TRUE(System::wait_until([&] { w.poll(); return w.writer_changes > changes_before; }, 20s))
+      << "the stronger impedance never took over";
+  const std::uint64_t takeover = w.writer_change_stamp;
+  ASSERT_TRUE(System::wait_until([&] { return w.robot_time() > takeover + 1'000'000'000ull; }, 10s));
+  EXPECT_LE(w.max_cmd_gap_ns, 5'000'000u) << "gap of " << w.max_cmd_gap_ns * 1e-6 << " ms in the commands";
+
+  // The weak one can go; the strong one keeps the robot standing.
+  EXPECT_EQ(sys.group().stop(weak).code, 0);
+  const std::uint64_t stopped = w.robot_time();
+  ASSERT_TRUE(System::wait_until([&] { return w.robot_time() > stopped + 2'000'000'000ull; }, 10s));
+  EXPECT_LE(w.max_cmd_gap_ns, 5'000'000u) << "gap of " << w.max_cmd_gap_ns * 1e-6 << " ms after the weak one stopped";
+  EXPECT_GT(w.trunk_height(), kStandingHeight);
+  EXPECT_EQ(status.counter("sim", "watchdog_trips"), 0u);
+  // A step whose command was late went on with the previous one: the sim's
+  // longest stretch without a fresh command, in robot time.
+  EXPECT_LE(status.counter("sim", "longest_command_gap_ns"), 5'000'000u)
+      << "missed steps: " << status.counter("sim", "torque_commands_missed") - missed_before;
+  for (std::size_t i = 0; i < sys.group().size(); ++i)
+    if (i != weak) EXPECT_EQ(sys.group().stop(i).code, 0) << sys.group().spec(i).name;
+}
+
+TEST(System, NonFiniteReferencesAreRejectedAndCounted) {
+  System sys("nan");
+  Watch w(sys.dds());
+  StatusWatch status(sys.dds());
+  sys.start("hyq_joint_impedance", "impedance");
+  sys.start("hyq_sim", "sim", {"--realtime"});
+  ASSERT_TRUE(System::wait_until([&] { return w.robot_time() >= 1'000'000'000ull; }, 30s));
+  auto writer = sys.dds().make_writer<hyq::msg::ImpedanceReferencePubSubType>(topic::impedance_reference);
+  ASSERT_TRUE(System::wait_until([&] { return writer.matched() >= 1; }, 10s));
+  hyq::msg::ImpedanceReference ref;
+  for (int i = 0; i < 12; ++i) {
+    ref.q_des()[i] = w.js.q()[i];
+    ref.kp()[i] = 300;
+    ref.kd()[i] = 10;
+  }
+  ref.q_des()[4] = std::nan("");
+  ref.tau_ff()[7] = INFINITY;
+  const int n = 20;
+  for (int k = 0; k < n; ++k) {
+    ref.header().stamp_ns(w.robot_time());
+    ref.header().session_id(w.js.header().session_id());
+    writer.write(ref);
+    std::this_thread::sleep_for(5ms);
+  }
+  // best effort: the first sample may race the reader's match; none may pass
+  EXPECT_TRUE(System::wait_until([&] { return status.counter("impedance", "rejected_nan") >= n - 2; }, 5s))
+      << "rejected: " << status.counter("impedance", "rejected_nan");
+  EXPECT_EQ(status.counter("impedance", "references"), 0u);
+  w.poll();
+  for (int i = 0; i < 12; ++i) EXPECT_TRUE(std::isfinite(w.cmd.tau()[i]));
+  const std::uint64_t t = w.robot_time();
+  ASSERT_TRUE(System::wait_until([&] { return w.robot_time() > t + 500'000'000ull; }, 10s));
+  EXPECT_GT(w.trunk_height(), kStandingHeight);
+}
+
+}  // namespace
