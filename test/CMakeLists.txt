@@ -1,7 +1,7 @@
 include(GoogleTest)
 # Each test folder is added when present.
 foreach(dir unit/runtime unit/recorder unit/model unit/sim unit/joint_impedance
-            integration bench/model bench/sim bench)
+            unit/scenario integration bench/model bench/sim bench/loop bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

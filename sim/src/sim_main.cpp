@@ -191,6 +191,7 @@ int run(Process& p, const CliExtras& extras) {
   // longest robot time a step was driven by a command older than the
   // previous state's (0 when every step had its fresh command)
   const auto c_gap = st.add_counter("longest_command_gap_ns");
+  const auto c_wall = st.add_counter("stepping_wall_ns");  // wall time from the first step to the last
 
   log.info("{} mode, world '{}', dt {} s x {} substeps, session {:016x}, seed {}",
            lockstep ? "lockstep" : "realtime", world_kind, sp.dt, sp.substeps, session, seed);
@@ -501,6 +502,7 @@ int run(Process& p, const CliExtras& extras) {
     if (stop_after_ns && t_ns >= stop_after_ns) {
       finished = true;
       const double wall_s = (hyq::runtime::wall_ns() - wall_first_step) * 1e-9;
+      st.set(c_wall, hyq::runtime::wall_ns() - wall_first_step);
       st.set_state(ProcessState::waiting, "finished");
       p.publish_status();
       log.info("stopped stepping at t = {:.3f} s ({} steps) after {:.2f} s wall (real-time factor {:.1f}); "

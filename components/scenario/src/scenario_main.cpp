@@ -17,9 +17,12 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <set>
+#include <cstring>
 #include <sstream>
 
 #include "hyq/launcher/process_group.hpp"
+#include "hyq/mcap/reader.hpp"
 #include "hyq/runtime/process.hpp"
 #include "hyq/scenario/metrics.hpp"
 #include "hyq/sim/robot_description.hpp"
@@ -140,8 +143,6 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
 
   // --- DDS: status of every process, ground truth, sim control
   hyq::runtime::Reader<hyq::msg::StatusPubSubType> status_reader{p.reader_for<hyq::msg::StatusPubSubType>(topic::status)};
-  hyq::runtime::Reader<hyq::msg::GroundTruthPubSubType> gt_reader{
-      p.reader_for<hyq::msg::GroundTruthPubSubType>(topic::ground_truth)};
   auto ctl_writer = p.make_writer<hyq::msg::SimControlPubSubType>(topic::sim_control);
   auto dist_writer = p.make_writer<hyq::msg::DisturbancePubSubType>(topic::disturbance);
 
@@ -213,31 +214,19 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
   const auto wall_start = std::chrono::steady_clock::now();
   log.info("{}: {} on domain {}, {} s of robot time, seed {}", name, mode, domain, duration, seed);
 
-  // --- run: metrics from the ground truth, progress once a second
-  hyq::scenario::StandMetrics stand(sc.get<double>("metrics.settle_s", 2.0),
-                                    sc.get<double>("metrics.fall_height_m", 0.3));
-  hyq::msg::GroundTruth gt;
+  // --- run: progress once a second from the simulator's status; the
+  // metrics come from the trace afterwards (no reader of ours on the 1 kHz
+  // topics: it would cost the loop a wake-up per step).
   auto last_print = std::chrono::steady_clock::now();
   bool finished = false;
   std::string failure;
-  const auto duration_ns = static_cast<std::uint64_t>(std::llround(duration * 1e9));
   while (!p.stop_requested()) {
-    gt_reader.wait(std::chrono::milliseconds(50));
-    while (gt_reader.take(gt)) {
-      hyq::scenario::TruthSample s;
-      s.stamp_ns = gt.header().stamp_ns();
-      s.base_position = Eigen::Vector3d(gt.base_position()[0], gt.base_position()[1], gt.base_position()[2]);
-      s.non_foot_contact = gt.non_foot_contact();
-      stand.add(s);
-    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
     poll_status();
     const auto& sim_status = last_status[sim_name];
-    if (sim_status.detail().to_string() == "finished" || stand.last_stamp_ns() >= duration_ns) {
-      // wait for the sim's final status, published when it stopped stepping
-      if (sim_status.detail().to_string() == "finished") {
-        finished = true;
-        break;
-      }
+    if (sim_status.detail().to_string() == "finished") {
+      finished = true;
+      break;
     }
     if (const std::string dead = any_exited(); !dead.empty()) {
       failure = dead + " exited during the run";
@@ -247,21 +236,13 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
     if (!opt.quiet && now - last_print >= std::chrono::seconds(1)) {
       last_print = now;
       const double wall = std::chrono::duration<double>(now - wall_start).count();
-      const double t = stand.last_stamp_ns() * 1e-9;
+      const double t = sim_status.header().stamp_ns() * 1e-9;
       std::printf("[%s] t = %6.2f / %.1f s   real-time factor %.1f\n", name.c_str(), t, duration, t / wall);
       std::fflush(stdout);
     }
   }
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  // drain what is still in flight
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  while (gt_reader.take(gt)) {
-    hyq::scenario::TruthSample s;
-    s.stamp_ns = gt.header().stamp_ns();
-    s.base_position = Eigen::Vector3d(gt.base_position()[0], gt.base_position()[1], gt.base_position()[2]);
-    s.non_foot_contact = gt.non_foot_contact();
-    stand.add(s);
-  }
+  if (p.stop_requested()) failure = "interrupted";
   poll_status();
 
   // --- stop: the backend first, the recorder last; each must exit 0
@@ -274,7 +255,39 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
       exit_problems.push_back(group.spec(i).name + (info.killed ? " had to be killed" : " exited with " + std::to_string(info.code)));
   }
 
-  // --- metrics
+  // --- metrics, from the ground truth in the trace
+  hyq::scenario::StandMetrics stand(sc.get<double>("metrics.settle_s", 2.0),
+                                    sc.get<double>("metrics.fall_height_m", 0.3));
+  const fs::path trace = out_dir / "trace.mcap";
+  if (!fs::exists(trace)) {
+    failure = "no trace was written (the scenario needs hyq_recorder)";
+  } else {
+    try {
+      hyq::mcap::Reader reader(trace.string());
+      const auto* ch = reader.find_channel(topic::ground_truth.name);
+      if (!ch) throw std::runtime_error(trace.string() + ": no ground truth");
+      hyq::msg::GroundTruthPubSubType type;
+      hyq::msg::GroundTruth gt;
+      eprosima::fastrtps::rtps::SerializedPayload_t payload(1 << 16);
+      const std::set<std::uint16_t> ids{ch->id};
+      reader.read_messages(
+          [&](const hyq::mcap::MessageView& msg) {
+            if (msg.size > payload.max_size) return;
+            std::memcpy(payload.data, msg.data, msg.size);
+            payload.length = static_cast<std::uint32_t>(msg.size);
+            payload.pos = 0;
+            if (!type.deserialize(&payload, &gt)) return;
+            hyq::scenario::TruthSample s;
+            s.stamp_ns = gt.header().stamp_ns();
+            s.base_position = Eigen::Vector3d(gt.base_position()[0], gt.base_position()[1], gt.base_position()[2]);
+            s.non_foot_contact = gt.non_foot_contact();
+            stand.add(s);
+          },
+          &ids);
+    } catch (const std::exception& e) {
+      failure = e.what();
+    }
+  }
   hyq::scenario::Metrics m;
   stand.write(m);
   const double sim_time = stand.last_stamp_ns() * 1e-9;
@@ -283,7 +296,6 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
   m["seed"] = static_cast<double>(seed);
   m["sim_time_s"] = sim_time;
   m["wall_time_s"] = wall_s;
-  m["rtf"] = wall_s > 0 ? sim_time / wall_s : 0.0;
   m["completed"] = finished;
   const auto& ss = last_status[sim_name];
   auto counter = [](const hyq::msg::Status& s, const std::string& n) {
@@ -294,6 +306,9 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
   m["sim_steps"] = counter(ss, "sim_steps");
   m["torque_commands_missed"] = counter(ss, "torque_commands_missed");
   m["watchdog_trips"] = counter(ss, "watchdog_trips");
+  // real-time factor: robot time over the wall time the simulator spent stepping
+  const double stepping_wall_s = counter(ss, "stepping_wall_ns") / 1e9;
+  m["rtf"] = stepping_wall_s > 0 ? sim_time / stepping_wall_s : 0.0;
   m["loop_round_trip_median_us"] = counter(ss, "round_trip_median_ns") / 1e3;
   m["loop_round_trip_p99_us"] = counter(ss, "round_trip_p99_ns") / 1e3;
   std::uint64_t rejected = 0;
@@ -338,8 +353,8 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
     f << hyq::scenario::to_json(m);
   }
 
-  std::printf("\n%s — %s, %.1f s of robot time in %.1f s (real-time factor %.1f)\n", name.c_str(), mode.c_str(),
-              sim_time, wall_s, wall_s > 0 ? sim_time / wall_s : 0.0);
+  std::printf("\n%s — %s, %.1f s of robot time (real-time factor %.1f)\n", name.c_str(), mode.c_str(), sim_time,
+              std::get<double>(m["rtf"]));
   for (const auto& [k, v] : m) std::printf("  %-28s %s\n", k.c_str(), hyq::scenario::to_string(v).c_str());
   for (const auto& e : exit_problems) std::printf("  process: %s\n", e.c_str());
   if (!failure.empty()) std::printf("  failure: %s\n", failure.c_str());

@@ -1,0 +1,3 @@
+add_executable(bench_loop bench_loop.cpp)
+target_link_libraries(bench_loop PRIVATE hyq_runtime hyq_launcher benchmark::benchmark)
+add_dependencies(bench_loop hyq_joint_impedance)
