@@ -6,5 +6,5 @@ add_executable(hyq_runtime_tests
   latency_histogram_test.cpp
   status_test.cpp
   validate_test.cpp)
-target_link_libraries(hyq_runtime_tests PRIVATE hyq_runtime hyq_msgs GTest::gtest_main)
+target_link_libraries(hyq_runtime_tests PRIVATE hyq_runtime hyq_msgs GTest::gmock GTest::gtest_main)
 gtest_discover_tests(hyq_runtime_tests TEST_PREFIX "runtime." DISCOVERY_TIMEOUT 60)

@@ -1,5 +1,6 @@
 // hyq::runtime::Config: loading, typed access, overrides, and errors that
 // name the file and the full dotted key.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cstdio>
