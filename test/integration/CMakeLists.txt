@@ -7,3 +7,8 @@ target_compile_definitions(hyq_integration_tests PRIVATE HYQ_CONFIG_DIR="${HYQ_C
 add_dependencies(hyq_integration_tests hyq_sim hyq_joint_impedance hyq_recorder hyq_scenario hyq_trace)
 gtest_discover_tests(hyq_integration_tests TEST_PREFIX "integration." PROPERTIES LABELS integration
                      DISCOVERY_TIMEOUT 30)
+
+# The acceptance run of issue 2: `deploy/hyq run stand --lockstep` passes.
+add_test(NAME scenario.stand
+         COMMAND hyq_scenario stand --lockstep --quiet --out ${CMAKE_BINARY_DIR}/test-out/stand)
+set_tests_properties(scenario.stand PROPERTIES LABELS scenario TIMEOUT 600)
