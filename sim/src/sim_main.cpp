@@ -17,6 +17,8 @@
 #include <cmath>
 #include <filesystem>
 #include <optional>
+#include <atomic>
+#include <mutex>
 #include <random>
 
 #include "hyq/runtime/latency_histogram.hpp"
@@ -289,6 +291,7 @@ int run(Process& p, const CliExtras& extras) {
     return true;
   };
 
+  bool world_reset_pending = false;  // a reset came: the lockstep cycle restarts from it
   auto handle_events = [&] {
     while (ctl_reader.take(ctl)) {
       switch (ctl.command()) {
@@ -317,6 +320,7 @@ int run(Process& p, const CliExtras& extras) {
           }
           world.reset(post);
           wrenches.clear();
+          world_reset_pending = true;
           log.info("reset at t = {:.3f} s", t_ns * 1e-9);
           break;
         }
@@ -354,7 +358,6 @@ int run(Process& p, const CliExtras& extras) {
   bool published = false;  // state t_ns is out
   std::uint64_t published_at = 0;       // monotonic, for the lockstep timeout
   std::uint64_t published_at_utc = 0;   // system clock, as DDS stamps receptions
-  eprosima::fastdds::dds::SampleInfo cmd_info;
   auto round_trip = std::make_unique<hyq::runtime::LatencyHistogram>();  // state out -> its command in
 
   auto publish = [&] {
@@ -413,73 +416,42 @@ int run(Process& p, const CliExtras& extras) {
     st.increment(c_steps);
   };
 
-  // Lockstep: waits (wall time) for the command answering state `stamp`.
-  auto await_answer = [&](std::uint64_t stamp) {
-    const double wait_s = degraded ? degraded_timeout_s : lockstep_timeout_s;
-    std::uint64_t deadline = hyq::runtime::wall_ns() + static_cast<std::uint64_t>(wait_s * 1e9);
-    bool answered = false;
-    std::uint64_t received_utc = 0;
-    for (;;) {
-      while (cmd_reader.take(cmd, cmd_info)) {
-        if (!accept(cmd) || cmd.header().stamp_ns() != stamp) continue;  // late answers to older states
-        answered = true;
-        received_utc = static_cast<std::uint64_t>(cmd_info.reception_timestamp.to_ns());
-        for (int i = 0; i < 12; ++i) tau_cmd[i] = cmd.tau()[i];
-      }
-      if (answered || p.stop_requested()) break;
-      const std::uint64_t now = hyq::runtime::wall_ns();
-      if (now >= deadline) {
-        if (last_cmd_stamp) break;
-        // Nothing answered since start: the controller may still be
-        // discovering us. Send the state again rather than go on without it.
-        st.increment(c_resync);
-        resend();
-        deadline = now + static_cast<std::uint64_t>(lockstep_timeout_s * 1e9);
-        continue;
-      }
-      cmd_reader.wait(std::chrono::nanoseconds(deadline - now));
-    }
-    if (answered) {
-      // from the state's write to the command's arrival in this process
-      round_trip->add(received_utc > published_at_utc ? (received_utc - published_at_utc) * 1e-3 : 0.0);
-      last_cmd_stamp = stamp;
-      degraded = false;
-    } else if (!p.stop_requested()) {
-      st.increment(c_missed);
-      if (!degraded) {
-        degraded = true;
-        log.warn("no torque command for t = {:.3f} s within {:.3f} s of wall time", stamp * 1e-9,
-                 lockstep_timeout_s);
-      }
-    }
+  auto report_gauges = [&] {
+    st.set(c_rt_median, static_cast<std::uint64_t>(round_trip->percentile(0.5) * 1e3));
+    st.set(c_rt_p99, static_cast<std::uint64_t>(round_trip->percentile(0.99) * 1e3));
+  };
+  auto finish_if_done = [&] {
+    if (!stop_after_ns || t_ns < stop_after_ns) return false;
+    finished = true;
+    const double wall_s = (hyq::runtime::wall_ns() - wall_first_step) * 1e-9;
+    st.set(c_wall, hyq::runtime::wall_ns() - wall_first_step);
+    report_gauges();
+    st.set_state(ProcessState::waiting, "finished");
+    p.publish_status();
+    log.info("stopped stepping at t = {:.3f} s ({} steps) after {:.2f} s wall (real-time factor {:.1f}); "
+             "lockstep round trip median {:.0f} us, p99 {:.0f} us",
+             t_ns * 1e-9, st.counter(c_steps), wall_s, t_ns * 1e-9 / wall_s, round_trip->percentile(0.5),
+             round_trip->percentile(0.99));
+    return true;
   };
 
-  while (!p.stop_requested()) {
-    handle_events();
-    if (paused || finished) {
-      if (paused) st.set_state(ProcessState::waiting, "paused");
-      ctl_reader.wait(std::chrono::milliseconds(20));
-      wall_tick = hyq::runtime::wall_ns();
-      continue;
-    }
-    if (!published) publish();
-    const std::uint64_t step_start = hyq::runtime::wall_ns();
-    if (wall_first_step == 0) wall_first_step = step_start;
-    const std::uint64_t stamp = t_ns;
-
-    if (lockstep && command_delay == 1) {
-      // The command answering the previous state drives this step, while the
-      // controller answers the state just sent: physics and control overlap.
-      physics_step();
-      await_answer(stamp);
-    } else if (lockstep) {
-      await_answer(stamp);
-      physics_step();
-    } else {
+  if (!lockstep) {
+    // --- real time: steps paced by the wall clock, with the newest command
+    while (!p.stop_requested()) {
+      handle_events();
+      if (paused || finished) {
+        if (paused) st.set_state(ProcessState::waiting, "paused");
+        ctl_reader.wait(std::chrono::milliseconds(20));
+        wall_tick = hyq::runtime::wall_ns();
+        continue;
+      }
+      if (!published) publish();
+      const std::uint64_t stamp = t_ns;
       wall_tick += dt_ns;
       sleep_until_ns(wall_tick);
-      const std::uint64_t now = hyq::runtime::wall_ns();
-      if (now > wall_tick + 50 * dt_ns) wall_tick = now;  // far behind: do not try to catch up
+      const std::uint64_t step_start = hyq::runtime::wall_ns();
+      if (wall_first_step == 0) wall_first_step = step_start;
+      if (step_start > wall_tick + 50 * dt_ns) wall_tick = step_start;  // far behind: do not try to catch up
       bool answered = false;
       while (cmd_reader.take(cmd)) {
         if (!accept(cmd)) continue;
@@ -491,26 +463,138 @@ int run(Process& p, const CliExtras& extras) {
       }
       if (!answered && last_cmd_stamp) st.increment(c_missed);
       physics_step();
+      st.record_step(t_ns, (hyq::runtime::wall_ns() - step_start) * 1e-3);
+      publish();
+      if ((st.counter(c_steps) & 1023) == 0) report_gauges();
+      finish_if_done();
+    }
+    return 0;
+  }
+
+  // --- lockstep, driven by the answers: the command's delivery thread
+  // applies it, steps and publishes the next state (no hand-over to another
+  // thread on the 1 kHz path). The main thread handles events, and a step
+  // whose answer does not come within the timeout (then it goes on with the
+  // command it has, counted as missed).
+  std::mutex step_mutex;  // everything below, and the world
+  std::uint64_t awaiting = 0;     // stamp of the published state whose answer is due
+  bool cycling = false;           // states are out and answers expected
+  bool answered_while_paused = false;
+  std::uint64_t deadline = 0;     // wall time the answer is due by
+
+  auto arm_deadline = [&] {
+    const double wait_s = degraded ? degraded_timeout_s : lockstep_timeout_s;
+    deadline = hyq::runtime::wall_ns() + static_cast<std::uint64_t>(wait_s * 1e9);
+  };
+  // After the answer to `awaiting` (or its timeout): advance one step.
+  auto advance = [&] {
+    const std::uint64_t step_start = hyq::runtime::wall_ns();
+    if (command_delay == 1) {
+      // the step from `awaiting` is done (with the previous command): send
+      // its result, then compute the next step with the command just come,
+      // while the controller answers
+      publish();
+      awaiting = t_ns;
+      if (!finish_if_done()) physics_step();
+    } else {
+      physics_step();
+      publish();
+      awaiting = t_ns;
+      finish_if_done();
     }
     st.record_step(t_ns, (hyq::runtime::wall_ns() - step_start) * 1e-3);
+    if ((st.counter(c_steps) & 1023) == 0) report_gauges();
+    arm_deadline();
+  };
+  // (Re)starts the cycle from the current world state.
+  auto start_cycle = [&] {
     publish();
+    awaiting = t_ns;
+    if (wall_first_step == 0) wall_first_step = hyq::runtime::wall_ns();
+    if (command_delay == 1 && !finish_if_done()) physics_step();
+    cycling = true;
+    arm_deadline();
+  };
 
-    if ((st.counter(c_steps) & 1023) == 0 || (stop_after_ns && t_ns >= stop_after_ns)) {
-      st.set(c_rt_median, static_cast<std::uint64_t>(round_trip->percentile(0.5) * 1e3));
-      st.set(c_rt_p99, static_cast<std::uint64_t>(round_trip->percentile(0.99) * 1e3));
+  eprosima::fastdds::dds::SampleInfo info;
+  std::atomic<int> in_callback{0};
+  bool stopping = false;
+  cmd_reader.on_data([&] {
+    ++in_callback;
+    struct Leave {
+      std::atomic<int>& n;
+      ~Leave() { --n; }
+    } leave{in_callback};
+    std::lock_guard<std::mutex> lock(step_mutex);
+    if (stopping) return;
+    bool answered = false;
+    std::uint64_t received_utc = 0;
+    while (cmd_reader.take(cmd, info)) {
+      if (!accept(cmd) || cmd.header().stamp_ns() != awaiting) continue;  // late answers to older states
+      answered = true;
+      received_utc = static_cast<std::uint64_t>(info.reception_timestamp.to_ns());
+      for (int i = 0; i < 12; ++i) tau_cmd[i] = cmd.tau()[i];
     }
-    if (stop_after_ns && t_ns >= stop_after_ns) {
-      finished = true;
-      const double wall_s = (hyq::runtime::wall_ns() - wall_first_step) * 1e-9;
-      st.set(c_wall, hyq::runtime::wall_ns() - wall_first_step);
-      st.set_state(ProcessState::waiting, "finished");
-      p.publish_status();
-      log.info("stopped stepping at t = {:.3f} s ({} steps) after {:.2f} s wall (real-time factor {:.1f}); "
-               "lockstep round trip median {:.0f} us, p99 {:.0f} us",
-               t_ns * 1e-9, st.counter(c_steps), wall_s, t_ns * 1e-9 / wall_s, round_trip->percentile(0.5),
-               round_trip->percentile(0.99));
+    if (!answered || !cycling || finished) return;
+    // from the state's write to the command's arrival in this process
+    round_trip->add(received_utc > published_at_utc ? (received_utc - published_at_utc) * 1e-3 : 0.0);
+    last_cmd_stamp = awaiting;
+    degraded = false;
+    if (paused) {
+      answered_while_paused = true;
+      return;
     }
+    advance();
+  });
+
+  while (!p.stop_requested()) {
+    {
+      std::lock_guard<std::mutex> lock(step_mutex);
+      const bool was_paused = paused;
+      const std::uint64_t before = t_ns;
+      handle_events();
+      if (t_ns != before || (world_reset_pending)) {
+        world_reset_pending = false;
+        if (cycling) start_cycle();  // a reset: start again from the new state
+      }
+      if (!paused && !finished) {
+        if (!cycling) {
+          start_cycle();
+        } else if (was_paused) {
+          if (answered_while_paused) advance();
+          else arm_deadline();
+          answered_while_paused = false;
+        } else if (hyq::runtime::wall_ns() >= deadline) {
+          if (!last_cmd_stamp) {
+            // Nothing answered since start: the controller may still be
+            // discovering us. Send the state again rather than go on without it.
+            st.increment(c_resync);
+            resend();
+            arm_deadline();
+          } else {
+            st.increment(c_missed);
+            if (!degraded) {
+              degraded = true;
+              log.warn("no torque command for t = {:.3f} s within {:.3f} s of wall time", awaiting * 1e-9,
+                       lockstep_timeout_s);
+            }
+            advance();
+          }
+        }
+      } else if (paused) {
+        st.set_state(ProcessState::waiting, "paused");
+      }
+    }
+    std::this_thread::sleep_for(degraded ? std::chrono::microseconds(200) : std::chrono::milliseconds(2));
   }
+  // No callback may outlive what it uses.
+  cmd_reader.raw()->set_listener(nullptr);
+  {
+    std::lock_guard<std::mutex> lock(step_mutex);
+    stopping = true;
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  while (in_callback.load() != 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   return 0;
 }
 

@@ -3,6 +3,7 @@
 #include <ode/ode.h>
 
 #include <algorithm>
+#include <utility>
 #include <mutex>
 #include <stdexcept>
 
@@ -57,7 +58,6 @@ struct SimWorld::Impl {
   // foot contact feedback of the current substep
   std::vector<dJointFeedback> feedback = std::vector<dJointFeedback>(kMaxContactJoints);
   std::vector<int> feedback_foot = std::vector<int>(kMaxContactJoints);
-  std::vector<bool> feedback_first = std::vector<bool>(kMaxContactJoints);
   std::size_t n_feedback = 0;
   double h = 0.001;
   std::uint32_t non_foot_bodies = 0;
@@ -75,21 +75,27 @@ struct SimWorld::Impl {
     const int n = dCollide(o1, o2, kMaxContactsPerPair, &c[0].geom, sizeof(dContact));
     if (n <= 0) return;
     const GeomTag* robot = t1->robot ? t1 : t2;
+    const dBodyID robot_body = dGeomGetBody(t1->robot ? o1 : o2);
     const ContactParams& p = *robot->contact;
     for (int i = 0; i < n; ++i) {
+      if (!t1->robot) {
+        // the robot first, so that the feedback's f1 is the force on the robot
+        // (ODE fills f1 only for a contact with the static world)
+        std::swap(c[i].geom.g1, c[i].geom.g2);
+        for (int k = 0; k < 3; ++k) c[i].geom.normal[k] = -c[i].geom.normal[k];
+      }
       c[i].surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1;
       c[i].surface.mu = p.mu;
       // spring-damper contact: ERP = h kp / (h kp + kd), CFM = 1 / (h kp + kd)
       c[i].surface.soft_erp = h * p.kp / (h * p.kp + p.kd);
       c[i].surface.soft_cfm = 1.0 / (h * p.kp + p.kd);
       dJointID j = dJointCreateContact(world, contacts, &c[i]);
-      dJointAttach(j, dGeomGetBody(o1), dGeomGetBody(o2));
+      dJointAttach(j, robot_body, nullptr);
       if (robot->foot >= 0) {
         foot_touch[robot->foot] = true;
         if (n_feedback < kMaxContactJoints) {
           dJointSetFeedback(j, &feedback[n_feedback]);
           feedback_foot[n_feedback] = robot->foot;
-          feedback_first[n_feedback] = t1->robot;
           ++n_feedback;
         }
       } else {
@@ -278,7 +284,7 @@ void SimWorld::step(const Eigen::VectorXd& tau) {
       dWorldStep(w.world, w.h);
     for (std::size_t k = 0; k < w.n_feedback; ++k) {
       const dJointFeedback& fb = w.feedback[k];
-      force_sum[w.feedback_foot[k]] += w.feedback_first[k] ? vec(fb.f1) : vec(fb.f2);
+      force_sum[w.feedback_foot[k]] += vec(fb.f1);
     }
     dJointGroupEmpty(w.contacts);
   }

@@ -1,6 +1,6 @@
 # Separate processes over real DDS on loopback, each test on a DDS domain of
 # its own (hyq::launcher::DomainLease), so ctest -j runs them side by side.
-add_executable(hyq_integration_tests test_system.cpp test_bad_input.cpp test_scenario.cpp)
+add_executable(hyq_integration_tests test_system.cpp test_bad_input.cpp test_scenario.cpp test_sim_io.cpp)
 target_link_libraries(hyq_integration_tests PRIVATE hyq_runtime hyq_launcher hyq_mcap GTest::gtest_main)
 target_compile_definitions(hyq_integration_tests PRIVATE HYQ_CONFIG_DIR="${HYQ_CONFIG_DIR}"
                            HYQ_SOURCE_DIR="${HYQ_SOURCE_DIR}")

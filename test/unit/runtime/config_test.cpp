@@ -1,0 +1,254 @@
+// hyq::runtime::Config: loading, typed access, overrides, and errors that
+// name the file and the full dotted key.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <unistd.h>
+
+#include "hyq/runtime/config.hpp"
+
+using hyq::runtime::Config;
+using hyq::runtime::ConfigError;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+namespace {
+
+// The message of the ConfigError that f throws ("" if none is thrown).
+template <class F>
+std::string config_error(F&& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no ConfigError thrown";
+  return "";
+}
+
+// A temporary file removed at scope exit.
+struct TempFile {
+  std::string path;
+  explicit TempFile(const std::string& text) {
+    char name[] = "/tmp/hyq_config_test_XXXXXX";
+    const int fd = mkstemp(name);
+    if (fd >= 0) close(fd);
+    path = name;
+    std::ofstream(path) << text;
+  }
+  ~TempFile() { std::remove(path.c_str()); }
+};
+
+}  // namespace
+
+// ---- load / from_string -------------------------------------------------
+
+TEST(ConfigLoad, ReadsAFile) {
+  TempFile f("a:\n  b: 2.5\nname: hyq\n");
+  const Config c = Config::load(f.path);
+  EXPECT_EQ(c.origin(), f.path);
+  EXPECT_DOUBLE_EQ(c.get<double>("a.b"), 2.5);
+  EXPECT_EQ(c.get<std::string>("name"), "hyq");
+}
+
+TEST(ConfigLoad, MissingFileNamesTheFile) {
+  const std::string path = "/nonexistent_dir_hyq/missing.yaml";
+  const std::string msg = config_error([&] { Config::load(path); });
+  EXPECT_THAT(msg, StartsWith(path + ": "));
+}
+
+TEST(ConfigLoad, InvalidYamlInFileNamesFileAndLine) {
+  // line 3 holds the error: an unexpected ':' inside a plain scalar at a deeper indent
+  TempFile f("a: 1\nb: 2\n  c: 3\n");
+  const std::string msg = config_error([&] { Config::load(f.path); });
+  EXPECT_THAT(msg, StartsWith(f.path + ": "));
+  EXPECT_THAT(msg, HasSubstr("line 3"));
+}
+
+TEST(ConfigFromString, InvalidYamlNamesOriginAndLine) {
+  // an unterminated flow sequence opened on line 2, a key at line 4 is then illegal
+  const std::string msg = config_error([] { Config::from_string("x: 1\ny: 2\nz: {a: 1\n", "bad.yaml"); });
+  EXPECT_THAT(msg, StartsWith("bad.yaml: "));
+  EXPECT_THAT(msg, HasSubstr("invalid YAML at line "));
+}
+
+TEST(ConfigFromString, ErrorLineNumberIsOneBased) {
+  // a tab-free duplicate-indent error on the very first line
+  const std::string msg = config_error([] { Config::from_string("a: b: c\n", "first.yaml"); });
+  EXPECT_THAT(msg, StartsWith("first.yaml: "));
+  EXPECT_THAT(msg, HasSubstr("line 1,"));
+}
+
+TEST(ConfigFromString, SequenceTopLevelIsRejectedNamingOrigin) {
+  const std::string msg = config_error([] { Config::from_string("- 1\n- 2\n", "list.yaml"); });
+  EXPECT_THAT(msg, StartsWith("list.yaml: "));
+  EXPECT_THAT(msg, HasSubstr("mapping"));
+}
+
+TEST(ConfigFromString, ScalarTopLevelIsRejectedNamingOrigin) {
+  const std::string msg = config_error([] { Config::from_string("42\n", "scalar.yaml"); });
+  EXPECT_THAT(msg, StartsWith("scalar.yaml: "));
+}
+
+TEST(ConfigFromString, EmptyTextIsAnEmptyMapping) {
+  const Config c = Config::from_string("", "empty.yaml");
+  EXPECT_FALSE(c.has("anything"));
+  EXPECT_TRUE(c.root().IsMap());
+}
+
+// ---- get<T> ---------------------------------------------------------------
+
+TEST(ConfigGet, ReadsNestedTypedValues) {
+  const Config c = Config::from_string("a: {b: {c: 3, d: true, e: text}}\n", "t.yaml");
+  EXPECT_EQ(c.get<int>("a.b.c"), 3);
+  EXPECT_TRUE(c.get<bool>("a.b.d"));
+  EXPECT_EQ(c.get<std::string>("a.b.e"), "text");
+  EXPECT_TRUE(c.has("a.b"));
+  EXPECT_FALSE(c.has("a.x"));
+}
+
+TEST(ConfigGet, MissingKeyNamesFileAndDottedKey) {
+  const Config c = Config::from_string("a: {b: {c: 3}}\n", "t.yaml");
+  const std::string msg = config_error([&] { c.get<double>("a.b.zz"); });
+  EXPECT_THAT(msg, StartsWith("t.yaml: "));
+  EXPECT_THAT(msg, HasSubstr("'a.b.zz'"));
+  EXPECT_THAT(msg, HasSubstr("missing"));
+}
+
+TEST(ConfigGet, KeyBelowAScalarIsMissing) {
+  const Config c = Config::from_string("a: 1\n", "t.yaml");
+  EXPECT_FALSE(c.has("a.b"));
+  EXPECT_THAT(config_error([&] { c.get<double>("a.b"); }), HasSubstr("'a.b'"));
+}
+
+TEST(ConfigGet, WrongTypeNamesFileAndDottedKey) {
+  const Config c = Config::from_string("a: {b: hello}\n", "t.yaml");
+  const std::string msg = config_error([&] { c.get<double>("a.b"); });
+  EXPECT_THAT(msg, StartsWith("t.yaml: "));
+  EXPECT_THAT(msg, HasSubstr("'a.b'"));
+  EXPECT_THAT(msg, HasSubstr("wrong type"));
+}
+
+TEST(ConfigGet, FractionIsTheWrongTypeForAnInt) {
+  const Config c = Config::from_string("n: 1.5\n", "t.yaml");
+  EXPECT_THAT(config_error([&] { c.get<int>("n"); }), HasSubstr("'n'"));
+}
+
+TEST(ConfigGet, FallbackOnlyWhenMissing) {
+  const Config c = Config::from_string("a: {b: hello}\n", "t.yaml");
+  EXPECT_DOUBLE_EQ(c.get<double>("a.none", 7.5), 7.5);
+  EXPECT_THAT(config_error([&] { c.get<double>("a.b", 7.5); }), HasSubstr("'a.b'"));
+}
+
+TEST(ConfigChild, ErrorsGiveTheFullDottedKey) {
+  const Config c = Config::from_string("a: {b: {c: x}}\n", "child.yaml");
+  const Config b = c.child("a").child("b");
+  EXPECT_EQ(b.origin(), "child.yaml");
+  const std::string missing = config_error([&] { b.get<double>("zz"); });
+  EXPECT_THAT(missing, StartsWith("child.yaml: "));
+  EXPECT_THAT(missing, HasSubstr("'a.b.zz'"));
+  const std::string wrong = config_error([&] { b.get<double>("c"); });
+  EXPECT_THAT(wrong, HasSubstr("'a.b.c'"));
+}
+
+TEST(ConfigChild, MissingChildIsEmpty) {
+  const Config c = Config::from_string("a: 1\n", "t.yaml");
+  const Config none = c.child("nothing");
+  EXPECT_FALSE(none.has("x"));
+  EXPECT_THAT(config_error([&] { none.get<int>("x"); }), HasSubstr("'nothing.x'"));
+}
+
+TEST(ConfigChild, ChildOfAScalarThrows) {
+  const Config c = Config::from_string("a: 1\n", "t.yaml");
+  const std::string msg = config_error([&] { c.child("a"); });
+  EXPECT_THAT(msg, StartsWith("t.yaml: "));
+  EXPECT_THAT(msg, HasSubstr("'a'"));
+}
+
+// ---- get_vector -------------------------------------------------------------
+
+TEST(ConfigGetVector, ReadsAListOfNumbers) {
+  const Config c = Config::from_string("v: [1, 2.5, -3]\n", "t.yaml");
+  EXPECT_EQ(c.get_vector("v", 3), (std::vector<double>{1, 2.5, -3}));
+}
+
+TEST(ConfigGetVector, WrongSizeNamesFileKeyAndSize) {
+  const Config c = Config::from_string("g: {v: [1, 2]}\n", "vec.yaml");
+  const std::string msg = config_error([&] { c.get_vector("g.v", 3); });
+  EXPECT_THAT(msg, StartsWith("vec.yaml: "));
+  EXPECT_THAT(msg, HasSubstr("'g.v'"));
+  EXPECT_THAT(msg, HasSubstr("3"));
+}
+
+TEST(ConfigGetVector, NonNumericItemThrows) {
+  const Config c = Config::from_string("v: [1, x, 3]\n", "t.yaml");
+  EXPECT_THAT(config_error([&] { c.get_vector("v", 3); }), HasSubstr("'v'"));
+}
+
+TEST(ConfigGetVector, ScalarIsNotAList) {
+  const Config c = Config::from_string("v: 1\n", "t.yaml");
+  EXPECT_THAT(config_error([&] { c.get_vector("v", 1); }), HasSubstr("'v'"));
+}
+
+TEST(ConfigGetVector, MissingNamesKeyThroughChild) {
+  const Config c = Config::from_string("a: {b: 1}\n", "t.yaml");
+  EXPECT_THAT(config_error([&] { c.child("a").get_vector("v", 2); }), HasSubstr("'a.v'"));
+}
+
+TEST(ConfigGetVector, FallbackOnlyWhenMissing) {
+  const Config c = Config::from_string("v: [1]\n", "t.yaml");
+  EXPECT_EQ(c.get_vector("w", 2, {4, 5}), (std::vector<double>{4, 5}));
+  EXPECT_THROW(c.get_vector("v", 2, {4, 5}), ConfigError);
+}
+
+// ---- apply_override -----------------------------------------------------------
+
+TEST(ConfigOverride, CreatesNestedKeys) {
+  Config c = Config::from_string("", "t.yaml");
+  c.apply_override("a.b.c=1.5");
+  EXPECT_DOUBLE_EQ(c.get<double>("a.b.c"), 1.5);
+  EXPECT_TRUE(c.root()["a"]["b"].IsMap());
+}
+
+TEST(ConfigOverride, ReplacesAnExistingValueAndKeepsSiblings) {
+  Config c = Config::from_string("a: {b: 1, c: 3}\nd: 4\n", "t.yaml");
+  c.apply_override("a.b=2");
+  EXPECT_DOUBLE_EQ(c.get<double>("a.b"), 2.0);
+  EXPECT_DOUBLE_EQ(c.get<double>("a.c"), 3.0);
+  EXPECT_DOUBLE_EQ(c.get<double>("d"), 4.0);
+}
+
+TEST(ConfigOverride, ReplacesAScalarByAMapping) {
+  Config c = Config::from_string("a: 1\n", "t.yaml");
+  c.apply_override("a.b=2");
+  EXPECT_DOUBLE_EQ(c.get<double>("a.b"), 2.0);
+}
+
+TEST(ConfigOverride, ValueIsParsedAsYaml) {
+  Config c = Config::from_string("", "t.yaml");
+  c.apply_override("v=[1, 2, 3]");
+  c.apply_override("m={x: 7}");
+  c.apply_override("flag=true");
+  c.apply_override("s=hello world");
+  EXPECT_EQ(c.get_vector("v", 3), (std::vector<double>{1, 2, 3}));
+  EXPECT_EQ(c.get<int>("m.x"), 7);
+  EXPECT_TRUE(c.get<bool>("flag"));
+  EXPECT_EQ(c.get<std::string>("s"), "hello world");
+}
+
+TEST(ConfigOverride, ValueMayContainEquals) {
+  Config c = Config::from_string("", "t.yaml");
+  c.apply_override("expr=a=b");
+  EXPECT_EQ(c.get<std::string>("expr"), "a=b");
+}
+
+TEST(ConfigOverride, MalformedAssignmentsThrow) {
+  Config c = Config::from_string("", "t.yaml");
+  EXPECT_THROW(c.apply_override("no_equals_sign"), ConfigError);
+  EXPECT_THROW(c.apply_override("=1"), ConfigError);
+  EXPECT_THROW(c.apply_override("a=[1, 2"), ConfigError);
+  EXPECT_FALSE(c.has("a"));
+}

@@ -1,0 +1,353 @@
+// hyq::scenario metrics: StandMetrics statistics and falls, evaluate() and
+// the JSON writer (checked with a small strict JSON parser).
+#include <gtest/gtest.h>
+
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <map>
+#include <optional>
+#include <string>
+
+#include "hyq/scenario/metrics.hpp"
+
+namespace sc = hyq::scenario;
+
+namespace {
+
+constexpr std::uint64_t kS = 1'000'000'000;
+
+sc::TruthSample sample(double t_s, double z, bool non_foot = false) {
+  sc::TruthSample s;
+  s.stamp_ns = static_cast<std::uint64_t>(std::llround(t_s * 1e9));
+  s.base_position = Eigen::Vector3d(0.1, -0.2, z);
+  s.non_foot_contact = non_foot;
+  return s;
+}
+
+double num(const sc::Metrics& m, const std::string& k) { return std::get<double>(m.at(k)); }
+
+// A strict parser of one flat JSON object (RFC 8259 grammar for its values:
+// strings, numbers, true/false/null). Values are kept as their raw text.
+class FlatJson {
+ public:
+  explicit FlatJson(const std::string& text) : s_(text) {}
+  std::optional<std::map<std::string, std::string>> parse() {
+    std::map<std::string, std::string> out;
+    ws();
+    if (!eat('{')) return std::nullopt;
+    ws();
+    if (eat('}')) return end() ? std::optional(out) : std::nullopt;
+    do {
+      ws();
+      std::string key;
+      if (!string(key)) return std::nullopt;
+      ws();
+      if (!eat(':')) return std::nullopt;
+      ws();
+      const std::size_t start = i_;
+      if (!value()) return std::nullopt;
+      out[key] = s_.substr(start, i_ - start);
+      ws();
+    } while (eat(','));
+    if (!eat('}')) return std::nullopt;
+    return end() ? std::optional(out) : std::nullopt;
+  }
+  // The decoded content of a JSON string literal.
+  static std::optional<std::string> decode(const std::string& literal) {
+    FlatJson p(literal);
+    std::string out;
+    if (!p.string(out) || p.i_ != literal.size()) return std::nullopt;
+    return out;
+  }
+
+ private:
+  bool end() {
+    ws();
+    return i_ == s_.size();
+  }
+  void ws() {
+    while (i_ < s_.size() && (s_[i_] == ' ' || s_[i_] == '\n' || s_[i_] == '\t' || s_[i_] == '\r')) ++i_;
+  }
+  bool eat(char c) {
+    if (i_ < s_.size() && s_[i_] == c) {
+      ++i_;
+      return true;
+    }
+    return false;
+  }
+  bool lit(const char* w) {
+    const std::string word(w);
+    if (s_.compare(i_, word.size(), word) != 0) return false;
+    i_ += word.size();
+    return true;
+  }
+  bool string(std::string& out) {
+    if (!eat('"')) return false;
+    while (i_ < s_.size()) {
+      const char c = s_[i_++];
+      if (c == '"') return true;
+      if (static_cast<unsigned char>(c) < 0x20) return false;  // raw control characters are not allowed
+      if (c != '\\') {
+        out += c;
+        continue;
+      }
+      if (i_ >= s_.size()) return false;
+      const char e = s_[i_++];
+      switch (e) {
+        case '"': out += '"'; break;
+        case '\\': out += '\\'; break;
+        case '/': out += '/'; break;
+        case 'b': out += '\b'; break;
+        case 'f': out += '\f'; break;
+        case 'n': out += '\n'; break;
+        case 'r': out += '\r'; break;
+        case 't': out += '\t'; break;
+        case 'u': {
+          if (i_ + 4 > s_.size()) return false;
+          for (int k = 0; k < 4; ++k)
+            if (!std::isxdigit(static_cast<unsigned char>(s_[i_ + k]))) return false;
+          out += static_cast<char>(std::strtol(s_.substr(i_, 4).c_str(), nullptr, 16));  // ASCII is enough here
+          i_ += 4;
+          break;
+        }
+        default: return false;
+      }
+    }
+    return false;
+  }
+  bool digits() {
+    const std::size_t start = i_;
+    while (i_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[i_]))) ++i_;
+    return i_ > start;
+  }
+  bool number() {
+    eat('-');
+    if (eat('0')) {
+    } else if (!digits()) {
+      return false;
+    }
+    if (eat('.') && !digits()) return false;
+    if (i_ < s_.size() && (s_[i_] == 'e' || s_[i_] == 'E')) {
+      ++i_;
+      if (!eat('+')) eat('-');
+      if (!digits()) return false;
+    }
+    return true;
+  }
+  bool value() {
+    if (i_ >= s_.size()) return false;
+    std::string ignored;
+    if (s_[i_] == '"') return string(ignored);
+    if (lit("true") || lit("false") || lit("null")) return true;
+    return number();
+  }
+  const std::string& s_;
+  std::size_t i_ = 0;
+};
+
+}  // namespace
+
+// ---- the parser itself (so that its verdicts mean something) -------------------
+
+TEST(FlatJsonParser, AcceptsValidAndRejectsInvalid) {
+  EXPECT_TRUE(FlatJson("{\"a\": 1, \"b\": -0.5e-3, \"c\": \"x\\\"y\", \"d\": true, \"e\": null}").parse());
+  EXPECT_TRUE(FlatJson("{}").parse());
+  EXPECT_FALSE(FlatJson("{\"a\": 1,}").parse());
+  EXPECT_FALSE(FlatJson("{\"a\": 01}").parse());
+  EXPECT_FALSE(FlatJson("{\"a\": nan}").parse());
+  EXPECT_FALSE(FlatJson("{\"a\": \"tab\there\"}").parse());
+  EXPECT_FALSE(FlatJson("{\"a\": 1} x").parse());
+  EXPECT_FALSE(FlatJson("{\"a\" 1}").parse());
+}
+
+// ---- StandMetrics ---------------------------------------------------------------
+
+TEST(StandMetrics, MeanAndStdOnlyAfterSettling) {
+  sc::StandMetrics s(1.0, 0.3);
+  s.add(sample(0.0, 0.90));  // before settling: ignored by the statistics
+  s.add(sample(0.5, 0.40));
+  s.add(sample(1.0, 0.50));
+  s.add(sample(1.5, 0.52));
+  s.add(sample(2.0, 0.54));
+  sc::Metrics m;
+  s.write(m);
+  // heights 0.50, 0.52, 0.54: mean 0.52, sample std sqrt((0.02^2 + 0 + 0.02^2) / 2) = 0.02
+  EXPECT_NEAR(num(m, "trunk_height_mean_m"), 0.52, 1e-12);
+  EXPECT_NEAR(num(m, "trunk_height_std_m"), 0.02, 1e-12);
+  EXPECT_NEAR(num(m, "trunk_height_min_m"), 0.50, 1e-12);
+  EXPECT_NEAR(num(m, "trunk_height_max_m"), 0.54, 1e-12);
+  EXPECT_EQ(num(m, "ground_truth_samples"), 5.0);
+  EXPECT_EQ(s.samples(), 5u);
+  EXPECT_EQ(s.last_stamp_ns(), 2 * kS);
+  EXPECT_EQ(std::get<bool>(m.at("fell")), false);
+  EXPECT_EQ(num(m, "non_foot_contact_samples"), 0.0);
+}
+
+TEST(StandMetrics, OneSampleAfterSettlingHasZeroStd) {
+  sc::StandMetrics s(0.5, 0.3);
+  s.add(sample(0.7, 0.55));
+  sc::Metrics m;
+  s.write(m);
+  EXPECT_DOUBLE_EQ(num(m, "trunk_height_mean_m"), 0.55);
+  EXPECT_EQ(num(m, "trunk_height_std_m"), 0.0);
+}
+
+TEST(StandMetrics, NoSampleAfterSettlingGivesZeros) {
+  sc::StandMetrics s(5.0, 0.3);
+  s.add(sample(1.0, 0.55));
+  sc::Metrics m;
+  s.write(m);
+  EXPECT_EQ(num(m, "trunk_height_mean_m"), 0.0);
+  EXPECT_EQ(num(m, "trunk_height_min_m"), 0.0);
+  EXPECT_EQ(num(m, "trunk_height_max_m"), 0.0);
+  EXPECT_EQ(num(m, "ground_truth_samples"), 1.0);
+}
+
+TEST(StandMetrics, LowTrunkIsAFallEvenWhileSettling) {
+  sc::StandMetrics s(1.0, 0.3);
+  s.add(sample(0.2, 0.29));
+  s.add(sample(1.5, 0.55));
+  EXPECT_TRUE(s.fell());
+  sc::Metrics m;
+  s.write(m);
+  EXPECT_EQ(std::get<bool>(m.at("fell")), true);
+}
+
+TEST(StandMetrics, AtTheFallHeightIsNoFall) {
+  sc::StandMetrics s(0.0, 0.3);
+  s.add(sample(0.1, 0.3));
+  EXPECT_FALSE(s.fell());
+}
+
+TEST(StandMetrics, NonFootContactIsAFallAndCounted) {
+  sc::StandMetrics s(1.0, 0.3);
+  s.add(sample(1.1, 0.55, true));
+  s.add(sample(1.2, 0.55, true));
+  s.add(sample(1.3, 0.55, false));
+  EXPECT_TRUE(s.fell());
+  sc::Metrics m;
+  s.write(m);
+  EXPECT_EQ(num(m, "non_foot_contact_samples"), 2.0);
+}
+
+// ---- evaluate ---------------------------------------------------------------------
+
+TEST(Evaluate, PassingCriteria) {
+  const sc::Metrics m{{"fell", false}, {"err", 0.01}, {"rtf", 2.0}, {"mode", std::string("lockstep")}};
+  const sc::Verdict v = sc::evaluate(m, {{"fell", "equals", false},
+                                         {"err", "max", 0.01},  // bounds are inclusive
+                                         {"rtf", "min", 2.0},
+                                         {"mode", "equals", std::string("lockstep")}});
+  EXPECT_TRUE(v.pass);
+  EXPECT_TRUE(v.failures.empty());
+}
+
+TEST(Evaluate, EachFailureIsOneLineNamingTheMetric) {
+  const sc::Metrics m{{"fell", true}, {"err", 0.05}, {"rtf", 0.5}};
+  const sc::Verdict v =
+      sc::evaluate(m, {{"fell", "equals", false}, {"err", "max", 0.01}, {"rtf", "min", 1.0}});
+  EXPECT_FALSE(v.pass);
+  ASSERT_EQ(v.failures.size(), 3u);
+  EXPECT_EQ(v.failures[0].rfind("fell", 0), 0u) << v.failures[0];
+  EXPECT_EQ(v.failures[1].rfind("err", 0), 0u) << v.failures[1];
+  EXPECT_EQ(v.failures[2].rfind("rtf", 0), 0u) << v.failures[2];
+  for (const auto& f : v.failures) EXPECT_EQ(f.find('\n'), std::string::npos);
+}
+
+TEST(Evaluate, MissingMetricFails) {
+  const sc::Verdict v = sc::evaluate({{"a", 1.0}}, {{"nope", "max", 1.0}});
+  EXPECT_FALSE(v.pass);
+  ASSERT_EQ(v.failures.size(), 1u);
+  EXPECT_NE(v.failures[0].find("nope"), std::string::npos);
+  EXPECT_NE(v.failures[0].find("no such metric"), std::string::npos);
+}
+
+TEST(Evaluate, EqualsComparesTypeAndValue) {
+  const sc::Metrics m{{"n", 3.0}, {"b", true}};
+  EXPECT_TRUE(sc::evaluate(m, {{"n", "equals", 3.0}}).pass);
+  EXPECT_FALSE(sc::evaluate(m, {{"n", "equals", 3.5}}).pass);
+  EXPECT_FALSE(sc::evaluate(m, {{"b", "equals", 1.0}}).pass);  // a bool is not the number 1
+}
+
+TEST(Evaluate, BoundOnANonNumberOrUnknownOpFails) {
+  const sc::Metrics m{{"b", true}, {"x", 1.0}};
+  EXPECT_FALSE(sc::evaluate(m, {{"b", "max", 2.0}}).pass);
+  EXPECT_FALSE(sc::evaluate(m, {{"x", "max", true}}).pass);
+  EXPECT_FALSE(sc::evaluate(m, {{"x", "below", 2.0}}).pass);
+}
+
+TEST(Evaluate, NoCriteriaPasses) { EXPECT_TRUE(sc::evaluate({{"x", 1.0}}, {}).pass); }
+
+// ---- to_json / to_string --------------------------------------------------------
+
+TEST(ToJson, ParsesAndHoldsEveryMetric) {
+  sc::StandMetrics s(0.0, 0.3);
+  s.add(sample(0.1, 0.55));
+  s.add(sample(0.2, 0.56));
+  sc::Metrics m;
+  s.write(m);
+  m["scenario"] = std::string("stand \"quoted\" \\ back\nslash");
+  m["passed"] = true;
+  const std::string json = sc::to_json(m);
+  const auto parsed = FlatJson(json).parse();
+  ASSERT_TRUE(parsed) << json;
+  EXPECT_EQ(parsed->size(), m.size());
+  for (const auto& [k, v] : m) EXPECT_EQ(parsed->count(k), 1u) << k;
+  EXPECT_EQ(parsed->at("fell"), "false");
+  EXPECT_EQ(parsed->at("passed"), "true");
+  EXPECT_EQ(parsed->at("ground_truth_samples"), "2");
+  EXPECT_EQ(FlatJson::decode(parsed->at("scenario")), std::get<std::string>(m["scenario"]));
+  EXPECT_NEAR(std::strtod(parsed->at("trunk_height_mean_m").c_str(), nullptr), 0.555, 1e-9);
+}
+
+TEST(ToJson, IntegersPrintWithoutDecimals) {
+  EXPECT_EQ(sc::to_string(42.0), "42");
+  EXPECT_EQ(sc::to_string(0.0), "0");
+  EXPECT_EQ(sc::to_string(-7.0), "-7");
+  EXPECT_EQ(sc::to_string(123456789012.0), "123456789012");
+  const auto parsed = FlatJson(sc::to_json({{"steps", 3000.0}})).parse();
+  ASSERT_TRUE(parsed);
+  EXPECT_EQ(parsed->at("steps"), "3000");
+}
+
+TEST(ToJson, FractionsKeepNineSignificantDigits) {
+  EXPECT_EQ(sc::to_string(0.5), "0.5");
+  EXPECT_NEAR(std::strtod(sc::to_string(0.123456789).c_str(), nullptr), 0.123456789, 1e-15);
+  EXPECT_NEAR(std::strtod(sc::to_string(1e-7).c_str(), nullptr), 1e-7, 1e-20);
+}
+
+TEST(ToJson, NonFiniteNumbersBecomeNull) {
+  const sc::Metrics m{{"a", std::numeric_limits<double>::quiet_NaN()},
+                      {"b", std::numeric_limits<double>::infinity()},
+                      {"c", 1e300 * 1e300 * -1}};
+  const auto parsed = FlatJson(sc::to_json(m)).parse();
+  ASSERT_TRUE(parsed) << sc::to_json(m);
+  EXPECT_EQ(parsed->at("a"), "null");
+  EXPECT_EQ(parsed->at("b"), "null");
+  EXPECT_EQ(parsed->at("c"), "null");
+}
+
+TEST(ToJson, HugeIntegersStayValidNumbers) {
+  const auto parsed = FlatJson(sc::to_json({{"big", 1e20}, {"neg", -1e16}})).parse();
+  ASSERT_TRUE(parsed);
+  EXPECT_DOUBLE_EQ(std::strtod(parsed->at("big").c_str(), nullptr), 1e20);
+}
+
+TEST(ToJson, EmptyMetricsIsAnEmptyObject) {
+  const auto parsed = FlatJson(sc::to_json({})).parse();
+  ASSERT_TRUE(parsed);
+  EXPECT_TRUE(parsed->empty());
+}
+
+// BUG (reported, minor): to_string escapes '"', '\\' and '\n' only; any other
+// control character (tab, carriage return, ...) is written raw, which JSON
+// forbids inside a string, so metrics.json does not parse (e.g. a scenario
+// name with a tab).
+TEST(ToJson, ControlCharactersInStringsAreEscaped) {
+  const sc::Metrics m{{"scenario", std::string("a\tb\rc")}};
+  const auto parsed = FlatJson(sc::to_json(m)).parse();
+  ASSERT_TRUE(parsed) << sc::to_json(m);
+  EXPECT_EQ(FlatJson::decode(parsed->at("scenario")), std::string("a\tb\rc"));
+}
