@@ -6,7 +6,9 @@
 #include <hyq/msgs/JointStatePubSubTypes.h>
 #include <hyq/msgs/TorqueCommandPubSubTypes.h>
 
+#include <csignal>
 #include <cmath>
+#include <mutex>
 
 #include "harness.hpp"
 
@@ -24,16 +26,17 @@ struct Watch {
       // deep histories: the test polls, and must see every sample
       : gt_reader(p.reader_for<hyq::msg::GroundTruthPubSubType>(topic::ground_truth)),
         js_reader(p.reader_for<hyq::msg::JointStatePubSubType>(topic::joint_state, "record.reader")),
-        cmd_reader(p.reader_for<hyq::msg::TorqueCommandPubSubType>(topic::torque_command, "record.reader")) {}
+        cmd_reader(p.reader_for<hyq::msg::TorqueCommandPubSubType>(topic::torque_command, "record.reader")) {
+    // taken as they arrive: a writer that goes away takes its unread
+    // data-sharing samples with it
+    cmd_reader.on_data([this] {
+      std::lock_guard<std::mutex> lock(cmd_mutex);
+      take_commands();
+    });
+  }
+  ~Watch() { cmd_reader.raw()->set_listener(nullptr); }
 
-  void poll() {
-    while (gt_reader.take(gt)) have_gt = true;
-    while (js_reader.take(js)) {
-      have_js = true;
-      if (js.mode() == hyq::msg::BACKEND_DAMPING && !first_damping_stamp && watch_damping)
-        first_damping_stamp = js.header().stamp_ns();
-      if (js.mode() == hyq::msg::BACKEND_TORQUE) last_torque_mode_stamp = js.header().stamp_ns();
-    }
+  void take_commands() {
     eprosima::fastdds::dds::SampleInfo info;
     while (cmd_reader.take(cmd, info)) {
       const std::uint64_t s = cmd.header().stamp_ns();
@@ -46,6 +49,18 @@ struct Watch {
         writer_change_stamp = s;
       }
     }
+  }
+
+  void poll() {
+    while (gt_reader.take(gt)) have_gt = true;
+    while (js_reader.take(js)) {
+      have_js = true;
+      if (js.mode() == hyq::msg::BACKEND_DAMPING && !first_damping_stamp && watch_damping)
+        first_damping_stamp = js.header().stamp_ns();
+      if (js.mode() == hyq::msg::BACKEND_TORQUE) last_torque_mode_stamp = js.header().stamp_ns();
+    }
+    // the commands are taken by the callback only: Fast DDS calls it holding
+    // the reader's lock, so taking here under cmd_mutex could deadlock
   }
   double trunk_height() {
     poll();
@@ -62,6 +77,7 @@ struct Watch {
   hyq::msg::GroundTruth gt;
   hyq::msg::JointState js;
   hyq::msg::TorqueCommand cmd;
+  std::mutex cmd_mutex;
   bool have_gt = false, have_js = false, have_cmd = false;
   bool watch_damping = false;  // note the first damped state from now on
   std::uint64_t last_cmd_stamp = 0, max_cmd_gap_ns = 0, writer_change_stamp = 0;
@@ -97,7 +113,12 @@ TEST(System, WatchdogDampsWhenTheImpedanceDiesAndARestartedOneResumes) {
   w.poll();
   w.watch_damping = true;
 
-  sys.group().kill(imp);  // as a crash would
+  // Stopped from outside: it exits without handing over. (Not SIGKILL: Fast
+  // DDS 2.9 can abort a peer that later waits on a shared-memory lock the
+  // killed process held — "Interprocess mutex timeout when locking" — seen
+  // once in CI; see the README's design notes.)
+  sys.group().signal(imp, SIGTERM);
+  ASSERT_TRUE(sys.group().wait(imp, 10s).exited);
   ASSERT_TRUE(System::wait_until([&] { w.poll(); return w.first_damping_stamp != 0; }, 10s))
       << "the simulator never reported damping";
   // The last command drives one period; damping must follow within 10 ms of
@@ -117,7 +138,9 @@ TEST(System, WatchdogDampsWhenTheImpedanceDiesAndARestartedOneResumes) {
   EXPECT_GT(w.trunk_height(), kStandingHeight) << "the robot did not stand up again";
   EXPECT_TRUE(sys.group().running(sim)) << "the simulator must keep running";
   for (std::size_t i = 0; i < sys.group().size(); ++i)
-    if (i != imp) EXPECT_EQ(sys.group().stop(i).code, 0) << sys.group().spec(i).name;
+    if (i != imp) {
+      EXPECT_EQ(sys.group().stop(i).code, 0) << sys.group().spec(i).name;
+    }
 }
 
 TEST(System, StrongerImpedanceTakesOverWithoutAGap) {
@@ -150,7 +173,9 @@ TEST(System, StrongerImpedanceTakesOverWithoutAGap) {
   EXPECT_LE(status.counter("sim", "longest_command_gap_ns"), 5'000'000u)
       << "missed steps: " << status.counter("sim", "torque_commands_missed") - missed_before;
   for (std::size_t i = 0; i < sys.group().size(); ++i)
-    if (i != weak) EXPECT_EQ(sys.group().stop(i).code, 0) << sys.group().spec(i).name;
+    if (i != weak) {
+      EXPECT_EQ(sys.group().stop(i).code, 0) << sys.group().spec(i).name;
+    }
 }
 
 TEST(System, NonFiniteReferencesAreRejectedAndCounted) {
@@ -182,7 +207,10 @@ TEST(System, NonFiniteReferencesAreRejectedAndCounted) {
       << "rejected: " << status.counter("impedance", "rejected_nan");
   EXPECT_EQ(status.counter("impedance", "references"), 0u);
   w.poll();
-  for (int i = 0; i < 12; ++i) EXPECT_TRUE(std::isfinite(w.cmd.tau()[i]));
+  {
+    std::lock_guard<std::mutex> lock(w.cmd_mutex);
+    for (int i = 0; i < 12; ++i) EXPECT_TRUE(std::isfinite(w.cmd.tau()[i]));
+  }
   const std::uint64_t t = w.robot_time();
   ASSERT_TRUE(System::wait_until([&] { return w.robot_time() > t + 500'000'000ull; }, 10s));
   EXPECT_GT(w.trunk_height(), kStandingHeight);

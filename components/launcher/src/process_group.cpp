@@ -2,7 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -44,28 +44,31 @@ std::size_t ProcessGroup::start(const ChildSpec& spec) {
   for (auto& s : argv_strings) argv.push_back(s.data());
   argv.push_back(nullptr);
 
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  if (!spec.log_path.empty()) {
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, spec.log_path.c_str(),
-                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  // fork + exec rather than posix_spawn: the child asks to be killed when
+  // its parent dies (PR_SET_PDEATHSIG), so a crashed runner or test never
+  // leaves a robot stack running on its own.
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error(spec.executable + ": cannot start: " + std::strerror(errno));
+  if (pid == 0) {
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) _exit(127);  // the parent is already gone
+    setpgid(0, 0);  // own process group: a Ctrl-C reaches the runner, which stops the children in order
+    sigset_t empty;
+    sigemptyset(&empty);
+    sigprocmask(SIG_SETMASK, &empty, nullptr);
+    const int in = open("/dev/null", O_RDONLY);
+    if (in >= 0) dup2(in, STDIN_FILENO);
+    if (!spec.log_path.empty()) {
+      const int out = open(spec.log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (out >= 0) {
+        dup2(out, STDOUT_FILENO);
+        dup2(out, STDERR_FILENO);
+      }
+    }
+    execve(spec.executable.c_str(), argv.data(), envp.data());
+    _exit(127);
   }
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  // Own process group: a Ctrl-C at the terminal reaches the runner, which
-  // then stops the children in order.
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK);
-  posix_spawnattr_setpgroup(&attr, 0);
-  sigset_t empty;
-  sigemptyset(&empty);
-  posix_spawnattr_setsigmask(&attr, &empty);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, spec.executable.c_str(), &actions, &attr, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&actions);
-  posix_spawnattr_destroy(&attr);
-  if (rc != 0) throw std::runtime_error(spec.executable + ": cannot start: " + std::strerror(rc));
   children_.push_back({spec, pid, {}});
   return children_.size() - 1;
 }
