@@ -517,16 +517,8 @@ int run(Process& p, const CliExtras& extras) {
   };
 
   eprosima::fastdds::dds::SampleInfo info;
-  std::atomic<int> in_callback{0};
-  bool stopping = false;
   cmd_reader.on_data([&] {
-    ++in_callback;
-    struct Leave {
-      std::atomic<int>& n;
-      ~Leave() { --n; }
-    } leave{in_callback};
     std::lock_guard<std::mutex> lock(step_mutex);
-    if (stopping) return;
     bool answered = false;
     std::uint64_t received_utc = 0;
     while (cmd_reader.take(cmd, info)) {
@@ -588,13 +580,7 @@ int run(Process& p, const CliExtras& extras) {
     std::this_thread::sleep_for(degraded ? std::chrono::microseconds(200) : std::chrono::milliseconds(2));
   }
   // No callback may outlive what it uses.
-  cmd_reader.raw()->set_listener(nullptr);
-  {
-    std::lock_guard<std::mutex> lock(step_mutex);
-    stopping = true;
-  }
-  std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  while (in_callback.load() != 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  cmd_reader.stop_callbacks();
   return 0;
 }
 

@@ -34,7 +34,7 @@ struct Watch {
       take_commands();
     });
   }
-  ~Watch() { cmd_reader.raw()->set_listener(nullptr); }
+  ~Watch() { cmd_reader.stop_callbacks(); }
 
   void take_commands() {
     eprosima::fastdds::dds::SampleInfo info;

@@ -158,7 +158,7 @@ int run(Process& p) {
     }
   });
   while (!p.stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  js_reader.raw()->set_listener(nullptr);
+  js_reader.stop_callbacks();
   return 0;
 }
 

@@ -8,7 +8,9 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
+#include <atomic>
 #include <chrono>
+#include <thread>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -44,13 +46,29 @@ class Writer {
 
 // Calls a function when a reader has data, in the DDS thread that delivered
 // it (no hand-over to another thread: one wake-up less per message).
+// stop() makes sure no call is under way or still to come, so that what f
+// uses may go.
 class DataCallback : public eprosima::fastdds::dds::DataReaderListener {
  public:
   explicit DataCallback(std::function<void()> f) : f_(std::move(f)) {}
-  void on_data_available(eprosima::fastdds::dds::DataReader*) override { f_(); }
+  void on_data_available(eprosima::fastdds::dds::DataReader*) override {
+    active_.fetch_add(1);
+    if (!stopped_.load()) f_();
+    active_.fetch_sub(1);
+  }
+  void stop() {
+    stopped_.store(true);
+    // a delivery thread may hold the listener pointer without having entered yet
+    for (int quiet = 0; quiet < 3;) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      quiet = active_.load() == 0 ? quiet + 1 : 0;
+    }
+  }
 
  private:
   std::function<void()> f_;
+  std::atomic<bool> stopped_{false};
+  std::atomic<int> active_{0};
 };
 
 template <class PubSub>
@@ -96,9 +114,14 @@ class Reader {
     callback_ = std::make_unique<DataCallback>(std::move(f));
     reader_->set_listener(callback_.get(), eprosima::fastdds::dds::StatusMask::data_available());
   }
-  ~Reader() {
-    if (reader_ && callback_) reader_->set_listener(nullptr);
+  // Detaches the callback and waits until no call of it is under way. Call
+  // before what the callback uses goes out of scope.
+  void stop_callbacks() {
+    if (!reader_ || !callback_) return;
+    reader_->set_listener(nullptr);
+    callback_->stop();
   }
+  ~Reader() { stop_callbacks(); }
   int matched() const {
     eprosima::fastdds::dds::SubscriptionMatchedStatus s;
     reader_->get_subscription_matched_status(s);

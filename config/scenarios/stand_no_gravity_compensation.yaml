@@ -1,0 +1,33 @@
+# stand_no_gravity_compensation: the stand scenario with the joint impedance
+# alone, without the model's gravity compensation (the comparison of issue 3).
+#
+# stand: HyQ starts slightly above flat ground in the home posture, lands on
+# its four feet and holds for 30 s of robot time under the joint impedance
+# alone (issue 2).
+name: stand_no_gravity_compensation
+world: flat
+mode: lockstep
+duration_s: 30
+seed: 1
+
+initial_posture:
+  base_position: [0.0, 0.0, 0.62]     # the feet start ~2.5 cm above the ground
+  base_orientation: [1.0, 0.0, 0.0, 0.0]
+  q: [-0.2, 0.75, -1.5,  -0.2, 0.75, -1.5,  -0.2, -0.75, 1.5,  -0.2, -0.75, 1.5]
+
+processes:
+  - executable: hyq_recorder
+  - executable: hyq_joint_impedance
+    config: joint_impedance.yaml
+    set: {gravity_compensation: false}
+  - executable: hyq_sim
+    config: sim.yaml
+
+metrics:
+  settle_s: 2.0          # the landing is not part of the trunk-height statistics
+  fall_height_m: 0.3
+
+pass:
+  fell: false
+  trunk_height_error_m: {max: 0.03}
+  torque_commands_missed: {max: 0}
