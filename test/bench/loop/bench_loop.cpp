@@ -2,12 +2,16 @@
 // state published -> the torque command answering it received, with the
 // real hyq_joint_impedance process on the other side (its own DDS domain).
 // Reports the median and p99 of the round trip (counters rt_median_us,
-// rt_p99_us) besides Google Benchmark's mean.
+// rt_p99_us, from the state's write to the answer's arrival in its delivery
+// thread) besides Google Benchmark's mean (which adds the hand-over to the
+// benchmark's thread).
 #include <benchmark/benchmark.h>
 #include <hyq/msgs/JointStatePubSubTypes.h>
 #include <hyq/msgs/TorqueCommandPubSubTypes.h>
 
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <memory>
 #include <thread>
 
@@ -51,33 +55,45 @@ void BM_LoopRoundTrip(benchmark::State& state) {
   js.header().session_id(0x1234);
   hyq::msg::TorqueCommand cmd;
   auto hist = std::make_unique<hyq::runtime::LatencyHistogram>();
-  std::uint64_t stamp = 0, lost = 0;
-  // one answered exchange first: the path is warm when timing starts
-  auto exchange = [&]() -> bool {
+
+  // As hyq_sim does in lockstep: the answer is taken in its delivery thread,
+  // which sends the next state at once (no hand-over to another thread).
+  std::mutex mutex;
+  std::condition_variable done_cv;
+  std::uint64_t stamp = 0;
+  std::int64_t remaining = 0;  // exchanges still to do
+  bool timing = false;
+  auto t_sent = std::chrono::steady_clock::now();
+  auto send = [&] {
     stamp += 1'000'000;
     js.header().stamp_ns(stamp);
+    t_sent = std::chrono::steady_clock::now();
     js_writer.write(js);
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(200);
-    while (std::chrono::steady_clock::now() < deadline) {
-      while (cmd_reader.take(cmd))
-        if (cmd.header().stamp_ns() == stamp) return true;
-      cmd_reader.wait(std::chrono::milliseconds(50));
-    }
-    return false;
   };
-  for (int i = 0; i < 200; ++i) exchange();
-  for (auto _ : state) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const bool ok = exchange();
-    const auto t1 = std::chrono::steady_clock::now();
-    if (ok)
-      hist->add(std::chrono::duration<double, std::micro>(t1 - t0).count());
-    else
-      ++lost;
-  }
+  cmd_reader.on_data([&] {
+    std::lock_guard<std::mutex> lock(mutex);
+    bool answered = false;
+    while (cmd_reader.take(cmd))
+      if (cmd.header().stamp_ns() == stamp) answered = true;
+    if (!answered || remaining <= 0) return;
+    if (timing) hist->add(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t_sent).count());
+    if (--remaining > 0) send();
+    else done_cv.notify_one();
+  });
+  auto run = [&](std::int64_t n, bool time_it) {
+    std::unique_lock<std::mutex> lock(mutex);
+    remaining = n;
+    timing = time_it;
+    send();
+    // a lost sample would stall the ping-pong: resend after 200 ms
+    while (remaining > 0)
+      if (!done_cv.wait_for(lock, std::chrono::milliseconds(200), [&] { return remaining <= 0; }) && remaining > 0) send();
+  };
+  run(500, false);  // warm
+  for (auto _ : state) run(1, true);
+  cmd_reader.stop_callbacks();
   state.counters["rt_median_us"] = hist->percentile(0.5);
   state.counters["rt_p99_us"] = hist->percentile(0.99);
-  state.counters["lost"] = static_cast<double>(lost);
   group.stop(0);
 }
 BENCHMARK(BM_LoopRoundTrip)->Iterations(20000)->Unit(benchmark::kMicrosecond);
