@@ -208,6 +208,8 @@ SimWorld::SimWorld(RobotDescription robot, const SimParams& params)
   for (auto& f : state_.foot_force) f.setZero();
   for (auto& f : state_.feet) f.setZero();
   qdd_ = Eigen::VectorXd::Zero(num_joints());
+  qd_before_ = Eigen::VectorXd::Zero(num_joints());
+  pending_.reserve(32);
   read_state();
 }
 
@@ -258,7 +260,7 @@ void SimWorld::add_wrench(int body, const Eigen::Vector3d& force, const Eigen::V
 
 void SimWorld::step(const Eigen::VectorXd& tau) {
   Impl& w = *impl_;
-  const Eigen::VectorXd qd_before = state_.qd;
+  qd_before_ = state_.qd;  // preallocated: no heap allocation per step
   const Eigen::Vector3d v_before = state_.base_linear_velocity;
   std::array<Eigen::Vector3d, 4> force_sum{};
   for (auto& f : force_sum) f.setZero();
@@ -290,7 +292,7 @@ void SimWorld::step(const Eigen::VectorXd& tau) {
   }
   pending_.clear();
   read_state();
-  qdd_ = (state_.qd - qd_before) / params_.dt;
+  qdd_ = (state_.qd - qd_before_) / params_.dt;
   state_.base_linear_acceleration = (state_.base_linear_velocity - v_before) / params_.dt;
   for (int f = 0; f < 4; ++f) {
     state_.foot_force[f] = force_sum[f] / params_.substeps;

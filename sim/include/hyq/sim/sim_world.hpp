@@ -94,6 +94,7 @@ class SimWorld {
   };
   void read_state();
   std::vector<Wrench> pending_;
+  Eigen::VectorXd qd_before_;
   RobotDescription robot_;
   SimParams params_;
   std::unique_ptr<Impl> impl_;
