@@ -428,10 +428,14 @@ int run(Process& p, const CliExtras& extras) {
     report_gauges();
     st.set_state(ProcessState::waiting, "finished");
     p.publish_status();
-    log.info("stopped stepping at t = {:.3f} s ({} steps) after {:.2f} s wall (real-time factor {:.1f}); "
-             "lockstep round trip median {:.0f} us, p99 {:.0f} us",
-             t_ns * 1e-9, st.counter(c_steps), wall_s, t_ns * 1e-9 / wall_s, round_trip->percentile(0.5),
-             round_trip->percentile(0.99));
+    if (lockstep)
+      log.info("stopped stepping at t = {:.3f} s ({} steps) after {:.2f} s wall (real-time factor {:.1f}); "
+               "round trip state -> command median {:.0f} us, p99 {:.0f} us",
+               t_ns * 1e-9, st.counter(c_steps), wall_s, t_ns * 1e-9 / wall_s, round_trip->percentile(0.5),
+               round_trip->percentile(0.99));
+    else
+      log.info("stopped stepping at t = {:.3f} s ({} steps) after {:.2f} s wall; {} steps without their command",
+               t_ns * 1e-9, st.counter(c_steps), wall_s, st.counter(c_missed));
     return true;
   };
 

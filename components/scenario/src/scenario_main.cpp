@@ -23,6 +23,7 @@
 
 #include "hyq/launcher/process_group.hpp"
 #include "hyq/mcap/reader.hpp"
+#include "hyq/model/hyq_model.hpp"
 #include "hyq/runtime/process.hpp"
 #include "hyq/scenario/metrics.hpp"
 #include "hyq/sim/robot_description.hpp"
@@ -59,16 +60,22 @@ std::string yaml_inline(const YAML::Node& n) {
 }
 
 // Trunk height over flat ground in a posture: the lowest foot's depth below
-// the base plus the foot radius.
+// the base plus the foot radius (the model's kinematics; the radius from the
+// URDF's foot spheres, as the simulator reads them).
 double standing_height(const std::string& urdf, const std::vector<double>& q) {
-  const std::vector<std::string> joints{"lf_haa_joint", "lf_hfe_joint", "lf_kfe_joint", "rf_haa_joint",
-                                        "rf_hfe_joint", "rf_kfe_joint", "lh_haa_joint", "lh_hfe_joint",
-                                        "lh_kfe_joint", "rh_haa_joint", "rh_hfe_joint", "rh_kfe_joint"};
-  const auto robot = hyq::sim::RobotDescription::from_urdf_file(urdf, joints, {"lf_foot", "rf_foot", "lh_foot", "rh_foot"});
-  std::vector<Eigen::Isometry3d> poses;
-  robot.forward_kinematics(Eigen::Isometry3d::Identity(), Eigen::Map<const Eigen::VectorXd>(q.data(), 12), poses);
+  const auto model = hyq::model::Model::fromUrdfFile(urdf);
+  hyq::model::Data data(model);
+  const hyq::model::JointVector joints = Eigen::Map<const hyq::model::JointVector>(q.data());
+  hyq::model::forwardKinematics(model, data,
+                                hyq::model::makeConfiguration(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), joints));
+  hyq::model::updateFramePlacements(model, data);
+  const auto robot = hyq::sim::RobotDescription::from_urdf_file(
+      urdf,
+      {"lf_haa_joint", "lf_hfe_joint", "lf_kfe_joint", "rf_haa_joint", "rf_hfe_joint", "rf_kfe_joint", "lh_haa_joint",
+       "lh_hfe_joint", "lh_kfe_joint", "rh_haa_joint", "rh_hfe_joint", "rh_kfe_joint"},
+      {"lf_foot", "rf_foot", "lh_foot", "rh_foot"});
   double lowest = 1e9;
-  for (const auto& f : robot.feet) lowest = std::min(lowest, (poses[f.body] * f.centre_in_body).z() - f.radius);
+  for (int f = 0; f < 4; ++f) lowest = std::min(lowest, data.foot_pos_world[f].z() - robot.feet[f].radius);
   return -lowest;
 }
 
