@@ -47,15 +47,18 @@ initial_posture:                # home posture, standing slightly above flat gro
   base_orientation: [1.0, 0.0, 0.0, 0.0]   # w x y z
   q: [-0.2, 0.75, -1.5,  -0.2, 0.75, -1.5,  -0.2, -0.75, 1.5,  -0.2, -0.75, 1.5]
 
-# Sensor noise and bias (off by default); Gaussian, seeded by `seed`.
+# Sensor noise and bias, Gaussian, seeded by `seed`; off by default, on with
+# noise.enabled=true. The levels are those of a legged robot's sensors:
+# absolute joint encoders with rates from differentiation, and a MEMS IMU
+# with its own orientation filter (gyro bias about 2000 deg/h, a poor one).
 seed: 1
 noise:
   enabled: false
-  encoder_q_std: 0.0            # rad
-  encoder_qd_std: 0.0           # rad/s
-  gyro_std: 0.0                 # rad/s
-  gyro_bias: [0.0, 0.0, 0.0]    # rad/s
-  accel_std: 0.0                # m/s^2
-  accel_bias: [0.0, 0.0, 0.0]   # m/s^2
-  orientation_std: 0.0          # rad, on the IMU's own orientation estimate
+  encoder_q_std: 0.001          # rad
+  encoder_qd_std: 0.05          # rad/s
+  gyro_std: 0.005               # rad/s
+  gyro_bias: [0.01, -0.008, 0.006]     # rad/s
+  accel_std: 0.05               # m/s^2
+  accel_bias: [0.05, -0.04, 0.03]      # m/s^2
+  orientation_std: 0.002        # rad, on the IMU's own orientation estimate
 imu_has_orientation: true

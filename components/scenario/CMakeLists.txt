@@ -4,3 +4,11 @@ target_link_libraries(hyq_scenario_metrics PUBLIC Eigen3::Eigen)
 
 add_executable(hyq_scenario src/scenario_main.cpp)
 target_link_libraries(hyq_scenario PRIVATE hyq_scenario_metrics hyq_runtime hyq_launcher hyq_sim_world hyq_model hyq_mcap CLI11::CLI11)
+
+# Scripted postures (library) and the process that plays them as impedance references.
+add_library(hyq_posture_script STATIC src/posture_script.cpp)
+target_include_directories(hyq_posture_script PUBLIC include)
+target_link_libraries(hyq_posture_script PUBLIC hyq_model Eigen3::Eigen)
+
+add_executable(hyq_posture_player src/posture_player_main.cpp)
+target_link_libraries(hyq_posture_player PRIVATE hyq_posture_script hyq_runtime hyq_model)

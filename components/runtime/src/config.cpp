@@ -15,10 +15,24 @@ std::vector<std::string> split_key(const std::string& key) {
 }
 // yaml-cpp's Node::operator= assigns through the handle, so walk with
 // recursion on const handles instead of reassigning one.
+// A part may index a list: "keyframes[2]".
 YAML::Node lookup(const YAML::Node& node, const std::vector<std::string>& parts, std::size_t i) {
   if (i == parts.size()) return node;
   if (!node.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
-  const YAML::Node next = node[parts[i]];
+  const std::string& part = parts[i];
+  const auto open = part.find('[');
+  if (open != std::string::npos && part.back() == ']') {
+    const YAML::Node list = node[part.substr(0, open)];
+    std::size_t index = 0;
+    try {
+      index = std::stoul(part.substr(open + 1, part.size() - open - 2));
+    } catch (const std::exception&) {
+      return YAML::Node(YAML::NodeType::Undefined);
+    }
+    if (!list.IsSequence() || index >= list.size()) return YAML::Node(YAML::NodeType::Undefined);
+    return lookup(list[index], parts, i + 1);
+  }
+  const YAML::Node next = node[part];
   if (!next.IsDefined()) return YAML::Node(YAML::NodeType::Undefined);
   return lookup(next, parts, i + 1);
 }

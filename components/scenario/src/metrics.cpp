@@ -1,6 +1,8 @@
 #include "hyq/scenario/metrics.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <unordered_map>
 #include <cstdio>
 #include <sstream>
 
@@ -29,6 +31,45 @@ void StandMetrics::write(Metrics& m) const {
   m["trunk_height_min_m"] = n_ ? min_ : 0.0;
   m["trunk_height_max_m"] = n_ ? max_ : 0.0;
   m["ground_truth_samples"] = static_cast<double>(n_total_);
+}
+
+void EstimatorMetrics::add_truth(const TruthSample& s) { truth_.push_back(s); }
+void EstimatorMetrics::add_estimate(const EstimateSample& s) { estimates_.push_back(s); }
+
+void EstimatorMetrics::write(Metrics& m) const {
+  std::unordered_map<std::uint64_t, std::size_t> by_stamp;
+  by_stamp.reserve(truth_.size());
+  for (std::size_t i = 0; i < truth_.size(); ++i) by_stamp[truth_[i].stamp_ns] = i;
+  double ori2 = 0, vel2 = 0, com_max = 0, ori_max = 0;
+  std::uint64_t n = 0, unconverged = 0, unpaired = 0, contact_ok = 0, contact_total = 0;
+  for (const auto& e : estimates_) {
+    if (static_cast<double>(e.stamp_ns) < settle_ns_) continue;
+    const auto it = by_stamp.find(e.stamp_ns);
+    if (it == by_stamp.end()) {
+      ++unpaired;
+      continue;
+    }
+    const TruthSample& t = truth_[it->second];
+    if (!e.converged) ++unconverged;
+    const double angle = Eigen::AngleAxisd(e.orientation.normalized().conjugate() * t.base_orientation.normalized()).angle();
+    const double a = std::min(angle, 2 * M_PI - angle);
+    ori2 += a * a;
+    ori_max = std::max(ori_max, a);
+    vel2 += (e.linear_velocity - t.base_linear_velocity).squaredNorm();
+    com_max = std::max(com_max, (e.com_position - t.com_position).head<2>().norm());
+    for (int f = 0; f < 4; ++f) contact_ok += e.contact[f] == t.foot_contact[f];
+    contact_total += 4;
+    ++n;
+  }
+  const double dn = n ? static_cast<double>(n) : 1.0;
+  m["orientation_rms_deg"] = std::sqrt(ori2 / dn) * 180.0 / M_PI;
+  m["orientation_max_deg"] = ori_max * 180.0 / M_PI;
+  m["base_velocity_rms_mps"] = std::sqrt(vel2 / dn);
+  m["com_xy_error_max_m"] = com_max;
+  m["contact_accuracy"] = contact_total ? static_cast<double>(contact_ok) / static_cast<double>(contact_total) : 0.0;
+  m["estimator_samples"] = static_cast<double>(n);
+  m["estimator_unconverged_samples"] = static_cast<double>(unconverged);
+  m["estimator_unpaired_samples"] = static_cast<double>(unpaired);
 }
 
 std::string to_string(const Value& v) {

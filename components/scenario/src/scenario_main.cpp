@@ -3,6 +3,7 @@
 // progress, stops every process cleanly, and writes DIR/trace.mcap (by the
 // recorder) and DIR/metrics.json. Exit status 0 iff the pass criteria hold
 // and every process exited 0.
+#include <hyq/msgs/BaseStatePubSubTypes.h>
 #include <hyq/msgs/DisturbancePubSubTypes.h>
 #include <hyq/msgs/GroundTruthPubSubTypes.h>
 #include <hyq/msgs/SimControlPubSubTypes.h>
@@ -262,9 +263,18 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
       exit_problems.push_back(group.spec(i).name + (info.killed ? " had to be killed" : " exited with " + std::to_string(info.code)));
   }
 
-  // --- metrics, from the ground truth in the trace
+  // --- metrics, from the ground truth (and the estimates) in the trace
   hyq::scenario::StandMetrics stand(sc.get<double>("metrics.settle_s", 2.0),
                                     sc.get<double>("metrics.fall_height_m", 0.3));
+  std::set<std::string> kinds{"stand"};
+  if (sc.has("metrics.kinds")) {
+    kinds.clear();
+    for (const auto& k : sc.get<std::vector<std::string>>("metrics.kinds")) {
+      if (k != "stand" && k != "estimator") sc.fail("metrics.kinds", "unknown kind '" + k + "' (known: stand, estimator)");
+      kinds.insert(k);
+    }
+  }
+  hyq::scenario::EstimatorMetrics estimator_metrics(sc.get<double>("metrics.settle_s", 2.0));
   const fs::path trace = out_dir / "trace.mcap";
   if (!fs::exists(trace)) {
     failure = "no trace was written (the scenario needs hyq_recorder)";
@@ -273,22 +283,48 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
       hyq::mcap::Reader reader(trace.string());
       const auto* ch = reader.find_channel(topic::ground_truth.name);
       if (!ch) throw std::runtime_error(trace.string() + ": no ground truth");
+      const auto* ch_est = reader.find_channel(topic::base_state.name);
+      if (kinds.count("estimator") && !ch_est) throw std::runtime_error(trace.string() + ": no estimator base state");
       hyq::msg::GroundTruthPubSubType type;
       hyq::msg::GroundTruth gt;
+      hyq::msg::BaseStatePubSubType est_type;
+      hyq::msg::BaseState est;
       eprosima::fastrtps::rtps::SerializedPayload_t payload(1 << 16);
-      const std::set<std::uint16_t> ids{ch->id};
+      std::set<std::uint16_t> ids{ch->id};
+      if (ch_est && kinds.count("estimator")) ids.insert(ch_est->id);
+      auto v3 = [](const auto& a, int o = 0) { return Eigen::Vector3d(a[o], a[o + 1], a[o + 2]); };
       reader.read_messages(
           [&](const hyq::mcap::MessageView& msg) {
             if (msg.size > payload.max_size) return;
             std::memcpy(payload.data, msg.data, msg.size);
             payload.length = static_cast<std::uint32_t>(msg.size);
             payload.pos = 0;
-            if (!type.deserialize(&payload, &gt)) return;
-            hyq::scenario::TruthSample s;
-            s.stamp_ns = gt.header().stamp_ns();
-            s.base_position = Eigen::Vector3d(gt.base_position()[0], gt.base_position()[1], gt.base_position()[2]);
-            s.non_foot_contact = gt.non_foot_contact();
-            stand.add(s);
+            if (msg.channel->id == ch->id) {
+              if (!type.deserialize(&payload, &gt)) return;
+              hyq::scenario::TruthSample s;
+              s.stamp_ns = gt.header().stamp_ns();
+              s.base_position = v3(gt.base_position());
+              const auto& o = gt.base_orientation();
+              s.base_orientation = Eigen::Quaterniond(o[0], o[1], o[2], o[3]);
+              s.base_linear_velocity = v3(gt.base_linear_velocity());
+              s.com_position = v3(gt.com_position());
+              for (int f = 0; f < 4; ++f) s.foot_contact[f] = gt.foot_contact()[f];
+              s.non_foot_contact = gt.non_foot_contact();
+              stand.add(s);
+              if (kinds.count("estimator")) estimator_metrics.add_truth(s);
+            } else {
+              if (!est_type.deserialize(&payload, &est)) return;
+              hyq::scenario::EstimateSample e;
+              e.stamp_ns = est.header().stamp_ns();
+              e.converged = est.converged();
+              e.position = v3(est.position());
+              const auto& o = est.orientation();
+              e.orientation = Eigen::Quaterniond(o[0], o[1], o[2], o[3]);
+              e.linear_velocity = v3(est.linear_velocity());
+              e.com_position = v3(est.com_position());
+              for (int f = 0; f < 4; ++f) e.contact[f] = est.contact()[f];
+              estimator_metrics.add_estimate(e);
+            }
           },
           &ids);
     } catch (const std::exception& e) {
@@ -297,6 +333,7 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
   }
   hyq::scenario::Metrics m;
   stand.write(m);
+  if (kinds.count("estimator")) estimator_metrics.write(m);
   const double sim_time = stand.last_stamp_ns() * 1e-9;
   m["scenario"] = name;
   m["mode"] = mode;

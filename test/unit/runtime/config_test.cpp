@@ -252,3 +252,19 @@ TEST(ConfigOverride, MalformedAssignmentsThrow) {
   EXPECT_THROW(c.apply_override("a=[1, 2"), ConfigError);
   EXPECT_FALSE(c.has("a"));
 }
+
+TEST(ConfigListIndex, ChildOfAListElementKeepsTheFileAndThePath) {
+  const auto c = Config::from_string("keyframes:\n  - {t: 1.0}\n  - {t: 2.5, trunk: [1, 2]}\n", "script.yaml");
+  EXPECT_DOUBLE_EQ(c.get<double>("keyframes[1].t"), 2.5);
+  const Config k = c.child("keyframes[1]");
+  EXPECT_DOUBLE_EQ(k.get<double>("t"), 2.5);
+  EXPECT_FALSE(c.has("keyframes[2]"));
+  EXPECT_FALSE(c.has("keyframes[x]"));
+  try {
+    k.get_vector("trunk", 6);
+    FAIL() << "expected a ConfigError";
+  } catch (const hyq::runtime::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("script.yaml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("keyframes[1].trunk"), std::string::npos) << e.what();
+  }
+}

@@ -351,3 +351,37 @@ TEST(ToJson, ControlCharactersInStringsAreEscaped) {
   ASSERT_TRUE(parsed) << sc::to_json(m);
   EXPECT_EQ(FlatJson::decode(parsed->at("scenario")), std::string("a\tb\rc"));
 }
+
+// EstimatorMetrics pairs estimate and truth by stamp and measures the errors
+// it was given.
+TEST(EstimatorMetrics, MeasuresKnownErrorsOfPairedSamples) {
+  sc::EstimatorMetrics em(1.0);
+  for (int k = 0; k < 3000; ++k) {
+    const std::uint64_t stamp = static_cast<std::uint64_t>(k) * 1000000;
+    sc::TruthSample t;
+    t.stamp_ns = stamp;
+    t.base_orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
+    t.base_linear_velocity = Eigen::Vector3d(0.1, 0, 0);
+    t.com_position = Eigen::Vector3d(0.01, 0.0, 0.55);
+    t.foot_contact = {true, true, true, true};
+    em.add_truth(t);
+    if (k % 10 == 5) continue;  // some estimates missing: they are not samples
+    sc::EstimateSample e;
+    e.stamp_ns = stamp;
+    e.converged = true;
+    // 1 degree about x, 3 cm/s along y, CoM 4 mm off in y (5 mm in the last one)
+    e.orientation = t.base_orientation * Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 180, Eigen::Vector3d::UnitX()));
+    e.linear_velocity = t.base_linear_velocity + Eigen::Vector3d(0, 0.03, 0);
+    e.com_position = t.com_position + Eigen::Vector3d(0, k == 2999 ? 0.005 : 0.004, 0.2);
+    e.contact = {true, true, true, k % 4 != 0};  // rh wrong on a quarter of the samples
+    em.add_estimate(e);
+  }
+  sc::Metrics m;
+  em.write(m);
+  EXPECT_NEAR(std::get<double>(m["orientation_rms_deg"]), 1.0, 1e-9);
+  EXPECT_NEAR(std::get<double>(m["base_velocity_rms_mps"]), 0.03, 1e-12);
+  EXPECT_NEAR(std::get<double>(m["com_xy_error_max_m"]), 0.005, 1e-12);
+  // after settling: 2000 stamps, 200 without an estimate (all odd), 500 of the rest with rh wrong
+  EXPECT_NEAR(std::get<double>(m["contact_accuracy"]), 1.0 - (500.0 / 1800.0) / 4, 1e-12);
+  EXPECT_EQ(std::get<double>(m["estimator_samples"]), 1800.0);  // 2000 after settling, 1 in 10 missing
+}

@@ -3,7 +3,9 @@
 // truth and the processes' final status (no DDS here), and a flat JSON
 // writer for metrics.json.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -19,7 +21,41 @@ using Metrics = std::map<std::string, Value>;
 struct TruthSample {
   std::uint64_t stamp_ns = 0;
   Eigen::Vector3d base_position = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond base_orientation = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d base_linear_velocity = Eigen::Vector3d::Zero();  ///< world
+  Eigen::Vector3d com_position = Eigen::Vector3d::Zero();
+  std::array<bool, 4> foot_contact{};
   bool non_foot_contact = false;
+};
+
+// One state-estimator sample (hyq/estimator/base_state), as the metrics need it.
+struct EstimateSample {
+  std::uint64_t stamp_ns = 0;
+  bool converged = false;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();  ///< world
+  Eigen::Vector3d com_position = Eigen::Vector3d::Zero();
+  std::array<bool, 4> contact{};
+};
+
+// State-estimator accuracy against the ground truth of the same stamp
+// (issue 4): orientation error (angle of q_est^-1 q_true) RMS, base velocity
+// error RMS, the largest horizontal CoM error, and the fraction of foot
+// samples whose contact flag matches the simulator's contact. Samples before
+// settle_s are left out (the drop onto the ground at the start).
+class EstimatorMetrics {
+ public:
+  explicit EstimatorMetrics(double settle_s) : settle_ns_(settle_s * 1e9) {}
+  void add_truth(const TruthSample& s);
+  void add_estimate(const EstimateSample& s);
+  // Pairs by stamp and writes the metrics (call once, after all samples).
+  void write(Metrics& m) const;
+
+ private:
+  double settle_ns_;
+  std::vector<TruthSample> truth_;
+  std::vector<EstimateSample> estimates_;
 };
 
 // Trunk height statistics after a settling time, and falls.
