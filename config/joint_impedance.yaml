@@ -19,3 +19,12 @@ fallback_ramp_s: 1.0
 # feedforward of the standing and hold postures; a reference brings its own.
 gravity_compensation: true
 stance_feet: [true, true, true, true]   # without a reference
+
+# When a reference applies (deterministic whatever the delivery timing): one
+# stamped s drives the joint states from s + delay_s on. The producer's
+# period tells when the next one is due; with a lockstep backend the
+# impedance waits (at most lockstep_wait_s, wall time) for a due reference.
+reference_timing:
+  delay_s: 0.001
+  period_s: 0.004             # the balancer: every 4th joint state
+  lockstep_wait_s: 0.2

@@ -229,6 +229,7 @@ int run(Process& p, const CliExtras& extras) {
     const auto& s = world.state();
     js.header().stamp_ns(stamp);
     js.mode(last_mode);
+    js.lockstep(lockstep);
     for (int i = 0; i < 12; ++i) {
       js.q()[i] = s.q[i] + noise.gauss(np.enabled ? np.encoder_q_std : 0);
       js.qd()[i] = s.qd[i] + noise.gauss(np.enabled ? np.encoder_qd_std : 0);

@@ -81,6 +81,17 @@ int run(Process& p) {
   hyq::model::GravityCompensation gc;
   const Eigen::Quaterniond level = Eigen::Quaterniond::Identity();
 
+  // Reference timing (ReferenceSchedule): deterministic whatever the delivery order.
+  const double ref_delay_s = cfg.get<double>("reference_timing.delay_s", 0.001);
+  const double ref_period_s = cfg.get<double>("reference_timing.period_s", 0.004);
+  const double ref_wait_s = cfg.get<double>("reference_timing.lockstep_wait_s", 0.2);
+  if (ref_delay_s < 0 || ref_delay_s > 0.02) cfg.fail("reference_timing.delay_s", "must be within [0, 0.02] s");
+  if (!(ref_period_s > 0)) cfg.fail("reference_timing.period_s", "must be positive");
+  if (ref_wait_s < 0) cfg.fail("reference_timing.lockstep_wait_s", "must not be negative");
+  hyq::joint_impedance::ReferenceSchedule schedule(static_cast<std::uint64_t>(std::llround(ref_delay_s * 1e9)),
+                                                   static_cast<std::uint64_t>(std::llround(ref_period_s * 1e9)));
+  bool reference_sync_lost = false;  // a due reference timed out: no more waiting until one arrives
+
   hyq::runtime::Reader<hyq::msg::JointStatePubSubType> js_reader{
       p.reader_for<hyq::msg::JointStatePubSubType>(topic::joint_state)};
   hyq::runtime::Reader<hyq::msg::ImpedanceReferencePubSubType> ref_reader{
@@ -95,11 +106,14 @@ int run(Process& p) {
   const auto c_session = st.add_counter("rejected_session");
   const auto c_bad_state = st.add_counter("rejected_joint_state");
   const auto c_refs = st.add_counter("references");
+  const auto c_waits = st.add_counter("reference_waits");
+  const auto c_wait_timeouts = st.add_counter("reference_wait_timeouts");
 
   hyq::msg::JointState js;
   hyq::msg::ImpedanceReference ref_msg;
   hyq::msg::TorqueCommand cmd;
-  hyq::joint_impedance::Reference ref;
+  hyq::joint_impedance::Reference ref, due;
+  std::uint64_t last_session = 0;
   hyq::joint_impedance::Source last_source = hyq::joint_impedance::Source::standing;
   st.set_state(ProcessState::waiting, "waiting for joint states");
   bool running = false;
@@ -115,19 +129,49 @@ int run(Process& p) {
       }
       const std::uint64_t stamp = js.header().stamp_ns(), session = js.header().session_id();
       st.set_session(session);
-      while (ref_reader.take(ref_msg)) {
-        ref.stamp_ns = ref_msg.header().stamp_ns();
-        ref.session_id = ref_msg.header().session_id();
-        ref.q_des = from_array(ref_msg.q_des());
-        ref.qd_des = from_array(ref_msg.qd_des());
-        ref.tau_ff = from_array(ref_msg.tau_ff());
-        ref.kp = from_array(ref_msg.kp());
-        ref.kd = from_array(ref_msg.kd());
+      if (session != last_session) schedule.reset();  // a swapped backend: its own timeline
+      last_session = session;
+      auto take_references = [&] {
+        bool any = false;
+        while (ref_reader.take(ref_msg)) {
+          ref.stamp_ns = ref_msg.header().stamp_ns();
+          ref.session_id = ref_msg.header().session_id();
+          ref.q_des = from_array(ref_msg.q_des());
+          ref.qd_des = from_array(ref_msg.qd_des());
+          ref.tau_ff = from_array(ref_msg.tau_ff());
+          ref.kp = from_array(ref_msg.kp());
+          ref.kd = from_array(ref_msg.kd());
+          for (int f = 0; f < 4; ++f) ref.stance[f] = ref_msg.stance()[f];
+          schedule.push(ref);
+          any = true;
+        }
+        return any;
+      };
+      if (take_references()) reference_sync_lost = false;
+      // Lockstep: the robot waits for this answer, so wait for a reference
+      // that is due (bounded; after a timeout, not again until one arrives).
+      if (js.lockstep() && !reference_sync_lost && schedule.awaiting(stamp)) {
+        st.increment(c_waits);
+        const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(ref_wait_s);
+        while (schedule.awaiting(stamp)) {
+          const auto left = deadline - std::chrono::steady_clock::now();
+          if (left <= std::chrono::nanoseconds(0)) {
+            reference_sync_lost = true;
+            st.increment(c_wait_timeouts);
+            log.warn("t = {:.3f} s: the reference stamped {:.3f} s did not come within {:.3f} s", stamp * 1e-9,
+                     schedule.expected_stamp() * 1e-9, ref_wait_s);
+            break;
+          }
+          ref_reader.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(left));
+          take_references();
+        }
+      }
+      while (schedule.pop_due(stamp, due)) {
         using V = hyq::joint_impedance::Verdict;
-        switch (law.offer(ref, stamp, session)) {
+        switch (law.offer(due, stamp, session)) {
           case V::ok:
             st.increment(c_refs);
-            for (int f = 0; f < 4; ++f) stance[f] = ref_msg.stance()[f];
+            stance = due.stance;
             break;
           case V::not_finite: st.increment(c_nan); break;
           case V::out_of_range: st.increment(c_range); break;

@@ -415,3 +415,47 @@ TEST(JointImpedanceSources, GravityIsAddedOnlyWhenNoReferenceDrives) {
     EXPECT_NEAR((d - g).cwiseAbs().maxCoeff(), 0.0, 1e-12) << ji::to_string(s);
   }
 }
+
+// ReferenceSchedule: which reference applies to which joint state, and when
+// one is due.
+namespace {
+hyq::joint_impedance::Reference stamped(std::uint64_t s) {
+  hyq::joint_impedance::Reference r;
+  r.stamp_ns = s;
+  return r;
+}
+}  // namespace
+
+TEST(ReferenceSchedule, AReferenceAppliesFromItsStampPlusTheDelay) {
+  hyq::joint_impedance::ReferenceSchedule s(1'000'000, 4'000'000);
+  hyq::joint_impedance::Reference out;
+  s.push(stamped(8'000'000));
+  EXPECT_FALSE(s.pop_due(8'000'000, out));  // arrived early: held back
+  EXPECT_EQ(s.pending(), 1u);
+  EXPECT_TRUE(s.pop_due(9'000'000, out));
+  EXPECT_EQ(out.stamp_ns, 8'000'000u);
+  EXPECT_FALSE(s.pop_due(9'000'000, out));
+}
+
+TEST(ReferenceSchedule, TheNextReferenceIsDueOnePeriodLater) {
+  hyq::joint_impedance::ReferenceSchedule s(1'000'000, 4'000'000);
+  EXPECT_FALSE(s.awaiting(50'000'000));  // nothing seen: nothing expected
+  s.push(stamped(8'000'000));
+  EXPECT_FALSE(s.awaiting(12'000'000));
+  EXPECT_TRUE(s.awaiting(13'000'000));   // 12 ms + 1 ms delay
+  EXPECT_EQ(s.expected_stamp(), 12'000'000u);
+  s.push(stamped(12'000'000));
+  EXPECT_FALSE(s.awaiting(13'000'000));
+  s.reset();
+  EXPECT_FALSE(s.awaiting(13'000'000));
+  EXPECT_EQ(s.pending(), 0u);
+}
+
+TEST(ReferenceSchedule, OrderIsKeptAndAFullQueueDropsTheOldest) {
+  hyq::joint_impedance::ReferenceSchedule s(0, 1);
+  for (std::uint64_t k = 1; k <= 10; ++k) EXPECT_EQ(s.push(stamped(k)), k <= 8);
+  hyq::joint_impedance::Reference out;
+  std::uint64_t expect = 3;
+  while (s.pop_due(100, out)) EXPECT_EQ(out.stamp_ns, expect++);
+  EXPECT_EQ(expect, 11u);
+}

@@ -5,6 +5,8 @@
 // Plain library: Eigen in, Eigen out; no DDS, no clock (stamps are inputs).
 #include <Eigen/Core>
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 
 namespace hyq::joint_impedance {
@@ -32,6 +34,36 @@ struct Reference {
   std::uint64_t session_id = 0;
   Vec12 q_des = Vec12::Zero(), qd_des = Vec12::Zero(), tau_ff = Vec12::Zero();
   Vec12 kp = Vec12::Zero(), kd = Vec12::Zero();
+  std::array<bool, 4> stance{true, true, true, true};  // feet carrying the weight (gravity compensation)
+};
+
+// When each reference applies, so a run is the same whatever the delivery
+// timing (architecture note, "Time"): a reference stamped s applies from the
+// joint state stamped s + delay on. Knowing the producer's period, the
+// impedance also knows when the next one is due: `awaiting` says that a
+// reference should have arrived before this state is answered (in lockstep
+// the impedance then waits for it). Arrived references wait here until due.
+class ReferenceSchedule {
+ public:
+  static constexpr std::size_t kCapacity = 8;
+  ReferenceSchedule(std::uint64_t delay_ns, std::uint64_t period_ns) : delay_(delay_ns), period_(period_ns) {}
+  // A reference as it arrives; a full queue drops its oldest (returns false).
+  bool push(const Reference& r);
+  // The next due reference for the state stamped now_ns, oldest first.
+  bool pop_due(std::uint64_t now_ns, Reference& out);
+  // A reference is due before now_ns and has not arrived yet.
+  bool awaiting(std::uint64_t now_ns) const;
+  // The stamp a due reference is still missing for (valid when awaiting).
+  std::uint64_t expected_stamp() const { return newest_ + period_; }
+  void reset();
+  std::size_t pending() const { return size_; }
+
+ private:
+  std::uint64_t delay_, period_;
+  std::array<Reference, kCapacity> ring_{};
+  std::size_t head_ = 0, size_ = 0;
+  bool seen_ = false;
+  std::uint64_t newest_ = 0;  // newest stamp pushed
 };
 
 enum class Verdict { ok, not_finite, out_of_range, stale, wrong_session };
