@@ -1,6 +1,6 @@
 add_library(hyq_joint_impedance_law STATIC src/joint_impedance.cpp)
 target_include_directories(hyq_joint_impedance_law PUBLIC include)
-target_link_libraries(hyq_joint_impedance_law PUBLIC Eigen3::Eigen)
+target_link_libraries(hyq_joint_impedance_law PUBLIC Eigen3::Eigen hyq_runtime_core)
 
 add_executable(hyq_joint_impedance src/joint_impedance_main.cpp)
 target_link_libraries(hyq_joint_impedance PRIVATE hyq_joint_impedance_law hyq_runtime hyq_model)

@@ -5,3 +5,7 @@ target_include_directories(hyq_runtime PUBLIC include)
 target_link_libraries(hyq_runtime PUBLIC hyq_msgs fastrtps fastcdr yaml-cpp spdlog::spdlog
                       PRIVATE CLI11::CLI11 Threads::Threads)
 target_compile_definitions(hyq_runtime PRIVATE HYQ_CONFIG_DIR="${HYQ_CONFIG_DIR}")
+
+# The runtime's plain, DDS-free headers (input timing), for algorithm libraries.
+add_library(hyq_runtime_core INTERFACE)
+target_include_directories(hyq_runtime_core INTERFACE include)

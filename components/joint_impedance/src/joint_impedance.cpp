@@ -121,38 +121,3 @@ const Vec12& JointImpedance::step(std::uint64_t stamp_ns, std::uint64_t session_
 
 }  // namespace hyq::joint_impedance
 
-namespace hyq::joint_impedance {
-
-bool ReferenceSchedule::push(const Reference& r) {
-  bool kept_all = true;
-  if (size_ == kCapacity) {  // drop the oldest
-    head_ = (head_ + 1) % kCapacity;
-    --size_;
-    kept_all = false;
-  }
-  ring_[(head_ + size_) % kCapacity] = r;
-  ++size_;
-  if (!seen_ || r.stamp_ns > newest_) newest_ = r.stamp_ns;
-  seen_ = true;
-  return kept_all;
-}
-
-bool ReferenceSchedule::pop_due(std::uint64_t now_ns, Reference& out) {
-  if (size_ == 0 || ring_[head_].stamp_ns + delay_ > now_ns) return false;
-  out = ring_[head_];
-  head_ = (head_ + 1) % kCapacity;
-  --size_;
-  return true;
-}
-
-bool ReferenceSchedule::awaiting(std::uint64_t now_ns) const {
-  return seen_ && newest_ + period_ + delay_ <= now_ns;
-}
-
-void ReferenceSchedule::reset() {
-  head_ = size_ = 0;
-  seen_ = false;
-  newest_ = 0;
-}
-
-}  // namespace hyq::joint_impedance

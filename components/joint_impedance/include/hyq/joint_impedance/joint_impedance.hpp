@@ -9,6 +9,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "hyq/runtime/input_schedule.hpp"
+
 namespace hyq::joint_impedance {
 
 using Vec12 = Eigen::Matrix<double, 12, 1>;
@@ -37,34 +39,9 @@ struct Reference {
   std::array<bool, 4> stance{true, true, true, true};  // feet carrying the weight (gravity compensation)
 };
 
-// When each reference applies, so a run is the same whatever the delivery
-// timing (architecture note, "Time"): a reference stamped s applies from the
-// joint state stamped s + delay on. Knowing the producer's period, the
-// impedance also knows when the next one is due: `awaiting` says that a
-// reference should have arrived before this state is answered (in lockstep
-// the impedance then waits for it). Arrived references wait here until due.
-class ReferenceSchedule {
- public:
-  static constexpr std::size_t kCapacity = 8;
-  ReferenceSchedule(std::uint64_t delay_ns, std::uint64_t period_ns) : delay_(delay_ns), period_(period_ns) {}
-  // A reference as it arrives; a full queue drops its oldest (returns false).
-  bool push(const Reference& r);
-  // The next due reference for the state stamped now_ns, oldest first.
-  bool pop_due(std::uint64_t now_ns, Reference& out);
-  // A reference is due before now_ns and has not arrived yet.
-  bool awaiting(std::uint64_t now_ns) const;
-  // The stamp a due reference is still missing for (valid when awaiting).
-  std::uint64_t expected_stamp() const { return newest_ + period_; }
-  void reset();
-  std::size_t pending() const { return size_; }
-
- private:
-  std::uint64_t delay_, period_;
-  std::array<Reference, kCapacity> ring_{};
-  std::size_t head_ = 0, size_ = 0;
-  bool seen_ = false;
-  std::uint64_t newest_ = 0;  // newest stamp pushed
-};
+// When a reference applies (a reference stamped s from the state s + delay
+// on) and when the next one is due: hyq/runtime/input_schedule.hpp.
+using ReferenceSchedule = runtime::InputSchedule<Reference>;
 
 enum class Verdict { ok, not_finite, out_of_range, stale, wrong_session };
 const char* to_string(Verdict v);
