@@ -121,9 +121,11 @@ TEST(CdrDecoder, MotionCommandFromDdsSerializer) {
   ASSERT_EQ(v["y_h_preview"].size(), 128u);
   for (std::size_t i = 0; i < 128; ++i)
     EXPECT_TRUE(same_bits(v["y_h_preview"][i].as_double(), msg.y_h_preview()[i])) << i;
-  EXPECT_TRUE(same_bits(v["stance_x_target"].as_double(), msg.stance_x_target()));
-  for (std::size_t i = 0; i < 12; ++i)
-    EXPECT_TRUE(same_bits(v["foot_targets"][i].as_double(), msg.foot_targets()[i])) << i;
+  for (std::size_t i = 0; i < 10; ++i) {
+    EXPECT_TRUE(same_bits(v["y_m_ref"][i].as_double(), msg.y_m_ref()[i])) << i;
+    EXPECT_TRUE(same_bits(v["yd_m_ref"][i].as_double(), msg.yd_m_ref()[i])) << i;
+    EXPECT_TRUE(same_bits(v["ydd_m_ff"][i].as_double(), msg.ydd_m_ff()[i])) << i;
+  }
 }
 
 TEST(CdrDecoder, BigEndianPayloads) {

@@ -102,8 +102,11 @@ inline hyq::msg::MotionCommand make_motion_command() {
   msg.y_h_preview_dt(0.004);
   msg.y_h_preview_len(97);
   for (int i = 0; i < 128; ++i) msg.y_h_preview()[i] = test_double(300 + i);
-  msg.stance_x_target(test_double(4));
-  for (int i = 0; i < 12; ++i) msg.foot_targets()[i] = test_double(500 + i);
+  for (int i = 0; i < 10; ++i) {
+    msg.y_m_ref()[i] = test_double(500 + i);
+    msg.yd_m_ref()[i] = test_double(520 + i);
+    msg.ydd_m_ff()[i] = test_double(540 + i);
+  }
   return msg;
 }
 

@@ -124,7 +124,7 @@ TEST(IdlParser, MotionCommand) {
   }
   EXPECT_TRUE(is_primitive(member(mc, "y_h_preview_len").type, Primitive::kUInt16));
   EXPECT_TRUE(is_array_of(member(mc, "y_h_preview").type, 128, Primitive::kFloat64));
-  EXPECT_TRUE(is_array_of(member(mc, "foot_targets").type, 12, Primitive::kFloat64));
+  EXPECT_TRUE(is_array_of(member(mc, "ydd_m_ff").type, 10, Primitive::kFloat64));
   EXPECT_NE(schema.find_struct("hyq::msg::BalancerState"), nullptr);
 }
 

@@ -153,7 +153,7 @@ TEST_F(TraceCli, CsvMotionCommand) {
   ASSERT_EQ(lines.size(), 1u + RobotTrace::kMotionCommands);
   EXPECT_THAT(lines[1], AnyOf(HasSubstr(",MOTION_TOUCH_DOWN_23,STANCE_RF_LH,0.0040000000000000001,97,"),
                               HasSubstr(",8,2,0.0040000000000000001,97,")));
-  EXPECT_THAT(lines[0], HasSubstr(",y_h_preview[127],stance_x_target,foot_targets[0],"));
+  EXPECT_THAT(lines[0], HasSubstr(",y_h_preview[127],y_m_ref[0],"));
 }
 
 TEST_F(TraceCli, Errors) {
