@@ -72,6 +72,62 @@ void EstimatorMetrics::write(Metrics& m) const {
   m["estimator_unpaired_samples"] = static_cast<double>(unpaired);
 }
 
+void BalanceMetrics::write(Metrics& m) const {
+  // Walk the ground truth in stamp order; the balancer state in force at a
+  // truth stamp is the newest one not after it.
+  std::vector<BalancerSample> bal = balancer_;
+  std::sort(bal.begin(), bal.end(), [](const BalancerSample& a, const BalancerSample& b) { return a.stamp_ns < b.stamp_ns; });
+  std::vector<const TruthSample*> truth;
+  truth.reserve(truth_.size());
+  for (const auto& t : truth_) truth.push_back(&t);
+  std::sort(truth.begin(), truth.end(), [](const TruthSample* a, const TruthSample* b) { return a->stamp_ns < b->stamp_ns; });
+  std::size_t j = 0;
+  const BalancerSample* current = nullptr;
+  std::uint64_t stretch_start = 0, last_stamp = 0;
+  bool in_stretch = false, failed = false;
+  double balanced_ns = 0, max_distance = 0, max_L = 0, max_L_dot = 0;
+  std::uint64_t non_foot = 0, swing_contacts = 0, stretches = 0;
+  bool fell = false;
+  for (const TruthSample* t : truth) {
+    while (j < bal.size() && bal[j].stamp_ns <= t->stamp_ns) current = &bal[j++];
+    if (t->non_foot_contact) ++non_foot;
+    if (t->base_position.z() < fall_height_) fell = true;
+    const bool balancing = current && current->mode == kModeBalance && current->stance_pair != 0;
+    if (balancing && !in_stretch) {
+      in_stretch = true;
+      stretch_start = t->stamp_ns;
+      ++stretches;
+    }
+    if (!balancing) in_stretch = false;
+    if (balancing) {
+      // stance feet: RF-LH (2) -> legs 1, 2; LF-RH (1) -> legs 0, 3
+      const int f1 = current->stance_pair == 2 ? 1 : 0, f2 = current->stance_pair == 2 ? 2 : 3;
+      const int s1 = current->stance_pair == 2 ? 0 : 1, s2 = current->stance_pair == 2 ? 3 : 2;
+      const bool swing_touch = t->foot_contact[s1] || t->foot_contact[s2];
+      if (swing_touch) ++swing_contacts;
+      if (swing_touch || t->non_foot_contact || t->base_position.z() < fall_height_) failed = true;
+      if (!failed) balanced_ns += static_cast<double>(t->stamp_ns - last_stamp);
+      if (static_cast<double>(t->stamp_ns - stretch_start) >= settle_ns_) {
+        // horizontal distance of the CoM from the line through the stance feet
+        const Eigen::Vector2d a = (t->feet_position[f1] - t->feet_position[f2]).head<2>();
+        const Eigen::Vector2d c = (t->com_position - t->feet_position[f2]).head<2>();
+        if (a.norm() > 1e-6) max_distance = std::max(max_distance, std::fabs(a.x() * c.y() - a.y() * c.x()) / a.norm());
+        max_L = std::max(max_L, std::fabs(current->L));
+        max_L_dot = std::max(max_L_dot, std::fabs(current->L_dot));
+      }
+    }
+    last_stamp = t->stamp_ns;
+  }
+  m["balanced_s"] = balanced_ns * 1e-9;
+  m["balance_stretches"] = static_cast<double>(stretches);
+  m["max_com_line_distance_m"] = max_distance;
+  m["non_foot_contacts"] = static_cast<double>(non_foot);
+  m["swing_foot_contacts"] = static_cast<double>(swing_contacts);
+  m["settled_max_abs_L"] = max_L;
+  m["settled_max_abs_L_dot"] = max_L_dot;
+  m["fell"] = fell || (m.count("fell") && std::get<bool>(m.at("fell")));
+}
+
 std::string to_string(const Value& v) {
   if (const bool* b = std::get_if<bool>(&v)) return *b ? "true" : "false";
   if (const double* d = std::get_if<double>(&v)) {

@@ -3,6 +3,7 @@
 // progress, stops every process cleanly, and writes DIR/trace.mcap (by the
 // recorder) and DIR/metrics.json. Exit status 0 iff the pass criteria hold
 // and every process exited 0.
+#include <hyq/msgs/BalancerStatePubSubTypes.h>
 #include <hyq/msgs/BaseStatePubSubTypes.h>
 #include <hyq/msgs/DisturbancePubSubTypes.h>
 #include <hyq/msgs/GroundTruthPubSubTypes.h>
@@ -270,11 +271,14 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
   if (sc.has("metrics.kinds")) {
     kinds.clear();
     for (const auto& k : sc.get<std::vector<std::string>>("metrics.kinds")) {
-      if (k != "stand" && k != "estimator") sc.fail("metrics.kinds", "unknown kind '" + k + "' (known: stand, estimator)");
+      if (k != "stand" && k != "estimator" && k != "balance")
+        sc.fail("metrics.kinds", "unknown kind '" + k + "' (known: stand, estimator, balance)");
       kinds.insert(k);
     }
   }
   hyq::scenario::EstimatorMetrics estimator_metrics(sc.get<double>("metrics.settle_s", 2.0));
+  hyq::scenario::BalanceMetrics balance_metrics(sc.get<double>("metrics.balance_settle_s", 3.0),
+                                                sc.get<double>("metrics.fall_height_m", 0.3));
   const fs::path trace = out_dir / "trace.mcap";
   if (!fs::exists(trace)) {
     failure = "no trace was written (the scenario needs hyq_recorder)";
@@ -285,6 +289,10 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
       if (!ch) throw std::runtime_error(trace.string() + ": no ground truth");
       const auto* ch_est = reader.find_channel(topic::base_state.name);
       if (kinds.count("estimator") && !ch_est) throw std::runtime_error(trace.string() + ": no estimator base state");
+      const auto* ch_bal = reader.find_channel(topic::balancer_state.name);
+      if (kinds.count("balance") && !ch_bal) throw std::runtime_error(trace.string() + ": no balancer state");
+      hyq::msg::BalancerStatePubSubType bal_type;
+      hyq::msg::BalancerState bal;
       hyq::msg::GroundTruthPubSubType type;
       hyq::msg::GroundTruth gt;
       hyq::msg::BaseStatePubSubType est_type;
@@ -292,6 +300,7 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
       eprosima::fastrtps::rtps::SerializedPayload_t payload(1 << 16);
       std::set<std::uint16_t> ids{ch->id};
       if (ch_est && kinds.count("estimator")) ids.insert(ch_est->id);
+      if (ch_bal && kinds.count("balance")) ids.insert(ch_bal->id);
       auto v3 = [](const auto& a, int o = 0) { return Eigen::Vector3d(a[o], a[o + 1], a[o + 2]); };
       reader.read_messages(
           [&](const hyq::mcap::MessageView& msg) {
@@ -308,10 +317,27 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
               s.base_orientation = Eigen::Quaterniond(o[0], o[1], o[2], o[3]);
               s.base_linear_velocity = v3(gt.base_linear_velocity());
               s.com_position = v3(gt.com_position());
-              for (int f = 0; f < 4; ++f) s.foot_contact[f] = gt.foot_contact()[f];
+              for (int f = 0; f < 4; ++f) {
+                s.foot_contact[f] = gt.foot_contact()[f];
+                s.feet_position[f] = v3(gt.feet_position(), 3 * f);
+              }
               s.non_foot_contact = gt.non_foot_contact();
               stand.add(s);
               if (kinds.count("estimator")) estimator_metrics.add_truth(s);
+              if (kinds.count("balance")) balance_metrics.add_truth(s);
+            } else if (ch_bal && msg.channel->id == ch_bal->id) {
+              if (!bal_type.deserialize(&payload, &bal)) return;
+              hyq::scenario::BalancerSample b;
+              b.stamp_ns = bal.header().stamp_ns();
+              b.mode = bal.mode();
+              b.stance_pair = bal.stance_pair();
+              b.L = bal.L();
+              b.L_dot = bal.Ld();
+              b.y_p = bal.y_p();
+              b.y_h = bal.y_h();
+              b.y_c = bal.y_c();
+              b.com_line_distance = bal.com_line_distance();
+              balance_metrics.add_balancer(b);
             } else {
               if (!est_type.deserialize(&payload, &est)) return;
               hyq::scenario::EstimateSample e;
@@ -334,6 +360,7 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
   hyq::scenario::Metrics m;
   stand.write(m);
   if (kinds.count("estimator")) estimator_metrics.write(m);
+  if (kinds.count("balance")) balance_metrics.write(m);
   const double sim_time = stand.last_stamp_ns() * 1e-9;
   m["scenario"] = name;
   m["mode"] = mode;

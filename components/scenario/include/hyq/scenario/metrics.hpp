@@ -25,7 +25,35 @@ struct TruthSample {
   Eigen::Vector3d base_linear_velocity = Eigen::Vector3d::Zero();  ///< world
   Eigen::Vector3d com_position = Eigen::Vector3d::Zero();
   std::array<bool, 4> foot_contact{};
+  std::array<Eigen::Vector3d, 4> feet_position{};  ///< world
   bool non_foot_contact = false;
+};
+
+// One balancer state (hyq/balancer/state), as the metrics need it.
+struct BalancerSample {
+  std::uint64_t stamp_ns = 0;
+  int mode = 0;          ///< hyq::msg::BalancerMode value
+  int stance_pair = 0;   ///< hyq::msg::StancePair value: 0 none, 1 LF-RH, 2 RF-LH
+  double L = 0, L_dot = 0, y_p = 0, y_h = 0, y_c = 0, com_line_distance = 0;
+};
+
+// Balancing on a diagonal pair (issue 5): time spent balancing, the CoM's
+// distance to the line through the stance feet after settling (ground
+// truth), contacts of the swing feet and of non-foot bodies, and how far L
+// and L_dot settle. A balancing stretch starts when the balancer reports
+// BALANCE (mode 3) and ends when it stops doing so.
+class BalanceMetrics {
+ public:
+  static constexpr int kModeBalance = 3;
+  BalanceMetrics(double settle_s, double fall_height_m) : settle_ns_(settle_s * 1e9), fall_height_(fall_height_m) {}
+  void add_truth(const TruthSample& s) { truth_.push_back(s); }
+  void add_balancer(const BalancerSample& s) { balancer_.push_back(s); }
+  void write(Metrics& m) const;
+
+ private:
+  double settle_ns_, fall_height_;
+  std::vector<TruthSample> truth_;
+  std::vector<BalancerSample> balancer_;
 };
 
 // One state-estimator sample (hyq/estimator/base_state), as the metrics need it.

@@ -1,0 +1,246 @@
+// One balancer cycle (balancer.hpp).
+#include "hyq/balancer/balancer.hpp"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+
+#include "hyq/model/configuration.hpp"
+#include "hyq/model/dynamics.hpp"
+#include "hyq/model/kinematics.hpp"
+
+namespace hyq::balancer {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+inline double wrapAngle(double x) { return (x > kPi || x <= -kPi) ? std::remainder(x, 2.0 * kPi) : x; }
+
+bool inputFinite(const BalancerInput& in) {
+  if (!in.base_position.allFinite() || !in.base_orientation.coeffs().allFinite() ||
+      !in.base_linear_velocity.allFinite() || !in.base_angular_velocity.allFinite() || !in.q.allFinite() ||
+      !in.qd.allFinite() || !in.y_m_ref.allFinite() || !in.yd_m_ref.allFinite() || !in.ydd_m_ff.allFinite())
+    return false;
+  const PreviewWindow& w = in.y_h_reference;
+  if (w.count < 1 || w.count > kMaxPreviewSamples || !(w.dt > 0.0) || !std::isfinite(w.dt)) return false;
+  for (int k = 0; k < w.count; ++k)
+    if (!std::isfinite(w.y_d[static_cast<size_t>(k)])) return false;
+  const double qn = in.base_orientation.norm();
+  if (!(qn > 0.5 && qn < 2.0)) return false;
+  return in.stance == StancePair::RF_LH || in.stance == StancePair::LF_RH;
+}
+
+}  // namespace
+
+const char* toString(Feedforward f) { return f == Feedforward::Paper ? "paper" : "inverse_dynamics"; }
+
+const char* toString(BalancerVerdict v) {
+  switch (v) {
+    case BalancerVerdict::Ok: return "ok";
+    case BalancerVerdict::InvalidInput: return "invalid input";
+    case BalancerVerdict::FeetTooClose: return "stance feet too close (or support line vertical)";
+    case BalancerVerdict::TrunkOnLine: return "trunk origin on the support line";
+    case BalancerVerdict::SingularStanceLeg: return "stance leg near a singularity";
+    case BalancerVerdict::TcNotPositive: return "T_c^2 not positive: posture cannot balance";
+    case BalancerVerdict::GvTooSmall: return "|G_v| too small: hip cannot move the CoM across the line";
+    case BalancerVerdict::SolveFailed: return "balance solve singular";
+    case BalancerVerdict::IkFailed: return "q_vip: stance leg IK failed";
+  }
+  return "unknown";
+}
+
+Balancer::Balancer(const model::Model& model, const BalancerParams& params)
+    : model_(model), params_(params), ws_(model), gravity_(model.gravity().norm()) {}
+
+void Balancer::impedanceGains(StancePair pair, BalancerOutput& out) const {
+  const model::StanceSet st = stanceSet(pair);
+  for (model::Leg leg : model::kAllLegs) {
+    const bool stance = st[static_cast<size_t>(model::legIndex(leg))];
+    const int j0 = model::jointIndex(leg, model::LegJoint::HAA);
+    out.kp.segment<3>(j0) = stance ? params_.kp_stance : params_.kp_swing;
+    out.kd.segment<3>(j0) = stance ? params_.kd_stance : params_.kd_swing;
+  }
+}
+
+void Balancer::hold(const BalancerInput& in, BalancerVerdict verdict, BalancerOutput& out) {
+  out.verdict = verdict;
+  out.qd_vip.setZero();
+  out.qdd_bal.setZero();
+  if (verdict == BalancerVerdict::InvalidInput && !(in.q.allFinite() && in.base_orientation.coeffs().allFinite())) {
+    out.q_vip.setZero();
+    out.tau_ff.setZero();
+    out.kp.setZero();  // nothing sensible to hold
+    out.kd.setZero();
+    return;
+  }
+  out.q_vip = in.q;
+  const double qn = in.base_orientation.norm();
+  const Eigen::Quaterniond quat = qn > 1e-9 ? in.base_orientation : Eigen::Quaterniond::Identity();
+  ws_.q = model::makeConfiguration(in.base_position.allFinite() ? in.base_position : Eigen::Vector3d::Zero(), quat, in.q);
+  const StancePair pair = (in.stance == StancePair::LF_RH) ? StancePair::LF_RH : StancePair::RF_LH;
+  model::computeGravityCompensation(model_, ws_.data, ws_.q, stanceSet(pair), ws_.gravity_compensation);
+  out.tau_ff = ws_.gravity_compensation.tau;
+  out.tau_paper = out.tau_ff;
+  impedanceGains(pair, out);
+}
+
+BalancerVerdict Balancer::step(const BalancerInput& in, BalancerOutput& out) {
+  out = BalancerOutput{};
+  out.stance = in.stance;
+  if (!inputFinite(in)) {
+    hold(in, BalancerVerdict::InvalidInput, out);
+    return out.verdict;
+  }
+  model::Data& data = ws_.data;
+  const Eigen::Quaterniond quat = in.base_orientation.normalized();
+  const Eigen::Matrix3d R = quat.toRotationMatrix();
+  ws_.q = model::makeConfiguration(in.base_position, quat, in.q);
+  ws_.v_measured.head<3>() = R.transpose() * in.base_linear_velocity;
+  ws_.v_measured.segment<3>(3) = in.base_angular_velocity;
+  ws_.v_measured.tail<model::kNumJoints>() = in.qd;
+
+  // 1. Support line and virtual states, eqs. (1)-(5).
+  model::forwardKinematics(model_, data, ws_.q);
+  model::footJacobiansFromKinematics(model_, data, false);
+  const StanceLegs legs = stanceLegs(in.stance);
+  const int k1 = model::legIndex(legs.front), k2 = model::legIndex(legs.hind);
+  const Eigen::Vector3d up_world = -model_.gravity() / gravity_;
+  const SupportLine line = makeSupportLine(data.foot_pos_world[k1], data.foot_pos_world[k2], up_world);
+  if (!line.valid || line.length < params_.min_foot_distance) {
+    hold(in, BalancerVerdict::FeetTooClose, out);
+    return out.verdict;
+  }
+  const int c1 = model::vIndexOfJoint(model::jointIndex(legs.front, model::LegJoint::HAA));
+  const int c2 = model::vIndexOfJoint(model::jointIndex(legs.hind, model::LegJoint::HAA));
+  const Eigen::Vector3d v_f1 = data.J_foot_base[k1].middleCols<3>(c1) * ws_.v_measured.segment<3>(c1);
+  const Eigen::Vector3d v_f2 = data.J_foot_base[k2].middleCols<3>(c2) * ws_.v_measured.segment<3>(c2);
+  ws_.states = computeVirtualStates(data.foot_pos_base[k1], data.foot_pos_base[k2], v_f1, v_f2,
+                                    R.transpose() * up_world, in.base_angular_velocity);
+  const VirtualPendulumState& st = ws_.states;
+  if (!st.valid) {
+    hold(in, BalancerVerdict::TrunkOnLine, out);
+    return out.verdict;
+  }
+  out.y_p = st.y_p;
+  out.y_h = st.y_h;
+  out.yd_p = st.yd_p;
+  out.yd_h = st.yd_h;
+
+  // 2. Kinematic mapping G_j (eqs. 6-19) and the virtual velocities.
+  KinematicMapping& km = ws_.mapping;
+  const MappingStatus ms = computeMapping(data, line, in.stance, params_.min_leg_inverse_condition, km);
+  if (ms != MappingStatus::Ok) {
+    hold(in,
+         ms == MappingStatus::SingularStanceLeg ? BalancerVerdict::SingularStanceLeg
+         : ms == MappingStatus::BadLine        ? BalancerVerdict::FeetTooClose
+                                               : BalancerVerdict::TrunkOnLine,
+         out);
+    return out.verdict;
+  }
+  ws_.y = virtualCoordinates(line, in.stance, ws_.q);
+  ws_.y[kYp] = st.y_p;  // eqs. (3)-(4); equal to the chart's
+  ws_.y[kYh] = st.y_h;
+  ws_.yd = decomposeVelocity(km, ws_.v_measured, st.yd_p, st.yd_h);
+  out.yd_0 = ws_.yd[kY0];
+  ws_.yd[kY0] = 0.0;
+  ws_.v.noalias() = km.G * ws_.yd;  // eq. (6), feet fixed
+  out.y_m = ws_.y.tail<kNumMotion>();
+  out.yd_m = ws_.yd.tail<kNumMotion>();
+
+  // 3. Model terms, g_j, virtual dynamics (note §5).
+  model::computeAllTerms(model_, data, ws_.q, ws_.v);
+  computeMappingBias(data, ws_.yd, km);
+  VirtualDynamics& vd = ws_.dynamics;
+  computeVirtualDynamics(data, km, gravity_, vd);
+  out.L = vd.L;
+  out.L_dot = vd.L_dot;
+  out.L_ddot = vd.L_ddot;
+  out.com_distance = vd.d;
+  out.T_c2 = vd.T_c2;
+  out.T_c = vd.T_c;
+  out.G_v = vd.G_v;
+  out.Y1 = vd.Y1;
+  out.Y2 = vd.Y2;
+  if (!(vd.T_c2 > params_.min_T_c2)) {
+    hold(in, BalancerVerdict::TcNotPositive, out);
+    return out.verdict;
+  }
+  if (!(std::abs(vd.G_v) >= params_.min_abs_G_v)) {
+    hold(in, BalancerVerdict::GvTooSmall, out);
+    return out.verdict;
+  }
+
+  // 4. Gains (note §2), preview (note §3), four-term law.
+  const double p = params_.pole_factor > 0.0 ? params_.pole_factor / vd.T_c : params_.pole;
+  out.pole = p;
+  out.gains = fourTermGains(p, vd.T_c2, vd.Y1);
+  out.y_c = previewFilter(in.y_h_reference, vd.T_c);
+  out.L_dddot = balanceLaw(out.gains, vd.L, vd.L_dot, vd.L_ddot, st.y_h, out.y_c);
+
+  // 5. Motion controller on y_m.
+  MotionVector e = in.y_m_ref - out.y_m;
+  e[kMpitch] = wrapAngle(e[kMpitch]);
+  e[kMyaw] = wrapAngle(e[kMyaw]);
+  out.ydd_m = in.ydd_m_ff + params_.motion_kp.cwiseProduct(e) + params_.motion_kd.cwiseProduct(in.yd_m_ref - out.yd_m);
+
+  // 6. Combined solve, eq. (23); q_ddot = G_j y_ddot + g_j (eq. 6).
+  BalanceSolution& sol = ws_.solution;
+  if (!solveBalance(vd.Hv, vd.Cv, out.L_dddot, out.ydd_m, gravity_, sol)) {
+    hold(in, BalancerVerdict::SolveFailed, out);
+    return out.verdict;
+  }
+  out.ydd_p = sol.ydd[kYp];
+  out.ydd_h = sol.ydd[kYh];
+  out.w_h = sol.w[kYh];
+  ws_.vdot.noalias() = km.G * sol.ydd;
+  ws_.vdot += km.g;
+  out.qdd_bal = ws_.vdot.tail<model::kNumJoints>();
+
+  // 7. q_dot_vip (eq. 6 with the desired y_dot_m) and q_vip (eq. 21).
+  VirtualVector y_des = ws_.yd;
+  y_des.tail<kNumMotion>() = in.yd_m_ref;
+  out.qd_vip = (km.G * y_des).tail<model::kNumJoints>();
+  y_des = ws_.y;
+  y_des[kY0] = 0.0;
+  y_des.tail<kNumMotion>() = in.y_m_ref;
+  const model::IkStatus ik = configurationFromVirtual(model_, line, in.stance, y_des, in.q, ws_.q_vip);
+  if (ik != model::IkStatus::Ok) {
+    hold(in, BalancerVerdict::IkFailed, out);
+    return out.verdict;
+  }
+  out.q_vip = ws_.q_vip.tail<model::kNumJoints>();
+
+  // 8a. Inverse dynamics: H v_dot + C = [0; tau] + J_c^T lambda. The base rows
+  // fix lambda up to the squeeze along the line (null vector [a; -a]); the
+  // minimum-norm lambda has none.
+  const model::TangentVector tau_full = data.M * ws_.vdot + data.nle;
+  Eigen::Matrix<double, 6, 6> A;
+  A.leftCols<3>() = data.J_foot_world[k1].leftCols<6>().transpose();
+  A.rightCols<3>() = data.J_foot_world[k2].leftCols<6>().transpose();
+  model::Vector6d nu;
+  nu << line.a, -line.a;
+  nu /= std::sqrt(2.0);
+  const Eigen::Matrix<double, 6, 6> N = A.transpose() * A + nu * nu.transpose();
+  const model::Vector6d lambda = N.ldlt().solve(A.transpose() * tau_full.head<6>());
+  out.base_wrench_residual = (tau_full.head<6>() - A * lambda).norm();
+  out.foot_force[0] = lambda.head<3>();
+  out.foot_force[1] = lambda.tail<3>();
+  out.tau_inverse_dynamics = tau_full.tail<model::kNumJoints>();
+  out.tau_inverse_dynamics.noalias() -= data.J_foot_world[k1].rightCols<model::kNumJoints>().transpose() * lambda.head<3>();
+  out.tau_inverse_dynamics.noalias() -= data.J_foot_world[k2].rightCols<model::kNumJoints>().transpose() * lambda.tail<3>();
+
+  // 8b. The paper's feedforward: K_B q_ddot_bal + gravity compensation (eq. 20).
+  model::computeGravityCompensation(model_, data, ws_.q, stanceSet(in.stance), ws_.gravity_compensation);
+  const model::StanceSet ss = stanceSet(in.stance);
+  for (model::Leg leg : model::kAllLegs) {
+    const int j0 = model::jointIndex(leg, model::LegJoint::HAA);
+    const Eigen::Vector3d& kb = ss[static_cast<size_t>(model::legIndex(leg))] ? params_.kb_stance : params_.kb_swing;
+    out.tau_paper.segment<3>(j0) = kb.cwiseProduct(out.qdd_bal.segment<3>(j0));
+  }
+  out.tau_paper += ws_.gravity_compensation.tau;
+  out.tau_ff = params_.feedforward == Feedforward::Paper ? out.tau_paper : out.tau_inverse_dynamics;
+  impedanceGains(in.stance, out);
+  out.verdict = BalancerVerdict::Ok;
+  return out.verdict;
+}
+
+}  // namespace hyq::balancer

@@ -1,0 +1,344 @@
+// hyq_balancer: the balance controller process (paper §III-IV). Steps every
+// `period_s` of robot time on the joint-state stamps (250 Hz), with the
+// estimator's base state of the same stamp and the motion command due then
+// (hyq/runtime/input_schedule.hpp); publishes the impedance reference and the
+// balancer state stamped like the joint state. Without a motion command, or
+// when it says full stance, it holds the posture it had on entering full
+// stance over four feet with gravity compensation; on a stance pair it
+// balances (hyq/balancer/balancer.hpp). A posture that cannot balance is
+// refused (mode REFUSED: the measured posture is held), never divided by.
+#include <hyq/msgs/BalancerStatePubSubTypes.h>
+#include <hyq/msgs/BaseStatePubSubTypes.h>
+#include <hyq/msgs/ImpedanceReferencePubSubTypes.h>
+#include <hyq/msgs/JointStatePubSubTypes.h>
+#include <hyq/msgs/MotionCommandPubSubTypes.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <filesystem>
+#include <optional>
+
+#include "hyq/balancer/balancer.hpp"
+#include "hyq/model/hyq_model.hpp"
+#include "hyq/runtime/input_schedule.hpp"
+#include "hyq/runtime/process.hpp"
+
+namespace {
+
+using hyq::runtime::Config;
+using hyq::runtime::Process;
+using hyq::runtime::ProcessState;
+namespace topic = hyq::runtime::topic;
+namespace hb = hyq::balancer;
+namespace hm = hyq::model;
+using Vec12 = hm::JointVector;
+
+template <class A>
+Vec12 from_array(const A& a) {
+  return Eigen::Map<const Vec12>(a.data());
+}
+Eigen::Vector3d vec3(const Config& cfg, const std::string& key, const Eigen::Vector3d& fallback) {
+  const auto v = cfg.get_vector(key, 3, {fallback[0], fallback[1], fallback[2]});
+  return {v[0], v[1], v[2]};
+}
+
+hb::BalancerParams read_params(const Config& cfg) {
+  hb::BalancerParams p;
+  p.pole = cfg.get<double>("pole", p.pole);
+  p.pole_factor = cfg.get<double>("pole_factor", p.pole_factor);
+  if (!(p.pole > 0) && !(p.pole_factor > 0)) cfg.fail("pole", "pole or pole_factor must be positive");
+  p.min_abs_G_v = cfg.get<double>("refuse.min_abs_G_v", p.min_abs_G_v);
+  p.min_T_c2 = cfg.get<double>("refuse.min_T_c2", p.min_T_c2);
+  p.min_foot_distance = cfg.get<double>("refuse.min_foot_distance", p.min_foot_distance);
+  p.min_leg_inverse_condition = cfg.get<double>("refuse.min_leg_inverse_condition", p.min_leg_inverse_condition);
+  const std::string ff = cfg.get<std::string>("feedforward", "inverse_dynamics");
+  if (ff == "inverse_dynamics") p.feedforward = hb::Feedforward::InverseDynamics;
+  else if (ff == "paper") p.feedforward = hb::Feedforward::Paper;
+  else cfg.fail("feedforward", "must be inverse_dynamics or paper");
+  p.kp_stance = vec3(cfg, "gains.kp_stance", p.kp_stance);
+  p.kd_stance = vec3(cfg, "gains.kd_stance", p.kd_stance);
+  p.kp_swing = vec3(cfg, "gains.kp_swing", p.kp_swing);
+  p.kd_swing = vec3(cfg, "gains.kd_swing", p.kd_swing);
+  p.kb_stance = vec3(cfg, "gains.kb_stance", p.kb_stance);
+  p.kb_swing = vec3(cfg, "gains.kb_swing", p.kb_swing);
+  const auto mkp = cfg.get_vector("motion.kp", 10, std::vector<double>(p.motion_kp.data(), p.motion_kp.data() + 10));
+  const auto mkd = cfg.get_vector("motion.kd", 10, std::vector<double>(p.motion_kd.data(), p.motion_kd.data() + 10));
+  p.motion_kp = Eigen::Map<const hb::MotionVector>(mkp.data());
+  p.motion_kd = Eigen::Map<const hb::MotionVector>(mkd.data());
+  return p;
+}
+
+// The motion command as the schedule keeps it.
+struct Command {
+  std::uint64_t stamp_ns = 0;
+  std::uint64_t session_id = 0;
+  std::uint8_t mode = hyq::msg::MOTION_FULL_STANCE;
+  std::uint8_t stance_pair = hyq::msg::STANCE_NONE;
+  hb::PreviewWindow preview;
+  hb::MotionVector y_m_ref = hb::MotionVector::Zero(), yd_m_ref = hb::MotionVector::Zero(),
+                   ydd_m_ff = hb::MotionVector::Zero();
+};
+
+bool to_command(const hyq::msg::MotionCommand& m, Command& c) {
+  c.stamp_ns = m.header().stamp_ns();
+  c.session_id = m.header().session_id();
+  c.mode = m.mode();
+  c.stance_pair = m.stance_pair();
+  if (c.stance_pair > hyq::msg::STANCE_RF_LH) return false;
+  const int n = m.y_h_preview_len();
+  if (c.stance_pair != hyq::msg::STANCE_NONE &&
+      (n < 1 || n > hb::kMaxPreviewSamples || !(m.y_h_preview_dt() > 0) || !std::isfinite(m.y_h_preview_dt())))
+    return false;
+  c.preview.count = std::max(1, n);
+  c.preview.dt = m.y_h_preview_dt() > 0 ? m.y_h_preview_dt() : 0.004;
+  for (int i = 0; i < c.preview.count; ++i) {
+    c.preview.y_d[i] = m.y_h_preview()[i];
+    if (!std::isfinite(c.preview.y_d[i])) return false;
+  }
+  for (int i = 0; i < hb::kNumMotion; ++i) {
+    c.y_m_ref[i] = m.y_m_ref()[i];
+    c.yd_m_ref[i] = m.yd_m_ref()[i];
+    c.ydd_m_ff[i] = m.ydd_m_ff()[i];
+  }
+  return c.y_m_ref.allFinite() && c.yd_m_ref.allFinite() && c.ydd_m_ff.allFinite();
+}
+
+int run(Process& p) {
+  const auto& cfg = p.config();
+  auto& log = p.log();
+  std::string urdf = cfg.get<std::string>("urdf", "robot/hyq.urdf");
+  if (!std::filesystem::path(urdf).is_absolute()) urdf = Process::config_path(urdf);
+  std::optional<hm::Model> model;
+  try {
+    model.emplace(hm::Model::fromUrdfFile(urdf));
+  } catch (const std::exception& e) {
+    throw hyq::runtime::StartupError(e.what());
+  }
+  hm::Data data(*model);
+  hb::Balancer balancer(*model, read_params(cfg));
+  const auto& bp = balancer.params();
+
+  const auto ns = [](double s) { return static_cast<std::uint64_t>(std::llround(s * 1e9)); };
+  const std::uint64_t period_ns = ns(cfg.get<double>("period_s", 0.004));
+  if (period_ns == 0) cfg.fail("period_s", "must be positive");
+  const std::uint64_t max_base_state_age_ns = ns(cfg.get<double>("max_base_state_age_s", 0.005));
+  const double lockstep_wait_s = cfg.get<double>("lockstep_wait_s", 0.2);
+  hyq::runtime::InputSchedule<Command> schedule(ns(cfg.get<double>("motion_command.delay_s", 0.001)),
+                                                ns(cfg.get<double>("motion_command.period_s", 0.004)));
+  Vec12 kp_full, kd_full;
+  for (int leg = 0; leg < 4; ++leg) {
+    kp_full.segment<3>(3 * leg) = bp.kp_stance;
+    kd_full.segment<3>(3 * leg) = bp.kd_stance;
+  }
+
+  hyq::runtime::Reader<hyq::msg::JointStatePubSubType> js_reader{
+      p.reader_for<hyq::msg::JointStatePubSubType>(topic::joint_state)};
+  hyq::runtime::Reader<hyq::msg::BaseStatePubSubType> bs_reader{
+      p.reader_for<hyq::msg::BaseStatePubSubType>(topic::base_state)};
+  hyq::runtime::Reader<hyq::msg::MotionCommandPubSubType> mc_reader{
+      p.reader_for<hyq::msg::MotionCommandPubSubType>(topic::motion_command)};
+  auto ref_writer = p.make_writer<hyq::msg::ImpedanceReferencePubSubType>(topic::impedance_reference);
+  auto state_writer = p.make_writer<hyq::msg::BalancerStatePubSubType>(topic::balancer_state);
+
+  auto& st = p.status();
+  const auto c_steps = st.add_counter("steps");
+  const auto c_refused = st.add_counter("refused_steps");
+  const auto c_bad_js = st.add_counter("rejected_joint_state");
+  const auto c_bad_mc = st.add_counter("rejected_motion_command");
+  const auto c_no_bs = st.add_counter("missing_base_state");
+  const auto c_unconverged = st.add_counter("estimator_not_converged");
+  const auto c_waits = st.add_counter("input_waits");
+  const auto c_wait_timeouts = st.add_counter("input_wait_timeouts");
+  st.set_state(ProcessState::waiting, "waiting for joint states");
+
+  hyq::msg::JointState js;
+  hyq::msg::BaseState bs, bs_in;
+  bool have_bs = false;
+  hyq::msg::MotionCommand mc;
+  hyq::msg::ImpedanceReference ref;
+  hyq::msg::BalancerState state;
+  Command cmd, due;
+  bool have_cmd = false;
+  hb::BalancerInput in;
+  hb::BalancerOutput out;
+  hm::GravityCompensation gc;
+  std::uint64_t session = 0, next_step = 0;
+  bool started = false, sync_lost = false;
+  std::uint8_t mode = hyq::msg::BALANCER_IDLE;
+  Vec12 q_hold = Vec12::Zero();
+  std::string last_detail;
+
+  auto take_base_states = [&] {
+    while (bs_reader.take(bs_in))
+      if (bs_in.header().session_id() == session && (!have_bs || bs_in.header().stamp_ns() >= bs.header().stamp_ns())) {
+        bs = bs_in;
+        have_bs = true;
+      }
+  };
+  auto take_commands = [&] {
+    bool any = false;
+    while (mc_reader.take(mc)) {
+      Command c;
+      if (!to_command(mc, c) || c.session_id != session) {
+        st.increment(c_bad_mc);
+        continue;
+      }
+      schedule.push(c);
+      any = true;
+    }
+    return any;
+  };
+  // Lockstep: wait (bounded) until `ready` holds, taking with `take`.
+  auto wait_for = [&](auto& reader, auto&& take, auto&& ready) {
+    if (ready() || sync_lost) return;
+    st.increment(c_waits);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(lockstep_wait_s);
+    while (!ready()) {
+      const auto left = deadline - std::chrono::steady_clock::now();
+      if (left <= std::chrono::nanoseconds(0)) {
+        sync_lost = true;
+        st.increment(c_wait_timeouts);
+        log.warn("an input did not come within {:.3f} s; not waiting again until inputs return", lockstep_wait_s);
+        return;
+      }
+      reader.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(left));
+      take();
+    }
+  };
+
+  auto set_mode = [&](std::uint8_t m, const std::string& detail, std::uint64_t stamp) {
+    if (m == mode && detail == last_detail) return;
+    mode = m;
+    last_detail = detail;
+    st.set_state(m == hyq::msg::BALANCER_REFUSED ? ProcessState::degraded : ProcessState::running, detail);
+    log.info("t = {:.3f} s: {}", stamp * 1e-9, detail);
+  };
+
+  js_reader.on_data([&] {
+    while (js_reader.take(js)) {
+      const std::uint64_t stamp = js.header().stamp_ns();
+      const Vec12 q = from_array(js.q()), qd = from_array(js.qd());
+      if (!q.allFinite() || !qd.allFinite()) {
+        st.increment(c_bad_js);
+        continue;
+      }
+      if (!started || js.header().session_id() != session) {
+        // a new backend: its own timeline; hold what it measures
+        started = true;
+        session = js.header().session_id();
+        st.set_session(session);
+        next_step = stamp;
+        schedule.reset();
+        have_cmd = have_bs = false;
+        mode = hyq::msg::BALANCER_IDLE;
+      }
+      if (stamp < next_step) continue;
+      next_step = stamp + period_ns;
+      const std::uint64_t t0 = hyq::runtime::wall_ns();
+
+      // inputs: the base state of this stamp, the motion command due now
+      take_base_states();
+      if (take_commands()) sync_lost = false;
+      if (js.lockstep()) {
+        wait_for(bs_reader, take_base_states, [&] { return have_bs && bs.header().stamp_ns() >= stamp; });
+        wait_for(mc_reader, take_commands, [&] { return !schedule.awaiting(stamp); });
+      }
+      while (schedule.pop_due(stamp, due)) {
+        cmd = due;
+        have_cmd = true;
+      }
+      const bool bs_ok = have_bs && bs.header().stamp_ns() + max_base_state_age_ns >= stamp && bs.converged();
+      if (!have_bs || bs.header().stamp_ns() + max_base_state_age_ns < stamp) st.increment(c_no_bs);
+      else if (!bs.converged()) st.increment(c_unconverged);
+
+      const Eigen::Quaterniond orientation =
+          bs_ok ? Eigen::Quaterniond(bs.orientation()[0], bs.orientation()[1], bs.orientation()[2], bs.orientation()[3])
+                : Eigen::Quaterniond::Identity();
+      const bool balance = bs_ok && have_cmd && cmd.stance_pair != hyq::msg::STANCE_NONE;
+      hm::StanceSet stance{true, true, true, true};
+      Vec12 q_des, qd_des = Vec12::Zero(), tau_ff, kp = kp_full, kd = kd_full;
+      if (balance) {
+        in.base_position = Eigen::Vector3d(bs.position()[0], bs.position()[1], bs.position()[2]);
+        in.base_orientation = orientation;
+        in.base_linear_velocity =
+            Eigen::Vector3d(bs.linear_velocity()[0], bs.linear_velocity()[1], bs.linear_velocity()[2]);
+        in.base_angular_velocity =
+            Eigen::Vector3d(bs.angular_velocity()[0], bs.angular_velocity()[1], bs.angular_velocity()[2]);
+        in.q = q;
+        in.qd = qd;
+        in.stance = cmd.stance_pair == hyq::msg::STANCE_LF_RH ? hb::StancePair::LF_RH : hb::StancePair::RF_LH;
+        in.y_h_reference = cmd.preview;
+        in.y_m_ref = cmd.y_m_ref;
+        in.yd_m_ref = cmd.yd_m_ref;
+        in.ydd_m_ff = cmd.ydd_m_ff;
+        const auto verdict = balancer.step(in, out);
+        q_des = out.q_vip;
+        qd_des = out.qd_vip;
+        tau_ff = out.tau_ff;
+        kp = out.kp;
+        kd = out.kd;
+        stance = hb::stanceSet(in.stance);
+        if (verdict == hb::BalancerVerdict::Ok) {
+          set_mode(cmd.mode == hyq::msg::MOTION_LIFT_OFF_14 || cmd.mode == hyq::msg::MOTION_LIFT_OFF_23
+                       ? hyq::msg::BALANCER_LIFT_OFF
+                       : hyq::msg::BALANCER_BALANCE,
+                   std::string("balancing on ") + hb::toString(in.stance), stamp);
+        } else {
+          st.increment(c_refused);
+          set_mode(hyq::msg::BALANCER_REFUSED, std::string("refused: ") + hb::toString(verdict), stamp);
+        }
+      } else {
+        // full stance: hold the posture of the entry into it, weight on four feet
+        if (mode != hyq::msg::BALANCER_FULL_STANCE) q_hold = q;
+        q_des = q_hold;
+        hm::computeGravityCompensation(*model, data, hm::makeConfiguration(Eigen::Vector3d::Zero(), orientation, q_des),
+                                       stance, gc);
+        tau_ff = gc.tau;
+        set_mode(hyq::msg::BALANCER_FULL_STANCE,
+                 bs_ok ? "full stance" : "full stance (no converged base state yet)", stamp);
+      }
+
+      ref.header().stamp_ns(stamp);
+      ref.header().session_id(session);
+      ref.mode(hyq::msg::IMPEDANCE_TRACK);
+      for (int i = 0; i < 12; ++i) {
+        ref.q_des()[i] = q_des[i];
+        ref.qd_des()[i] = qd_des[i];
+        ref.tau_ff()[i] = tau_ff[i];
+        ref.kp()[i] = kp[i];
+        ref.kd()[i] = kd[i];
+      }
+      for (int f = 0; f < 4; ++f) ref.stance()[f] = stance[f];
+      ref_writer.write(ref);
+
+      state.header().stamp_ns(stamp);
+      state.header().session_id(session);
+      state.mode(mode);
+      state.stance_pair(balance ? cmd.stance_pair : hyq::msg::STANCE_NONE);
+      const bool valid = balance && mode != hyq::msg::BALANCER_REFUSED;
+      state.y_p(valid ? out.y_p : 0.0);
+      state.y_h(valid ? out.y_h : 0.0);
+      state.yd_p(valid ? out.yd_p : 0.0);
+      state.yd_h(valid ? out.yd_h : 0.0);
+      state.L(valid ? out.L : 0.0);
+      state.Ld(valid ? out.L_dot : 0.0);
+      state.Ldd(valid ? out.L_ddot : 0.0);
+      state.T_c(valid ? out.T_c : 0.0);
+      state.G_v(balance ? out.G_v : 0.0);
+      state.Y1(valid ? out.Y1 : 0.0);
+      state.Y2(valid ? out.Y2 : 0.0);
+      state.y_c(valid ? out.y_c : 0.0);
+      state.com_line_distance(valid ? out.com_distance : 0.0);
+      state_writer.write(state);
+      st.increment(c_steps);
+      st.record_step(stamp, (hyq::runtime::wall_ns() - t0) * 1e-3);
+    }
+  });
+  while (!p.stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  js_reader.stop_callbacks();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return hyq::runtime::run_process("hyq_balancer", argc, argv, {}, run); }

@@ -1,0 +1,216 @@
+// Kinematic mapping G_j, g_j and the chart q(y) (derivation in kinematic_mapping.hpp).
+#include "hyq/balancer/kinematic_mapping.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+#include "hyq/model/configuration.hpp"
+#include "hyq/model/kinematics.hpp"
+
+namespace hyq::balancer {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+inline double wrapAngle(double x) { return (x > kPi || x <= -kPi) ? std::remainder(x, 2.0 * kPi) : x; }
+
+inline Eigen::Matrix3d rotX(double t) { return Eigen::AngleAxisd(t, Eigen::Vector3d::UnitX()).toRotationMatrix(); }
+inline Eigen::Matrix3d rotY(double t) { return Eigen::AngleAxisd(t, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
+inline Eigen::Matrix3d rotZ(double t) { return Eigen::AngleAxisd(t, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
+
+inline int firstJointOf(model::Leg leg) { return model::jointIndex(leg, model::LegJoint::HAA); }
+
+}  // namespace
+
+SupportLine makeSupportLine(const Eigen::Vector3d& foot_front, const Eigen::Vector3d& foot_hind,
+                            const Eigen::Vector3d& up_world) {
+  SupportLine l;
+  l.foot_front = foot_front;
+  l.foot_hind = foot_hind;
+  l.pivot = 0.5 * (foot_front + foot_hind);
+  const Eigen::Vector3d d = foot_front - foot_hind;
+  l.length = d.norm();
+  if (!(l.length > 1e-9)) return l;
+  l.a = d / l.length;
+  const Eigen::Vector3d n = up_world.cross(l.a);
+  if (!(n.norm() > 1e-6)) return l;  // vertical line
+  l.n = n.normalized();
+  l.z = l.a.cross(l.n);
+  l.R_v.col(0) = l.a;
+  l.R_v.col(1) = l.n;
+  l.R_v.col(2) = l.z;
+  l.valid = true;
+  return l;
+}
+
+VirtualVector virtualCoordinates(const SupportLine& line, StancePair pair, const model::ConfigVector& q) {
+  VirtualVector y = VirtualVector::Zero();
+  const Eigen::Matrix3d R = model::baseQuaternion(q).normalized().toRotationMatrix();
+  const Eigen::Vector3d r = q.head<3>() - line.pivot;
+  const double s = line.a.dot(r);
+  const Eigen::Vector3d lv = r - s * line.a;
+  const double l = lv.norm();
+  const double y_p = std::atan2(-lv.dot(line.n), lv.dot(line.z));
+  // R_v^T R = Rx(psi) Ry(pitch) Rz(yaw)
+  const Eigen::Matrix3d M = line.R_v.transpose() * R;
+  const double pitch = std::asin(std::clamp(M(0, 2), -1.0, 1.0));
+  const double psi = std::atan2(-M(1, 2), M(2, 2));
+  const double yaw = std::atan2(-M(0, 1), M(0, 0));
+  y[kYp] = y_p;
+  y[kYh] = wrapAngle(psi - y_p);
+  y[kYm + kMs] = s;
+  y[kYm + kMl] = l;
+  y[kYm + kMpitch] = pitch;
+  y[kYm + kMyaw] = yaw;
+  const StanceLegs legs = stanceLegs(pair);
+  for (int k = 0; k < 2; ++k)
+    y.segment<3>(kYm + kMswing + 3 * k) = q.segment<3>(model::qIndexOfJoint(firstJointOf(legs.swing[k])));
+  return y;
+}
+
+void trunkPoseFromVirtual(const SupportLine& line, const VirtualVector& y, Eigen::Matrix3d& R, Eigen::Vector3d& o) {
+  const double y_p = y[kYp];
+  o = line.pivot + y[kYm + kMs] * line.a + y[kYm + kMl] * (std::cos(y_p) * line.z - std::sin(y_p) * line.n);
+  R = line.R_v * rotX(y_p + y[kYh]) * rotY(y[kYm + kMpitch]) * rotZ(y[kYm + kMyaw]);
+}
+
+model::IkStatus configurationFromVirtual(const model::Model& model, const SupportLine& line, StancePair pair,
+                                         const VirtualVector& y, const model::JointVector& q_branch,
+                                         model::ConfigVector& q_out) {
+  Eigen::Matrix3d R;
+  Eigen::Vector3d o;
+  trunkPoseFromVirtual(line, y, R, o);
+  const StanceLegs legs = stanceLegs(pair);
+  model::JointVector joints = q_branch;
+  model::IkStatus status = model::IkStatus::Ok;
+  const model::Leg stance[2] = {legs.front, legs.hind};
+  const Eigen::Vector3d feet[2] = {line.foot_front, line.foot_hind};
+  for (int i = 0; i < 2; ++i) {
+    const int j0 = firstJointOf(stance[i]);
+    const Eigen::Vector3d p_fi = R.transpose() * (feet[i] - o);  // p_fi(y), eq. (21)
+    const model::LegIkResult ik = model::legInverseKinematics(model, stance[i], p_fi, q_branch.segment<3>(j0));
+    joints.segment<3>(j0) = ik.q;
+    if (!ik.ok() && status == model::IkStatus::Ok) status = ik.status;
+  }
+  for (int k = 0; k < 2; ++k) joints.segment<3>(firstJointOf(legs.swing[k])) = y.segment<3>(kYm + kMswing + 3 * k);
+  o += y[kY0] * line.n;
+  q_out = model::makeConfiguration(o, Eigen::Quaterniond(R), joints);
+  return status;
+}
+
+const char* toString(MappingStatus s) {
+  switch (s) {
+    case MappingStatus::Ok: return "ok";
+    case MappingStatus::BadLine: return "stance feet too close or support line vertical";
+    case MappingStatus::TrunkOnLine: return "trunk origin on the support line or trunk z along it";
+    case MappingStatus::SingularStanceLeg: return "stance leg Jacobian near singular";
+  }
+  return "unknown";
+}
+
+MappingStatus computeMapping(const model::Data& data, const SupportLine& line, StancePair pair,
+                             double min_inverse_condition, KinematicMapping& m) {
+  m.line = line;
+  m.legs = stanceLegs(pair);
+  if (!line.valid) return MappingStatus::BadLine;
+  m.R = data.oMi[0].R;
+  m.o = data.oMi[0].p;
+  const model::Leg stance[2] = {m.legs.front, m.legs.hind};
+  m.min_inverse_condition = 1.0;
+  for (int i = 0; i < 2; ++i) {
+    const model::LegJacobian lj = model::legJacobian(data, stance[i]);
+    m.J[i] = lj.J;
+    m.p_f[i] = data.foot_pos_base[model::legIndex(stance[i])];
+    m.min_inverse_condition = std::min(m.min_inverse_condition, lj.inverse_condition);
+  }
+  if (!(m.min_inverse_condition >= min_inverse_condition) || m.min_inverse_condition <= 0.0)
+    return MappingStatus::SingularStanceLeg;
+  for (int i = 0; i < 2; ++i) m.J_inv[i] = m.J[i].inverse();  // G_a (eq. 16)
+
+  const Eigen::Vector3d& a = line.a;
+  const Eigen::Vector3d r = m.o - line.pivot;
+  const Eigen::Vector3d lv = r - a * a.dot(r);
+  m.l = lv.norm();
+  m.trunk_z = m.R.col(2);
+  const Eigen::Vector3d y1 = m.trunk_z.cross(a);
+  if (!(m.l > 1e-6) || !(y1.norm() > 1e-6)) return MappingStatus::TrunkOnLine;
+  m.l_hat = lv / m.l;
+  m.l_perp = a.cross(m.l_hat);
+  m.pitch_axis = y1.normalized();
+
+  const Eigen::Matrix3d Rt = m.R.transpose();
+  const Eigen::Vector3d a_b = Rt * a;
+  MappingMatrix& G = m.G;
+  G.setZero();
+  G.block<3, 1>(0, kY0) = Rt * line.n;                       // fictitious prismatic
+  G.block<3, 1>(0, kYp) = Rt * a.cross(r);                   // pivot: rotation about the line
+  G.block<3, 1>(3, kYp) = a_b;                               //   (eqs. 7-9: S_p)
+  G.block<3, 1>(3, kYh) = a_b;                               // hip: S_h through the trunk origin
+  G.block<3, 1>(0, kYm + kMs) = a_b;
+  G.block<3, 1>(0, kYm + kMl) = Rt * m.l_hat;
+  G.block<3, 1>(3, kYm + kMpitch) = Rt * m.pitch_axis;
+  G.block<3, 1>(3, kYm + kMyaw) = Eigen::Vector3d::UnitZ();
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 3; ++j) G(model::vIndexOfJoint(firstJointOf(m.legs.swing[k]) + j), kYm + kMswing + 3 * k + j) = 1.0;
+  // Stance legs, eqs. (12)-(18): q_dot_i = J_i^-1 G_fi v_t, G_fi v_t = -(v_o + omega x p_fi).
+  for (int i = 0; i < 2; ++i) {
+    const int row = model::vIndexOfJoint(firstJointOf(stance[i]));
+    for (int c = kYp; c < kYm + kMswing; ++c) {
+      const Eigen::Vector3d vf = G.block<3, 1>(0, c) + G.block<3, 1>(3, c).cross(m.p_f[i]);
+      G.block<3, 1>(row, c).noalias() = -(m.J_inv[i] * vf);
+    }
+  }
+  return MappingStatus::Ok;
+}
+
+void computeMappingBias(const model::Data& data, const VirtualVector& yd, KinematicMapping& m) {
+  const Eigen::Vector3d& a = m.line.a;
+  const double yd_p = yd[kYp];
+  const double psi_dot = yd[kYp] + yd[kYh];
+  const double pitch_dot = yd[kYm + kMpitch], yaw_dot = yd[kYm + kMyaw], l_dot = yd[kYm + kMl];
+  // Chart second derivatives at y_ddot = 0 (world), eqs. (9), (11): g_t.
+  const Eigen::Vector3d o_dd = 2.0 * l_dot * yd_p * m.l_perp - m.l * yd_p * yd_p * m.l_hat;
+  const Eigen::Vector3d w_d = psi_dot * pitch_dot * a.cross(m.pitch_axis) +
+                              yaw_dot * (a * psi_dot + m.pitch_axis * pitch_dot).cross(m.trunk_z);
+  Eigen::Matrix<double, 6, 1> vb = m.G.topRightCorner<6, kNumVirtual - 1>() * yd.tail<kNumVirtual - 1>();
+  const Eigen::Matrix3d Rt = m.R.transpose();
+  model::TangentVector& g = m.g;
+  g.setZero();
+  const Eigen::Vector3d g_lin = Rt * o_dd - vb.tail<3>().cross(vb.head<3>());  // d/dt (R^T o_dot)
+  const Eigen::Vector3d g_ang = Rt * w_d;
+  g.head<3>() = g_lin;
+  g.segment<3>(3) = g_ang;
+  // Stance legs: zero foot acceleration (eqs. 13, 17: g_f, g_a).
+  const model::Leg stance[2] = {m.legs.front, m.legs.hind};
+  for (int i = 0; i < 2; ++i) {
+    const int k = model::legIndex(stance[i]);
+    const Eigen::Vector3d af = g_lin + g_ang.cross(m.p_f[i]) + Rt * data.foot_Jdot_v_world[k];
+    g.segment<3>(model::vIndexOfJoint(firstJointOf(stance[i]))).noalias() = -(m.J_inv[i] * af);
+  }
+}
+
+VirtualVector decomposeVelocity(const KinematicMapping& m, const model::TangentVector& v, double yd_p, double yd_h) {
+  constexpr int kCols = kNumVirtual - 2;
+  Eigen::Matrix<double, model::kNv, kCols> A;
+  A.col(0) = m.G.col(kY0);
+  A.rightCols<kNumMotion>() = m.G.rightCols<kNumMotion>();
+  const model::TangentVector r = v - m.G.col(kYp) * yd_p - m.G.col(kYh) * yd_h;
+  const Eigen::Matrix<double, kCols, kCols> N = A.transpose() * A;
+  const Eigen::Matrix<double, kCols, 1> x = N.ldlt().solve(A.transpose() * r);
+  VirtualVector yd;
+  yd[kY0] = x[0];
+  yd[kYp] = yd_p;
+  yd[kYh] = yd_h;
+  yd.tail<kNumMotion>() = x.tail<kNumMotion>();
+  return yd;
+}
+
+VirtualVector virtualVelocity(const KinematicMapping& m, const model::TangentVector& v) {
+  const VirtualMatrix N = m.G.transpose() * m.G;
+  return N.ldlt().solve(m.G.transpose() * v);
+}
+
+}  // namespace hyq::balancer

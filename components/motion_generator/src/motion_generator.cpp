@@ -1,0 +1,172 @@
+#include "hyq/motion_generator/motion_generator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace hyq::motion_generator {
+namespace {
+
+// Quintic blend s(tau) and its derivatives: zero velocity and acceleration at both ends.
+void blend(double tau, double& s, double& ds, double& dds) {
+  if (tau <= 0.0 || tau >= 1.0) {
+    s = tau <= 0.0 ? 0.0 : 1.0;
+    ds = dds = 0.0;
+    return;
+  }
+  const double t2 = tau * tau, t3 = t2 * tau;
+  s = t3 * (10.0 - 15.0 * tau + 6.0 * t2);
+  ds = 30.0 * t2 * (1.0 - tau) * (1.0 - tau);
+  dds = 60.0 * tau * (1.0 - tau) * (1.0 - 2.0 * tau);
+}
+
+// hyq::msg::MotionMode values (idl/MotionCommand.idl; the paper's Fig. 3 names:
+// "14" lifts LF and RH, so the stance is RF-LH).
+std::uint8_t paperMode(PhaseKind k, hb::StancePair pair) {
+  const bool lifts14 = pair == hb::StancePair::RF_LH;
+  switch (k) {
+    case PhaseKind::FullStance: return 0;
+    case PhaseKind::LiftOff: return lifts14 ? 1 : 5;
+    case PhaseKind::Balance: return 9;
+    case PhaseKind::TouchDown: return lifts14 ? 4 : 8;
+  }
+  return 0;
+}
+
+}  // namespace
+
+const char* toString(PhaseKind k) {
+  switch (k) {
+    case PhaseKind::FullStance: return "full_stance";
+    case PhaseKind::LiftOff: return "lift_off";
+    case PhaseKind::Balance: return "balance";
+    case PhaseKind::TouchDown: return "touch_down";
+  }
+  return "?";
+}
+
+MotionGenerator::MotionGenerator(const hm::Model& model, std::vector<Phase> phases, const MotionParams& params)
+    : model_(model), phases_(std::move(phases)), params_(params) {
+  if (phases_.empty()) throw std::invalid_argument("the motion needs at least one phase");
+  if (params_.preview_samples < 1 || params_.preview_samples > hb::kMaxPreviewSamples || !(params_.preview_dt_s > 0))
+    throw std::invalid_argument("preview: 1 to 128 samples and a positive dt");
+  bool lifted = false;
+  for (std::size_t k = 0; k < phases_.size(); ++k) {
+    const Phase& ph = phases_[k];
+    const std::string where = "phase " + std::to_string(k) + " (" + toString(ph.kind) + ")";
+    if (!(ph.duration_s > 0)) throw std::invalid_argument(where + ": duration must be positive");
+    for (std::size_t i = 1; i < ph.y_h.size(); ++i)
+      if (!(ph.y_h[i].t_s > ph.y_h[i - 1].t_s)) throw std::invalid_argument(where + ": y_h keypoint times must increase");
+    if ((ph.kind == PhaseKind::Balance || ph.kind == PhaseKind::TouchDown) &&
+        (!lifted || ph.pair != phases_[k - 1].pair))
+      throw std::invalid_argument(where + ": must follow a lift-off (or balance) on the same pair");
+    if (ph.kind == PhaseKind::LiftOff && lifted) throw std::invalid_argument(where + ": already lifted; touch down first");
+    if (ph.kind == PhaseKind::LiftOff) lifted = true;
+    if (ph.kind == PhaseKind::TouchDown) lifted = false;
+    if (ph.kind == PhaseKind::FullStance && lifted) throw std::invalid_argument(where + ": touch down first");
+  }
+  out_.preview.dt = params_.preview_dt_s;
+  out_.preview.count = params_.preview_samples;
+}
+
+double MotionGenerator::y_h_reference(const Phase& ph, double t) const {
+  double v = 0.0;
+  if (!ph.y_h.empty()) {
+    if (t <= ph.y_h.front().t_s) {
+      v = ph.y_h.front().value;
+    } else if (t >= ph.y_h.back().t_s) {
+      v = ph.y_h.back().value;
+    } else {
+      std::size_t i = 1;
+      while (ph.y_h[i].t_s < t) ++i;
+      const auto& a = ph.y_h[i - 1];
+      const auto& b = ph.y_h[i];
+      v = a.value + (b.value - a.value) * (t - a.t_s) / (b.t_s - a.t_s);
+    }
+  }
+  if (ph.sine_amplitude != 0.0 && t > ph.sine_start_s && t < ph.sine_end_s)
+    v += ph.sine_amplitude * std::sin(2.0 * M_PI * ph.sine_frequency_hz * (t - ph.sine_start_s));
+  return v;
+}
+
+void MotionGenerator::enter(std::size_t k, double start_s, const MotionInput& in) {
+  current_ = k;
+  phase_start_ = start_s;
+  const Phase& ph = phases_[k];
+  out_.ik_failed = false;
+  switch (ph.kind) {
+    case PhaseKind::FullStance:
+      break;
+    case PhaseKind::LiftOff: {
+      const hb::StanceLegs legs = hb::stanceLegs(ph.pair);
+      const auto line = hb::makeSupportLine(in.feet_world[hm::legIndex(legs.front)], in.feet_world[hm::legIndex(legs.hind)]);
+      y_lift_ = hb::virtualCoordinates(line, ph.pair, in.q);
+      y_m_from_ = y_lift_.tail<hb::kNumMotion>();
+      y_m_to_ = y_m_from_;
+      y_m_to_[hb::kMl] += ph.trunk_l_offset_m;
+      const Eigen::Matrix3d R = hm::baseQuaternion(in.q).normalized().toRotationMatrix();
+      for (int j = 0; j < 2; ++j) {
+        const hm::Leg leg = legs.swing[j];
+        const Eigen::Vector3d q_leg = hm::jointPositions(in.q).segment<3>(3 * hm::legIndex(leg));
+        const Eigen::Vector3d p = hm::legForwardKinematics(model_, leg, q_leg);
+        const double side = p.y() >= 0 ? 1.0 : -1.0;
+        const Eigen::Vector3d target =
+            p + R.transpose() * Eigen::Vector3d(0, 0, ph.swing_lift_m) + Eigen::Vector3d(0, side * ph.swing_spread_m, 0);
+        const auto ik = hm::legInverseKinematics(model_, leg, target, q_leg);
+        if (ik.ok()) y_m_to_.segment<3>(hb::kMswing + 3 * j) = ik.q;
+        else out_.ik_failed = true;
+      }
+      break;
+    }
+    case PhaseKind::Balance:
+      y_m_from_ = y_m_to_;
+      break;
+    case PhaseKind::TouchDown:
+      y_m_from_ = y_m_to_;
+      y_m_to_.segment<6>(hb::kMswing) = y_lift_.tail<6>();
+      break;
+  }
+}
+
+const MotionOutput& MotionGenerator::step(const MotionInput& in) {
+  if (!started_) {
+    started_ = true;
+    enter(0, in.t_s, in);
+  }
+  // phases start on their nominal boundaries, whatever the step times
+  while (in.t_s - phase_start_ >= phases_[current_].duration_s && current_ + 1 < phases_.size())
+    enter(current_ + 1, phase_start_ + phases_[current_].duration_s, in);
+  const Phase& ph = phases_[current_];
+  const double t = in.t_s - phase_start_;
+  out_.finished = current_ + 1 == phases_.size() && t >= ph.duration_s;
+  out_.phase = static_cast<int>(current_);
+  out_.kind = ph.kind;
+  out_.pair = ph.pair;
+  out_.balancing = ph.kind != PhaseKind::FullStance;
+  out_.paper_mode = paperMode(ph.kind, ph.pair);
+  if (!out_.balancing) {
+    out_.y_m_ref.setZero();
+    out_.yd_m_ref.setZero();
+    out_.ydd_m_ff.setZero();
+    return out_;
+  }
+  double s, ds, dds;
+  const bool moving = ph.kind == PhaseKind::LiftOff || ph.kind == PhaseKind::TouchDown;
+  blend(moving ? t / ph.duration_s : 1.0, s, ds, dds);
+  const hb::MotionVector delta = y_m_to_ - y_m_from_;
+  out_.y_m_ref = y_m_from_ + delta * s;
+  out_.yd_m_ref = delta * (ds / ph.duration_s);
+  out_.ydd_m_ff = delta * (dds / (ph.duration_s * ph.duration_s));
+  // y_h: the latched value plus the balance phase's reference, previewed
+  const double y_h0 = y_lift_[hb::kYh];
+  out_.preview.dt = params_.preview_dt_s;
+  out_.preview.count = params_.preview_samples;
+  for (int i = 0; i < params_.preview_samples; ++i) {
+    const double ti = std::min(t + i * params_.preview_dt_s, ph.duration_s);
+    out_.preview.y_d[i] = y_h0 + (ph.kind == PhaseKind::Balance ? y_h_reference(ph, ti) : 0.0);
+  }
+  out_.y_h_ref = out_.preview.y_d[0];
+  return out_;
+}
+
+}  // namespace hyq::motion_generator

@@ -1,0 +1,178 @@
+// hyq_motion_generator: plays the motion's phases (config `phases`, see
+// hyq/motion_generator/motion_generator.hpp) and answers each balancer state
+// with a motion command stamped like it; the posture comes from the
+// estimator's base state and the joint state of that stamp.
+#include <hyq/msgs/BalancerStatePubSubTypes.h>
+#include <hyq/msgs/BaseStatePubSubTypes.h>
+#include <hyq/msgs/JointStatePubSubTypes.h>
+#include <hyq/msgs/MotionCommandPubSubTypes.h>
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <mutex>
+#include <optional>
+
+#include "hyq/model/hyq_model.hpp"
+#include "hyq/motion_generator/motion_generator.hpp"
+#include "hyq/runtime/process.hpp"
+
+namespace {
+
+using hyq::runtime::Config;
+using hyq::runtime::Process;
+using hyq::runtime::ProcessState;
+namespace topic = hyq::runtime::topic;
+namespace mg = hyq::motion_generator;
+namespace hb = hyq::balancer;
+namespace hm = hyq::model;
+
+std::vector<mg::Phase> read_phases(const Config& cfg) {
+  std::vector<mg::Phase> out;
+  const YAML::Node list = cfg.root()["phases"];
+  if (!list || !list.IsSequence() || list.size() == 0) cfg.fail("phases", "must be a non-empty list");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const Config c = cfg.child("phases[" + std::to_string(i) + "]");
+    mg::Phase ph;
+    const std::string kind = c.get<std::string>("kind");
+    if (kind == "full_stance") ph.kind = mg::PhaseKind::FullStance;
+    else if (kind == "lift_off") ph.kind = mg::PhaseKind::LiftOff;
+    else if (kind == "balance") ph.kind = mg::PhaseKind::Balance;
+    else if (kind == "touch_down") ph.kind = mg::PhaseKind::TouchDown;
+    else c.fail("kind", "must be full_stance, lift_off, balance or touch_down");
+    const std::string pair = c.get<std::string>("pair", "RF_LH");
+    if (pair == "RF_LH") ph.pair = hb::StancePair::RF_LH;
+    else if (pair == "LF_RH") ph.pair = hb::StancePair::LF_RH;
+    else c.fail("pair", "must be RF_LH or LF_RH");
+    ph.duration_s = c.get<double>("duration_s");
+    ph.swing_lift_m = c.get<double>("swing_lift_m", ph.swing_lift_m);
+    ph.swing_spread_m = c.get<double>("swing_spread_m", ph.swing_spread_m);
+    ph.trunk_l_offset_m = c.get<double>("trunk_l_offset_m", ph.trunk_l_offset_m);
+    if (c.has("y_h")) {
+      const YAML::Node kps = c.root()["y_h"];
+      if (!kps.IsSequence()) c.fail("y_h", "must be a list of [t_s, value]");
+      for (std::size_t k = 0; k < kps.size(); ++k) {
+        const auto v = c.get_vector("y_h[" + std::to_string(k) + "]", 2);
+        ph.y_h.push_back({v[0], v[1]});
+      }
+    }
+    if (c.has("sine")) {
+      ph.sine_amplitude = c.get<double>("sine.amplitude");
+      ph.sine_frequency_hz = c.get<double>("sine.frequency_hz");
+      ph.sine_start_s = c.get<double>("sine.start_s");
+      ph.sine_end_s = c.get<double>("sine.end_s");
+    }
+    out.push_back(ph);
+  }
+  return out;
+}
+
+int run(Process& p) {
+  const auto& cfg = p.config();
+  auto& log = p.log();
+  std::string urdf = cfg.get<std::string>("urdf", "robot/hyq.urdf");
+  if (!std::filesystem::path(urdf).is_absolute()) urdf = Process::config_path(urdf);
+  std::optional<hm::Model> model;
+  try {
+    model.emplace(hm::Model::fromUrdfFile(urdf));
+  } catch (const std::exception& e) {
+    throw hyq::runtime::StartupError(e.what());
+  }
+  mg::MotionParams params;
+  params.preview_dt_s = cfg.get<double>("preview.dt_s", params.preview_dt_s);
+  params.preview_samples = cfg.get<int>("preview.samples", params.preview_samples);
+  std::optional<mg::MotionGenerator> gen;
+  try {
+    gen.emplace(*model, read_phases(cfg), params);
+  } catch (const std::invalid_argument& e) {
+    throw hyq::runtime::StartupError(cfg.origin() + ": " + e.what());
+  }
+
+  hyq::runtime::Reader<hyq::msg::BalancerStatePubSubType> state_reader{
+      p.reader_for<hyq::msg::BalancerStatePubSubType>(topic::balancer_state)};
+  hyq::runtime::Reader<hyq::msg::BaseStatePubSubType> bs_reader{
+      p.reader_for<hyq::msg::BaseStatePubSubType>(topic::base_state)};
+  hyq::runtime::Reader<hyq::msg::JointStatePubSubType> js_reader{
+      p.reader_for<hyq::msg::JointStatePubSubType>(topic::joint_state)};
+  auto writer = p.make_writer<hyq::msg::MotionCommandPubSubType>(topic::motion_command);
+  auto& st = p.status();
+  const auto c_steps = st.add_counter("steps");
+  const auto c_mismatch = st.add_counter("state_stamp_mismatch");
+  const auto c_ik = st.add_counter("ik_failures");
+  const auto c_phase = st.add_counter("phase");
+  st.set_state(ProcessState::waiting, "waiting for the balancer");
+
+  hyq::msg::BalancerState bstate;
+  hyq::msg::BaseState bs, bs_in;
+  hyq::msg::JointState js, js_in;
+  hyq::msg::MotionCommand cmd;
+  bool have_bs = false, have_js = false;
+  std::uint64_t session = 0;
+  int last_phase = -1;
+  mg::MotionInput in;
+  std::optional<std::uint64_t> t0;
+
+  state_reader.on_data([&] {
+    while (state_reader.take(bstate)) {
+      const std::uint64_t stamp = bstate.header().stamp_ns();
+      if (bstate.header().session_id() != session) {
+        session = bstate.header().session_id();
+        st.set_session(session);
+        have_bs = have_js = false;
+      }
+      while (bs_reader.take(bs_in))
+        if (bs_in.header().session_id() == session && bs_in.header().stamp_ns() <= stamp) {
+          bs = bs_in;
+          have_bs = true;
+        }
+      while (js_reader.take(js_in))
+        if (js_in.header().session_id() == session && js_in.header().stamp_ns() <= stamp) {
+          js = js_in;
+          have_js = true;
+        }
+      if (!have_bs || !have_js || !bs.converged()) continue;
+      if (bs.header().stamp_ns() != stamp || js.header().stamp_ns() != stamp) st.increment(c_mismatch);
+      const std::uint64_t w0 = hyq::runtime::wall_ns();
+      if (!t0) t0 = stamp;
+      in.t_s = static_cast<double>(stamp - *t0) * 1e-9;
+      const Eigen::Quaterniond o(bs.orientation()[0], bs.orientation()[1], bs.orientation()[2], bs.orientation()[3]);
+      in.q = hm::makeConfiguration(Eigen::Vector3d(bs.position()[0], bs.position()[1], bs.position()[2]), o,
+                                   Eigen::Map<const hm::JointVector>(js.q().data()));
+      for (int f = 0; f < 4; ++f)
+        in.feet_world[f] = Eigen::Vector3d(bs.feet_position_world()[3 * f], bs.feet_position_world()[3 * f + 1],
+                                           bs.feet_position_world()[3 * f + 2]);
+      const mg::MotionOutput& m = gen->step(in);
+      if (m.ik_failed) st.increment(c_ik);
+      cmd.header().stamp_ns(stamp);
+      cmd.header().session_id(session);
+      cmd.mode(m.paper_mode);
+      cmd.stance_pair(!m.balancing                            ? hyq::msg::STANCE_NONE
+                      : m.pair == hb::StancePair::LF_RH ? hyq::msg::STANCE_LF_RH
+                                                        : hyq::msg::STANCE_RF_LH);
+      cmd.y_h_preview_dt(m.preview.dt);
+      cmd.y_h_preview_len(static_cast<std::uint16_t>(m.balancing ? m.preview.count : 0));
+      for (int i = 0; i < hb::kMaxPreviewSamples; ++i) cmd.y_h_preview()[i] = i < m.preview.count ? m.preview.y_d[i] : 0.0;
+      for (int i = 0; i < hb::kNumMotion; ++i) {
+        cmd.y_m_ref()[i] = m.y_m_ref[i];
+        cmd.yd_m_ref()[i] = m.yd_m_ref[i];
+        cmd.ydd_m_ff()[i] = m.ydd_m_ff[i];
+      }
+      writer.write(cmd);
+      st.increment(c_steps);
+      st.record_step(stamp, (hyq::runtime::wall_ns() - w0) * 1e-3);
+      if (m.phase != last_phase) {
+        last_phase = m.phase;
+        st.set(c_phase, static_cast<std::uint64_t>(m.phase));
+        const std::string detail = std::string(mg::toString(m.kind)) + (m.balancing ? std::string(" ") + hb::toString(m.pair) : "");
+        st.set_state(ProcessState::running, detail);
+        log.info("t = {:.3f} s: phase {} {}", stamp * 1e-9, m.phase, detail);
+      }
+    }
+  });
+  while (!p.stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  state_reader.stop_callbacks();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return hyq::runtime::run_process("hyq_motion_generator", argc, argv, {}, run); }

@@ -1,0 +1,36 @@
+# hyq_balancer: the balance controller (paper §III-IV, reference/balance-controller.md).
+urdf: robot/hyq.urdf
+period_s: 0.004               # 250 Hz on the joint-state stamps
+max_base_state_age_s: 0.005   # an older base state is not used (the posture is held)
+lockstep_wait_s: 0.2          # with a lockstep backend: wait this long for the inputs of a step
+motion_command:               # a command stamped s applies from s + delay_s; one every period_s
+  delay_s: 0.001
+  period_s: 0.004
+
+# All four closed-loop poles at -p (note §2): p = pole_factor / T_c when
+# pole_factor > 0, else p = pole [1/s].
+pole: 7.5
+pole_factor: 2.0          # p = 2 / T_c: ~3 % overshoot of a previewed step, torques within the limits
+
+# Postures that cannot balance are refused (mode REFUSED), never divided by.
+refuse:
+  min_abs_G_v: 0.001          # m/rad
+  min_T_c2: 0.0001            # s^2
+  min_foot_distance: 0.1      # m
+  min_leg_inverse_condition: 0.02
+
+# tau_ff: inverse_dynamics (the joint torques that realise eq. 23's virtual
+# forces, gravity included) or paper (K_B q_ddot_bal + gravity compensation, eq. 20).
+feedforward: inverse_dynamics
+
+gains:                        # joint impedance tracking q_vip, q_dot_vip (eq. 20), per leg joint haa, hfe, kfe
+  kp_stance: [400, 400, 400]
+  kd_stance: [12, 12, 12]
+  kp_swing: [400, 400, 400]
+  kd_swing: [12, 12, 12]
+  kb_stance: [1.0, 1.0, 0.5]  # K_B, for feedforward: paper
+  kb_swing: [0.2, 0.2, 0.1]
+
+motion:                       # PD of the motion coordinates y_m: s, l, pitch, yaw, 6 swing joints
+  kp: [100, 100, 100, 100, 100, 100, 100, 100, 100, 100]
+  kd: [20, 20, 20, 20, 20, 20, 20, 20, 20, 20]

@@ -1,0 +1,204 @@
+// The top-level Balancer: outputs, refusals, parameters.
+#include "test_util.hpp"
+
+using btest::hyqModel;
+
+namespace {
+
+hb::BalancerInput holdInput(const hm::ConfigVector& q, hb::StancePair pair) {
+  hb::BalancerInput in = btest::inputFrom(q, hm::TangentVector::Zero(), pair);
+  in.y_m_ref = hb::virtualCoordinates(btest::lineOf(q, pair), pair, q).tail<hb::kNumMotion>();
+  return in;
+}
+
+hm::ConfigVector rotateAboutLine(const hm::ConfigVector& q, const hb::SupportLine& line, double beta) {
+  const Eigen::Matrix3d Q = Eigen::AngleAxisd(beta, line.a).toRotationMatrix();
+  const Eigen::Matrix3d R = hm::baseQuaternion(q).normalized().toRotationMatrix();
+  return hm::makeConfiguration(line.pivot + Q * (q.head<3>() - line.pivot), Eigen::Quaterniond(Q * R),
+                               q.tail<hm::kNumJoints>());
+}
+
+}  // namespace
+
+TEST(Balancer, StandingPostureOutputs) {
+  const hm::Model& m = hyqModel();
+  for (hb::StancePair pair : {hb::StancePair::RF_LH, hb::StancePair::LF_RH}) {
+    hb::Balancer bal(m, hb::BalancerParams{});
+    const hm::ConfigVector q = btest::stanceConfiguration(pair, 0.01, -0.02);
+    hb::BalancerOutput out;
+    ASSERT_EQ(bal.step(holdInput(q, pair), out), hb::BalancerVerdict::Ok);
+    EXPECT_EQ(out.stance, pair);
+    EXPECT_NEAR(out.y_p, 0.01, 1e-10);
+    EXPECT_NEAR(out.y_h, -0.02, 1e-10);
+    EXPECT_NEAR(out.L, 0.0, 1e-12);
+    EXPECT_NEAR(out.L_ddot, 0.0, 1e-12);
+    EXPECT_NEAR(out.L_dot, -m.totalMass() * 9.81 * out.com_distance, 1e-9);
+    EXPECT_GT(out.T_c, 0.2);
+    EXPECT_GT(out.G_v, 0.0);
+    EXPECT_NEAR(out.T_c * out.T_c, out.T_c2, 1e-12);
+    EXPECT_EQ(out.y_c, 0.0);
+    EXPECT_DOUBLE_EQ(out.pole, hb::BalancerParams{}.pole);
+    // Holding the posture: q_vip = q, q_dot_vip = 0.
+    EXPECT_LT((out.q_vip - q.tail<hm::kNumJoints>()).norm(), 1e-10);
+    EXPECT_LT(out.qd_vip.norm(), 1e-12);
+    EXPECT_TRUE(out.tau_ff.allFinite());
+    EXPECT_LT(out.yd_m.norm(), 1e-12);
+    // Four-term law as published.
+    EXPECT_NEAR(out.L_dddot, hb::balanceLaw(out.gains, out.L, out.L_dot, out.L_ddot, out.y_h, out.y_c), 1e-9);
+    // Impedance gains: stance / swing legs.
+    const hb::StanceLegs l = hb::stanceLegs(pair);
+    const hb::BalancerParams p;
+    EXPECT_EQ(out.kp.segment<3>(3 * hm::legIndex(l.front)), p.kp_stance);
+    EXPECT_EQ(out.kd.segment<3>(3 * hm::legIndex(l.swing[0])), p.kd_swing);
+  }
+}
+
+TEST(Balancer, LeanProducesRestoringCommand) {
+  // Leaning positive (CoM towards -n, d < 0) makes L_dot > 0; the command's
+  // immediate effect must be to reduce the lean rate's growth: L''' < 0.
+  const hm::Model& m = hyqModel();
+  hb::Balancer bal(m, hb::BalancerParams{});
+  const hb::StancePair pair = hb::StancePair::RF_LH;
+  const hm::ConfigVector q0 = btest::homeStance(pair);
+  hb::BalancerOutput out0, out;
+  ASSERT_EQ(bal.step(holdInput(q0, pair), out0), hb::BalancerVerdict::Ok);
+  const hm::ConfigVector q = rotateAboutLine(q0, btest::lineOf(q0, pair), 0.03);
+  ASSERT_EQ(bal.step(holdInput(q, pair), out), hb::BalancerVerdict::Ok);
+  EXPECT_LT(out.com_distance, out0.com_distance);
+  EXPECT_GT(out.L_dot, out0.L_dot);
+  EXPECT_LT(out.L_dddot, out0.L_dddot);
+}
+
+TEST(Balancer, VelocityReferenceAndIkPose) {
+  const hm::Model& m = hyqModel();
+  hb::Balancer bal(m, hb::BalancerParams{});
+  const hb::StancePair pair = hb::StancePair::LF_RH;
+  const hm::ConfigVector q = btest::stanceConfiguration(pair, 0.0, 0.03);
+  hb::BalancerInput in = holdInput(q, pair);
+  // Ask for the trunk 2 cm lower and 1 cm forward: q_vip is q(y) of eq. (21).
+  in.y_m_ref[hb::kMl] -= 0.02;
+  in.y_m_ref[hb::kMs] += 0.01;
+  in.yd_m_ref[hb::kMs] = 0.05;
+  hb::BalancerOutput out;
+  ASSERT_EQ(bal.step(in, out), hb::BalancerVerdict::Ok);
+  const hb::SupportLine line = btest::lineOf(q, pair);
+  hb::VirtualVector y = hb::virtualCoordinates(line, pair, q);
+  y.tail<hb::kNumMotion>() = in.y_m_ref;
+  hm::ConfigVector q_ref;
+  ASSERT_EQ(hb::configurationFromVirtual(m, line, pair, y, q.tail<hm::kNumJoints>(), q_ref), hm::IkStatus::Ok);
+  EXPECT_LT((out.q_vip - q_ref.tail<hm::kNumJoints>()).norm(), 1e-12);
+  EXPECT_GT((out.q_vip - q.tail<hm::kNumJoints>()).norm(), 1e-3);
+  hb::VirtualVector yd = hb::VirtualVector::Zero();
+  yd[hb::kYm + hb::kMs] = 0.05;
+  EXPECT_LT((out.qd_vip - (bal.workspace().mapping.G * yd).tail<hm::kNumJoints>()).norm(), 1e-12);
+  // The motion PD drives y_m towards the reference.
+  EXPECT_LT(out.ydd_m[hb::kMl], 0.0);
+  EXPECT_GT(out.ydd_m[hb::kMs], 0.0);
+}
+
+TEST(Balancer, Refusals) {
+  const hm::Model& m = hyqModel();
+  const hb::StancePair pair = hb::StancePair::RF_LH;
+  const hm::ConfigVector q = btest::homeStance(pair);
+  hb::BalancerOutput out;
+  {
+    hb::Balancer bal(m, hb::BalancerParams{});
+    hb::BalancerInput in = holdInput(q, pair);
+    in.qd[3] = std::nan("");
+    EXPECT_EQ(bal.step(in, out), hb::BalancerVerdict::InvalidInput);
+    EXPECT_LT((out.q_vip - q.tail<hm::kNumJoints>()).norm(), 1e-15);  // hold the posture
+    EXPECT_EQ(out.qd_vip.norm(), 0.0);
+    EXPECT_TRUE(out.tau_ff.allFinite());
+    EXPECT_GT(out.tau_ff.norm(), 1.0);  // gravity compensation
+    in = holdInput(q, pair);
+    in.q[0] = std::numeric_limits<double>::infinity();
+    EXPECT_EQ(bal.step(in, out), hb::BalancerVerdict::InvalidInput);
+    EXPECT_TRUE(out.q_vip.allFinite());
+    EXPECT_EQ(out.kp.norm(), 0.0);
+    in = holdInput(q, pair);
+    in.y_h_reference.count = 0;
+    EXPECT_EQ(bal.step(in, out), hb::BalancerVerdict::InvalidInput);
+    in.y_h_reference.count = hb::kMaxPreviewSamples + 1;
+    EXPECT_EQ(bal.step(in, out), hb::BalancerVerdict::InvalidInput);
+    in = holdInput(q, pair);
+    in.stance = static_cast<hb::StancePair>(7);
+    EXPECT_EQ(bal.step(in, out), hb::BalancerVerdict::InvalidInput);
+    in = holdInput(q, pair);
+    in.y_m_ref[hb::kMl] = 2.0;  // trunk 2 m above the line: unreachable
+    EXPECT_EQ(bal.step(in, out), hb::BalancerVerdict::IkFailed);
+    EXPECT_LT((out.q_vip - q.tail<hm::kNumJoints>()).norm(), 1e-15);
+  }
+  {
+    hb::BalancerParams p;
+    p.min_abs_G_v = 1e3;
+    hb::Balancer bal(m, p);
+    EXPECT_EQ(bal.step(holdInput(q, pair), out), hb::BalancerVerdict::GvTooSmall);
+    EXPECT_GT(out.T_c, 0.0);  // the state up to the refusal is published
+  }
+  {
+    hb::BalancerParams p;
+    p.min_foot_distance = 5.0;
+    hb::Balancer bal(m, p);
+    EXPECT_EQ(bal.step(holdInput(q, pair), out), hb::BalancerVerdict::FeetTooClose);
+  }
+  {
+    // Hanging below the line (robot turned over about it): T_c^2 < 0.
+    hb::Balancer bal(m, hb::BalancerParams{});
+    const hm::ConfigVector q_hang = rotateAboutLine(q, btest::lineOf(q, pair), 3.0);
+    EXPECT_EQ(bal.step(holdInput(q_hang, pair), out), hb::BalancerVerdict::TcNotPositive);
+    EXPECT_LT(out.T_c2, 0.0);
+  }
+  {
+    hb::BalancerParams p;
+    p.min_leg_inverse_condition = 0.99;
+    hb::Balancer bal(m, p);
+    EXPECT_EQ(bal.step(holdInput(q, pair), out), hb::BalancerVerdict::SingularStanceLeg);
+  }
+}
+
+TEST(Balancer, FeedforwardChoiceAndPoleFactor) {
+  const hm::Model& m = hyqModel();
+  const hb::StancePair pair = hb::StancePair::LF_RH;
+  const hm::ConfigVector q = btest::stanceConfiguration(pair, 0.02, 0.0);
+  hb::BalancerParams p;
+  p.feedforward = hb::Feedforward::Paper;
+  p.pole_factor = 3.0;
+  hb::Balancer bal(m, p);
+  hb::BalancerOutput out;
+  ASSERT_EQ(bal.step(holdInput(q, pair), out), hb::BalancerVerdict::Ok);
+  EXPECT_EQ(out.tau_ff, out.tau_paper);
+  EXPECT_NEAR(out.pole, 3.0 / out.T_c, 1e-12);
+  // Paper feedforward = K_B q''_bal + gravity compensation.
+  hm::Data d(m);
+  hm::GravityCompensation gc;
+  hm::computeGravityCompensation(m, d, q, hb::stanceSet(pair), gc);
+  const hb::StanceLegs l = hb::stanceLegs(pair);
+  const int js = 3 * hm::legIndex(l.front), jw = 3 * hm::legIndex(l.swing[1]);
+  EXPECT_LT((out.tau_paper.segment<3>(js) - (p.kb_stance.cwiseProduct(out.qdd_bal.segment<3>(js)) + gc.tau.segment<3>(js))).norm(), 1e-9);
+  EXPECT_LT((out.tau_paper.segment<3>(jw) - (p.kb_swing.cwiseProduct(out.qdd_bal.segment<3>(jw)) + gc.tau.segment<3>(jw))).norm(), 1e-9);
+}
+
+TEST(Balancer, InverseDynamicsIsGravityCompensationWhenBalancedAtRest) {
+  // CoM over the line, at rest, y_h = y_c, y_m = y_m,ref: L_dddot = 0, y_ddot = 0,
+  // and the inverse dynamics (minimum-norm foot forces) is the model's gravity
+  // compensation over the two feet.
+  const hm::Model& m = hyqModel();
+  for (hb::StancePair pair : {hb::StancePair::RF_LH, hb::StancePair::LF_RH}) {
+    const double y_h = 0.04;
+    const hm::ConfigVector q = btest::stanceConfiguration(pair, btest::balancedLean(pair, y_h), y_h);
+    hb::Balancer bal(m, hb::BalancerParams{});
+    hb::BalancerInput in = holdInput(q, pair);
+    in.y_h_reference.y_d[0] = y_h;
+    hb::BalancerOutput out;
+    ASSERT_EQ(bal.step(in, out), hb::BalancerVerdict::Ok);
+    EXPECT_NEAR(out.com_distance, 0.0, 1e-12);
+    EXPECT_NEAR(out.L_dddot, 0.0, 1e-8);
+    EXPECT_LT(std::abs(out.ydd_p) + std::abs(out.ydd_h), 1e-8);
+    hm::Data d(m);
+    hm::GravityCompensation gc;
+    hm::computeGravityCompensation(m, d, q, hb::stanceSet(pair), gc);
+    EXPECT_TRUE(gc.balanced);
+    EXPECT_LT((out.tau_inverse_dynamics - gc.tau).norm(), 1e-7 * gc.tau.norm());
+    EXPECT_LT(out.qdd_bal.norm(), 1e-8);
+  }
+}
