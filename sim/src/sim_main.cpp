@@ -214,7 +214,7 @@ int run(Process& p, const CliExtras& extras) {
     std::uint64_t start_ns, end_ns;
   };
   std::vector<ActiveWrench> wrenches;
-  wrenches.reserve(16);
+  wrenches.reserve(64);  // a force ramp of a scenario is sent ahead as one disturbance per level
 
   std::uint64_t t_ns = 0;
   Eigen::VectorXd tau_cmd = Eigen::VectorXd::Zero(12);

@@ -128,6 +128,66 @@ void BalanceMetrics::write(Metrics& m) const {
   m["fell"] = fell || (m.count("fell") && std::get<bool>(m.at("fell")));
 }
 
+void DisturbanceMetrics::write(Metrics& m) const {
+  std::vector<bool> failed(levels_.size(), false);
+  std::vector<double> y_h_sum(levels_.size(), 0.0), d_sum(levels_.size(), 0.0);
+  std::vector<std::uint64_t> n_steady(levels_.size(), 0);
+  auto level_of = [&](std::uint64_t t) -> int {
+    for (std::size_t i = 0; i < levels_.size(); ++i)
+      if (t >= levels_[i].start_ns && t < levels_[i].end_ns) return static_cast<int>(i);
+    return -1;
+  };
+  for (const auto& b : balancer_) {
+    const int i = level_of(b.stamp_ns);
+    if (i < 0) continue;
+    if (b.mode != BalanceMetrics::kModeBalance) failed[i] = true;  // refused or stopped balancing
+    if (static_cast<double>(levels_[i].end_ns - b.stamp_ns) <= steady_ns_) {
+      y_h_sum[i] += b.y_h;
+      d_sum[i] += b.com_line_distance;
+      ++n_steady[i];
+    }
+  }
+  for (const auto& t : truth_) {
+    const int i = level_of(t.stamp_ns);
+    if (i < 0) continue;
+    if (t.non_foot_contact || t.base_position.z() < fall_height_) failed[i] = true;
+  }
+  // swing-foot contacts: from the stance pair in force at each truth stamp
+  {
+    std::vector<BalancerSample> bal = balancer_;
+    std::sort(bal.begin(), bal.end(), [](const BalancerSample& a, const BalancerSample& b) { return a.stamp_ns < b.stamp_ns; });
+    std::vector<const TruthSample*> truth;
+    for (const auto& t : truth_) truth.push_back(&t);
+    std::sort(truth.begin(), truth.end(), [](const TruthSample* a, const TruthSample* b) { return a->stamp_ns < b->stamp_ns; });
+    std::size_t j = 0;
+    const BalancerSample* cur = nullptr;
+    for (const TruthSample* t : truth) {
+      while (j < bal.size() && bal[j].stamp_ns <= t->stamp_ns) cur = &bal[j++];
+      const int i = level_of(t->stamp_ns);
+      if (i < 0 || !cur || cur->stance_pair == 0) continue;
+      const int s1 = cur->stance_pair == 2 ? 0 : 1, s2 = cur->stance_pair == 2 ? 3 : 2;
+      if (t->foot_contact[s1] || t->foot_contact[s2]) failed[i] = true;
+    }
+  }
+  double max_force = 0.0;
+  int survived = 0;
+  for (std::size_t i = 0; i < levels_.size(); ++i) {
+    if (failed[i]) break;
+    max_force = levels_[i].force_n;
+    ++survived;
+  }
+  m["max_force_n"] = max_force;
+  m["levels_survived"] = static_cast<double>(survived);
+  m["levels"] = static_cast<double>(levels_.size());
+  for (std::size_t i = 0; i < levels_.size(); ++i) {
+    char key[64];
+    std::snprintf(key, sizeof key, "steady_y_h_rad_at_%.1fN", levels_[i].force_n);
+    m[key] = n_steady[i] ? y_h_sum[i] / static_cast<double>(n_steady[i]) : 0.0;
+    std::snprintf(key, sizeof key, "steady_com_line_distance_m_at_%.1fN", levels_[i].force_n);
+    m[key] = n_steady[i] ? d_sum[i] / static_cast<double>(n_steady[i]) : 0.0;
+  }
+}
+
 std::string to_string(const Value& v) {
   if (const bool* b = std::get_if<bool>(&v)) return *b ? "true" : "false";
   if (const double* d = std::get_if<double>(&v)) {

@@ -191,6 +191,7 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
   // --- the timeline: disturbances are sent ahead with their robot start
   // time, so a lockstep run applies them at the same step every time.
   std::vector<std::string> timeline_log;
+  std::vector<hyq::scenario::ForceLevel> force_levels;
   const YAML::Node timeline = sc.root()["timeline"];
   if (timeline && timeline.IsSequence()) {
     for (std::size_t i = 0; i < timeline.size(); ++i) {
@@ -211,8 +212,35 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
         msg.start_ns(static_cast<std::uint64_t>(std::llround(std::max(at, 1e-9) * 1e9)));
         msg.duration_ns(static_cast<std::uint64_t>(std::llround(d["duration_s"].as<double>() * 1e9)));
         dist_writer.write(msg);
+      } else if (ev["force_ramp"]) {
+        // a constant push rising level by level (the paper's Fig. 4): one
+        // disturbance per level, back to back
+        const hyq::runtime::Config r = sc.child(where + ".force_ramp");
+        const auto dir = r.get_vector("direction", 3);
+        Eigen::Vector3d u(dir[0], dir[1], dir[2]);
+        if (!(u.norm() > 0)) r.fail("direction", "must not be zero");
+        u.normalize();
+        const double at = ev["at_s"] ? ev["at_s"].as<double>() : 0.0;
+        const double step = r.get<double>("step_n"), first = r.get<double>("first_n", step);
+        const double level_s = r.get<double>("level_s");
+        const int levels = r.get<int>("levels");
+        if (!(level_s > 0) || levels < 1 || levels > 60) r.fail("levels", "needs level_s > 0 and 1..60 levels");
+        for (int k = 0; k < levels; ++k) {
+          hyq::msg::Disturbance msg;
+          msg.body(r.get<std::string>("body", "trunk"));
+          const double f = first + step * k;
+          for (int c = 0; c < 3; ++c) {
+            msg.force()[c] = f * u[c];
+            msg.torque()[c] = 0.0;
+          }
+          const double start = at + k * level_s;
+          msg.start_ns(static_cast<std::uint64_t>(std::llround(std::max(start, 1e-9) * 1e9)));
+          msg.duration_ns(static_cast<std::uint64_t>(std::llround(level_s * 1e9)));
+          dist_writer.write(msg);
+          force_levels.push_back({f, msg.start_ns(), msg.start_ns() + msg.duration_ns()});
+        }
       } else {
-        sc.fail(where, "unknown event (known: disturbance)");
+        sc.fail(where, "unknown event (known: disturbance, force_ramp)");
       }
     }
   }
@@ -271,12 +299,14 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
   if (sc.has("metrics.kinds")) {
     kinds.clear();
     for (const auto& k : sc.get<std::vector<std::string>>("metrics.kinds")) {
-      if (k != "stand" && k != "estimator" && k != "balance")
-        sc.fail("metrics.kinds", "unknown kind '" + k + "' (known: stand, estimator, balance)");
+      if (k != "stand" && k != "estimator" && k != "balance" && k != "disturbance")
+        sc.fail("metrics.kinds", "unknown kind '" + k + "' (known: stand, estimator, balance, disturbance)");
       kinds.insert(k);
     }
   }
   hyq::scenario::EstimatorMetrics estimator_metrics(sc.get<double>("metrics.settle_s", 2.0));
+  hyq::scenario::DisturbanceMetrics disturbance_metrics(force_levels, sc.get<double>("metrics.fall_height_m", 0.3),
+                                                        sc.get<double>("metrics.steady_s", 3.0));
   hyq::scenario::BalanceMetrics balance_metrics(sc.get<double>("metrics.balance_settle_s", 3.0),
                                                 sc.get<double>("metrics.fall_height_m", 0.3));
   const fs::path trace = out_dir / "trace.mcap";
@@ -290,7 +320,7 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
       const auto* ch_est = reader.find_channel(topic::base_state.name);
       if (kinds.count("estimator") && !ch_est) throw std::runtime_error(trace.string() + ": no estimator base state");
       const auto* ch_bal = reader.find_channel(topic::balancer_state.name);
-      if (kinds.count("balance") && !ch_bal) throw std::runtime_error(trace.string() + ": no balancer state");
+      if ((kinds.count("balance") || kinds.count("disturbance")) && !ch_bal) throw std::runtime_error(trace.string() + ": no balancer state");
       hyq::msg::BalancerStatePubSubType bal_type;
       hyq::msg::BalancerState bal;
       hyq::msg::GroundTruthPubSubType type;
@@ -300,7 +330,7 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
       eprosima::fastrtps::rtps::SerializedPayload_t payload(1 << 16);
       std::set<std::uint16_t> ids{ch->id};
       if (ch_est && kinds.count("estimator")) ids.insert(ch_est->id);
-      if (ch_bal && kinds.count("balance")) ids.insert(ch_bal->id);
+      if (ch_bal && (kinds.count("balance") || kinds.count("disturbance"))) ids.insert(ch_bal->id);
       auto v3 = [](const auto& a, int o = 0) { return Eigen::Vector3d(a[o], a[o + 1], a[o + 2]); };
       reader.read_messages(
           [&](const hyq::mcap::MessageView& msg) {
@@ -325,6 +355,7 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
               stand.add(s);
               if (kinds.count("estimator")) estimator_metrics.add_truth(s);
               if (kinds.count("balance")) balance_metrics.add_truth(s);
+              if (kinds.count("disturbance")) disturbance_metrics.add_truth(s);
             } else if (ch_bal && msg.channel->id == ch_bal->id) {
               if (!bal_type.deserialize(&payload, &bal)) return;
               hyq::scenario::BalancerSample b;
@@ -338,6 +369,7 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
               b.y_c = bal.y_c();
               b.com_line_distance = bal.com_line_distance();
               balance_metrics.add_balancer(b);
+              disturbance_metrics.add_balancer(b);
             } else {
               if (!est_type.deserialize(&payload, &est)) return;
               hyq::scenario::EstimateSample e;
@@ -361,6 +393,7 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
   stand.write(m);
   if (kinds.count("estimator")) estimator_metrics.write(m);
   if (kinds.count("balance")) balance_metrics.write(m);
+  if (kinds.count("disturbance")) disturbance_metrics.write(m);
   const double sim_time = stand.last_stamp_ns() * 1e-9;
   m["scenario"] = name;
   m["mode"] = mode;

@@ -104,6 +104,30 @@ class StandMetrics {
   double mean_ = 0, m2_ = 0, min_ = 1e9, max_ = -1e9;
 };
 
+// The paper's Fig. 4 experiment (issue 5): a constant push rising level by
+// level; a level is survived when, over its whole duration, no swing foot
+// and no other body touches the ground and the trunk stays up. max_force_n is
+// the last level survived with every level before it survived too.
+struct ForceLevel {
+  double force_n = 0;
+  std::uint64_t start_ns = 0, end_ns = 0;
+};
+
+class DisturbanceMetrics {
+ public:
+  DisturbanceMetrics(std::vector<ForceLevel> levels, double fall_height_m, double steady_s)
+      : levels_(std::move(levels)), fall_height_(fall_height_m), steady_ns_(steady_s * 1e9) {}
+  void add_truth(const TruthSample& s) { truth_.push_back(s); }
+  void add_balancer(const BalancerSample& s) { balancer_.push_back(s); }
+  void write(Metrics& m) const;
+
+ private:
+  std::vector<ForceLevel> levels_;
+  double fall_height_, steady_ns_;
+  std::vector<TruthSample> truth_;
+  std::vector<BalancerSample> balancer_;
+};
+
 struct Criterion {
   std::string metric;
   std::string op;     // "equals", "max", "min"

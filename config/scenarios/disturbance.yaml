@@ -1,0 +1,42 @@
+# disturbance (issue 5; the paper's Fig. 4): balancing on RF-LH, a constant
+# push on the trunk perpendicular to the support line, 10 s per level,
+# rising by 2.5 N a level until a swing leg or another body touches the
+# ground. max_force_n is the last level survived (paper: 15 N; goal 25 N).
+name: disturbance
+world: flat
+mode: lockstep
+duration_s: 172
+seed: 1
+
+initial_posture:
+  base_position: [0.0, 0.0, 0.62]
+  base_orientation: [1.0, 0.0, 0.0, 0.0]
+  q: [-0.2, 0.75, -1.5,  -0.2, 0.75, -1.5,  -0.2, -0.75, 1.5,  -0.2, -0.75, 1.5]
+
+processes:
+  - executable: hyq_recorder
+  - executable: hyq_joint_impedance
+    config: joint_impedance.yaml
+  - executable: hyq_estimator
+    config: estimator.yaml
+  - executable: hyq_balancer
+    config: balancer.yaml
+  - executable: hyq_motion_generator
+    config: motion/disturbance.yaml
+  - executable: hyq_sim
+    config: sim.yaml
+
+timeline:
+  # n = e_z x unit(RF - LH) in the home stance: horizontal, across the line
+  - at_s: 10.0
+    force_ramp: {body: trunk, direction: [0.661, 0.751, 0.0], first_n: 2.5, step_n: 2.5, levels: 16, level_s: 10.0}
+
+metrics:
+  kinds: [stand, disturbance]
+  settle_s: 1.0
+  steady_s: 3.0          # steady-state y_h: the mean over the last 3 s of each level
+  fall_height_m: 0.3
+
+pass:
+  max_force_n: {min: 25}
+  torque_commands_missed: {max: 0}
