@@ -188,6 +188,88 @@ void DisturbanceMetrics::write(Metrics& m) const {
   }
 }
 
+void TrackingMetrics::write(Metrics& m) const {
+  std::vector<ReferenceSample> ref = ref_;
+  std::sort(ref.begin(), ref.end(), [](const ReferenceSample& a, const ReferenceSample& b) { return a.stamp_ns < b.stamp_ns; });
+  std::vector<BalancerSample> bal = balancer_;
+  std::sort(bal.begin(), bal.end(), [](const BalancerSample& a, const BalancerSample& b) { return a.stamp_ns < b.stamp_ns; });
+  // y_d at each balancer stamp: the newest reference not after it
+  std::vector<double> y_d(bal.size(), 0.0);
+  std::vector<bool> active(bal.size(), false);
+  {
+    std::size_t j = 0;
+    const ReferenceSample* cur = nullptr;
+    for (std::size_t i = 0; i < bal.size(); ++i) {
+      while (j < ref.size() && ref[j].stamp_ns <= bal[i].stamp_ns) cur = &ref[j++];
+      if (cur) y_d[i] = cur->y_d;
+      active[i] = cur && cur->balancing && bal[i].mode == BalanceMetrics::kModeBalance;
+    }
+  }
+  double sq = 0;
+  std::uint64_t n = 0;
+  for (std::size_t i = 0; i < bal.size(); ++i)
+    if (active[i]) {
+      sq += (bal[i].y_h - y_d[i]) * (bal[i].y_h - y_d[i]);
+      ++n;
+    }
+  // ramps: maximal stretches of consecutive samples where y_d changes
+  struct Ramp { std::size_t start, end; double from, to; };
+  std::vector<Ramp> ramps;
+  constexpr double kEps = 1e-9;
+  for (std::size_t i = 1; i < bal.size(); ++i) {
+    if (!active[i] || !active[i - 1] || std::fabs(y_d[i] - y_d[i - 1]) <= kEps) continue;
+    std::size_t e = i;
+    while (e + 1 < bal.size() && active[e + 1] && std::fabs(y_d[e + 1] - y_d[e]) > kEps &&
+           (y_d[e + 1] - y_d[e]) * (y_d[i] - y_d[i - 1]) > 0)
+      ++e;
+    ramps.push_back({i - 1, e, y_d[i - 1], y_d[e]});
+    i = e;
+  }
+  double over_fast = 0, over_slow = 0;
+  int n_fast = 0, n_slow = 0;
+  bool lean_ok = !ramps.empty();
+  int leans = 0;
+  for (std::size_t r = 0; r < ramps.size(); ++r) {
+    const Ramp& rp = ramps[r];
+    const double D = rp.to - rp.from;
+    if (std::fabs(D) < 1e-4) continue;
+    // linear ramps only (a sine's half-waves also change monotonically)
+    const double slope0 = y_d[rp.start + 1] - y_d[rp.start];
+    bool linear = true;
+    for (std::size_t i = rp.start + 1; i <= rp.end; ++i)
+      linear = linear && std::fabs((y_d[i] - y_d[i - 1]) - slope0) <= 0.05 * std::fabs(slope0) + 1e-12;
+    if (!linear) continue;
+    // the hold after the ramp: until the next ramp starts or balancing ends
+    std::size_t hold_end = rp.end;
+    const std::size_t next = r + 1 < ramps.size() ? ramps[r + 1].start : bal.size();
+    while (hold_end + 1 < next && active[hold_end + 1]) ++hold_end;
+    double excursion = 0;
+    for (std::size_t i = rp.end; i <= hold_end; ++i) excursion = std::max(excursion, (bal[i].y_h - rp.to) * (D > 0 ? 1 : -1));
+    const double pct = 100.0 * excursion / std::fabs(D);
+    const bool fast = static_cast<double>(bal[rp.end].stamp_ns - bal[rp.start].stamp_ns) <= fast_max_ns_;
+    if (fast) over_fast = std::max(over_fast, pct), ++n_fast;
+    else over_slow = std::max(over_slow, pct), ++n_slow;
+    // leaning in anticipation: y_p over the window before the ramp moves the
+    // way it has moved by the end of the hold
+    std::size_t before = rp.start;
+    while (before > 0 && active[before - 1] &&
+           static_cast<double>(bal[rp.start].stamp_ns - bal[before - 1].stamp_ns) <= lean_ns_)
+      --before;
+    const double early = bal[rp.start].y_p - bal[before].y_p;
+    const double total = bal[hold_end].y_p - bal[before].y_p;
+    const bool leans_ahead = early * total > 0 && std::fabs(early) > 1e-4;
+    leans += leans_ahead;
+    lean_ok = lean_ok && leans_ahead;
+  }
+  m["tracking_rms_rad"] = n ? std::sqrt(sq / static_cast<double>(n)) : 0.0;
+  m["overshoot_fast_pct"] = over_fast;
+  m["overshoot_slow_pct"] = over_slow;
+  m["ramps_fast"] = static_cast<double>(n_fast);
+  m["ramps_slow"] = static_cast<double>(n_slow);
+  m["ramps_leaning_ahead"] = static_cast<double>(leans);
+  m["lean_before_ramp"] = lean_ok;
+}
+
 std::string to_string(const Value& v) {
   if (const bool* b = std::get_if<bool>(&v)) return *b ? "true" : "false";
   if (const double* d = std::get_if<double>(&v)) {

@@ -7,6 +7,7 @@
 #include <hyq/msgs/BaseStatePubSubTypes.h>
 #include <hyq/msgs/DisturbancePubSubTypes.h>
 #include <hyq/msgs/GroundTruthPubSubTypes.h>
+#include <hyq/msgs/MotionCommandPubSubTypes.h>
 #include <hyq/msgs/SimControlPubSubTypes.h>
 #include <hyq/msgs/StatusPubSubTypes.h>
 #include <signal.h>
@@ -299,14 +300,16 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
   if (sc.has("metrics.kinds")) {
     kinds.clear();
     for (const auto& k : sc.get<std::vector<std::string>>("metrics.kinds")) {
-      if (k != "stand" && k != "estimator" && k != "balance" && k != "disturbance")
-        sc.fail("metrics.kinds", "unknown kind '" + k + "' (known: stand, estimator, balance, disturbance)");
+      if (k != "stand" && k != "estimator" && k != "balance" && k != "disturbance" && k != "tracking")
+        sc.fail("metrics.kinds", "unknown kind '" + k + "' (known: stand, estimator, balance, disturbance, tracking)");
       kinds.insert(k);
     }
   }
   hyq::scenario::EstimatorMetrics estimator_metrics(sc.get<double>("metrics.settle_s", 2.0));
   hyq::scenario::DisturbanceMetrics disturbance_metrics(force_levels, sc.get<double>("metrics.fall_height_m", 0.3),
                                                         sc.get<double>("metrics.steady_s", 3.0));
+  hyq::scenario::TrackingMetrics tracking_metrics(sc.get<double>("metrics.fast_ramp_max_s", 1.0),
+                                                  sc.get<double>("metrics.lean_window_s", 0.5));
   hyq::scenario::BalanceMetrics balance_metrics(sc.get<double>("metrics.balance_settle_s", 3.0),
                                                 sc.get<double>("metrics.fall_height_m", 0.3));
   const fs::path trace = out_dir / "trace.mcap";
@@ -320,7 +323,12 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
       const auto* ch_est = reader.find_channel(topic::base_state.name);
       if (kinds.count("estimator") && !ch_est) throw std::runtime_error(trace.string() + ": no estimator base state");
       const auto* ch_bal = reader.find_channel(topic::balancer_state.name);
-      if ((kinds.count("balance") || kinds.count("disturbance")) && !ch_bal) throw std::runtime_error(trace.string() + ": no balancer state");
+      const auto* ch_mc = reader.find_channel(topic::motion_command.name);
+      if (kinds.count("tracking") && !ch_mc) throw std::runtime_error(trace.string() + ": no motion command");
+      hyq::msg::MotionCommandPubSubType mc_type;
+      hyq::msg::MotionCommand mc;
+      const bool want_bal = kinds.count("balance") || kinds.count("disturbance") || kinds.count("tracking");
+      if (want_bal && !ch_bal) throw std::runtime_error(trace.string() + ": no balancer state");
       hyq::msg::BalancerStatePubSubType bal_type;
       hyq::msg::BalancerState bal;
       hyq::msg::GroundTruthPubSubType type;
@@ -330,7 +338,8 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
       eprosima::fastrtps::rtps::SerializedPayload_t payload(1 << 16);
       std::set<std::uint16_t> ids{ch->id};
       if (ch_est && kinds.count("estimator")) ids.insert(ch_est->id);
-      if (ch_bal && (kinds.count("balance") || kinds.count("disturbance"))) ids.insert(ch_bal->id);
+      if (ch_bal && want_bal) ids.insert(ch_bal->id);
+      if (ch_mc && kinds.count("tracking")) ids.insert(ch_mc->id);
       auto v3 = [](const auto& a, int o = 0) { return Eigen::Vector3d(a[o], a[o + 1], a[o + 2]); };
       reader.read_messages(
           [&](const hyq::mcap::MessageView& msg) {
@@ -370,6 +379,11 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
               b.com_line_distance = bal.com_line_distance();
               balance_metrics.add_balancer(b);
               disturbance_metrics.add_balancer(b);
+              tracking_metrics.add_balancer(b);
+            } else if (ch_mc && msg.channel->id == ch_mc->id) {
+              if (!mc_type.deserialize(&payload, &mc)) return;
+              tracking_metrics.add_reference({mc.header().stamp_ns(), mc.y_h_preview()[0],
+                                              mc.stance_pair() != hyq::msg::STANCE_NONE && mc.y_h_preview_len() > 0});
             } else {
               if (!est_type.deserialize(&payload, &est)) return;
               hyq::scenario::EstimateSample e;
@@ -394,6 +408,7 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
   if (kinds.count("estimator")) estimator_metrics.write(m);
   if (kinds.count("balance")) balance_metrics.write(m);
   if (kinds.count("disturbance")) disturbance_metrics.write(m);
+  if (kinds.count("tracking")) tracking_metrics.write(m);
   const double sim_time = stand.last_stamp_ns() * 1e-9;
   m["scenario"] = name;
   m["mode"] = mode;

@@ -385,3 +385,64 @@ TEST(EstimatorMetrics, MeasuresKnownErrorsOfPairedSamples) {
   EXPECT_NEAR(std::get<double>(m["contact_accuracy"]), 1.0 - (500.0 / 1800.0) / 4, 1e-12);
   EXPECT_EQ(std::get<double>(m["estimator_samples"]), 1800.0);  // 2000 after settling, 1 in 10 missing
 }
+
+// TrackingMetrics on a synthetic response: a first-order lag with a known
+// overshoot after each ramp, y_p leaning ahead of the ramps.
+TEST(TrackingMetrics, FindsRampsAndMeasuresOvershootAndLean) {
+  sc::TrackingMetrics tm(1.0, 0.5);
+  const double dt = 0.004;
+  auto y_d_at = [](double t) {
+    if (t < 2.0) return 0.0;
+    if (t < 2.5) return 0.1 * (t - 2.0) / 0.5;   // fast ramp up
+    if (t < 6.0) return 0.1;
+    if (t < 9.0) return 0.1 - 0.1 * (t - 6.0) / 3.0;  // slow ramp down
+    if (t < 12.0) return 0.0;
+    return 0.02 * std::sin(t - 12.0);               // a sine: not a ramp
+  };
+  for (int k = 0; k < 4000; ++k) {
+    const double t = k * dt;
+    sc::ReferenceSample r;
+    r.stamp_ns = static_cast<std::uint64_t>(std::llround(t * 1e9));
+    r.y_d = y_d_at(t);
+    r.balancing = true;
+    tm.add_reference(r);
+    sc::BalancerSample b;
+    b.stamp_ns = r.stamp_ns;
+    b.mode = sc::BalanceMetrics::kModeBalance;
+    b.stance_pair = 2;
+    // y_h: the reference, plus a bump of 6 % of the fast ramp after it and 2 % after the slow one
+    b.y_h = y_d_at(t);
+    if (t > 2.6 && t < 3.0) b.y_h += 0.006;
+    if (t > 9.2 && t < 9.6) b.y_h -= 0.002;
+    // y_p: moves toward its final value 0.3 s before each ramp
+    b.y_p = -0.5 * y_d_at(t + 0.3);
+    tm.add_balancer(b);
+  }
+  sc::Metrics m;
+  tm.write(m);
+  EXPECT_EQ(std::get<double>(m["ramps_fast"]), 1.0);
+  EXPECT_EQ(std::get<double>(m["ramps_slow"]), 1.0);
+  EXPECT_NEAR(std::get<double>(m["overshoot_fast_pct"]), 6.0, 1e-6);
+  EXPECT_NEAR(std::get<double>(m["overshoot_slow_pct"]), 2.0, 1e-6);
+  EXPECT_TRUE(std::get<bool>(m["lean_before_ramp"]));
+  EXPECT_GT(std::get<double>(m["tracking_rms_rad"]), 0.0);
+  EXPECT_LT(std::get<double>(m["tracking_rms_rad"]), 0.003);
+}
+
+TEST(TrackingMetrics, NoLeanIsReported) {
+  sc::TrackingMetrics tm(1.0, 0.5);
+  for (int k = 0; k < 1500; ++k) {
+    const double t = k * 0.004;
+    const double y_d = t < 2.0 ? 0.0 : t < 2.5 ? 0.2 * (t - 2.0) : 0.1;
+    tm.add_reference({static_cast<std::uint64_t>(std::llround(t * 1e9)), y_d, true});
+    sc::BalancerSample b;
+    b.stamp_ns = static_cast<std::uint64_t>(std::llround(t * 1e9));
+    b.mode = sc::BalanceMetrics::kModeBalance;
+    b.y_h = y_d;
+    b.y_p = -0.5 * y_d;  // moves only with the ramp, not before
+    tm.add_balancer(b);
+  }
+  sc::Metrics m;
+  tm.write(m);
+  EXPECT_FALSE(std::get<bool>(m["lean_before_ramp"]));
+}

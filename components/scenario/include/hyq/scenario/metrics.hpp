@@ -128,6 +128,35 @@ class DisturbanceMetrics {
   std::vector<BalancerSample> balancer_;
 };
 
+// The paper's Fig. 5 experiment (issue 5): y_h tracking its reference y_d
+// (the motion command's y_h_preview[0]). Ramps are found in y_d itself (a
+// stretch where it changes, between holds); a ramp is fast when it lasts at
+// most fast_ramp_max_s. Overshoot after a ramp of size D: the largest
+// excursion of y_h beyond its end value, in the ramp's direction, over the
+// hold that follows, in % of |D|. lean_before_ramp: before every ramp starts,
+// the pivot y_p is already moving the way it will have moved once the ramp
+// is over (the robot leans in anticipation). tracking_rms_rad: RMS of
+// y_h - y_d while balancing.
+struct ReferenceSample {
+  std::uint64_t stamp_ns = 0;
+  double y_d = 0;
+  bool balancing = false;
+};
+
+class TrackingMetrics {
+ public:
+  TrackingMetrics(double fast_ramp_max_s, double lean_window_s)
+      : fast_max_ns_(fast_ramp_max_s * 1e9), lean_ns_(lean_window_s * 1e9) {}
+  void add_reference(const ReferenceSample& r) { ref_.push_back(r); }
+  void add_balancer(const BalancerSample& s) { balancer_.push_back(s); }
+  void write(Metrics& m) const;
+
+ private:
+  double fast_max_ns_, lean_ns_;
+  std::vector<ReferenceSample> ref_;
+  std::vector<BalancerSample> balancer_;
+};
+
 struct Criterion {
   std::string metric;
   std::string op;     // "equals", "max", "min"

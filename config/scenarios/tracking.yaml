@@ -1,0 +1,44 @@
+# tracking (issue 5; the paper's Fig. 5): balancing on RF-LH with the trunk
+# at about 0.47 m and the swing legs wide open, y_h follows fast ramps, slow
+# ramps and a sine (config/motion/tracking.yaml). Paper: 6 % overshoot after
+# the fast ramps, 2 % after the slow ones; goal 3 % and 1 %.
+name: tracking
+world: flat
+mode: lockstep
+duration_s: 60
+seed: 1
+
+initial_posture:
+  base_position: [0.0, 0.0, 0.62]
+  base_orientation: [1.0, 0.0, 0.0, 0.0]
+  q: [-0.2, 0.75, -1.5,  -0.2, 0.75, -1.5,  -0.2, -0.75, 1.5,  -0.2, -0.75, 1.5]
+
+processes:
+  - executable: hyq_recorder
+  - executable: hyq_joint_impedance
+    config: joint_impedance.yaml
+  - executable: hyq_estimator
+    config: estimator.yaml
+  - executable: hyq_balancer
+    config: balancer.yaml
+  - executable: hyq_motion_generator
+    config: motion/tracking.yaml
+  - executable: hyq_sim
+    config: sim.yaml
+
+metrics:
+  kinds: [stand, balance, tracking]
+  settle_s: 1.0
+  balance_settle_s: 3.0
+  fast_ramp_max_s: 1.0    # ramps up to 1 s are fast
+  lean_window_s: 0.5
+  fall_height_m: 0.3
+
+pass:
+  fell: false
+  non_foot_contacts: {max: 0}
+  swing_foot_contacts: {max: 0}
+  overshoot_fast_pct: {max: 3}
+  overshoot_slow_pct: {max: 1}
+  lean_before_ramp: true
+  torque_commands_missed: {max: 0}
