@@ -3,7 +3,7 @@
   Fast DDS 2.9 profiles of the HyQ system. Every participant, writer and reader
   is created from a profile named here; code only names the profiles
   (components/runtime/include/hyq/runtime/topics.hpp). A deployment changes
-  transports or QoS by editing or replacing this file (`--qos-file`), never by
+  transports or QoS by editing or replacing this file (the command line's qos-file option), never by
   recompiling.
 
   Families of topics:
@@ -16,6 +16,10 @@
     status.*    hyq/system/status                             2 Hz, keyed by process
   *.record.reader: the recorder's readers: same contract, deep history so a
   recorder that lags a little loses nothing.
+  *.stream.reader: readers that need every sample, or one of a given stamp
+  (the estimator integrates each one; the balancer and the motion generator
+  pick the base state of their step's stamp; the impedance schedules each
+  reference): the same contract with some history.
 
   The periodic streams are BEST_EFFORT: a control loop wants the newest
   sample, never a resent old one, and on one host data sharing delivers every
@@ -99,6 +103,22 @@
     <data_reader profile_name="robot.reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>50000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>0</sec><nanosec>100000000</nanosec></lease_duration>
+        </liveliness>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="robot.stream.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
@@ -207,6 +227,17 @@
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
       </qos>
     </data_reader>
+    <data_reader profile_name="estimate.stream.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+      </qos>
+    </data_reader>
     <data_reader profile_name="estimate.record.reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos>
@@ -242,6 +273,17 @@
     <data_reader profile_name="control.reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="control.stream.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>

@@ -134,9 +134,9 @@ int run(Process& p) {
   hyq::runtime::Reader<hyq::msg::JointStatePubSubType> js_reader{
       p.reader_for<hyq::msg::JointStatePubSubType>(topic::joint_state)};
   hyq::runtime::Reader<hyq::msg::BaseStatePubSubType> bs_reader{
-      p.reader_for<hyq::msg::BaseStatePubSubType>(topic::base_state)};
+      p.reader_for<hyq::msg::BaseStatePubSubType>(topic::base_state, "stream.reader")};
   hyq::runtime::Reader<hyq::msg::MotionCommandPubSubType> mc_reader{
-      p.reader_for<hyq::msg::MotionCommandPubSubType>(topic::motion_command)};
+      p.reader_for<hyq::msg::MotionCommandPubSubType>(topic::motion_command, "stream.reader")};
   auto ref_writer = p.make_writer<hyq::msg::ImpedanceReferencePubSubType>(topic::impedance_reference);
   auto state_writer = p.make_writer<hyq::msg::BalancerStatePubSubType>(topic::balancer_state);
 
@@ -168,9 +168,13 @@ int run(Process& p) {
   Vec12 q_hold = Vec12::Zero();
   std::string last_detail;
 
+  // The base state of the step's stamp (the newest not after it): later
+  // ones are not used, so a lockstep run is the same whatever the timing.
+  std::uint64_t step_stamp = 0;
   auto take_base_states = [&] {
     while (bs_reader.take(bs_in))
-      if (bs_in.header().session_id() == session && (!have_bs || bs_in.header().stamp_ns() >= bs.header().stamp_ns())) {
+      if (bs_in.header().session_id() == session && bs_in.header().stamp_ns() <= step_stamp &&
+          (!have_bs || bs_in.header().stamp_ns() >= bs.header().stamp_ns())) {
         bs = bs_in;
         have_bs = true;
       }
@@ -237,10 +241,11 @@ int run(Process& p) {
       const std::uint64_t t0 = hyq::runtime::wall_ns();
 
       // inputs: the base state of this stamp, the motion command due now
+      step_stamp = stamp;
       take_base_states();
       if (take_commands()) sync_lost = false;
       if (js.lockstep()) {
-        wait_for(bs_reader, take_base_states, [&] { return have_bs && bs.header().stamp_ns() >= stamp; });
+        wait_for(bs_reader, take_base_states, [&] { return have_bs && bs.header().stamp_ns() == stamp; });
         wait_for(mc_reader, take_commands, [&] { return !schedule.awaiting(stamp); });
       }
       while (schedule.pop_due(stamp, due)) {

@@ -95,7 +95,7 @@ int run(Process& p) {
   hyq::runtime::Reader<hyq::msg::JointStatePubSubType> js_reader{
       p.reader_for<hyq::msg::JointStatePubSubType>(topic::joint_state)};
   hyq::runtime::Reader<hyq::msg::ImpedanceReferencePubSubType> ref_reader{
-      p.reader_for<hyq::msg::ImpedanceReferencePubSubType>(topic::impedance_reference)};
+      p.reader_for<hyq::msg::ImpedanceReferencePubSubType>(topic::impedance_reference, "stream.reader")};
   auto cmd_writer = p.make_writer<hyq::msg::TorqueCommandPubSubType>(topic::torque_command);
 
   auto& st = p.status();

@@ -90,9 +90,9 @@ int run(Process& p) {
   hyq::runtime::Reader<hyq::msg::BalancerStatePubSubType> state_reader{
       p.reader_for<hyq::msg::BalancerStatePubSubType>(topic::balancer_state)};
   hyq::runtime::Reader<hyq::msg::BaseStatePubSubType> bs_reader{
-      p.reader_for<hyq::msg::BaseStatePubSubType>(topic::base_state)};
+      p.reader_for<hyq::msg::BaseStatePubSubType>(topic::base_state, "stream.reader")};
   hyq::runtime::Reader<hyq::msg::JointStatePubSubType> js_reader{
-      p.reader_for<hyq::msg::JointStatePubSubType>(topic::joint_state)};
+      p.reader_for<hyq::msg::JointStatePubSubType>(topic::joint_state, "stream.reader")};
   auto writer = p.make_writer<hyq::msg::MotionCommandPubSubType>(topic::motion_command);
   auto& st = p.status();
   const auto c_steps = st.add_counter("steps");

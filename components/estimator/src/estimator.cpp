@@ -1,0 +1,318 @@
+// The state estimator: orientation filter, contact detection, position filter
+// and the model-derived outputs (see estimator.hpp).
+#include "hyq/estimator/estimator.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "hyq/model/kinematics.hpp"
+#include "hyq/model/dynamics.hpp"
+
+namespace hyq::estimator {
+
+namespace {
+
+template <typename Derived>
+bool allFinite(const Eigen::MatrixBase<Derived>& m) {
+  return m.allFinite();
+}
+
+bool positive(double x) { return x > 0.0 && std::isfinite(x); }
+bool nonNegative(double x) { return x >= 0.0 && std::isfinite(x); }
+
+}  // namespace
+
+const char* validateParams(const EstimatorParams& p) {
+  if (!positive(p.max_dt_s)) return "max_dt_s must be > 0";
+  if (!positive(p.quaternion_norm_tolerance)) return "quaternion_norm_tolerance must be > 0";
+  if (!positive(p.imu_orientation_kp)) return "imu_orientation_kp must be > 0";
+  if (!nonNegative(p.imu_orientation_ki)) return "imu_orientation_ki must be >= 0";
+  if (!nonNegative(p.orientation_kp)) return "orientation_kp must be >= 0";
+  if (!nonNegative(p.orientation_ki)) return "orientation_ki must be >= 0";
+  if (!positive(p.gravity_tolerance)) return "gravity_tolerance must be > 0";
+  if (!std::isfinite(p.accel_compensation_time_constant_s)) return "accel_compensation_time_constant_s must be finite";
+  if (!nonNegative(p.foothold_yaw_kp)) return "foothold_yaw_kp must be >= 0";
+  if (!nonNegative(p.foothold_yaw_ki)) return "foothold_yaw_ki must be >= 0";
+  if (!nonNegative(p.foothold_settle_time_s)) return "foothold_settle_time_s must be >= 0";
+  if (!p.initial_gyro_bias.allFinite()) return "initial_gyro_bias must be finite";
+  if (!positive(p.max_gyro_bias)) return "max_gyro_bias must be > 0";
+  if (!nonNegative(p.accel_noise)) return "accel_noise must be >= 0";
+  if (!nonNegative(p.accel_bias_noise)) return "accel_bias_noise must be >= 0";
+  if (!nonNegative(p.foot_drift_noise)) return "foot_drift_noise must be >= 0";
+  if (!positive(p.swing_foot_noise)) return "swing_foot_noise must be > 0";
+  if (!positive(p.kinematics_noise)) return "kinematics_noise must be > 0";
+  if (!positive(p.odometry_velocity_noise)) return "odometry_velocity_noise must be > 0";
+  if (!positive(p.initial_position_std)) return "initial_position_std must be > 0";
+  if (!positive(p.initial_velocity_std)) return "initial_velocity_std must be > 0";
+  if (!positive(p.initial_accel_bias_std)) return "initial_accel_bias_std must be > 0";
+  if (!std::isfinite(p.contact_force_on_n) || !std::isfinite(p.contact_force_off_n))
+    return "contact_force_on_n and contact_force_off_n must be finite";
+  if (!(p.contact_force_off_n < p.contact_force_on_n)) return "contact_force_off_n must be < contact_force_on_n";
+  if (!positive(p.leg_jacobian_damping)) return "leg_jacobian_damping must be > 0";
+  if (!nonNegative(p.foot_radius)) return "foot_radius must be >= 0";
+  if (!p.initial_position_xy.allFinite()) return "initial_position_xy must be finite";
+  if (!nonNegative(p.converge_time_s)) return "converge_time_s must be >= 0";
+  if (!positive(p.converge_position_var)) return "converge_position_var must be > 0";
+  if (!positive(p.converge_velocity_var)) return "converge_velocity_var must be > 0";
+  return "";
+}
+
+const char* toString(RejectReason reason) {
+  switch (reason) {
+    case RejectReason::None: return "none";
+    case RejectReason::NonFinite: return "NaN or Inf in the input";
+    case RejectReason::NonPositiveDt: return "stamp not after the previous one";
+    case RejectReason::DtTooLarge: return "gap since the previous sample above max_dt_s";
+    case RejectReason::BadQuaternion: return "IMU orientation is not a unit quaternion";
+  }
+  return "?";
+}
+
+namespace {
+const EstimatorParams& checked(const model::Model& model, const EstimatorParams& p) {
+  const char* problem = validateParams(p);
+  if (*problem) throw std::invalid_argument(std::string("estimator params: ") + problem);
+  // The tilt reference and the initial height need a gravity direction.
+  if (!(model.gravity().norm() > 1e-3)) throw std::invalid_argument("estimator: the model has no gravity");
+  return p;
+}
+}  // namespace
+
+Estimator::Estimator(const model::Model& model, const EstimatorParams& params)
+    : model_(model),
+      params_(checked(model, params)),
+      data_(model),
+      orientation_(params_, model.gravity()),
+      position_(params_, model.gravity()),
+      contacts_(params_.contact_force_on_n, params_.contact_force_off_n) {
+  q_fk_.setZero();
+  v_fk_.setZero();
+  zero_accel_.setZero();
+  R_fk_.setIdentity();
+  p_fk_.setZero();
+  for (int i = 0; i < model::kNumLegs; ++i) {
+    foot_base_[i].setZero();
+    foot_rel_vel_base_[i].setZero();
+    foot_force_base_[i].setZero();
+    normal_force_[i] = 0.0;
+  }
+  reset();
+}
+
+void Estimator::reset() {
+  initialised_ = false;
+  last_stamp_ns_ = 0;
+  stance_time_s_ = 0.0;
+  last_reject_ = RejectReason::None;
+  contacts_.reset();
+  out_ = EstimatorOutput{};
+  for (int i = 0; i < model::kNumLegs; ++i) {
+    out_.feet_position_world[i].setZero();
+    out_.feet_position_base[i].setZero();
+    out_.foot_force_world[i].setZero();
+  }
+}
+
+RejectReason Estimator::validate(const EstimatorInput& in, double& dt) const {
+  if (!allFinite(in.q) || !allFinite(in.qd) || !allFinite(in.tau) || !allFinite(in.gyro) || !allFinite(in.accel) ||
+      !allFinite(in.imu_orientation.coeffs()))
+    return RejectReason::NonFinite;
+  if (imuOrientationUsed(in) && !(std::abs(in.imu_orientation.norm() - 1.0) <= params_.quaternion_norm_tolerance))
+    return RejectReason::BadQuaternion;
+  if (initialised_) {
+    if (in.stamp_ns <= last_stamp_ns_) return RejectReason::NonPositiveDt;
+    dt = 1e-9 * static_cast<double>(in.stamp_ns - last_stamp_ns_);
+    if (dt > params_.max_dt_s) return RejectReason::DtTooLarge;
+  }
+  return RejectReason::None;
+}
+
+void Estimator::computeKinematicsAndForces(const EstimatorInput& in, const Eigen::Vector3d& position,
+                                           const Eigen::Matrix3d& R, const Eigen::Vector3d& linear_velocity_world,
+                                           const Eigen::Vector3d& angular_velocity_body) {
+  const Eigen::Quaterniond quat(R);
+  q_fk_.head<3>() = position;
+  q_fk_.segment<4>(3) << quat.w(), quat.x(), quat.y(), quat.z();
+  q_fk_.tail<model::kNumJoints>() = in.q;
+  v_fk_.head<3>().noalias() = R.transpose() * linear_velocity_world;
+  v_fk_.segment<3>(3) = angular_velocity_body;
+  v_fk_.tail<model::kNumJoints>() = in.qd;
+
+  // One placement pass for everything: feet, their Jacobians, the CoM and
+  // the bias torques h = C(q, v) v + g(q) (RNEA with qdd = 0).
+  model::forwardKinematics(model_, data_, q_fk_);
+  model::footJacobiansFromKinematics(model_, data_, false);
+  model::centerOfMassFromKinematics(model_, data_, false);
+  model::rneaFromKinematics(model_, data_, v_fk_, zero_accel_, data_.nle);
+  R_fk_ = data_.oMi[0].R;
+  p_fk_ = data_.oMi[0].p;
+
+  const Eigen::Vector3d up = -model_.gravity().normalized();
+  for (int i = 0; i < model::kNumLegs; ++i) {
+    const int col = model::vIndexOfJoint(model::kJointsPerLeg * i);
+    const Eigen::Matrix3d J = data_.J_foot_base[i].middleCols<3>(col);
+    foot_base_[i] = data_.foot_pos_base[i];
+    foot_rel_vel_base_[i].noalias() = J * in.qd.segment<3>(model::kJointsPerLeg * i);
+    Eigen::Vector3d tau_leg = in.tau.segment<3>(model::kJointsPerLeg * i);
+    if (params_.subtract_joint_damping)
+      tau_leg -= model_.damping().segment<3>(model::kJointsPerLeg * i).cwiseProduct(
+          in.qd.segment<3>(model::kJointsPerLeg * i));
+    foot_force_base_[i] =
+        estimateFootForce(J, tau_leg, data_.nle.segment<3>(col), params_.leg_jacobian_damping);
+    normal_force_[i] = up.dot(R_fk_ * foot_force_base_[i]);
+  }
+  // CoM in the base frame, and its velocity due to the joints alone (the
+  // joint columns of J_com give R * that), so that the CoM can be moved to the
+  // final pose and twist of the step without another kinematics pass.
+  com_base_.noalias() = R_fk_.transpose() * (data_.com - p_fk_);
+  com_rel_vel_base_.noalias() =
+      R_fk_.transpose() * (data_.J_com.rightCols<model::kNumJoints>() * in.qd);
+}
+
+void Estimator::initialise(const EstimatorInput& in) {
+  // Orientation: the IMU's, or roll/pitch from gravity with yaw 0.
+  const Eigen::Quaterniond q0 =
+      imuOrientationUsed(in) ? in.imu_orientation.normalized() : orientationFromGravity(in.accel);
+  orientation_.initialise(q0, params_.initial_gyro_bias, in.accel);
+  const Eigen::Matrix3d R0 = q0.toRotationMatrix();
+  const Eigen::Vector3d omega = orientation_.angularVelocity(in.gyro);
+  const Eigen::Vector3d xy0(params_.initial_position_xy.x(), params_.initial_position_xy.y(), 0.0);
+  computeKinematicsAndForces(in, xy0, R0, Eigen::Vector3d::Zero(), omega);
+  contacts_.initialise(normal_force_);
+
+  // Height: the ground (foot centre - radius, along the vertical) of the feet
+  // in contact, or of all feet when none is, is at z = 0.
+  const model::StanceSet& contact = contacts_.contact();
+  int n = 0;
+  for (bool c : contact) n += c ? 1 : 0;
+  double z = 0.0;
+  for (int i = 0; i < model::kNumLegs; ++i)
+    if (contact[i] || n == 0) z += params_.foot_radius - (R0 * foot_base_[i]).z();
+  z /= (n == 0 ? model::kNumLegs : n);
+  const Eigen::Vector3d p0(xy0.x(), xy0.y(), z);
+  std::array<Eigen::Vector3d, model::kNumLegs> feet;
+  for (int i = 0; i < model::kNumLegs; ++i) feet[i] = p0 + R0 * foot_base_[i];
+  position_.initialise(p0, Eigen::Vector3d::Zero(), feet);
+
+  stance_time_s_ = 0.0;
+  last_stamp_ns_ = in.stamp_ns;
+  initialised_ = true;
+  fillOutput(in, omega);
+}
+
+StepVerdict Estimator::step(const EstimatorInput& in) {
+  double dt = 0.0;
+  const RejectReason reason = validate(in, dt);
+  last_reject_ = reason;
+  if (reason != RejectReason::None) return StepVerdict::Rejected;
+  if (!initialised_) {
+    initialise(in);
+    return StepVerdict::Ok;
+  }
+  const bool use_imu = imuOrientationUsed(in);
+  const bool copy_imu = use_imu && params_.copy_imu_orientation;
+  const auto usedRotation = [&]() -> Eigen::Matrix3d {
+    return copy_imu ? in.imu_orientation.normalized().toRotationMatrix() : orientation_.rotation();
+  };
+
+  // 1. Gyro integration, then the model at the predicted pose: foot forces
+  //    and contacts (bias torques need the orientation for gravity).
+  orientation_.predict(in.gyro, dt);
+  const Eigen::Vector3d omega_predicted = orientation_.angularVelocity(in.gyro);
+  const Eigen::Matrix3d R_predicted = usedRotation();
+  computeKinematicsAndForces(in, position_.position(), R_predicted, position_.velocity(), omega_predicted);
+  const model::StanceSet previous = contacts_.contact();
+  const model::StanceSet contact = contacts_.update(normal_force_);
+
+  // 2. Orientation corrections.
+  int n_stance = 0;
+  Eigen::Vector3d odometry_velocity = Eigen::Vector3d::Zero();
+  for (int i = 0; i < model::kNumLegs; ++i) {
+    if (!contact[i]) continue;
+    ++n_stance;
+    odometry_velocity -= R_predicted * (foot_rel_vel_base_[i] + omega_predicted.cross(foot_base_[i]));
+  }
+  if (n_stance > 0) odometry_velocity /= n_stance;
+  orientation_.correctWithGravity(in.accel, n_stance > 0 ? &odometry_velocity : nullptr, dt, !use_imu);
+  if (use_imu) orientation_.correctWithOrientation(in.imu_orientation, dt);
+  orientation_.correctYawWithFootholds(foot_base_, position_.position(), contact, dt, !use_imu);
+  const Eigen::Matrix3d R = usedRotation();
+  const Eigen::Vector3d omega = orientation_.angularVelocity(in.gyro);
+  // The rate of the estimated orientation (not gyro - bias alone: while the
+  // bias converges their difference would move the footholds with the base).
+  const Eigen::Vector3d omega_odometry = copy_imu ? omega : Eigen::Vector3d(orientation_.estimateRate());
+
+  // 3. Position filter: IMU prediction, touch-down anchoring, stance updates.
+  position_.predict(R, in.accel, contact, dt);
+  for (int i = 0; i < model::kNumLegs; ++i) {
+    if (!contact[i]) continue;
+    const Eigen::Vector3d relative = R * foot_base_[i];
+    if (!previous[i]) {
+      position_.anchorFoot(i, relative);  // the anchor is this sample's kinematic measurement
+    } else {
+      position_.updateFootPosition(i, relative);
+    }
+    position_.updateVelocity(-(R * (foot_rel_vel_base_[i] + omega_odometry.cross(foot_base_[i]))));
+  }
+  position_.symmetrize();
+
+  if (n_stance >= 2) stance_time_s_ += dt;
+  last_stamp_ns_ = in.stamp_ns;
+  fillOutput(in, omega);
+  return StepVerdict::Ok;
+}
+
+void Estimator::fillOutput(const EstimatorInput& in, const Eigen::Vector3d& omega) {
+  const bool copy_imu = imuOrientationUsed(in) && params_.copy_imu_orientation;
+  const Eigen::Quaterniond orientation =
+      copy_imu ? in.imu_orientation.normalized() : orientation_.orientation();
+  const Eigen::Matrix3d R = orientation.toRotationMatrix();
+  const Eigen::Vector3d p = position_.position();
+  const Eigen::Vector3d v = position_.velocity();
+
+  out_.stamp_ns = in.stamp_ns;
+  out_.position = p;
+  out_.orientation = orientation;
+  out_.linear_velocity = v;
+  out_.angular_velocity = omega;
+  out_.com_position = p + R * com_base_;
+  out_.com_velocity = v + R * (omega.cross(com_base_) + com_rel_vel_base_);
+  for (int i = 0; i < model::kNumLegs; ++i) {
+    out_.feet_position_base[i] = foot_base_[i];
+    out_.feet_position_world[i] = p + R * foot_base_[i];
+    out_.foot_force_world[i] = R * foot_force_base_[i];
+  }
+  const model::StanceSet& contact = contacts_.contact();
+  out_.contact = contact;
+  out_.stance_count = 0;
+  for (bool c : contact) out_.stance_count += c ? 1 : 0;
+
+  // Support line: exactly one diagonal pair (LF-RH or RF-LH) in contact.
+  const auto L = [](model::Leg leg) { return model::legIndex(leg); };
+  int first = -1, second = -1;
+  if (out_.stance_count == 2) {
+    if (contact[L(model::Leg::LF)] && contact[L(model::Leg::RH)]) {
+      first = L(model::Leg::LF);
+      second = L(model::Leg::RH);
+    } else if (contact[L(model::Leg::RF)] && contact[L(model::Leg::LH)]) {
+      first = L(model::Leg::RF);
+      second = L(model::Leg::LH);
+    }
+  }
+  out_.support_line_valid = first >= 0;
+  if (out_.support_line_valid) {
+    out_.support_line[0] = out_.feet_position_world[first];
+    out_.support_line[1] = out_.feet_position_world[second];
+  } else {
+    out_.support_line[0].setZero();
+    out_.support_line[1].setZero();
+  }
+
+  out_.gyro_bias = orientation_.gyroBias();
+  out_.accel_bias = position_.accelBias();
+  out_.converged = stance_time_s_ >= params_.converge_time_s &&
+                   position_.velocityVarianceTrace() < params_.converge_velocity_var &&
+                   position_.relativePositionVarianceTrace(contact) < params_.converge_position_var;
+}
+
+}  // namespace hyq::estimator

@@ -1,0 +1,39 @@
+# hyq_estimator: base, CoM and contacts from the joint encoders and the IMU
+# (components/estimator/include/hyq/estimator/params.hpp explains each value).
+# Process noises are densities, measurement noises per-sample deviations;
+# tuned for the sensor noise of config/sim.yaml with a margin for the real robot.
+urdf: robot/hyq.urdf
+max_dt_s: 0.05                  # a longer gap in the stream re-initialises the filter
+subtract_joint_damping: true    # the simulator reports the torque before the URDF damping
+
+orientation:
+  use_imu_orientation: true     # HyQ's IMU gives its own orientation
+  imu_orientation_kp: 4.0       # 1/s, complementary filter towards it
+  imu_orientation_ki: 4.0       # 1/s^2, gyro-bias estimate against it
+  copy_imu_orientation: false
+  kp: 2.0                       # without IMU orientation: gravity direction correction, 1/s
+  ki: 1.0
+  gravity_tolerance: 0.2
+  accel_compensation_time_constant_s: 0.05
+  foothold_yaw_kp: 2.0
+  foothold_yaw_ki: 1.0
+  foothold_settle_time_s: 0.05
+  max_gyro_bias: 0.2            # rad/s
+
+kalman:                         # Bloesch et al. 2013 without the orientation in the state
+  accel_noise: 0.01             # m/s^2/sqrt(Hz) (the simulator's sensor alone: 0.0016)
+  accel_bias_noise: 0.001       # m/s^2/sqrt(s)
+  foot_drift_noise: 0.002       # m/sqrt(s), a stance foot
+  swing_foot_noise: 1.0         # m/sqrt(s), a swing foot
+  kinematics_noise: 0.005       # m, foot position from the leg kinematics
+  odometry_velocity_noise: 0.05 # m/s, one foot's leg-odometry base velocity
+
+contact:                        # on the estimated vertical ground force, with hysteresis
+  force_on_n: 80.0              # HyQ: ~210 N per foot on four feet, ~420 N on two
+  force_off_n: 40.0
+foot_radius: 0.02175
+
+convergence:
+  time_s: 0.5
+  position_var: 1.0e-4          # m^2, base relative to the stance footholds
+  velocity_var: 1.0e-3          # m^2/s^2
