@@ -284,10 +284,12 @@ int run(Process& p) {
         kd = out.kd;
         stance = hb::stanceSet(in.stance);
         if (verdict == hb::BalancerVerdict::Ok) {
-          set_mode(cmd.mode == hyq::msg::MOTION_LIFT_OFF_14 || cmd.mode == hyq::msg::MOTION_LIFT_OFF_23
-                       ? hyq::msg::BALANCER_LIFT_OFF
-                       : hyq::msg::BALANCER_BALANCE,
-                   std::string("balancing on ") + hb::toString(in.stance), stamp);
+          const bool lifting = cmd.mode == hyq::msg::MOTION_LIFT_OFF_14 || cmd.mode == hyq::msg::MOTION_LIFT_OFF_23;
+          const bool landing = cmd.mode == hyq::msg::MOTION_TOUCH_DOWN_14 || cmd.mode == hyq::msg::MOTION_TOUCH_DOWN_23;
+          set_mode(lifting ? hyq::msg::BALANCER_LIFT_OFF : landing ? hyq::msg::BALANCER_TOUCH_DOWN : hyq::msg::BALANCER_BALANCE,
+                   std::string(lifting ? "lifting off, " : landing ? "touching down, " : "") + "balancing on " +
+                       hb::toString(in.stance),
+                   stamp);
         } else {
           st.increment(c_refused);
           set_mode(hyq::msg::BALANCER_REFUSED, std::string("refused: ") + hb::toString(verdict), stamp);
