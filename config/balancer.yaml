@@ -2,10 +2,20 @@
 urdf: robot/hyq.urdf
 period_s: 0.004               # 250 Hz on the joint-state stamps
 max_base_state_age_s: 0.005   # an older base state is not used (the posture is held)
+joint_velocity_filter_hz: 0.0   # encoder rates low-passed (two first-order stages) at 1 kHz; 0 = off
+                                # (its lag destabilises the balance: 20 Hz falls within 2 s)
 lockstep_wait_s: 0.2          # with a lockstep backend: wait this long for the inputs of a step
 motion_command:               # a command stamped s applies from s + delay_s; one every period_s
   delay_s: 0.001
   period_s: 0.004
+
+# Virtual velocities from the measured v by weighted least squares (the
+# estimator's base twist counts more than the noisy encoder rates); all
+# three 0: eqs. (2) and (5) from the stance legs' encoder rates.
+velocity_estimate:
+  sigma_base_linear: 0.005      # m/s   (the estimator's, measured: ~3 mm/s RMS)
+  sigma_base_angular: 0.005     # rad/s (gyro)
+  sigma_joint_rate: 0.05        # rad/s (differentiated encoders)
 
 # All four closed-loop poles at -p (note §2): p = pole_factor / T_c when
 # pole_factor > 0, else p = pole [1/s].

@@ -31,6 +31,8 @@ timeline:
   - at_s: 10.0
     force_ramp: {body: trunk, direction: [0.661, 0.751, 0.0], first_n: 2.5, step_n: 2.5, levels: 16, level_s: 10.0}
 
+plots: [fig4]          # PNG files beside the trace (hyq_plot)
+
 metrics:
   kinds: [stand, disturbance]
   settle_s: 1.0

@@ -26,6 +26,8 @@ processes:
   - executable: hyq_sim
     config: sim.yaml
 
+plots: [fig5]          # PNG files beside the trace (hyq_plot)
+
 metrics:
   kinds: [stand, balance, tracking]
   settle_s: 1.0

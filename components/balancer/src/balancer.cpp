@@ -139,7 +139,17 @@ BalancerVerdict Balancer::step(const BalancerInput& in, BalancerOutput& out) {
   ws_.y = virtualCoordinates(line, in.stance, ws_.q);
   ws_.y[kYp] = st.y_p;  // eqs. (3)-(4); equal to the chart's
   ws_.y[kYh] = st.y_h;
-  ws_.yd = decomposeVelocity(km, ws_.v_measured, st.yd_p, st.yd_h);
+  if (params_.sigma_base_linear > 0 && params_.sigma_base_angular > 0 && params_.sigma_joint_rate > 0) {
+    model::TangentVector w;
+    w.head<3>().setConstant(1.0 / (params_.sigma_base_linear * params_.sigma_base_linear));
+    w.segment<3>(3).setConstant(1.0 / (params_.sigma_base_angular * params_.sigma_base_angular));
+    w.tail<model::kNumJoints>().setConstant(1.0 / (params_.sigma_joint_rate * params_.sigma_joint_rate));
+    ws_.yd = weightedVirtualVelocity(km, ws_.v_measured, w);
+    out.yd_p = ws_.yd[kYp];
+    out.yd_h = ws_.yd[kYh];
+  } else {
+    ws_.yd = decomposeVelocity(km, ws_.v_measured, st.yd_p, st.yd_h);
+  }
   out.yd_0 = ws_.yd[kY0];
   ws_.yd[kY0] = 0.0;
   ws_.v.noalias() = km.G * ws_.yd;  // eq. (6), feet fixed

@@ -63,6 +63,9 @@ hb::BalancerParams read_params(const Config& cfg) {
   p.kb_swing = vec3(cfg, "gains.kb_swing", p.kb_swing);
   const auto mkp = cfg.get_vector("motion.kp", 10, std::vector<double>(p.motion_kp.data(), p.motion_kp.data() + 10));
   const auto mkd = cfg.get_vector("motion.kd", 10, std::vector<double>(p.motion_kd.data(), p.motion_kd.data() + 10));
+  p.sigma_base_linear = cfg.get<double>("velocity_estimate.sigma_base_linear", p.sigma_base_linear);
+  p.sigma_base_angular = cfg.get<double>("velocity_estimate.sigma_base_angular", p.sigma_base_angular);
+  p.sigma_joint_rate = cfg.get<double>("velocity_estimate.sigma_joint_rate", p.sigma_joint_rate);
   p.motion_kp = Eigen::Map<const hb::MotionVector>(mkp.data());
   p.motion_kd = Eigen::Map<const hb::MotionVector>(mkd.data());
   return p;
@@ -123,6 +126,14 @@ int run(Process& p) {
   if (period_ns == 0) cfg.fail("period_s", "must be positive");
   const std::uint64_t max_base_state_age_ns = ns(cfg.get<double>("max_base_state_age_s", 0.005));
   const double lockstep_wait_s = cfg.get<double>("lockstep_wait_s", 0.2);
+  // Encoder rates are differentiated positions: noisy. Every joint state
+  // (1 kHz) goes through two first-order low-passes (critically damped, no
+  // overshoot) before the balancer uses it; 0 = off.
+  const double qd_filter_hz = cfg.get<double>("joint_velocity_filter_hz", 20.0);
+  if (qd_filter_hz < 0) cfg.fail("joint_velocity_filter_hz", "must not be negative");
+  Vec12 qd_f1 = Vec12::Zero(), qd_f2 = Vec12::Zero();
+  std::uint64_t last_js_stamp = 0;
+  bool qd_filter_started = false;
   hyq::runtime::InputSchedule<Command> schedule(ns(cfg.get<double>("motion_command.delay_s", 0.001)),
                                                 ns(cfg.get<double>("motion_command.period_s", 0.004)));
   Vec12 kp_full, kd_full;
@@ -226,6 +237,18 @@ int run(Process& p) {
         st.increment(c_bad_js);
         continue;
       }
+      // the rate filter runs on every joint state
+      if (qd_filter_hz <= 0 || !qd_filter_started || js.header().session_id() != session || stamp <= last_js_stamp ||
+          stamp - last_js_stamp > 50'000'000) {
+        qd_f1 = qd_f2 = qd;
+        qd_filter_started = true;
+      } else {
+        const double dt = static_cast<double>(stamp - last_js_stamp) * 1e-9;
+        const double alpha = 1.0 - std::exp(-2.0 * M_PI * qd_filter_hz * dt);
+        qd_f1 += alpha * (qd - qd_f1);
+        qd_f2 += alpha * (qd_f1 - qd_f2);
+      }
+      last_js_stamp = stamp;
       if (!started || js.header().session_id() != session) {
         // a new backend: its own timeline; hold what it measures
         started = true;
@@ -270,7 +293,7 @@ int run(Process& p) {
         in.base_angular_velocity =
             Eigen::Vector3d(bs.angular_velocity()[0], bs.angular_velocity()[1], bs.angular_velocity()[2]);
         in.q = q;
-        in.qd = qd;
+        in.qd = qd_filter_hz > 0 ? qd_f2 : qd;
         in.stance = cmd.stance_pair == hyq::msg::STANCE_LF_RH ? hb::StancePair::LF_RH : hb::StancePair::RF_LH;
         in.y_h_reference = cmd.preview;
         in.y_m_ref = cmd.y_m_ref;

@@ -208,6 +208,18 @@ VirtualVector decomposeVelocity(const KinematicMapping& m, const model::TangentV
   return yd;
 }
 
+VirtualVector weightedVirtualVelocity(const KinematicMapping& m, const model::TangentVector& v,
+                                      const model::TangentVector& weights) {
+  constexpr int kCols = kNumVirtual - 1;
+  const Eigen::Matrix<double, model::kNv, kCols> A = m.G.rightCols<kCols>();
+  const Eigen::Matrix<double, kCols, model::kNv> AtW = A.transpose() * weights.asDiagonal();
+  const Eigen::Matrix<double, kCols, kCols> N = AtW * A;
+  VirtualVector yd;
+  yd[kY0] = 0.0;
+  yd.tail<kCols>() = N.ldlt().solve(AtW * v);
+  return yd;
+}
+
 VirtualVector virtualVelocity(const KinematicMapping& m, const model::TangentVector& v) {
   const VirtualMatrix N = m.G.transpose() * m.G;
   return N.ldlt().solve(m.G.transpose() * v);

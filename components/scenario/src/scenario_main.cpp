@@ -444,6 +444,20 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
     m["trunk_height_error_m"] = std::fabs(std::get<double>(m["trunk_height_mean_m"]) - std::get<double>(m["target_trunk_height_m"]));
   m["processes_exited_cleanly"] = exit_problems.empty();
 
+  // --- plots from the trace (hyq_plot, Debian's python3-matplotlib)
+  std::vector<std::string> plots_written, plot_problems;
+  if (sc.has("plots") && fs::exists(trace)) {
+    for (const auto& fig : sc.get<std::vector<std::string>>("plots")) {
+      const fs::path png = out_dir / (fig + ".png");
+      const std::string cmd = "/usr/bin/python3 '" + (fs::path(bin) / "hyq_plot").string() + "' '" + fig + "' '" +
+                              trace.string() + "' '" + png.string() + "' > '" +
+                              (out_dir / "logs" / ("plot_" + fig + ".log")).string() + "' 2>&1";
+      if (std::system(cmd.c_str()) == 0 && fs::exists(png)) plots_written.push_back(png.string());
+      else plot_problems.push_back(fig + ": see " + (out_dir / "logs" / ("plot_" + fig + ".log")).string());
+    }
+    m["plots_written"] = static_cast<double>(plots_written.size());
+  }
+
   std::vector<hyq::scenario::Criterion> criteria;
   const YAML::Node pass = sc.root()["pass"];
   if (pass && pass.IsMap()) {
@@ -476,6 +490,8 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
               std::get<double>(m["rtf"]));
   for (const auto& [k, v] : m) std::printf("  %-28s %s\n", k.c_str(), hyq::scenario::to_string(v).c_str());
   for (const auto& e : exit_problems) std::printf("  process: %s\n", e.c_str());
+  for (const auto& f : plots_written) std::printf("  plot: %s\n", f.c_str());
+  for (const auto& f : plot_problems) std::printf("  plot FAILED: %s\n", f.c_str());
   if (!failure.empty()) std::printf("  failure: %s\n", failure.c_str());
   for (const auto& f : verdict.failures) std::printf("  FAILED: %s\n", f.c_str());
   std::printf("  trace: %s\n  metrics: %s\n  %s\n", (out_dir / "trace.mcap").string().c_str(),

@@ -59,6 +59,12 @@ struct BalancerParams {
   /// Motion controller PD on y_m (types.hpp order) [1/s^2], [1/s]; zero = y_ddot_m,ff only.
   MotionVector motion_kp = MotionVector::Constant(100.0);
   MotionVector motion_kd = MotionVector::Constant(20.0);
+  /// Velocity estimate: 0 = eqs. (2), (5) for y_p_dot, y_h_dot and least
+  /// squares for the rest; > 0 = weighted least squares of the whole measured
+  /// v (weightedVirtualVelocity) with these standard deviations of the base
+  /// linear velocity [m/s], base angular velocity [rad/s] and joint rates
+  /// [rad/s] (noisy encoder rates then count less than the estimator's twist).
+  double sigma_base_linear = 0.0, sigma_base_angular = 0.0, sigma_joint_rate = 0.0;
 };
 
 struct BalancerInput {

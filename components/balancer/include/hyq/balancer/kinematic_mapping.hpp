@@ -102,6 +102,14 @@ void computeMappingBias(const model::Data& data, const VirtualVector& yd, Kinema
 /// y_m_dot by least squares of v - G_p yd_p - G_h yd_h on the other columns
 /// (exact when v keeps the stance feet fixed). No allocation.
 VirtualVector decomposeVelocity(const KinematicMapping& m, const model::TangentVector& v, double yd_p, double yd_h);
+/// y_dot of a measured v by WEIGHTED least squares on the feet-fixed columns
+/// 1..12 (y_0_dot = 0): min sum_i w_i (v_i - (G_j y_dot)_i)^2, w_i = 1/sigma_i^2.
+/// With the estimator's base twist more precise than the encoder rates, the
+/// trunk motion then comes from the base twist and the stance joint rates
+/// from the feet-fixed constraint. Exact (weights irrelevant) when v keeps
+/// the stance feet fixed. No allocation.
+VirtualVector weightedVirtualVelocity(const KinematicMapping& m, const model::TangentVector& v,
+                                      const model::TangentVector& weights);
 /// All 13 components by least squares of v = G_j yd.
 VirtualVector virtualVelocity(const KinematicMapping& m, const model::TangentVector& v);
 
