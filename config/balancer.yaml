@@ -17,6 +17,13 @@ velocity_estimate:
   sigma_base_angular: 0.005     # rad/s (gyro)
   sigma_joint_rate: 0.05        # rad/s (differentiated encoders)
 
+# External moment about the support line (a constant push): estimated by a
+# momentum observer (L_dot = -m g d + M) and included in L_dot, so the robot
+# carries it by leaning as a whole instead of bending its hip.
+external_moment:
+  observer_bandwidth: 2.0       # 1/s, both observer poles; 0 = off
+  max_n_m: 50.0                 # the estimate is clamped to +-this
+
 # All four closed-loop poles at -p (note §2): p = pole_factor / T_c when
 # pole_factor > 0, else p = pole [1/s].
 pole: 7.5

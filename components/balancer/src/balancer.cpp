@@ -1,6 +1,8 @@
 // One balancer cycle (balancer.hpp).
 #include "hyq/balancer/balancer.hpp"
 
+#include <algorithm>
+
 #include <Eigen/Cholesky>
 #include <cmath>
 
@@ -179,12 +181,24 @@ BalancerVerdict Balancer::step(const BalancerInput& in, BalancerOutput& out) {
     return out.verdict;
   }
 
+  // External moment about the line: L_dot = -m g d + M (momentum balance).
+  if (params_.observer_bandwidth > 0.0) {
+    if (!(in.dt_s > 0.0) || in.stance != observer_pair_) observer_.reset();
+    observer_pair_ = in.stance;
+    observer_.update(vd.L, vd.L_dot, in.dt_s, params_.observer_bandwidth, params_.max_external_moment);
+    out.external_moment = observer_.M_hat;
+  } else {
+    out.external_moment = 0.0;
+  }
+  const double L_dot = vd.L_dot + out.external_moment;
+  out.L_dot = L_dot;
+
   // 4. Gains (note §2), preview (note §3), four-term law.
   const double p = params_.pole_factor > 0.0 ? params_.pole_factor / vd.T_c : params_.pole;
   out.pole = p;
   out.gains = fourTermGains(p, vd.T_c2, vd.Y1);
   out.y_c = previewFilter(in.y_h_reference, vd.T_c);
-  out.L_dddot = balanceLaw(out.gains, vd.L, vd.L_dot, vd.L_ddot, st.y_h, out.y_c);
+  out.L_dddot = balanceLaw(out.gains, vd.L, L_dot, vd.L_ddot, st.y_h, out.y_c);
 
   // 5. Motion controller on y_m.
   MotionVector e = in.y_m_ref - out.y_m;
@@ -251,6 +265,19 @@ BalancerVerdict Balancer::step(const BalancerInput& in, BalancerOutput& out) {
   impedanceGains(in.stance, out);
   out.verdict = BalancerVerdict::Ok;
   return out.verdict;
+}
+
+void ExternalMomentObserver::update(double L, double gravity_moment, double dt, double bandwidth, double max_moment) {
+  if (!started || !(dt > 0.0)) {
+    L_hat = L;
+    M_hat = 0.0;
+    started = true;
+    return;
+  }
+  const double e = L - L_hat;
+  L_hat += dt * (gravity_moment + M_hat + 2.0 * bandwidth * e);
+  M_hat += dt * bandwidth * bandwidth * e;
+  M_hat = std::clamp(M_hat, -max_moment, max_moment);
 }
 
 }  // namespace hyq::balancer

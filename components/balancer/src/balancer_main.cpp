@@ -66,6 +66,8 @@ hb::BalancerParams read_params(const Config& cfg) {
   p.sigma_base_linear = cfg.get<double>("velocity_estimate.sigma_base_linear", p.sigma_base_linear);
   p.sigma_base_angular = cfg.get<double>("velocity_estimate.sigma_base_angular", p.sigma_base_angular);
   p.sigma_joint_rate = cfg.get<double>("velocity_estimate.sigma_joint_rate", p.sigma_joint_rate);
+  p.observer_bandwidth = cfg.get<double>("external_moment.observer_bandwidth", p.observer_bandwidth);
+  p.max_external_moment = cfg.get<double>("external_moment.max_n_m", p.max_external_moment);
   p.motion_kp = Eigen::Map<const hb::MotionVector>(mkp.data());
   p.motion_kd = Eigen::Map<const hb::MotionVector>(mkd.data());
   return p;
@@ -177,6 +179,7 @@ int run(Process& p) {
   bool started = false, sync_lost = false;
   std::uint8_t mode = hyq::msg::BALANCER_IDLE;
   Vec12 q_hold = Vec12::Zero();
+  std::optional<std::uint64_t> last_balance_stamp;
   std::string last_detail;
 
   // The base state of the step's stamp (the newest not after it): later
@@ -299,6 +302,10 @@ int run(Process& p) {
         in.y_m_ref = cmd.y_m_ref;
         in.yd_m_ref = cmd.yd_m_ref;
         in.ydd_m_ff = cmd.ydd_m_ff;
+        in.dt_s = last_balance_stamp && stamp > *last_balance_stamp && stamp - *last_balance_stamp <= 3 * period_ns
+                      ? static_cast<double>(stamp - *last_balance_stamp) * 1e-9
+                      : 0.0;
+        last_balance_stamp = stamp;
         const auto verdict = balancer.step(in, out);
         q_des = out.q_vip;
         qd_des = out.qd_vip;

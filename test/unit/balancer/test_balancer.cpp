@@ -202,3 +202,28 @@ TEST(Balancer, InverseDynamicsIsGravityCompensationWhenBalancedAtRest) {
     EXPECT_LT(out.qdd_bal.norm(), 1e-8);
   }
 }
+
+// The momentum observer recovers a constant external moment about the line
+// from L alone: integrate L_dot = -m g d + M with a known M and d.
+TEST(ExternalMomentObserver, RecoversAConstantMoment) {
+  hyq::balancer::ExternalMomentObserver obs;
+  const double M = 9.0, dt = 0.004;
+  double L = 0.0;
+  for (int k = 0; k < 2500; ++k) {  // 10 s
+    const double t = k * dt;
+    const double gravity_moment = -5.0 * std::sin(0.7 * t);  // -m g d of some motion
+    obs.update(L, gravity_moment, dt, 2.0, 50.0);
+    L += dt * (gravity_moment + M);
+  }
+  EXPECT_NEAR(obs.M_hat, M, 0.05);
+  obs.reset();
+  EXPECT_EQ(obs.M_hat, 0.0);
+  // a clamp bounds the estimate
+  hyq::balancer::ExternalMomentObserver clamped;
+  L = 0.0;
+  for (int k = 0; k < 2500; ++k) {
+    clamped.update(L, 0.0, dt, 2.0, 3.0);
+    L += dt * M;
+  }
+  EXPECT_NEAR(clamped.M_hat, 3.0, 1e-12);
+}

@@ -65,6 +65,23 @@ struct BalancerParams {
   /// linear velocity [m/s], base angular velocity [rad/s] and joint rates
   /// [rad/s] (noisy encoder rates then count less than the estimator's twist).
   double sigma_base_linear = 0.0, sigma_base_angular = 0.0, sigma_joint_rate = 0.0;
+  /// External moment about the support line (a push, a cable): a momentum
+  /// observer estimates it from L and the gravity moment, L_dot = -m g d + M,
+  /// and the law uses L_dot with M included, so a constant push is carried
+  /// by leaning the whole robot (y_p) instead of bending the hip (y_h).
+  /// Observer poles both at -observer_bandwidth [1/s]; 0 = off (M = 0).
+  double observer_bandwidth = 0.0;
+  double max_external_moment = 50.0;  ///< [N m] the estimate is clamped to +-this
+};
+
+/// Momentum observer of the external moment M about the support line:
+///   L_hat_dot = -m g d + M_hat + k1 (L - L_hat),   M_hat_dot = k2 (L - L_hat),
+/// k1 = 2 w, k2 = w^2 (both poles at -w). Integrated once per balancer step.
+struct ExternalMomentObserver {
+  double L_hat = 0.0, M_hat = 0.0;
+  bool started = false;
+  void reset() { L_hat = M_hat = 0.0, started = false; }
+  void update(double L, double gravity_moment, double dt, double bandwidth, double max_moment);
 };
 
 struct BalancerInput {
@@ -75,6 +92,9 @@ struct BalancerInput {
   model::JointVector q = model::JointVector::Zero(), qd = model::JointVector::Zero();
   StancePair stance = StancePair::RF_LH;
   PreviewWindow y_h_reference;  ///< y_d samples from now (note §3)
+  /// Time since the previous step [s]; <= 0 (or a new stance pair) restarts
+  /// the external-moment observer.
+  double dt_s = 0.0;
   /// Motion coordinates (types.hpp): reference, its rate, feedforward acceleration.
   MotionVector y_m_ref = MotionVector::Zero(), yd_m_ref = MotionVector::Zero(), ydd_m_ff = MotionVector::Zero();
 };
@@ -115,6 +135,7 @@ struct BalancerOutput {
   double pole = 0.0;
   FourTermGains gains;
   MotionVector y_m = MotionVector::Zero(), yd_m = MotionVector::Zero(), ydd_m = MotionVector::Zero();
+  double external_moment = 0.0;  ///< M_hat: estimated external moment about the line [N m]
   double yd_0 = 0.0;  ///< least-squares velocity across the line (should be ~0: feet slipping / inconsistent state)
   double w_h = 0.0;
 };
@@ -153,6 +174,8 @@ class Balancer {
   const model::Model& model_;
   BalancerParams params_;
   BalancerWorkspace ws_;
+  ExternalMomentObserver observer_;
+  StancePair observer_pair_ = StancePair::RF_LH;
   double gravity_;
 };
 
