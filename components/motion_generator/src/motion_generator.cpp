@@ -110,8 +110,10 @@ void MotionGenerator::enter(std::size_t k, double start_s, const MotionInput& in
         const Eigen::Vector3d q_leg = hm::jointPositions(in.q).segment<3>(3 * hm::legIndex(leg));
         const Eigen::Vector3d p = hm::legForwardKinematics(model_, leg, q_leg);
         const double side = p.y() >= 0 ? 1.0 : -1.0;
-        const Eigen::Vector3d target =
-            p + R.transpose() * Eigen::Vector3d(0, 0, ph.swing_lift_m) + Eigen::Vector3d(0, side * ph.swing_spread_m, 0);
+        // the lift is above the ground: a trunk lowered by the phase takes the
+        // feet up with it in the base frame
+        const Eigen::Vector3d target = p + R.transpose() * Eigen::Vector3d(0, 0, ph.swing_lift_m - ph.trunk_l_offset_m) +
+                                       Eigen::Vector3d(0, side * ph.swing_spread_m, 0);
         const auto ik = hm::legInverseKinematics(model_, leg, target, q_leg);
         if (ik.ok()) y_m_to_.segment<3>(hb::kMswing + 3 * j) = ik.q;
         else out_.ik_failed = true;

@@ -256,7 +256,8 @@ void TrackingMetrics::write(Metrics& m) const {
            static_cast<double>(bal[rp.start].stamp_ns - bal[before - 1].stamp_ns) <= lean_ns_)
       --before;
     const double early = bal[rp.start].y_p - bal[before].y_p;
-    const double total = bal[hold_end].y_p - bal[before].y_p;
+    // by the middle of the hold (its end already leans towards the next ramp)
+    const double total = bal[(rp.end + hold_end) / 2].y_p - bal[before].y_p;
     const bool leans_ahead = early * total > 0 && std::fabs(early) > 1e-4;
     leans += leans_ahead;
     lean_ok = lean_ok && leans_ahead;

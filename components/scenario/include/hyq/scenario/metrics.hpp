@@ -134,8 +134,8 @@ class DisturbanceMetrics {
 // most fast_ramp_max_s. Overshoot after a ramp of size D: the largest
 // excursion of y_h beyond its end value, in the ramp's direction, over the
 // hold that follows, in % of |D|. lean_before_ramp: before every ramp starts,
-// the pivot y_p is already moving the way it will have moved once the ramp
-// is over (the robot leans in anticipation). tracking_rms_rad: RMS of
+// the pivot y_p is already moving the way it will have moved by the middle of
+// the hold after it (the robot leans in anticipation). tracking_rms_rad: RMS of
 // y_h - y_d while balancing.
 struct ReferenceSample {
   std::uint64_t stamp_ns = 0;
