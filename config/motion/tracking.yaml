@@ -5,7 +5,7 @@ urdf: robot/hyq.urdf
 preview: {dt_s: 0.008, samples: 128}
 phases:
   - {kind: full_stance, duration_s: 1.0}
-  - {kind: lift_off, pair: RF_LH, duration_s: 3.0, swing_lift_m: 0.10, swing_spread_m: 0.12, trunk_l_offset_m: -0.12}
+  - {kind: lift_off, pair: RF_LH, duration_s: 3.0, swing_lift_m: 0.10, swing_spread_m: 0.12, trunk_l_offset_m: -0.13}
   - kind: balance
     pair: RF_LH
     duration_s: 52.0

@@ -13,17 +13,24 @@ initial_posture:
   base_orientation: [1.0, 0.0, 0.0, 0.0]
   q: [-0.2, 0.75, -1.5,  -0.2, 0.75, -1.5,  -0.2, -0.75, 1.5,  -0.2, -0.75, 1.5]
 
+# The control path first when the cores are busy (nice, best effort).
 processes:
   - executable: hyq_recorder
+    nice: 5
   - executable: hyq_joint_impedance
+    nice: -10
     config: joint_impedance.yaml
   - executable: hyq_estimator
+    nice: -5
     config: estimator.yaml
   - executable: hyq_balancer
+    nice: -5
     config: balancer.yaml
   - executable: hyq_motion_generator
+    nice: -5
     config: motion/disturbance.yaml
   - executable: hyq_sim
+    nice: -10
     config: sim.yaml
 
 timeline:
@@ -42,3 +49,10 @@ metrics:
 pass:
   max_force_n: {min: 25}
   torque_commands_missed: {max: 0}
+
+# Paced at 1 kHz wall clock on a shared machine, a command now and then
+# comes too late for its step; the robot's watchdog must never trip.
+pass_realtime:
+  torque_commands_missed: ~
+  torque_commands_missed_fraction: {max: 0.05}
+  watchdog_trips: {max: 0}

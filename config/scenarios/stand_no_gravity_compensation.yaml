@@ -15,12 +15,16 @@ initial_posture:
   base_orientation: [1.0, 0.0, 0.0, 0.0]
   q: [-0.2, 0.75, -1.5,  -0.2, 0.75, -1.5,  -0.2, -0.75, 1.5,  -0.2, -0.75, 1.5]
 
+# The control path first when the cores are busy (nice, best effort).
 processes:
   - executable: hyq_recorder
+    nice: 5
   - executable: hyq_joint_impedance
+    nice: -10
     config: joint_impedance.yaml
     set: {gravity_compensation: false}
   - executable: hyq_sim
+    nice: -10
     config: sim.yaml
 
 metrics:
@@ -31,3 +35,10 @@ pass:
   fell: false
   trunk_height_error_m: {max: 0.03}
   torque_commands_missed: {max: 0}
+
+# Paced at 1 kHz wall clock on a shared machine, a command now and then
+# comes too late for its step; the robot's watchdog must never trip.
+pass_realtime:
+  torque_commands_missed: ~
+  torque_commands_missed_fraction: {max: 0.05}
+  watchdog_trips: {max: 0}

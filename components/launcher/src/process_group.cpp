@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -66,6 +67,8 @@ std::size_t ProcessGroup::start(const ChildSpec& spec) {
         dup2(out, STDERR_FILENO);
       }
     }
+    // best effort: without the privilege the process runs at the default
+    if (spec.nice != 0) (void)setpriority(PRIO_PROCESS, 0, spec.nice);
     execve(spec.executable.c_str(), argv.data(), envp.data());
     _exit(127);
   }

@@ -52,6 +52,7 @@ struct ProcessEntry {
   std::string key, executable, config;
   std::vector<std::string> sets;
   std::vector<std::string> args;
+  int nice = 0;
 };
 
 std::string yaml_inline(const YAML::Node& n) {
@@ -110,6 +111,7 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
     e.executable = n["executable"].as<std::string>();
     e.key = n["name"] ? n["name"].as<std::string>() : e.executable;
     if (n["config"]) e.config = Process::config_path(n["config"].as<std::string>());
+    if (n["nice"]) e.nice = n["nice"].as<int>();
     if (n["set"]) {
       if (!n["set"].IsMap()) sc.fail("processes[" + std::to_string(i) + "].set", "must be a mapping");
       for (const auto& kv : n["set"]) e.sets.push_back(kv.first.as<std::string>() + "=" + yaml_inline(kv.second));
@@ -134,6 +136,7 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
     spec.name = e.key;
     spec.executable = (fs::path(bin) / e.executable).string();
     spec.log_path = (out_dir / "logs" / (e.key + ".log")).string();
+    spec.nice = e.nice;
     spec.args = {"--domain", std::to_string(domain), "--name", e.key};
     if (!e.config.empty()) spec.args.insert(spec.args.end(), {"--config", e.config});
     for (const auto& s : e.sets) spec.args.insert(spec.args.end(), {"--set", s});
@@ -458,12 +461,21 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
     m["plots_written"] = static_cast<double>(plots_written.size());
   }
 
+  // pass criteria: `pass`, with `pass_lockstep` / `pass_realtime` overriding
+  // keys for that mode (a null value drops a criterion)
   std::vector<hyq::scenario::Criterion> criteria;
-  const YAML::Node pass = sc.root()["pass"];
-  if (pass && pass.IsMap()) {
-    for (const auto& kv : pass) {
-      const std::string key = kv.first.as<std::string>();
-      const YAML::Node v = kv.second;
+  std::map<std::string, YAML::Node> pass;
+  for (const std::string section : {std::string("pass"), "pass_" + mode}) {
+    const YAML::Node n = sc.root()[section];
+    if (!n) continue;
+    if (!n.IsMap()) sc.fail(section, "must be a mapping of metric: criterion");
+    for (const auto& kv : n) pass[kv.first.as<std::string>()] = kv.second;
+  }
+  m["torque_commands_missed_fraction"] =
+      std::get<double>(m["sim_steps"]) > 0 ? std::get<double>(m["torque_commands_missed"]) / std::get<double>(m["sim_steps"]) : 0.0;
+  {
+    for (const auto& [key, v] : pass) {
+      if (v.IsNull()) continue;
       hyq::scenario::Criterion c;
       if (v.IsMap()) {
         if (v["max"]) c = {key, "max", v["max"].as<double>()};

@@ -18,6 +18,7 @@ struct ChildSpec {
   std::vector<std::string> args;
   std::map<std::string, std::string> env;  // added to the inherited environment
   std::string log_path;                 // stdout and stderr; empty: inherit
+  int nice = 0;                         // scheduling niceness (-20..19); < 0 needs the privilege
 };
 
 struct ExitInfo {
