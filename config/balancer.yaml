@@ -1,7 +1,7 @@
 # hyq_balancer: the balance controller (paper §III-IV, reference/balance-controller.md).
 urdf: robot/hyq.urdf
 period_s: 0.004               # 250 Hz on the joint-state stamps
-max_base_state_age_s: 0.005   # an older base state is not used (the posture is held)
+max_base_state_age_s: 0.02    # older: the last reference is repeated (balancing) or the posture held
 joint_velocity_filter_hz: 0.0   # encoder rates low-passed (two first-order stages) at 1 kHz; 0 = off
                                 # (its lag destabilises the balance: 20 Hz falls within 2 s)
 lockstep_wait_s: 0.2          # with a lockstep backend: wait this long for the inputs of a step

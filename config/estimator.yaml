@@ -32,6 +32,7 @@ contact:                        # on the estimated vertical ground force, with h
   force_on_n: 80.0              # HyQ: ~210 N per foot on four feet, ~420 N on two
   force_off_n: 40.0
 foot_radius: 0.02175
+foot_rolling_compensation: true   # stance foot centres move with foot_radius * (omega_shank x e_z) (params.hpp)
 
 convergence:
   time_s: 0.5

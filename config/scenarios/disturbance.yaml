@@ -5,7 +5,7 @@
 name: disturbance
 world: flat
 mode: lockstep
-duration_s: 172
+duration_s: 252
 seed: 1
 
 initial_posture:
@@ -36,7 +36,7 @@ processes:
 timeline:
   # n = e_z x unit(RF - LH) in the home stance: horizontal, across the line
   - at_s: 10.0
-    force_ramp: {body: trunk, direction: [0.661, 0.751, 0.0], first_n: 2.5, step_n: 2.5, levels: 16, level_s: 10.0}
+    force_ramp: {body: trunk, direction: [0.661, 0.751, 0.0], first_n: 2.5, step_n: 2.5, levels: 24, level_s: 10.0}
 
 plots: [fig4]          # PNG files beside the trace (hyq_plot)
 

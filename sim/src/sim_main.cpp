@@ -194,6 +194,7 @@ int run(Process& p, const CliExtras& extras) {
   // previous state's (0 when every step had its fresh command)
   const auto c_gap = st.add_counter("longest_command_gap_ns");
   const auto c_wall = st.add_counter("stepping_wall_ns");  // wall time from the first step to the last
+  const auto c_overruns = st.add_counter("realtime_overruns");  // the realtime schedule slipped
 
   log.info("{} mode, world '{}', dt {} s x {} substeps, session {:016x}, seed {}",
            lockstep ? "lockstep" : "realtime", world_kind, sp.dt, sp.substeps, session, seed);
@@ -456,7 +457,13 @@ int run(Process& p, const CliExtras& extras) {
       sleep_until_ns(wall_tick);
       const std::uint64_t step_start = hyq::runtime::wall_ns();
       if (wall_first_step == 0) wall_first_step = step_start;
-      if (step_start > wall_tick + 50 * dt_ns) wall_tick = step_start;  // far behind: do not try to catch up
+      // Behind the wall clock (the machine stalled us): the schedule slips
+      // rather than bursting steps, so the controllers still get a whole
+      // control period for each state, as on the robot. Counted.
+      if (step_start > wall_tick + 2 * dt_ns) {
+        wall_tick = step_start;
+        st.increment(c_overruns);
+      }
       bool answered = false;
       while (cmd_reader.take(cmd)) {
         if (!accept(cmd)) continue;

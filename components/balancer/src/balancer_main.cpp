@@ -161,6 +161,7 @@ int run(Process& p) {
   const auto c_no_bs = st.add_counter("missing_base_state");
   const auto c_unconverged = st.add_counter("estimator_not_converged");
   const auto c_waits = st.add_counter("input_waits");
+  const auto c_repeated = st.add_counter("repeated_references");
   const auto c_wait_timeouts = st.add_counter("input_wait_timeouts");
   st.set_state(ProcessState::waiting, "waiting for joint states");
 
@@ -180,6 +181,7 @@ int run(Process& p) {
   std::uint8_t mode = hyq::msg::BALANCER_IDLE;
   Vec12 q_hold = Vec12::Zero();
   std::optional<std::uint64_t> last_balance_stamp;
+  bool published_balance = false;
   std::string last_detail;
 
   // The base state of the step's stamp (the newest not after it): later
@@ -261,6 +263,7 @@ int run(Process& p) {
         schedule.reset();
         have_cmd = have_bs = false;
         mode = hyq::msg::BALANCER_IDLE;
+        published_balance = false;
       }
       if (stamp < next_step) continue;
       next_step = stamp + period_ns;
@@ -285,7 +288,18 @@ int run(Process& p) {
       const Eigen::Quaterniond orientation =
           bs_ok ? Eigen::Quaterniond(bs.orientation()[0], bs.orientation()[1], bs.orientation()[2], bs.orientation()[3])
                 : Eigen::Quaterniond::Identity();
-      const bool balance = bs_ok && have_cmd && cmd.stance_pair != hyq::msg::STANCE_NONE;
+      const bool balance_commanded = have_cmd && cmd.stance_pair != hyq::msg::STANCE_NONE;
+      if (balance_commanded && !bs_ok && published_balance) {
+        // balancing, but no fresh base state (a stalled estimator): the last
+        // reference again, re-stamped, rather than a posture of another mode
+        ref.header().stamp_ns(stamp);
+        ref_writer.write(ref);
+        state.header().stamp_ns(stamp);
+        state_writer.write(state);
+        st.increment(c_repeated);
+        continue;
+      }
+      const bool balance = bs_ok && balance_commanded;
       hm::StanceSet stance{true, true, true, true};
       Vec12 q_des, qd_des = Vec12::Zero(), tau_ff, kp = kp_full, kd = kd_full;
       if (balance) {
@@ -367,6 +381,7 @@ int run(Process& p) {
       state.y_c(valid ? out.y_c : 0.0);
       state.com_line_distance(valid ? out.com_distance : 0.0);
       state_writer.write(state);
+      published_balance = balance;
       st.increment(c_steps);
       st.record_step(stamp, (hyq::runtime::wall_ns() - t0) * 1e-3);
     }

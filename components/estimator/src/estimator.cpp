@@ -94,6 +94,8 @@ Estimator::Estimator(const model::Model& model, const EstimatorParams& params)
     foot_base_[i].setZero();
     foot_rel_vel_base_[i].setZero();
     foot_force_base_[i].setZero();
+    shank_rel_omega_base_[i].setZero();
+    foot_roll_vel_world_[i].setZero();
     normal_force_[i] = 0.0;
   }
   reset();
@@ -160,6 +162,17 @@ void Estimator::computeKinematicsAndForces(const EstimatorInput& in, const Eigen
     foot_force_base_[i] =
         estimateFootForce(J, tau_leg, data_.nle.segment<3>(col), params_.leg_jacobian_damping);
     normal_force_[i] = up.dot(R_fk_ * foot_force_base_[i]);
+    // Angular velocity of the lower leg (the foot sphere is fixed to it)
+    // relative to the base: the joint axes (world) times their rates, along
+    // the chain from the foot body to the base.
+    if (rollingCompensated()) {
+      Eigen::Vector3d w = Eigen::Vector3d::Zero();
+      for (int b = model_.footBody(static_cast<model::Leg>(i)); b > 0; b = model_.body(b).parent) {
+        const model::Model::Body& body = model_.body(b);
+        w.noalias() += data_.oMi[static_cast<size_t>(b)].R * (body.axis * in.qd[body.joint]);
+      }
+      shank_rel_omega_base_[i].noalias() = R_fk_.transpose() * w;
+    }
   }
   // CoM in the base frame, and its velocity due to the joints alone (the
   // joint columns of J_com give R * that), so that the CoM can be moved to the
@@ -167,6 +180,19 @@ void Estimator::computeKinematicsAndForces(const EstimatorInput& in, const Eigen
   com_base_.noalias() = R_fk_.transpose() * (data_.com - p_fk_);
   com_rel_vel_base_.noalias() =
       R_fk_.transpose() * (data_.J_com.rightCols<model::kNumJoints>() * in.qd);
+}
+
+void Estimator::computeRollingVelocities(const Eigen::Matrix3d& R, const Eigen::Vector3d& omega_body) {
+  // Rolling without slipping on the ground (normal e_up): the material point
+  // of the sphere at the contact is at rest, so the centre, r e_up above it,
+  // moves with omega_shank x (r e_up), omega_shank = R (omega + omega_rel).
+  if (!rollingCompensated()) {
+    for (Eigen::Vector3d& u : foot_roll_vel_world_) u.setZero();
+    return;
+  }
+  const Eigen::Vector3d r_up = -params_.foot_radius * model_.gravity().normalized();
+  for (int i = 0; i < model::kNumLegs; ++i)
+    foot_roll_vel_world_[i] = (R * (omega_body + shank_rel_omega_base_[i])).cross(r_up);
 }
 
 void Estimator::initialise(const EstimatorInput& in) {
@@ -225,25 +251,31 @@ StepVerdict Estimator::step(const EstimatorInput& in) {
   const model::StanceSet contact = contacts_.update(normal_force_);
 
   // 2. Orientation corrections.
+  computeRollingVelocities(R_predicted, omega_predicted);
   int n_stance = 0;
   Eigen::Vector3d odometry_velocity = Eigen::Vector3d::Zero();
   for (int i = 0; i < model::kNumLegs; ++i) {
     if (!contact[i]) continue;
     ++n_stance;
-    odometry_velocity -= R_predicted * (foot_rel_vel_base_[i] + omega_predicted.cross(foot_base_[i]));
+    odometry_velocity += foot_roll_vel_world_[i] -
+                         R_predicted * (foot_rel_vel_base_[i] + omega_predicted.cross(foot_base_[i]));
   }
   if (n_stance > 0) odometry_velocity /= n_stance;
   orientation_.correctWithGravity(in.accel, n_stance > 0 ? &odometry_velocity : nullptr, dt, !use_imu);
   if (use_imu) orientation_.correctWithOrientation(in.imu_orientation, dt);
-  orientation_.correctYawWithFootholds(foot_base_, position_.position(), contact, dt, !use_imu);
+  orientation_.correctYawWithFootholds(foot_base_, position_.position(), contact, dt, !use_imu,
+                                       rollingCompensated() ? &foot_roll_vel_world_ : nullptr);
   const Eigen::Matrix3d R = usedRotation();
   const Eigen::Vector3d omega = orientation_.angularVelocity(in.gyro);
   // The rate of the estimated orientation (not gyro - bias alone: while the
   // bias converges their difference would move the footholds with the base).
   const Eigen::Vector3d omega_odometry = copy_imu ? omega : Eigen::Vector3d(orientation_.estimateRate());
 
-  // 3. Position filter: IMU prediction, touch-down anchoring, stance updates.
-  position_.predict(R, in.accel, contact, dt);
+  // 3. Position filter: IMU prediction (with the rolling of the stance foot
+  //    centres), touch-down anchoring, stance updates. The rolling velocity
+  //    uses the same orientation and rate as the leg odometry.
+  computeRollingVelocities(R, omega_odometry);
+  position_.predict(R, in.accel, contact, dt, rollingCompensated() ? &foot_roll_vel_world_ : nullptr);
   for (int i = 0; i < model::kNumLegs; ++i) {
     if (!contact[i]) continue;
     const Eigen::Vector3d relative = R * foot_base_[i];
@@ -252,7 +284,9 @@ StepVerdict Estimator::step(const EstimatorInput& in) {
     } else {
       position_.updateFootPosition(i, relative);
     }
-    position_.updateVelocity(-(R * (foot_rel_vel_base_[i] + omega_odometry.cross(foot_base_[i]))));
+    // Foot centre velocity v + R (w x p^B + J qd) = its rolling velocity.
+    position_.updateVelocity(foot_roll_vel_world_[i] -
+                             R * (foot_rel_vel_base_[i] + omega_odometry.cross(foot_base_[i])));
   }
   position_.symmetrize();
 

@@ -55,6 +55,7 @@ hyq::estimator::EstimatorParams read_params(const Config& cfg) {
   p.contact_force_on_n = cfg.get<double>("contact.force_on_n", p.contact_force_on_n);
   p.contact_force_off_n = cfg.get<double>("contact.force_off_n", p.contact_force_off_n);
   p.foot_radius = cfg.get<double>("foot_radius", p.foot_radius);
+  p.foot_rolling_compensation = cfg.get<bool>("foot_rolling_compensation", p.foot_rolling_compensation);
   p.converge_time_s = cfg.get<double>("convergence.time_s", p.converge_time_s);
   p.converge_position_var = cfg.get<double>("convergence.position_var", p.converge_position_var);
   p.converge_velocity_var = cfg.get<double>("convergence.velocity_var", p.converge_velocity_var);

@@ -32,11 +32,16 @@ void LegOdometryFilter::anchorFoot(int leg, const Eigen::Vector3d& relative_worl
 }
 
 void LegOdometryFilter::predict(const Eigen::Matrix3d& R, const Eigen::Vector3d& specific_force_body,
-                                const model::StanceSet& stance, double dt) {
+                                const model::StanceSet& stance, double dt,
+                                const std::array<Eigen::Vector3d, model::kNumLegs>* stance_foot_velocity_world) {
   // Bloesch 2013 eq. 27-31 (orientation given): a = R (f - b_a) + g.
   const Eigen::Vector3d accel = R * (specific_force_body - x_.segment<3>(kAccelBias)) + gravity_;
   x_.segment<3>(kPos) += dt * x_.segment<3>(kVel) + (0.5 * dt * dt) * accel;
   x_.segment<3>(kVel) += dt * accel;
+  // Known motion of the stance foot centres (rolling): p_i += u_i dt, F unchanged.
+  if (stance_foot_velocity_world)
+    for (int leg = 0; leg < model::kNumLegs; ++leg)
+      if (stance[leg]) x_.segment<3>(footIndex(leg)) += dt * (*stance_foot_velocity_world)[leg];
 
   // P <- F P F^T with F = I except F_pv = dt I, F_pb = -dt^2/2 R, F_vb = -dt R:
   // only the p and v rows (then columns) change, so update those blocks.

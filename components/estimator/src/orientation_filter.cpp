@@ -128,12 +128,16 @@ bool OrientationFilter::correctWithGravity(const Eigen::Vector3d& specific_force
 
 bool OrientationFilter::correctYawWithFootholds(const FeetVectors& feet_base,
                                                 const Eigen::Vector3d& base_position_world,
-                                                const model::StanceSet& stance, double dt, bool apply) {
-  // 1. The settled footholds (a foot that left stance is released).
+                                                const model::StanceSet& stance, double dt, bool apply,
+                                                const FeetVectors* foot_velocity_world) {
+  // 1. The settled footholds (a foot that left stance is released; a held
+  //    one moves with its known velocity, the running mean of a settling one
+  //    as a whole).
   int n = 0;
   Eigen::Vector3d mean_base = Eigen::Vector3d::Zero(), mean_world = Eigen::Vector3d::Zero();
   for (int i = 0; i < model::kNumLegs; ++i) {
     if (!stance[i]) held_[i] = settled_[i] = false;
+    if (held_[i] && foot_velocity_world) footholds_[i] += dt * (*foot_velocity_world)[i];
     if (!settled_[i]) continue;
     ++n;
     mean_base += feet_base[i];

@@ -169,10 +169,13 @@ void DisturbanceMetrics::write(Metrics& m) const {
       if (t->foot_contact[s1] || t->foot_contact[s2]) failed[i] = true;
     }
   }
+  // a level the run did not reach to its end is not survived
+  std::uint64_t last_truth = 0;
+  for (const auto& t : truth_) last_truth = std::max(last_truth, t.stamp_ns);
   double max_force = 0.0;
   int survived = 0;
   for (std::size_t i = 0; i < levels_.size(); ++i) {
-    if (failed[i]) break;
+    if (failed[i] || last_truth + 10'000'000 < levels_[i].end_ns) break;
     max_force = levels_[i].force_n;
     ++survived;
   }

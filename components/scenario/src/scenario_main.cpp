@@ -428,6 +428,7 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
   m["sim_steps"] = counter(ss, "sim_steps");
   m["torque_commands_missed"] = counter(ss, "torque_commands_missed");
   m["watchdog_trips"] = counter(ss, "watchdog_trips");
+  m["realtime_overruns"] = counter(ss, "realtime_overruns");
   // real-time factor: robot time over the wall time the simulator spent stepping
   const double stepping_wall_s = counter(ss, "stepping_wall_ns") / 1e9;
   m["rtf"] = stepping_wall_s > 0 ? sim_time / stepping_wall_s : 0.0;

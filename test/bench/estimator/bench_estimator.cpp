@@ -38,9 +38,11 @@ const std::vector<synth::Sample>& samples(bool imu_orientation) {
   return s;
 }
 
-void runSteps(benchmark::State& state, bool imu_orientation) {
+void runSteps(benchmark::State& state, bool imu_orientation, bool rolling_compensation = true) {
   const std::vector<synth::Sample>& s = samples(imu_orientation);
-  he::Estimator est(model(), he::EstimatorParams{});
+  he::EstimatorParams params;
+  params.foot_rolling_compensation = rolling_compensation;
+  he::Estimator est(model(), params);
   const int64_t period_ns = s.back().input.stamp_ns + 1000000;
   int64_t offset = 0;
   size_t k = 0;
@@ -62,10 +64,13 @@ void runSteps(benchmark::State& state, bool imu_orientation) {
 
 void BM_EstimatorStep(benchmark::State& state) { runSteps(state, true); }
 void BM_EstimatorStepNoImuOrientation(benchmark::State& state) { runSteps(state, false); }
+/// Without the foot rolling compensation (its cost).
+void BM_EstimatorStepNoRollingCompensation(benchmark::State& state) { runSteps(state, true, false); }
 
 }  // namespace
 
 BENCHMARK(BM_EstimatorStep)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EstimatorStepNoImuOrientation)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EstimatorStepNoRollingCompensation)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

@@ -8,6 +8,12 @@
 // that the ground reaction force on each stance foot is (0, 0, F) in world:
 // tau_leg = h_leg - J_leg^T R^T f (h = the model's nonLinearEffects, qdd ignored,
 // as the estimator assumes). Seeded Gaussian noise and constant biases on top.
+// The feet are spheres of foot_radius (their centres are the "feet") which,
+// with foot_rolling, roll on the ground without slipping: in stance the
+// material contact point is at rest, the contact is r below the centre and
+// the centre moves with r (omega_shank x e_z), omega_shank the world angular
+// velocity of the lower leg, so a stance foot centre drifts while the leg
+// turns (the IK targets are these centres). A swing keeps the drift reached.
 // Also used by the benchmark (realistic input).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -78,13 +84,17 @@ struct Config {
   /// World z force on a foot [N] (default: weight shared by the stance feet, 0 in swing).
   std::function<double(int leg, double t, bool stance, int n_stance)> normal_force;
   double foot_radius = 0.02175;
+  /// Stance feet roll (HyQ's spherical feet); false: point feet, the centres
+  /// stay at their footholds.
+  bool foot_rolling = true;
 };
 
 struct Truth {
   double t = 0.0;
   Eigen::Vector3d position, linear_velocity, angular_velocity, com, com_velocity;  // world, world, base, world, world
   Eigen::Quaterniond orientation;
-  std::array<Eigen::Vector3d, hm::kNumLegs> feet_world;
+  std::array<Eigen::Vector3d, hm::kNumLegs> feet_world;  ///< sphere centres
+  std::array<Eigen::Vector3d, hm::kNumLegs> rolled;      ///< centre displacement by rolling so far, world
   hm::StanceSet stance;
   std::array<double, hm::kNumLegs> normal_force;
 };
@@ -112,13 +122,15 @@ class SyntheticRobot {
       footholds_[i].z() = cfg_.foot_radius;
     }
     q_prev_ = home;
+    for (Eigen::Vector3d& d : rolled_) d.setZero();
   }
 
   /// Base height at t = 0 (ground at 0).
   double initialHeight() const { return p0_.z(); }
   const hm::Model& model() const { return model_; }
 
-  /// Samples k = 0 .. n-1 (call once per robot; the noise sequence continues).
+  /// Samples k = 0 .. n-1 (call once per robot; the noise sequence and the
+  /// rolling continue: sample() must be called for k = 0, 1, 2, ... in turn).
   std::vector<Sample> generate(int n) {
     std::vector<Sample> out;
     out.reserve(static_cast<size_t>(n));
@@ -164,19 +176,28 @@ class SyntheticRobot {
     std::array<Eigen::Vector3d, hm::kNumLegs> foot_vel;
     for (int i = 0; i < hm::kNumLegs; ++i) {
       footAt(i, t, tr.feet_world[i], foot_vel[i], tr.stance[i]);
+      tr.feet_world[i] += rolled_[i];
+      tr.rolled[i] = rolled_[i];
       n_stance += tr.stance[i] ? 1 : 0;
     }
     hm::JointVector q, qd;
     std::array<Eigen::Matrix3d, hm::kNumLegs> J;
+    std::array<Eigen::Vector3d, hm::kNumLegs> pb;
     for (int i = 0; i < hm::kNumLegs; ++i) {
       const hm::Leg leg = static_cast<hm::Leg>(i);
-      const Eigen::Vector3d pb = R.transpose() * (tr.feet_world[i] - p);
-      const hm::LegIkResult ik = hm::legInverseKinematics(model_, leg, pb, q_prev_.segment<3>(3 * i));
+      pb[i] = R.transpose() * (tr.feet_world[i] - p);
+      const hm::LegIkResult ik = hm::legInverseKinematics(model_, leg, pb[i], q_prev_.segment<3>(3 * i));
       if (!ik.ok()) throw std::runtime_error("synthetic robot: IK failed: " + hm::describe(model_, leg, ik));
       q.segment<3>(3 * i) = ik.q;
       J[i] = hm::legJacobian(model_, leg, ik.q).J;
-      const Eigen::Vector3d pb_dot = R.transpose() * (foot_vel[i] - pd) - omega.cross(pb);
+    }
+    if (cfg_.foot_rolling && cfg_.foot_radius > 0.0) rollingFootVelocities(q, R, omega, pd, pb, J, tr.stance, foot_vel);
+    for (int i = 0; i < hm::kNumLegs; ++i) {
+      const Eigen::Vector3d pb_dot = R.transpose() * (foot_vel[i] - pd) - omega.cross(pb[i]);
       qd.segment<3>(3 * i) = J[i].inverse() * pb_dot;
+      // Explicit Euler to the next sample (the centre stays at z = r: its
+      // rolling velocity is horizontal).
+      if (cfg_.foot_rolling && tr.stance[i]) rolled_[i] += cfg_.dt * foot_vel[i];
     }
     q_prev_ = q;
 
@@ -247,6 +268,40 @@ class SyntheticRobot {
     stance = true;
   }
 
+  /// Stance feet: the centre velocity of a sphere rolling without slipping,
+  /// c_dot = r (omega_shank x e_z), omega_shank = R (omega + A qd_leg) (A: the
+  /// leg's angular Jacobian, base frame) with qd_leg = J^-1 (R^T (c_dot - pd)
+  /// - omega x p^B): linear in c_dot, solved exactly.
+  void rollingFootVelocities(const hm::JointVector& q, const Eigen::Matrix3d& R, const Eigen::Vector3d& omega,
+                             const Eigen::Vector3d& pd, const std::array<Eigen::Vector3d, hm::kNumLegs>& pb,
+                             const std::array<Eigen::Matrix3d, hm::kNumLegs>& J, const hm::StanceSet& stance,
+                             std::array<Eigen::Vector3d, hm::kNumLegs>& foot_vel) {
+    // Joint axes in the base frame: FK with the base at the identity.
+    hm::forwardKinematics(model_, data_,
+                          hm::makeConfiguration(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), q));
+    Eigen::Matrix3d ez_cross;
+    ez_cross << 0, -1, 0, 1, 0, 0, 0, 0, 0;  // [e_z]x
+    for (int i = 0; i < hm::kNumLegs; ++i) {
+      if (!stance[i]) continue;
+      const hm::Leg leg = static_cast<hm::Leg>(i);
+      Eigen::Matrix3d A;
+      const hm::Model::LegGeometry& g = model_.leg(leg);
+      const int bodies[3] = {g.haa_body, g.hfe_body, g.kfe_body};
+      for (int j = 0; j < 3; ++j) {
+        const hm::Model::Body& b = model_.body(bodies[j]);
+        if (b.joint != 3 * i + j) throw std::logic_error("synthetic robot: unexpected leg joint order");
+        A.col(j) = data_.oMi[static_cast<size_t>(bodies[j])].R * b.axis;
+      }
+      // c_dot = -r [e_z]x (c + M c_dot),  M = R A J^-1 R^T,
+      // c = R omega - R A J^-1 (R^T pd + omega x p^B).
+      const Eigen::Matrix3d AJi = A * J[i].inverse();
+      const Eigen::Matrix3d M = R * AJi * R.transpose();
+      const Eigen::Vector3d c = R * omega - R * AJi * (R.transpose() * pd + omega.cross(pb[i]));
+      const double r = cfg_.foot_radius;
+      foot_vel[i] = (Eigen::Matrix3d::Identity() + r * ez_cross * M).lu().solve(-r * (ez_cross * c));
+    }
+  }
+
   double gauss(double std) { return std > 0.0 ? std * normal_(rng_) : 0.0; }
   Eigen::Vector3d gauss3(double std) {
     // Fixed order of the draws (x, y, z).
@@ -260,6 +315,7 @@ class SyntheticRobot {
   std::mt19937 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
   std::array<Eigen::Vector3d, hm::kNumLegs> home_base_, footholds_;
+  std::array<Eigen::Vector3d, hm::kNumLegs> rolled_;  // rolling displacement of each centre, world
   Eigen::Vector3d p0_;
   hm::JointVector q_prev_;
   int64_t stamp_offset_ns_ = 0;

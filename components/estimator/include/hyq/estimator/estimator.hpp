@@ -9,7 +9,9 @@
 //                f_i = -J_i^-T (tau_i - h_i) (model's nonLinearEffects, qdd ignored).
 //   p, v         LegOdometryFilter (Bloesch 2013 without orientation): IMU
 //                acceleration as input, stance-foot kinematics and leg-odometry
-//                velocity as measurements; accelerometer bias.
+//                velocity as measurements; accelerometer bias. The foot states
+//                are the sphere centres, which roll: a stance centre moves with
+//                r (omega_shank x e_up) (params.foot_rolling_compensation).
 //   CoM, feet    rigid-body model at the estimated pose and twist.
 //
 // Pinocchio-like split: the Model and the params are immutable and outlive the
@@ -121,6 +123,11 @@ class Estimator {
   void computeKinematicsAndForces(const EstimatorInput& in, const Eigen::Vector3d& position,
                                   const Eigen::Matrix3d& R, const Eigen::Vector3d& linear_velocity_world,
                                   const Eigen::Vector3d& angular_velocity_body);
+  /// Rolling foot-centre velocities foot_roll_vel_world_ (world) for the base
+  /// orientation R and angular velocity omega_body (base frame), with the
+  /// shank rates of the last computeKinematicsAndForces; zero when disabled.
+  void computeRollingVelocities(const Eigen::Matrix3d& R, const Eigen::Vector3d& omega_body);
+  bool rollingCompensated() const { return params_.foot_rolling_compensation && params_.foot_radius > 0.0; }
   void initialise(const EstimatorInput& in);
   void fillOutput(const EstimatorInput& in, const Eigen::Vector3d& angular_velocity_body);
 
@@ -145,6 +152,8 @@ class Estimator {
   FeetVectors foot_base_{};         ///< foot centre, base frame
   FeetVectors foot_rel_vel_base_{}; ///< J_i qd_i: foot velocity relative to the base, base frame
   FeetVectors foot_force_base_{};
+  FeetVectors shank_rel_omega_base_{};  ///< lower-leg angular velocity relative to the base (joints), base frame
+  FeetVectors foot_roll_vel_world_{};   ///< rolling velocity of each foot centre, world (computeRollingVelocities)
   std::array<double, model::kNumLegs> normal_force_{};
   Eigen::Vector3d com_base_ = Eigen::Vector3d::Zero();          ///< CoM in the base frame
   Eigen::Vector3d com_rel_vel_base_ = Eigen::Vector3d::Zero();  ///< CoM velocity from the joints alone, base frame

@@ -8,9 +8,14 @@
 // Process (their eq. 27-31 with R known):
 //   p_dot = v,  v_dot = R (f - b_a) + g,  b_a_dot = w_ba,  p_i_dot = w_pi,
 //   w_pi small for a stance foot (it stays where it is), large in swing.
+// The foot states are the foot sphere centres; a known centre velocity u_i of
+// a stance foot (rolling, see EstimatorParams::foot_rolling_compensation) may
+// be given as an input: p_i_dot = u_i + w_pi.
 // Measurements, for each stance foot i:
 //   kinematics (their eq. 36):  R p_i^B(q) = p_i - p + n_kin;
-//   leg odometry:               -R (J_i qd_i + w x p_i^B) = v + n_odo.
+//   leg odometry:               u_i - R (J_i qd_i + w x p_i^B) = v + n_odo
+//                               (u_i: the known centre velocity below, or 0;
+//                               the caller forms this measurement).
 // A foot touching down is re-anchored at its kinematic position, with the
 // covariance of p + R p_i^B (a state augmentation). No allocation.
 #include <Eigen/Core>
@@ -41,9 +46,11 @@ class LegOdometryFilter {
 
   /// Propagate over dt with the accelerometer (specific force, base frame) as
   /// input and the base orientation R (base -> world); stance selects the foot
-  /// drift noise.
+  /// drift noise. stance_foot_velocity_world (optional): the known velocity of
+  /// each stance foot centre (world; swing entries unused): the stance foot
+  /// states move by it times dt (an input: the covariance is unchanged).
   void predict(const Eigen::Matrix3d& R, const Eigen::Vector3d& specific_force_body, const model::StanceSet& stance,
-               double dt);
+               double dt, const std::array<Eigen::Vector3d, model::kNumLegs>* stance_foot_velocity_world = nullptr);
 
   /// Touch-down: foot state <- p + relative_world, covariance of that sum.
   void anchorFoot(int leg, const Eigen::Vector3d& relative_world);

@@ -63,8 +63,12 @@ class OrientationFilter {
   /// Bloesch 2013 do. With >= 2 settled feet and apply, their centred
   /// footholds (world) and measured positions (base frame) give the yaw
   /// error. Returns whether a correction was applied.
+  /// foot_velocity_world (optional): the known velocity of each stance foot
+  /// (world; the rolling of the foot centres): a held foothold moves by it
+  /// times dt, as the filter's foot states do.
   bool correctYawWithFootholds(const FeetVectors& feet_base, const Eigen::Vector3d& base_position_world,
-                               const model::StanceSet& stance, double dt, bool apply);
+                               const model::StanceSet& stance, double dt, bool apply,
+                               const FeetVectors* foot_velocity_world = nullptr);
 
   /// The angular velocity of the estimated orientation over the last step
   /// (base frame): gyro - bias (before the step's corrections) + the

@@ -8,7 +8,7 @@
 // a density: density = sigma * sqrt(T) (e.g. 0.05 m/s^2 at 1 kHz ->
 // 0.0016 m/s^2/sqrt(Hz)). The defaults are deliberately a little pessimistic
 // with respect to the simulator's sensor noise so that the real robot's
-// unmodelled effects (compliance, foot rolling, IMU lever arm) are covered.
+// unmodelled effects (compliance, slipping, IMU lever arm) are covered.
 #include <Eigen/Core>
 
 namespace hyq::estimator {
@@ -67,7 +67,8 @@ struct EstimatorParams {
   double accel_noise = 0.01;
   /// Accelerometer bias random walk [m/s^2/sqrt(s)].
   double accel_bias_noise = 0.001;
-  /// Drift of a stance foot (slipping, rolling, soft ground) [m/sqrt(s)].
+  /// Drift of a stance foot (slipping, soft ground; rolling too unless
+  /// foot_rolling_compensation) [m/sqrt(s)].
   double foot_drift_noise = 0.002;
   /// Drift of a swing foot: large, the foot is free [m/sqrt(s)].
   double swing_foot_noise = 1.0;
@@ -75,7 +76,7 @@ struct EstimatorParams {
   double kinematics_noise = 0.005;
   /// Std of one foot's leg-odometry base velocity -R (J qd + w x p) [m/s], per
   /// axis (encoder-rate noise through the leg Jacobian, ~0.4 m * 0.05 rad/s in
-  /// the simulator, plus impacts and foot rolling).
+  /// the simulator, plus impacts, and foot rolling unless compensated).
   double odometry_velocity_noise = 0.05;
   /// Initial standard deviations (at (re)initialisation).
   double initial_position_std = 0.01;     ///< [m]
@@ -101,6 +102,16 @@ struct EstimatorParams {
   /// Foot sphere radius (URDF <leg>_foot collision sphere) [m]: the ground is
   /// this far below the foot centres at initialisation.
   double foot_radius = 0.02175;
+  /// The foot states of the position filter are the sphere centres. A sphere
+  /// rolling on the ground without slipping has a stationary material contact
+  /// point, so its centre moves with v_c = foot_radius (omega_shank x e_up),
+  /// omega_shank = the world angular velocity of the lower leg it is fixed to
+  /// (HyQ's shanks turn ~0.2 rad when the trunk shifts by 10 cm: ~4 mm).
+  /// true: each stance foot state moves by v_c dt in the prediction (a known
+  /// input; the foot_drift_noise stays) and v_c is added to the leg-odometry
+  /// velocity measurement v = v_c - R (J qd + w x p^B); false: the centres
+  /// are taken as stationary in stance (point feet).
+  bool foot_rolling_compensation = true;
   /// Base x, y in world at initialisation [m] (the height comes from the feet).
   Eigen::Vector2d initial_position_xy = Eigen::Vector2d::Zero();
 
