@@ -45,7 +45,8 @@ void expect_one_line_error(const Case& c) {
   EXPECT_NE(lines[0].find("error"), std::string::npos) << lines[0];
 }
 
-const char* kProcesses[] = {"hyq_sim", "hyq_joint_impedance", "hyq_recorder"};
+const char* kProcesses[] = {"hyq_sim",      "hyq_joint_impedance", "hyq_recorder",      "hyq_estimator",
+                            "hyq_balancer", "hyq_motion_generator", "hyq_posture_player"};
 
 TEST(BadInput, MalformedYamlStopsEveryProcess) {
   const std::string yaml = write_file("bad.yaml", "mode: [lockstep\nwatchdog: {timeout_s: 0.01\n");
@@ -67,7 +68,8 @@ TEST(BadInput, WrongTypeInYamlNamesTheKey) {
 
 TEST(BadInput, MalformedUrdfStopsTheProcessesThatLoadIt) {
   const std::string urdf = write_file("bad.urdf", "<robot name=\"hyq\"><link name=\"trunk\"><inertial>\n");
-  for (const char* exe : {"hyq_sim", "hyq_joint_impedance"})
+  for (const char* exe : {"hyq_sim", "hyq_joint_impedance", "hyq_estimator", "hyq_balancer", "hyq_motion_generator",
+                          "hyq_posture_player"})
     expect_one_line_error({exe, urdf, {"--set", "urdf=" + urdf}});
   const std::string missing_joint =
       write_file("nojoint.urdf", "<robot name=\"hyq\"><link name=\"base_link\"/></robot>\n");
@@ -86,3 +88,20 @@ TEST(BadInput, MalformedQosProfileStopsEveryProcess) {
 }
 
 }  // namespace
+
+// Configurations that parse but cannot work stop the new processes at start,
+// naming the file: an unreachable posture script, a phase list that lifts
+// twice, estimator thresholds the wrong way round.
+TEST(BadInput, UnusableComponentConfigurationsNameTheFile) {
+  const std::string script = write_file("unreachable.yaml",
+      "nominal_posture: [-0.2, 0.75, -1.5, -0.2, 0.75, -1.5, -0.2, -0.75, 1.5, -0.2, -0.75, 1.5]\n"
+      "kp: [400, 400, 400, 400, 400, 400, 400, 400, 400, 400, 400, 400]\n"
+      "kd: [12, 12, 12, 12, 12, 12, 12, 12, 12, 12, 12, 12]\n"
+      "keyframes:\n  - {t: 0.0}\n  - {t: 1.0, trunk: [0, 0, 0.5, 0, 0, 0]}\n");
+  expect_one_line_error({"hyq_posture_player", script, {"--config", script}});
+  const std::string phases = write_file("phases.yaml",
+      "phases:\n  - {kind: lift_off, pair: RF_LH, duration_s: 1.0}\n  - {kind: lift_off, pair: RF_LH, duration_s: 1.0}\n");
+  expect_one_line_error({"hyq_motion_generator", phases, {"--config", phases}});
+  const std::string est = write_file("estimator_bad.yaml", "contact: {force_on_n: 10.0, force_off_n: 40.0}\n");
+  expect_one_line_error({"hyq_estimator", est, {"--config", est}});
+}

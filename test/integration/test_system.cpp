@@ -217,3 +217,28 @@ TEST(System, NonFiniteReferencesAreRejectedAndCounted) {
 }
 
 }  // namespace
+
+// A backend swap (architecture note, "Swapping"): the estimator sees the new
+// session id, re-initialises and converges again on the new robot, while it
+// keeps running.
+TEST(System, EstimatorReinitialisesWhenTheBackendIsSwapped) {
+  System sys("estimator_swap");
+  StatusWatch status(sys.dds());
+  const auto est = sys.start("hyq_estimator", "estimator");
+  sys.start("hyq_joint_impedance", "impedance");
+  const auto sim1 = sys.start("hyq_sim", "sim", {"--lockstep", "--set", "stop_after_s=2"});
+  ASSERT_TRUE(System::wait_until([&] { return status.counter("estimator", "converged") >= 1; }, 60s))
+      << "the estimator never converged on the first backend";
+  EXPECT_EQ(status.counter("estimator", "session_changes"), 0u);
+  sys.group().signal(sim1, SIGTERM);
+  ASSERT_TRUE(sys.group().wait(sim1, 10s).exited);
+  sys.start("hyq_sim", "sim_2", {"--lockstep", "--set", "stop_after_s=2", "--seed", "7"});
+  ASSERT_TRUE(System::wait_until([&] { return status.counter("estimator", "session_changes") >= 1; }, 60s))
+      << "the estimator did not notice the new backend";
+  EXPECT_TRUE(System::wait_until([&] { return status.counter("estimator", "converged") >= 2; }, 60s))
+      << "the estimator did not converge again";
+  EXPECT_EQ(status.counter("estimator", "rejected_input"), 0u);
+  EXPECT_TRUE(sys.group().running(est));
+  for (std::size_t i = 0; i < sys.group().size(); ++i)
+    if (sys.group().running(i)) EXPECT_EQ(sys.group().stop(i).code, 0) << sys.group().spec(i).name;
+}
