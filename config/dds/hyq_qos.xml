@@ -328,9 +328,11 @@
     </data_reader>
 
     <!-- ===== event: disturbance, sim control ===== -->
+    <!-- KEEP_ALL: events are sent ahead (a scenario's whole force ramp at once)
+         and none may be lost -->
     <data_writer profile_name="event.writer">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -339,7 +341,7 @@
     </data_writer>
     <data_reader profile_name="event.reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>

@@ -14,6 +14,7 @@
 #include <time.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <optional>
@@ -336,6 +337,9 @@ int run(Process& p, const CliExtras& extras) {
         continue;
       }
       const std::uint64_t start = dist.start_ns() == 0 ? t_ns : dist.start_ns();
+      // expired pushes go first; only a full list of pending ones drops its oldest
+      wrenches.erase(std::remove_if(wrenches.begin(), wrenches.end(), [&](const ActiveWrench& w) { return w.end_ns <= t_ns; }),
+                     wrenches.end());
       if (wrenches.size() == wrenches.capacity()) wrenches.erase(wrenches.begin());
       wrenches.push_back({body, Eigen::Vector3d(dist.force()[0], dist.force()[1], dist.force()[2]),
                           Eigen::Vector3d(dist.torque()[0], dist.torque()[1], dist.torque()[2]), start,
