@@ -1,11 +1,12 @@
 # disturbance (issue 5; the paper's Fig. 4): balancing on RF-LH, a constant
 # push on the trunk perpendicular to the support line, 10 s per level,
 # rising by 2.5 N a level until a swing leg or another body touches the
-# ground. max_force_n is the last level survived (paper: 15 N; goal 25 N).
+# ground (48 levels, to 120 N). max_force_n is the last level survived with
+# every level before it (paper: 15 N; goal 25 N).
 name: disturbance
 world: flat
 mode: lockstep
-duration_s: 252
+duration_s: 492
 seed: 1
 
 initial_posture:
@@ -36,7 +37,7 @@ processes:
 timeline:
   # n = e_z x unit(RF - LH) in the home stance: horizontal, across the line
   - at_s: 10.0
-    force_ramp: {body: trunk, direction: [0.661, 0.751, 0.0], first_n: 2.5, step_n: 2.5, levels: 24, level_s: 10.0}
+    force_ramp: {body: trunk, direction: [0.661, 0.751, 0.0], first_n: 2.5, step_n: 2.5, levels: 48, level_s: 10.0}
 
 plots: [fig4]          # PNG files beside the trace (hyq_plot)
 
