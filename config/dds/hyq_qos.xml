@@ -19,7 +19,9 @@
   *.stream.reader: readers that need every sample, or one of a given stamp
   (the estimator integrates each one; the balancer and the motion generator
   pick the base state of their step's stamp; the impedance schedules each
-  reference): the same contract with some history.
+  reference): the same contract with a deep history, so a reader off the
+  lockstep critical path that falls behind on a loaded machine (the
+  estimator without a balancer waiting for it) catches up and loses nothing.
 
   The periodic streams are BEST_EFFORT: a control loop wants the newest
   sample, never a resent old one, and on one host data sharing delivers every
@@ -118,7 +120,7 @@
     </data_reader>
     <data_reader profile_name="robot.stream.reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
@@ -229,7 +231,7 @@
     </data_reader>
     <data_reader profile_name="estimate.stream.reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
@@ -283,7 +285,7 @@
     </data_reader>
     <data_reader profile_name="control.stream.reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>

@@ -177,15 +177,17 @@ int run(Process& p) {
   // partner (the two topics come in their own delivery threads and may
   // interleave); when a pair is stepped, the unmatched older ones are dropped
   // and counted. Pairs are stepped in stamp order.
-  constexpr std::size_t kPending = 8;
+  constexpr std::size_t kPending = 128;  // one topic's delivery thread may run ahead of the other's
   std::array<hyq::msg::JointState, kPending> js_pending;
   std::array<hyq::msg::Imu, kPending> imu_pending;
   std::size_t n_js = 0, n_imu = 0;
+  // Removes the entries up to `stamp`: the one of `stamp` was just paired,
+  // the older ones never found their partner (counted).
   auto drop_older = [&](auto& ring, std::size_t& n, std::uint64_t stamp) {
     std::size_t kept = 0;
     for (std::size_t i = 0; i < n; ++i) {
       if (ring[i].header().stamp_ns() <= stamp) {
-        st.increment(c_unpaired);
+        if (ring[i].header().stamp_ns() < stamp) st.increment(c_unpaired);
         continue;
       }
       if (kept != i) ring[kept] = ring[i];
