@@ -14,7 +14,7 @@ initial_posture:
   base_orientation: [1.0, 0.0, 0.0, 0.0]
   q: [-0.2, 0.75, -1.5,  -0.2, 0.75, -1.5,  -0.2, -0.75, 1.5,  -0.2, -0.75, 1.5]
 
-# The control path first when the cores are busy (nice, best effort).
+# The control path first when the cores are busy (nice, best effort; realtime runs only).
 processes:
   - executable: hyq_recorder
     nice: 5

@@ -136,7 +136,9 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
     spec.name = e.key;
     spec.executable = (fs::path(bin) / e.executable).string();
     spec.log_path = (out_dir / "logs" / (e.key + ".log")).string();
-    spec.nice = e.nice;
+    // priorities matter only when paced by the wall clock; in lockstep they
+    // would only starve the recorder and whatever else shares the machine
+    spec.nice = mode == "realtime" ? e.nice : 0;
     spec.args = {"--domain", std::to_string(domain), "--name", e.key};
     if (!e.config.empty()) spec.args.insert(spec.args.end(), {"--config", e.config});
     for (const auto& s : e.sets) spec.args.insert(spec.args.end(), {"--set", s});
@@ -189,8 +191,39 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
     if (p.stop_requested()) return fail_early("interrupted");
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  // Endpoint discovery between the processes settles shortly after they are up.
-  std::this_thread::sleep_for(std::chrono::milliseconds(sc.get<int>("discovery_settle_ms", 1000)));
+  // Endpoint discovery between the processes settles shortly after they are
+  // up; on a loaded machine it takes longer. The recorder must hear every
+  // writer from the first step: wait at least discovery_settle_ms, then until
+  // the recorder's count of matched writers has stood still for 1.5 s (at
+  // most 20 s in all).
+  {
+    std::string recorder_name;
+    for (const auto& e : entries)
+      if (e.executable == "hyq_recorder") recorder_name = e.key;
+    const auto settle_start = std::chrono::steady_clock::now();
+    const auto min_settle = std::chrono::milliseconds(sc.get<int>("discovery_settle_ms", 1000));
+    auto matched = [&]() -> std::int64_t {
+      if (recorder_name.empty() || !last_status.count(recorder_name)) return -1;
+      for (const auto& c : last_status[recorder_name].counters())
+        if (c.name().to_string() == "matched_writers") return static_cast<std::int64_t>(c.value());
+      return -1;
+    };
+    std::int64_t last = matched();
+    auto last_change = std::chrono::steady_clock::now();
+    for (;;) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      poll_status();
+      const auto now = std::chrono::steady_clock::now();
+      if (const std::int64_t m = matched(); m != last) {
+        last = m;
+        last_change = now;
+      }
+      const bool stable = recorder_name.empty() || now - last_change >= std::chrono::milliseconds(1500);
+      if ((now - settle_start >= min_settle && stable) || now - settle_start > std::chrono::seconds(20)) break;
+      if (p.stop_requested()) return fail_early("interrupted");
+    }
+    if (last >= 0) log.info("recorder matched {} writers", last);
+  }
 
   // --- the timeline: disturbances are sent ahead with their robot start
   // time, so a lockstep run applies them at the same step every time.
