@@ -89,6 +89,9 @@ int run(Process& p) {
   const auto c_resets = st.add_counter("session_changes");
   const auto c_converged = st.add_counter("converged");
   const auto c_gaps = st.add_counter("stream_gaps");
+  const auto c_repeats = st.add_counter("repeated_samples");
+  bool have_stepped = false;
+  std::uint64_t last_stepped = 0;
   st.set_state(ProcessState::waiting, "waiting for joint states and IMU");
 
   // The two topics arrive in their own delivery threads; each callback takes
@@ -115,6 +118,13 @@ int run(Process& p) {
       st.set_session(session);
       estimator.reset();
       converged = false;
+      have_stepped = false;
+    }
+    // a backend sends its first state again until a controller answers: a
+    // repeat of a stamp already stepped is not new input
+    if (have_stepped && stamp <= last_stepped) {
+      st.increment(c_repeats);
+      return;
     }
     in.stamp_ns = static_cast<std::int64_t>(stamp);
     in.q = from_array(js.q());
@@ -139,6 +149,8 @@ int run(Process& p) {
       st.increment(c_rejected);
       return;
     }
+    have_stepped = true;
+    last_stepped = stamp;
     const auto& e = estimator.output();
     out.header().stamp_ns(stamp);
     out.header().session_id(session);
