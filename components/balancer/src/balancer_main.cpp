@@ -22,6 +22,7 @@
 #include "hyq/model/hyq_model.hpp"
 #include "hyq/runtime/input_schedule.hpp"
 #include "hyq/runtime/process.hpp"
+#include "hyq/runtime/robot_model.hpp"
 
 namespace {
 
@@ -111,14 +112,7 @@ bool to_command(const hyq::msg::MotionCommand& m, Command& c) {
 int run(Process& p) {
   const auto& cfg = p.config();
   auto& log = p.log();
-  std::string urdf = cfg.get<std::string>("urdf", "robot/hyq.urdf");
-  if (!std::filesystem::path(urdf).is_absolute()) urdf = Process::config_path(urdf);
-  std::optional<hm::Model> model;
-  try {
-    model.emplace(hm::Model::fromUrdfFile(urdf));
-  } catch (const std::exception& e) {
-    throw hyq::runtime::StartupError(e.what());
-  }
+  const std::optional<hm::Model> model = hyq::runtime::load_robot_model(cfg);
   hm::Data data(*model);
   hb::Balancer balancer(*model, read_params(cfg));
   const auto& bp = balancer.params();

@@ -15,6 +15,7 @@
 #include "hyq/estimator/estimator.hpp"
 #include "hyq/model/hyq_model.hpp"
 #include "hyq/runtime/process.hpp"
+#include "hyq/runtime/robot_model.hpp"
 
 namespace {
 
@@ -67,14 +68,7 @@ hyq::estimator::EstimatorParams read_params(const Config& cfg) {
 int run(Process& p) {
   const auto& cfg = p.config();
   auto& log = p.log();
-  std::string urdf = cfg.get<std::string>("urdf", "robot/hyq.urdf");
-  if (!std::filesystem::path(urdf).is_absolute()) urdf = Process::config_path(urdf);
-  std::optional<hyq::model::Model> model;
-  try {
-    model.emplace(hyq::model::Model::fromUrdfFile(urdf));
-  } catch (const std::exception& e) {
-    throw hyq::runtime::StartupError(e.what());
-  }
+  const std::optional<hyq::model::Model> model = hyq::runtime::load_robot_model(cfg);
   hyq::estimator::Estimator estimator(*model, read_params(cfg));
 
   hyq::runtime::Reader<hyq::msg::JointStatePubSubType> js_reader{

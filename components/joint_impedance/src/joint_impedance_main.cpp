@@ -12,6 +12,7 @@
 #include "hyq/joint_impedance/joint_impedance.hpp"
 #include "hyq/model/hyq_model.hpp"
 #include "hyq/runtime/process.hpp"
+#include "hyq/runtime/robot_model.hpp"
 #include "hyq/runtime/validate.hpp"
 
 namespace {
@@ -34,14 +35,7 @@ Vec12 from_array(const A& a) {
 int run(Process& p) {
   const auto& cfg = p.config();
   auto& log = p.log();
-  std::string urdf = cfg.get<std::string>("urdf", "robot/hyq.urdf");
-  if (!std::filesystem::path(urdf).is_absolute()) urdf = Process::config_path(urdf);
-  std::optional<hyq::model::Model> model;
-  try {
-    model.emplace(hyq::model::Model::fromUrdfFile(urdf));
-  } catch (const std::exception& e) {
-    throw hyq::runtime::StartupError(e.what());
-  }
+  const std::optional<hyq::model::Model> model = hyq::runtime::load_robot_model(cfg);
   hyq::model::Data data(*model);
 
   hyq::joint_impedance::Params params;

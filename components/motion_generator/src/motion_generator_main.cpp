@@ -15,6 +15,7 @@
 #include "hyq/model/hyq_model.hpp"
 #include "hyq/motion_generator/motion_generator.hpp"
 #include "hyq/runtime/process.hpp"
+#include "hyq/runtime/robot_model.hpp"
 
 namespace {
 
@@ -69,14 +70,7 @@ std::vector<mg::Phase> read_phases(const Config& cfg) {
 int run(Process& p) {
   const auto& cfg = p.config();
   auto& log = p.log();
-  std::string urdf = cfg.get<std::string>("urdf", "robot/hyq.urdf");
-  if (!std::filesystem::path(urdf).is_absolute()) urdf = Process::config_path(urdf);
-  std::optional<hm::Model> model;
-  try {
-    model.emplace(hm::Model::fromUrdfFile(urdf));
-  } catch (const std::exception& e) {
-    throw hyq::runtime::StartupError(e.what());
-  }
+  const std::optional<hm::Model> model = hyq::runtime::load_robot_model(cfg);
   mg::MotionParams params;
   params.preview_dt_s = cfg.get<double>("preview.dt_s", params.preview_dt_s);
   params.preview_samples = cfg.get<int>("preview.samples", params.preview_samples);

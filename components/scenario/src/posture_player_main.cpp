@@ -12,6 +12,7 @@
 
 #include "hyq/model/hyq_model.hpp"
 #include "hyq/runtime/process.hpp"
+#include "hyq/runtime/robot_model.hpp"
 #include "hyq/scenario/posture_script.hpp"
 
 namespace {
@@ -74,14 +75,7 @@ std::vector<hyq::scenario::PostureSway> read_sways(const Config& cfg) {
 int run(Process& p) {
   const auto& cfg = p.config();
   auto& log = p.log();
-  std::string urdf = cfg.get<std::string>("urdf", "robot/hyq.urdf");
-  if (!std::filesystem::path(urdf).is_absolute()) urdf = Process::config_path(urdf);
-  std::optional<hyq::model::Model> model;
-  try {
-    model.emplace(hyq::model::Model::fromUrdfFile(urdf));
-  } catch (const std::exception& e) {
-    throw hyq::runtime::StartupError(e.what());
-  }
+  const std::optional<hyq::model::Model> model = hyq::runtime::load_robot_model(cfg);
   const Vec12 q_nominal = vec12(cfg, "nominal_posture");
   const Vec12 kp = vec12(cfg, "kp"), kd = vec12(cfg, "kd");
   const int decimation = cfg.get<int>("decimation", 4);
