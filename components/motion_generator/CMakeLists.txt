@@ -1,5 +1,5 @@
 # The motion generator: the state machine of the paper's Fig. 3 (library) and its process.
-add_library(hyq_motion_generator_lib STATIC src/motion_generator.cpp)
+add_library(hyq_motion_generator_lib STATIC src/motion_generator.cpp src/line_walk.cpp)
 target_include_directories(hyq_motion_generator_lib PUBLIC include)
 target_link_libraries(hyq_motion_generator_lib PUBLIC hyq_balancer hyq_model Eigen3::Eigen)
 

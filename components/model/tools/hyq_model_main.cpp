@@ -1,6 +1,7 @@
 // hyq_model: inspect the HyQ rigid-body model from the command line.
 //   hyq_model [--urdf PATH] info
 //   hyq_model [--urdf PATH] eval --q Q0..Q17 [--qd QD0..QD17] [--json]
+//   hyq_model [--urdf PATH] ik --base X Y Z ROLL PITCH YAW --feet LF_XYZ RF_XYZ LH_XYZ RH_XYZ
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -126,6 +127,31 @@ void printEval(const hm::Model& model, const std::string& path, const hm::Config
   std::fputs(o.str().c_str(), stdout);
 }
 
+// Joint angles that put the four feet (sphere centres, world) where asked
+// with the base at the given pose; one line per leg, then the 12 angles as a
+// YAML list (what a scenario's initial_posture.q takes). Exit 1 if a foot is
+// out of reach or a joint out of its limits.
+int printIk(const hm::Model& model, const std::vector<double>& base, const std::vector<double>& feet) {
+  const Eigen::Vector3d p(base[0], base[1], base[2]);
+  const Eigen::Matrix3d R = hm::rpyToRotation(Eigen::Vector3d(base[3], base[4], base[5]));
+  hm::JointVector q = hm::homeJointPositions();
+  bool ok = true;
+  for (int f = 0; f < 4; ++f) {
+    const auto leg = static_cast<hm::Leg>(f);
+    const Eigen::Vector3d foot_world(feet[3 * f], feet[3 * f + 1], feet[3 * f + 2]);
+    const Eigen::Vector3d foot_base = R.transpose() * (foot_world - p);
+    const hm::LegIkResult r = hm::legInverseKinematics(model, leg, foot_base, q.segment<3>(3 * f));
+    q.segment<3>(3 * f) = r.q;
+    std::printf("%s: %s  q = [%.4f, %.4f, %.4f]\n", hm::legName(leg), r.ok() ? "ok" : hm::describe(model, leg, r).c_str(),
+                r.q[0], r.q[1], r.q[2]);
+    ok = ok && r.ok();
+  }
+  std::printf("q: [");
+  for (int i = 0; i < 12; ++i) std::printf("%s%.4f", i ? ", " : "", q[i]);
+  std::printf("]\n");
+  return ok ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -148,6 +174,12 @@ int main(int argc, char** argv) {
       ->expected(18);
   eval->add_flag("--json", json, "print JSON: base and feet poses, CoM, H, bias vector C(q,v)v+g, foot Jacobians, "
                                  "angular momentum about the base origin (world axes)");
+  CLI::App* ik = app.add_subcommand("ik", "joint angles putting the feet at world positions, for a base pose");
+  std::vector<double> ik_base, ik_feet;
+  ik->add_option("--base", ik_base, "6 numbers: base position x y z [m], roll pitch yaw [rad]")->expected(6)->required();
+  ik->add_option("--feet", ik_feet, "12 numbers: foot sphere centres lf, rf, lh, rh (x y z each, world, m)")
+      ->expected(12)
+      ->required();
   CLI11_PARSE(app, argc, argv);
 
   if (urdf.empty()) urdf = defaultUrdf();
@@ -166,6 +198,8 @@ int main(int argc, char** argv) {
         return 2;
       }
       printEval(model, urdf, hm::configurationFromRpy(x), v, json);
+    } else if (*ik) {
+      return printIk(model, ik_base, ik_feet);
     }
   } catch (const hm::ModelError& e) {
     std::fprintf(stderr, "hyq_model: error: %s\n", e.what());

@@ -1,5 +1,6 @@
 // hyq_motion_generator: plays the motion's phases (config `phases`, see
-// hyq/motion_generator/motion_generator.hpp) and answers each balancer state
+// hyq/motion_generator/motion_generator.hpp) or walks along a line (config
+// `walk`, hyq/motion_generator/line_walk.hpp), and answers each balancer state
 // with a motion command stamped like it; the posture comes from the
 // estimator's base state and the joint state of that stamp.
 #include <hyq/msgs/BalancerStatePubSubTypes.h>
@@ -13,6 +14,7 @@
 #include <optional>
 
 #include "hyq/model/hyq_model.hpp"
+#include "hyq/motion_generator/line_walk.hpp"
 #include "hyq/motion_generator/motion_generator.hpp"
 #include "hyq/runtime/process.hpp"
 #include "hyq/runtime/robot_model.hpp"
@@ -67,6 +69,40 @@ std::vector<mg::Phase> read_phases(const Config& cfg) {
   return out;
 }
 
+mg::LineWalkParams read_walk(const Config& cfg) {
+  const Config c = cfg.child("walk");
+  mg::LineWalkParams w;
+  w.distance_m = c.get<double>("distance_m");
+  w.step_m = c.get<double>("step_m", w.step_m);
+  const std::string pair = c.get<std::string>("first_pair", "RF_LH");
+  if (pair == "RF_LH") w.first_pair = hb::StancePair::RF_LH;
+  else if (pair == "LF_RH") w.first_pair = hb::StancePair::LF_RH;
+  else c.fail("first_pair", "must be RF_LH or LF_RH");
+  w.foot_x_base[0] = c.get<double>("foot_x_base.front", w.foot_x_base[0]);
+  w.foot_x_base[1] = c.get<double>("foot_x_base.hind", w.foot_x_base[1]);
+  w.lateral_offset_m = c.get<double>("lateral_offset_m", w.lateral_offset_m);
+  w.max_lateral_correction_m = c.get<double>("max_lateral_correction_m", w.max_lateral_correction_m);
+  w.full_stance_s = c.get<double>("full_stance.duration_s", w.full_stance_s);
+  w.hold_depth_m = c.get<double>("full_stance.hold_depth_m", w.hold_depth_m);
+  w.lift_off_s = c.get<double>("lift_off.duration_s", w.lift_off_s);
+  w.lift_m = c.get<double>("lift_off.lift_m", w.lift_m);
+  w.spread_m = c.get<double>("lift_off.spread_m", w.spread_m);
+  w.balanced_max_L = c.get<double>("balanced.max_L", w.balanced_max_L);
+  w.balanced_max_Ld = c.get<double>("balanced.max_L_dot", w.balanced_max_Ld);
+  w.balanced_max_d_m = c.get<double>("balanced.max_com_line_distance_m", w.balanced_max_d_m);
+  w.balanced_hold_s = c.get<double>("balanced.hold_s", w.balanced_hold_s);
+  w.balanced_timeout_s = c.get<double>("balanced.timeout_s", w.balanced_timeout_s);
+  w.move_s = c.get<double>("move_along_line.duration_s", w.move_s);
+  w.position_tolerance_m = c.get<double>("move_along_line.tolerance_m", w.position_tolerance_m);
+  w.position_timeout_s = c.get<double>("move_along_line.timeout_s", w.position_timeout_s);
+  w.intersection_s = c.get<double>("line_intersection.duration_s", w.intersection_s);
+  w.clearance_m = c.get<double>("line_intersection.clearance_m", w.clearance_m);
+  w.touch_down_s = c.get<double>("touch_down.duration_s", w.touch_down_s);
+  w.touch_down_depth_m = c.get<double>("touch_down.depth_m", w.touch_down_depth_m);
+  w.touch_down_timeout_s = c.get<double>("touch_down.timeout_s", w.touch_down_timeout_s);
+  return w;
+}
+
 int run(Process& p) {
   const auto& cfg = p.config();
   auto& log = p.log();
@@ -74,9 +110,13 @@ int run(Process& p) {
   mg::MotionParams params;
   params.preview_dt_s = cfg.get<double>("preview.dt_s", params.preview_dt_s);
   params.preview_samples = cfg.get<int>("preview.samples", params.preview_samples);
+  // one of the two motion sources: the scripted phases or the line walk
   std::optional<mg::MotionGenerator> gen;
+  std::optional<mg::LineWalk> walk;
+  if (cfg.has("walk") == cfg.has("phases")) cfg.fail("walk", "give either `phases` or `walk`");
   try {
-    gen.emplace(*model, read_phases(cfg), params);
+    if (cfg.has("walk")) walk.emplace(*model, read_walk(cfg), params);
+    else gen.emplace(*model, read_phases(cfg), params);
   } catch (const std::invalid_argument& e) {
     throw hyq::runtime::StartupError(cfg.origin() + ": " + e.what());
   }
@@ -93,6 +133,8 @@ int run(Process& p) {
   const auto c_mismatch = st.add_counter("state_stamp_mismatch");
   const auto c_ik = st.add_counter("ik_failures");
   const auto c_phase = st.add_counter("phase");
+  const auto c_walk_steps = st.add_counter("walk_steps");
+  const auto c_walk_timeouts = st.add_counter("walk_event_timeouts");
   st.set_state(ProcessState::waiting, "waiting for the balancer");
 
   hyq::msg::BalancerState bstate;
@@ -103,6 +145,7 @@ int run(Process& p) {
   std::uint64_t session = 0;
   int last_phase = -1;
   mg::MotionInput in;
+  mg::WalkInput win;
   std::optional<std::uint64_t> t0;
 
   state_reader.on_data([&] {
@@ -134,7 +177,26 @@ int run(Process& p) {
       for (int f = 0; f < 4; ++f)
         in.feet_world[f] = Eigen::Vector3d(bs.feet_position_world()[3 * f], bs.feet_position_world()[3 * f + 1],
                                            bs.feet_position_world()[3 * f + 2]);
-      const mg::MotionOutput& m = gen->step(in);
+      const mg::MotionOutput* out = nullptr;
+      if (walk) {
+        win.t_s = in.t_s;
+        win.q = in.q;
+        win.feet_world = in.feet_world;
+        for (int f = 0; f < 4; ++f) win.contact[f] = bs.contact()[f];
+        win.com_world = Eigen::Vector3d(bs.com_position()[0], bs.com_position()[1], bs.com_position()[2]);
+        win.balancing = bstate.mode() == hyq::msg::BALANCER_BALANCE || bstate.mode() == hyq::msg::BALANCER_LIFT_OFF ||
+                        bstate.mode() == hyq::msg::BALANCER_TOUCH_DOWN;
+        win.L = bstate.L();
+        win.L_dot = bstate.Ld();
+        win.com_line_distance = bstate.com_line_distance();
+        out = &walk->step(win);
+        const mg::WalkCounters& wc = walk->counters();
+        st.set(c_walk_steps, wc.steps);
+        st.set(c_walk_timeouts, wc.balanced_timeouts + wc.position_timeouts + wc.touch_down_timeouts);
+      } else {
+        out = &gen->step(in);
+      }
+      const mg::MotionOutput& m = *out;
       if (m.ik_failed) st.increment(c_ik);
       cmd.header().stamp_ns(stamp);
       cmd.header().session_id(session);
@@ -156,7 +218,9 @@ int run(Process& p) {
       if (m.phase != last_phase) {
         last_phase = m.phase;
         st.set(c_phase, static_cast<std::uint64_t>(m.phase));
-        const std::string detail = std::string(mg::toString(m.kind)) + (m.balancing ? std::string(" ") + hb::toString(m.pair) : "");
+        const std::string detail = (walk ? std::string(mg::toString(walk->mode())) : std::string(mg::toString(m.kind))) +
+                                   (m.balancing ? std::string(" ") + hb::toString(m.pair) : "") +
+                                   (walk ? " (travelled " + std::to_string(walk->travelled_m()) + " m)" : "");
         st.set_state(ProcessState::running, detail);
         log.info("t = {:.3f} s: phase {} {}", stamp * 1e-9, m.phase, detail);
       }

@@ -1,0 +1,152 @@
+#pragma once
+// Walking along a line while balancing (paper §IV, Fig. 3): the state machine
+//   FullStance -> LiftOff14 -> MoveAlongLine23 -> LineIntersection14 ->
+//   TouchDown14 -> LiftOff23 -> MoveAlongLine14 -> LineIntersection23 ->
+//   TouchDown23 -> LiftOff14 ... -> FullStance
+// ("14" = LF and RH, "23" = RF and LH). Each mode's reference is a motion of
+// the balancer's coordinates y_m (hyq/balancer/types.hpp) that leaves the
+// CoM on the support line, i.e. lies in the balance null space:
+//  - LiftOff: the swing feet rise (and move out, to pass the stance feet of
+//    their own end); then wait until balanced (|L|, |L_dot|, |d| small).
+//  - MoveAlongLine: the trunk's coordinate s along the support line moves
+//    forward (a quintic; the balancer's PD on y_m tracks it: the paper's PD on
+//    the x-component of the stance feet, eq. 21), bringing the stance feet
+//    from `foot_x_base + step/2` to `foot_x_base - step/2` in the base frame;
+//    the swing feet ride with the trunk. Ends when s is reached.
+//  - LineIntersection: the swing feet go to footholds `step/2` ahead of
+//    their nominal x, at `clearance_m` above the stance feet's surface, with
+//    the line through them passing under the current CoM (x, y).
+//  - TouchDown: they go straight down; each foot stops where the estimator
+//    reports its contact; ends when both are in contact.
+// Four feet in line are no support polygon (leg compliance makes even a few
+// cm of foot spacing useless), so FullStance, at the start and at the end, is
+// balanced on a pair with the other two feet held on the ground.
+// The walk's line is the one of the feet at the start (their mean lateral
+// position along the trunk's heading); the left feet touch down at
+// +lateral_offset_m from it, the right feet at -lateral_offset_m.
+// Plain library: no DDS, no clock (time is an input); step() does not allocate.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <array>
+#include <cstdint>
+
+#include "hyq/balancer/kinematic_mapping.hpp"
+#include "hyq/balancer/preview_filter.hpp"
+#include "hyq/balancer/types.hpp"
+#include "hyq/model/hyq_model.hpp"
+#include "hyq/motion_generator/motion_generator.hpp"
+
+namespace hyq::motion_generator {
+
+enum class WalkMode : int {
+  FullStance = 0,
+  LiftOff,
+  MoveAlongLine,
+  LineIntersection,
+  TouchDown,
+  Done,  ///< the final full stance
+};
+const char* toString(WalkMode m);
+
+struct LineWalkParams {
+  double distance_m = 1.0;          ///< the trunk's travel along the line (user-given)
+  double step_m = 0.2;              ///< trunk travel of one MoveAlongLine
+  hb::StancePair first_pair = hb::StancePair::RF_LH;  ///< first stance pair (RF_LH: LiftOff14 first)
+  std::array<double, 2> foot_x_base{0.3435, -0.3435};  ///< nominal foot x in the base frame: front, hind [m]
+  double lateral_offset_m = 0.015;  ///< left feet at +, right feet at - this from the line
+  double max_lateral_correction_m = 0.01;  ///< limit of the shift that puts the swing line under the CoM
+  double full_stance_s = 1.0;       ///< the initial full stance
+  double lift_off_s = 0.6;
+  double lift_m = 0.06;             ///< swing feet rise (above their foothold)
+  double spread_m = 0.04;           ///< and move outwards, away from the line
+  double move_s = 1.5;              ///< MoveAlongLine, for a full step (shorter steps: proportionally, at least half)
+  double intersection_s = 0.8;
+  double clearance_m = 0.02;        ///< LineIntersection ends this far above the foothold
+  double touch_down_s = 0.5;        ///< descent to depth_m below the foothold
+  double touch_down_depth_m = 0.03;
+  double touch_down_timeout_s = 1.0;  ///< after the descent: go on without contact (counted)
+  double hold_depth_m = 0.01;       ///< FullStance: the unbalanced pair's feet pressed this far down
+  // "balanced" (end of LiftOff): all below, for balanced_hold_s
+  double balanced_max_L = 1.0;      ///< N m s
+  double balanced_max_Ld = 6.0;     ///< N m
+  double balanced_max_d_m = 0.006;  ///< CoM distance to the line
+  double balanced_hold_s = 0.1;
+  double balanced_timeout_s = 4.0;  ///< then go on anyway (counted)
+  // "position reached" (end of MoveAlongLine)
+  double position_tolerance_m = 0.01;
+  double position_timeout_s = 1.0;  ///< after the trajectory; then go on (counted)
+};
+
+/// Inputs of one step (robot time, the estimated posture and contacts, and
+/// the balancer's virtual-pendulum feedback of the same stamp).
+struct WalkInput {
+  double t_s = 0.0;
+  hm::ConfigVector q;                            ///< estimated base pose + measured joints
+  std::array<Eigen::Vector3d, 4> feet_world{};   ///< estimated foot (sphere centre) positions
+  std::array<bool, 4> contact{};                 ///< estimated contacts
+  Eigen::Vector3d com_world = Eigen::Vector3d::Zero();
+  bool balancing = false;                        ///< the balancer balances (not refused) on the commanded pair
+  double L = 0.0, L_dot = 0.0, com_line_distance = 0.0;
+};
+
+struct WalkCounters {
+  std::uint32_t steps = 0;                      ///< touch-downs completed
+  std::uint32_t balanced_timeouts = 0;
+  std::uint32_t position_timeouts = 0;
+  std::uint32_t touch_down_timeouts = 0;
+  std::uint32_t ik_failures = 0;
+};
+
+class LineWalk {
+ public:
+  /// Throws std::invalid_argument for inconsistent parameters.
+  LineWalk(const hm::Model& model, const LineWalkParams& params, const MotionParams& preview);
+  const MotionOutput& step(const WalkInput& in);
+  WalkMode mode() const { return mode_; }
+  hb::StancePair pair() const { return pair_; }
+  double travelled_m() const { return travelled_; }
+  const WalkCounters& counters() const { return counters_; }
+  /// Foothold targets of the current swing feet (world), set on entry to LineIntersection.
+  const std::array<Eigen::Vector3d, 2>& footholds() const { return foothold_; }
+
+ private:
+  struct SwingPath {  // base-frame foot path of one swing leg: quintic from p0 to p1
+    Eigen::Vector3d p0 = Eigen::Vector3d::Zero(), p1 = Eigen::Vector3d::Zero();
+    bool frozen = false;  ///< on the ground: held at p_world
+    Eigen::Vector3d p_world = Eigen::Vector3d::Zero();
+  };
+  void enter(WalkMode m, const WalkInput& in);
+  // latches y_m of the measured posture; swing feet paths: up by lift_m, out by spread_m
+  void latch(const WalkInput& in, double lift_m, double spread_m);
+  void planFootholds(const WalkInput& in);
+  void swingReference(const WalkInput& in, double tau, double duration);
+  void hold(int j, const WalkInput& in, const Eigen::Vector3d& p_base);
+  bool balanced(const WalkInput& in, double dt);
+  Eigen::Vector3d toWalkFrame(const Eigen::Vector3d& p_world) const;
+
+  const hm::Model& model_;
+  LineWalkParams p_;
+  MotionParams preview_;
+  WalkMode mode_ = WalkMode::FullStance;
+  hb::StancePair pair_;
+  bool started_ = false;
+  double mode_start_ = 0.0, last_t_ = 0.0, balanced_for_ = 0.0;
+  double travelled_ = 0.0, move_ = 0.0, move_duration_ = 0.0;
+  int contact_steps_[2] = {0, 0};
+  // the walk frame: origin on the line, x along the heading (horizontal)
+  Eigen::Vector3d walk_origin_ = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d walk_R_ = Eigen::Matrix3d::Identity();  ///< walk -> world
+  double surface_z_ = 0.0;                                 ///< foot-centre height of the stance feet
+  hb::VirtualVector y_lift_ = hb::VirtualVector::Zero();   ///< latched at lift-off
+  bool y_lift_valid_ = false;
+  double l_nominal_ = 0.0, pitch_nominal_ = 0.0;           ///< of the first lift-off
+  std::array<Eigen::Vector3d, 2> swing_q_{};               ///< swing legs' joint references
+  hb::MotionVector y_m_from_ = hb::MotionVector::Zero(), y_m_to_ = hb::MotionVector::Zero();
+  std::array<SwingPath, 2> swing_{};
+  std::array<Eigen::Vector3d, 2> foothold_{};
+  WalkCounters counters_;
+  MotionOutput out_;
+};
+
+}  // namespace hyq::motion_generator

@@ -1,0 +1,396 @@
+#include "hyq/motion_generator/line_walk.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace hyq::motion_generator {
+namespace {
+
+// Quintic s(tau) with zero velocity and acceleration at both ends, and its
+// derivatives with respect to tau.
+void quintic(double tau, double& s, double& ds, double& dds) {
+  if (tau <= 0.0 || tau >= 1.0) {
+    s = tau <= 0.0 ? 0.0 : 1.0;
+    ds = dds = 0.0;
+    return;
+  }
+  const double t2 = tau * tau, t3 = t2 * tau;
+  s = t3 * (10.0 - 15.0 * tau + 6.0 * t2);
+  ds = 30.0 * t2 * (1.0 - tau) * (1.0 - tau);
+  dds = 60.0 * tau * (1.0 - tau) * (1.0 - 2.0 * tau);
+}
+
+hb::StancePair other(hb::StancePair p) {
+  return p == hb::StancePair::RF_LH ? hb::StancePair::LF_RH : hb::StancePair::RF_LH;
+}
+
+bool isLeft(hm::Leg leg) { return leg == hm::Leg::LF || leg == hm::Leg::LH; }
+bool isFront(hm::Leg leg) { return leg == hm::Leg::LF || leg == hm::Leg::RF; }
+
+// hyq::msg::MotionMode (idl/MotionCommand.idl). RF_LH stance = the "14" legs swing.
+std::uint8_t paperMode(WalkMode m, hb::StancePair pair) {
+  const int base = pair == hb::StancePair::RF_LH ? 0 : 4;
+  switch (m) {
+    case WalkMode::LiftOff: return static_cast<std::uint8_t>(base + 1);
+    case WalkMode::MoveAlongLine: return static_cast<std::uint8_t>(base + 2);
+    case WalkMode::LineIntersection: return static_cast<std::uint8_t>(base + 3);
+    case WalkMode::TouchDown: return static_cast<std::uint8_t>(base + 4);
+    default: return 0;
+  }
+}
+
+PhaseKind phaseKind(WalkMode m) {
+  switch (m) {
+    case WalkMode::LiftOff: return PhaseKind::LiftOff;
+    case WalkMode::MoveAlongLine:
+    case WalkMode::LineIntersection: return PhaseKind::Balance;
+    case WalkMode::TouchDown: return PhaseKind::TouchDown;
+    default: return PhaseKind::FullStance;
+  }
+}
+
+}  // namespace
+
+const char* toString(WalkMode m) {
+  switch (m) {
+    case WalkMode::FullStance: return "full_stance";
+    case WalkMode::LiftOff: return "lift_off";
+    case WalkMode::MoveAlongLine: return "move_along_line";
+    case WalkMode::LineIntersection: return "line_intersection";
+    case WalkMode::TouchDown: return "touch_down";
+    case WalkMode::Done: return "done";
+  }
+  return "?";
+}
+
+LineWalk::LineWalk(const hm::Model& model, const LineWalkParams& params, const MotionParams& preview)
+    : model_(model), p_(params), preview_(preview), pair_(params.first_pair) {
+  auto positive = [](double v, const char* name) {
+    if (!(v > 0.0) || !std::isfinite(v)) throw std::invalid_argument(std::string(name) + " must be positive");
+  };
+  auto non_negative = [](double v, const char* name) {
+    if (!(v >= 0.0) || !std::isfinite(v)) throw std::invalid_argument(std::string(name) + " must not be negative");
+  };
+  non_negative(p_.distance_m, "distance_m");
+  positive(p_.step_m, "step_m");
+  positive(p_.full_stance_s, "full_stance_s");
+  positive(p_.lift_off_s, "lift_off_s");
+  positive(p_.move_s, "move_s");
+  positive(p_.intersection_s, "intersection_s");
+  positive(p_.touch_down_s, "touch_down_s");
+  non_negative(p_.touch_down_timeout_s, "touch_down_timeout_s");
+  non_negative(p_.lift_m, "lift_m");
+  non_negative(p_.spread_m, "spread_m");
+  non_negative(p_.clearance_m, "clearance_m");
+  non_negative(p_.touch_down_depth_m, "touch_down_depth_m");
+  non_negative(p_.lateral_offset_m, "lateral_offset_m");
+  non_negative(p_.max_lateral_correction_m, "max_lateral_correction_m");
+  positive(p_.balanced_max_L, "balanced.max_L");
+  positive(p_.balanced_max_Ld, "balanced.max_L_dot");
+  positive(p_.balanced_max_d_m, "balanced.max_com_line_distance_m");
+  non_negative(p_.balanced_hold_s, "balanced.hold_s");
+  non_negative(p_.balanced_timeout_s, "balanced.timeout_s");
+  positive(p_.position_tolerance_m, "position_tolerance_m");
+  non_negative(p_.position_timeout_s, "position_timeout_s");
+  if (!(p_.foot_x_base[0] > p_.foot_x_base[1]))
+    throw std::invalid_argument("foot_x_base: the front feet's x must be ahead of the hind feet's");
+  if (p_.step_m / 2 >= p_.foot_x_base[0] - p_.foot_x_base[1])
+    throw std::invalid_argument("step_m is too long for foot_x_base: front and hind feet would cross");
+  if (preview_.preview_samples < 1 || preview_.preview_samples > hb::kMaxPreviewSamples || !(preview_.preview_dt_s > 0))
+    throw std::invalid_argument("preview: 1 to 128 samples and a positive dt");
+  out_.preview.dt = preview_.preview_dt_s;
+  out_.preview.count = preview_.preview_samples;
+}
+
+Eigen::Vector3d LineWalk::toWalkFrame(const Eigen::Vector3d& p_world) const {
+  return walk_R_.transpose() * (p_world - walk_origin_);
+}
+
+bool LineWalk::balanced(const WalkInput& in, double dt) {
+  const bool now = in.balancing && std::abs(in.L) < p_.balanced_max_L && std::abs(in.L_dot) < p_.balanced_max_Ld &&
+                   std::abs(in.com_line_distance) < p_.balanced_max_d_m;
+  balanced_for_ = now ? balanced_for_ + dt : 0.0;
+  return now && balanced_for_ >= p_.balanced_hold_s;
+}
+
+void LineWalk::latch(const WalkInput& in, double lift_m, double spread_m) {
+  const hb::StanceLegs legs = hb::stanceLegs(pair_);
+  const auto line =
+      hb::makeSupportLine(in.feet_world[hm::legIndex(legs.front)], in.feet_world[hm::legIndex(legs.hind)]);
+  const hb::VirtualVector y = hb::virtualCoordinates(line, pair_, in.q);
+  const bool first = !y_lift_valid_;
+  // the trunk's height and pitch of the first lift-off are the walk's: later
+  // lift-offs return to them (no drift from cycle to cycle)
+  if (first) {
+    l_nominal_ = y[hb::kYm + hb::kMl];
+    pitch_nominal_ = y[hb::kYm + hb::kMpitch];
+    y_lift_valid_ = true;
+  }
+  y_lift_ = y;
+  y_m_from_ = y.tail<hb::kNumMotion>();
+  y_m_to_ = y_m_from_;
+  y_m_to_[hb::kMl] = l_nominal_;
+  y_m_to_[hb::kMpitch] = pitch_nominal_;
+  surface_z_ = 0.5 * (line.foot_front.z() + line.foot_hind.z());
+  const Eigen::Matrix3d R = hm::baseQuaternion(in.q).normalized().toRotationMatrix();
+  const Eigen::Vector3d lateral_base = R.transpose() * walk_R_.col(1);
+  const Eigen::Vector3d up_base = R.transpose() * Eigen::Vector3d::UnitZ();
+  for (int j = 0; j < 2; ++j) {
+    const hm::Leg leg = legs.swing[j];
+    const Eigen::Vector3d q_leg = hm::jointPositions(in.q).segment<3>(3 * hm::legIndex(leg));
+    swing_q_[j] = q_leg;
+    swing_[j].p0 = hm::legForwardKinematics(model_, leg, q_leg);
+    swing_[j].p1 = swing_[j].p0 + lift_m * up_base + (isLeft(leg) ? 1.0 : -1.0) * spread_m * lateral_base;
+    swing_[j].frozen = false;
+  }
+}
+
+void LineWalk::planFootholds(const WalkInput& in) {
+  const hb::StanceLegs legs = hb::stanceLegs(pair_);
+  const Eigen::Matrix3d R = hm::baseQuaternion(in.q).normalized().toRotationMatrix();
+  const Eigen::Vector3d base = in.q.head<3>();
+  // along the line: step/2 ahead of the nominal x (base frame), in the walk frame
+  std::array<Eigen::Vector3d, 2> w;
+  for (int j = 0; j < 2; ++j) {
+    const hm::Leg leg = legs.swing[j];
+    Eigen::Vector3d p = hm::legForwardKinematics(model_, leg, swing_q_[j]);
+    p.x() = p_.foot_x_base[isFront(leg) ? 0 : 1] + 0.5 * p_.step_m;
+    w[j] = toWalkFrame(R * p + base);
+    w[j].y() = (isLeft(leg) ? 1.0 : -1.0) * p_.lateral_offset_m;
+  }
+  // across: shift both so that the line through them passes under the CoM
+  const Eigen::Vector3d c = toWalkFrame(in.com_world);
+  const double dx = w[1].x() - w[0].x();
+  if (std::abs(dx) > 1e-3) {
+    const double y_line = w[0].y() + (w[1].y() - w[0].y()) * (c.x() - w[0].x()) / dx;
+    const double shift = std::clamp(c.y() - y_line, -p_.max_lateral_correction_m, p_.max_lateral_correction_m);
+    w[0].y() += shift;
+    w[1].y() += shift;
+  }
+  for (int j = 0; j < 2; ++j) {
+    Eigen::Vector3d world = walk_R_ * w[j] + walk_origin_;
+    world.z() = surface_z_;
+    foothold_[j] = world;
+    swing_[j].p0 = hm::legForwardKinematics(model_, legs.swing[j], swing_q_[j]);
+    swing_[j].p1 = R.transpose() * (world + Eigen::Vector3d(0, 0, p_.clearance_m) - base);
+    swing_[j].frozen = false;
+  }
+}
+
+void LineWalk::hold(int j, const WalkInput& in, const Eigen::Vector3d& p_base) {
+  const Eigen::Matrix3d R = hm::baseQuaternion(in.q).normalized().toRotationMatrix();
+  swing_[j].p_world = R * p_base + in.q.head<3>();
+  swing_[j].frozen = true;
+}
+
+void LineWalk::enter(WalkMode m, const WalkInput& in) {
+  mode_ = m;
+  mode_start_ = in.t_s;
+  balanced_for_ = 0.0;
+  ++out_.phase;
+  switch (m) {
+    case WalkMode::FullStance: {
+      // four feet in line are no support polygon: balanced on the first
+      // pair from the start, the other two feet held where they stand
+      // (pressed down by hold_depth_m, so that they keep some load)
+      latch(in, 0.0, 0.0);
+      const Eigen::Matrix3d R = hm::baseQuaternion(in.q).normalized().toRotationMatrix();
+      for (int j = 0; j < 2; ++j) hold(j, in, swing_[j].p0 - R.transpose() * Eigen::Vector3d(0, 0, p_.hold_depth_m));
+      break;
+    }
+    case WalkMode::Done:
+      // the same at the end: the last stance pair balances, the feet just
+      // put down stay where they stopped
+      y_m_from_ = y_m_to_;
+      for (int j = 0; j < 2; ++j)
+        if (!swing_[j].frozen) hold(j, in, swing_[j].p1);
+      break;
+    case WalkMode::LiftOff:
+      latch(in, p_.lift_m, p_.spread_m);
+      break;
+    case WalkMode::MoveAlongLine: {
+      // the stance feet from where they are to foot_x_base - step/2
+      const hb::StanceLegs legs = hb::stanceLegs(pair_);
+      double ahead = 0.0;
+      for (const hm::Leg leg : {legs.front, legs.hind}) {
+        const Eigen::Vector3d q_leg = hm::jointPositions(in.q).segment<3>(3 * hm::legIndex(leg));
+        ahead += 0.5 * (hm::legForwardKinematics(model_, leg, q_leg).x() - p_.foot_x_base[isFront(leg) ? 0 : 1]);
+      }
+      move_ = std::clamp(ahead + 0.5 * p_.step_m, 0.0, std::max(0.0, p_.distance_m - travelled_));
+      move_duration_ = p_.move_s * std::max(0.5, move_ / p_.step_m);
+      y_m_from_ = y_m_to_;
+      y_m_to_[hb::kMs] = y_m_from_[hb::kMs] + move_;
+      break;
+    }
+    case WalkMode::LineIntersection:
+      travelled_ += move_;
+      y_m_from_ = y_m_to_;
+      planFootholds(in);
+      break;
+    case WalkMode::TouchDown: {
+      const Eigen::Matrix3d R = hm::baseQuaternion(in.q).normalized().toRotationMatrix();
+      const Eigen::Vector3d down = R.transpose() * Eigen::Vector3d(0, 0, -(p_.clearance_m + p_.touch_down_depth_m));
+      for (int j = 0; j < 2; ++j) {
+        swing_[j].p0 = hm::legForwardKinematics(model_, hb::stanceLegs(pair_).swing[j], swing_q_[j]);
+        swing_[j].p1 = swing_[j].p0 + down;
+        swing_[j].frozen = false;
+        contact_steps_[j] = 0;
+      }
+      break;
+    }
+  }
+}
+
+// The swing legs' joint references along their base-frame paths: IK of the
+// foot position, rates and feedforward accelerations through the leg
+// Jacobian (J qd = pd; the J_dot qd term is left out: slow swing).
+void LineWalk::swingReference(const WalkInput& in, double tau, double duration) {
+  double s, ds, dds;
+  quintic(tau, s, ds, dds);
+  const hb::StanceLegs legs = hb::stanceLegs(pair_);
+  const Eigen::Matrix3d R = hm::baseQuaternion(in.q).normalized().toRotationMatrix();
+  for (int j = 0; j < 2; ++j) {
+    const hm::Leg leg = legs.swing[j];
+    const SwingPath& path = swing_[j];
+    // a foot on the ground is held where it is in the world, whatever the
+    // trunk does (the paper's kinematic adjustment): it is not dragged along
+    const Eigen::Vector3d p = path.frozen ? Eigen::Vector3d(R.transpose() * (path.p_world - in.q.head<3>()))
+                                          : Eigen::Vector3d(path.p0 + (path.p1 - path.p0) * s);
+    const auto ik = hm::legInverseKinematics(model_, leg, p, swing_q_[j]);
+    if (ik.ok()) swing_q_[j] = ik.q;
+    else ++counters_.ik_failures;
+    Eigen::Vector3d qd = Eigen::Vector3d::Zero(), qdd = Eigen::Vector3d::Zero();
+    if (!path.frozen) {
+      const hm::LegJacobian lj = hm::legJacobian(model_, leg, swing_q_[j]);
+      if (lj.inverse_condition > 1e-3) {
+        const Eigen::Matrix3d Jinv = lj.J.inverse();
+        qd = Jinv * ((path.p1 - path.p0) * (ds / duration));
+        qdd = Jinv * ((path.p1 - path.p0) * (dds / (duration * duration)));
+      }
+    }
+    out_.y_m_ref.segment<3>(hb::kMswing + 3 * j) = swing_q_[j];
+    out_.yd_m_ref.segment<3>(hb::kMswing + 3 * j) = qd;
+    out_.ydd_m_ff.segment<3>(hb::kMswing + 3 * j) = qdd;
+  }
+}
+
+const MotionOutput& LineWalk::step(const WalkInput& in) {
+  if (!started_) {
+    started_ = true;
+    out_.phase = -1;
+    // the walk's frame: heading of the trunk, origin at the feet's centre
+    const Eigen::Matrix3d R = hm::baseQuaternion(in.q).normalized().toRotationMatrix();
+    const double yaw = std::atan2(R(1, 0), R(0, 0));
+    walk_R_ = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    walk_origin_.setZero();
+    for (const auto& f : in.feet_world) walk_origin_ += 0.25 * f;
+    walk_origin_.z() = 0.0;
+    last_t_ = in.t_s;
+    enter(WalkMode::FullStance, in);
+  }
+  const double dt = std::max(0.0, in.t_s - last_t_);
+  last_t_ = in.t_s;
+  double t = in.t_s - mode_start_;
+
+  // events (paper Fig. 3): balanced, position reached, contact made
+  switch (mode_) {
+    case WalkMode::FullStance:
+      if (t >= p_.full_stance_s) enter(p_.distance_m > 0.0 ? WalkMode::LiftOff : WalkMode::Done, in);
+      break;
+    case WalkMode::LiftOff:
+      if (t >= p_.lift_off_s) {
+        if (balanced(in, dt)) {
+          enter(WalkMode::MoveAlongLine, in);
+        } else if (t >= p_.lift_off_s + p_.balanced_timeout_s) {
+          ++counters_.balanced_timeouts;
+          enter(WalkMode::MoveAlongLine, in);
+        }
+      }
+      break;
+    case WalkMode::MoveAlongLine:
+      if (t >= move_duration_) {
+        const hb::StanceLegs legs = hb::stanceLegs(pair_);
+        const auto line =
+            hb::makeSupportLine(in.feet_world[hm::legIndex(legs.front)], in.feet_world[hm::legIndex(legs.hind)]);
+        const double s = hb::virtualCoordinates(line, pair_, in.q)[hb::kYm + hb::kMs];
+        if (std::abs(s - y_m_to_[hb::kMs]) < p_.position_tolerance_m) {
+          enter(WalkMode::LineIntersection, in);
+        } else if (t >= move_duration_ + p_.position_timeout_s) {
+          ++counters_.position_timeouts;
+          enter(WalkMode::LineIntersection, in);
+        }
+      }
+      break;
+    case WalkMode::LineIntersection:
+      if (t >= p_.intersection_s) enter(WalkMode::TouchDown, in);
+      break;
+    case WalkMode::TouchDown: {
+      const hb::StanceLegs legs = hb::stanceLegs(pair_);
+      double s, ds, dds;
+      quintic(t / p_.touch_down_s, s, ds, dds);
+      for (int j = 0; j < 2; ++j) {
+        contact_steps_[j] = in.contact[hm::legIndex(legs.swing[j])] ? contact_steps_[j] + 1 : 0;
+        // a foot stops where its contact is made (three samples in a row)
+        if (!swing_[j].frozen && contact_steps_[j] >= 3) hold(j, in, swing_[j].p0 + (swing_[j].p1 - swing_[j].p0) * s);
+      }
+      const bool landed = swing_[0].frozen && swing_[1].frozen;
+      const bool timeout = t >= p_.touch_down_s + p_.touch_down_timeout_s;
+      if (landed || timeout) {
+        if (!landed) ++counters_.touch_down_timeouts;
+        ++counters_.steps;
+        if (travelled_ >= p_.distance_m - 1e-9) {
+          enter(WalkMode::Done, in);
+        } else {
+          pair_ = other(pair_);
+          enter(WalkMode::LiftOff, in);
+        }
+      }
+      break;
+    }
+    case WalkMode::Done:
+      break;
+  }
+  t = in.t_s - mode_start_;
+
+  out_.kind = phaseKind(mode_);
+  out_.pair = pair_;
+  out_.balancing = true;
+  out_.finished = mode_ == WalkMode::Done;
+  out_.paper_mode = paperMode(mode_, pair_);
+  out_.ik_failed = false;
+  // trunk coordinates: blends from y_m_from_ to y_m_to_ (LiftOff, MoveAlongLine)
+  double s = 1.0, ds = 0.0, dds = 0.0, T = 1.0;
+  if (mode_ == WalkMode::LiftOff) T = p_.lift_off_s;
+  if (mode_ == WalkMode::MoveAlongLine) T = move_duration_;
+  if (mode_ == WalkMode::LiftOff || mode_ == WalkMode::MoveAlongLine) quintic(t / T, s, ds, dds);
+  const hb::MotionVector delta = y_m_to_ - y_m_from_;
+  out_.y_m_ref = y_m_from_ + delta * s;
+  out_.yd_m_ref = delta * (ds / T);
+  out_.ydd_m_ff = delta * (dds / (T * T));
+  // swing legs: along their paths (LiftOff, LineIntersection, TouchDown), else held
+  const std::uint32_t ik_before = counters_.ik_failures;
+  if (mode_ == WalkMode::LiftOff) swingReference(in, t / p_.lift_off_s, p_.lift_off_s);
+  else if (mode_ == WalkMode::LineIntersection) swingReference(in, t / p_.intersection_s, p_.intersection_s);
+  else if (mode_ == WalkMode::TouchDown || mode_ == WalkMode::FullStance || mode_ == WalkMode::Done)
+    swingReference(in, t / p_.touch_down_s, p_.touch_down_s);
+  else {
+    for (int j = 0; j < 2; ++j) {
+      out_.y_m_ref.segment<3>(hb::kMswing + 3 * j) = swing_q_[j];
+      out_.yd_m_ref.segment<3>(hb::kMswing + 3 * j).setZero();
+      out_.ydd_m_ff.segment<3>(hb::kMswing + 3 * j).setZero();
+    }
+  }
+  out_.ik_failed = counters_.ik_failures != ik_before;
+  y_m_to_.segment<6>(hb::kMswing) = out_.y_m_ref.segment<6>(hb::kMswing);
+  y_m_from_.segment<6>(hb::kMswing) = y_m_to_.segment<6>(hb::kMswing);
+  // y_h: held at its value of the lift-off
+  out_.preview.dt = preview_.preview_dt_s;
+  out_.preview.count = preview_.preview_samples;
+  for (int i = 0; i < preview_.preview_samples; ++i) out_.preview.y_d[i] = y_lift_[hb::kYh];
+  out_.y_h_ref = y_lift_[hb::kYh];
+  return out_;
+}
+
+}  // namespace hyq::motion_generator

@@ -1,0 +1,19 @@
+# Scenario `ninja_walk` (issue 6): the Ninja walk along the bridge (paper
+# §IV, Fig. 3), hyq/motion_generator/line_walk.hpp. The trunk travels
+# distance_m: from the start posture (front feet at the bridge's start, the
+# rearmost foot 0.92 m behind it) until every foot is on the far platform.
+urdf: robot/hyq.urdf
+preview: {dt_s: 0.008, samples: 128}
+walk:
+  distance_m: 2.5
+  step_m: 0.2                 # trunk travel per MoveAlongLine; every foot moves 2 x this per cycle
+  first_pair: RF_LH           # LiftOff14 first
+  foot_x_base: {front: 0.3435, hind: -0.3435}   # middle of each foot's stroke, base frame
+  lateral_offset_m: 0.015     # left feet +, right feet - from the line: on the 6 cm top
+  max_lateral_correction_m: 0.01
+  full_stance: {duration_s: 0.5, hold_depth_m: 0.01}   # balanced on first_pair, the others held down
+  lift_off: {duration_s: 0.6, lift_m: 0.06, spread_m: 0.04}
+  balanced: {max_L: 1.0, max_L_dot: 6.0, max_com_line_distance_m: 0.006, hold_s: 0.1, timeout_s: 4.0}
+  move_along_line: {duration_s: 1.5, tolerance_m: 0.01, timeout_s: 1.0}
+  line_intersection: {duration_s: 0.8, clearance_m: 0.02}
+  touch_down: {duration_s: 0.5, depth_m: 0.03, timeout_s: 1.0}

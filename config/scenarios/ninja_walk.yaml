@@ -1,0 +1,50 @@
+# ninja_walk (issue 6): HyQ crosses the 1.5 m x 6 cm bridge (paper §V-A3,
+# Fig. 1) on two point feet at a time, from FullStance on the start platform
+# to FullStance on the far one (config/motion/ninja_walk.yaml).
+name: ninja_walk
+world: bridge
+mode: lockstep
+duration_s: 70
+seed: 1
+
+# Four feet in line on the start platform (top at z = 0.6), front feet at the
+# bridge's start, legs adducted; the first stance pair's feet (RF, LH) 0.2 m
+# ahead of the others'. Computed with
+#   hyq_model ik --base -0.4735 0 1.19 0 0 0 --feet -0.23 0.015 0.62175 \
+#     -0.03 -0.015 0.62175 -0.717 0.015 0.62175 -0.917 -0.015 0.62175
+# and dropped from 0.5 mm above.
+initial_posture:
+  base_position: [-0.4735, 0.0, 1.1905]
+  base_orientation: [1.0, 0.0, 0.0, 0.0]
+  q: &line_posture [0.3258, 0.9179, -1.3670, 0.3258, 0.5640, -1.4180, 0.3258, -0.9179, 1.3670, 0.3258, -0.5640, 1.4180]
+
+processes:
+  - executable: hyq_recorder
+    nice: 5
+  - executable: hyq_joint_impedance
+    nice: -10
+    config: joint_impedance.yaml
+    set: {standing_posture: *line_posture}
+  - executable: hyq_estimator
+    nice: -5
+    config: estimator.yaml
+  - executable: hyq_balancer
+    nice: -5
+    config: balancer.yaml
+  - executable: hyq_motion_generator
+    nice: -5
+    config: motion/ninja_walk.yaml
+  - executable: hyq_sim
+    nice: -10
+    config: sim.yaml
+
+metrics:
+  kinds: [stand, balance]
+  settle_s: 1.0
+  balance_settle_s: 1.0
+  fall_height_m: 0.9          # trunk 0.3 m above the platforms' top
+
+pass:
+  fell: false
+  non_foot_contacts: {max: 0}
+  torque_commands_missed: {max: 0}
