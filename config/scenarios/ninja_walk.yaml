@@ -4,7 +4,7 @@
 name: ninja_walk
 world: bridge
 mode: lockstep
-duration_s: 70
+duration_s: 55
 seed: 1
 
 # Four feet in line on the start platform (top at z = 0.6), front feet at the
@@ -39,12 +39,22 @@ processes:
     config: sim.yaml
 
 metrics:
-  kinds: [stand, balance]
+  kinds: [stand, walk]        # the bridge's geometry comes from the simulator's config
   settle_s: 1.0
-  balance_settle_s: 1.0
   fall_height_m: 0.9          # trunk 0.3 m above the platforms' top
+  target_trunk_height_m: 1.19 # the start posture's, above the platforms' top at 0.6
+
+plots: [fig6]
 
 pass:
+  crossed: true
   fell: false
+  foot_off_bridge: {max: 0}
   non_foot_contacts: {max: 0}
+  time_s: {max: 60}
   torque_commands_missed: {max: 0}
+
+pass_realtime:
+  torque_commands_missed: ~
+  torque_commands_missed_fraction: {max: 0.05}
+  watchdog_trips: {max: 0}

@@ -339,4 +339,89 @@ Verdict evaluate(const Metrics& m, const std::vector<Criterion>& criteria) {
   return verdict;
 }
 
+const char* WalkMetrics::modeName(int mode) {
+  static const char* const names[] = {"FS", "LO14", "MAL23", "LI14", "TD14", "LO23", "MAL14", "LI23", "TD23", "BAL"};
+  return mode >= 0 && mode < 10 ? names[mode] : "unknown";
+}
+
+void WalkMetrics::write(Metrics& m) const {
+  auto by_stamp = [](const auto& a, const auto& b) { return a.stamp_ns < b.stamp_ns; };
+  std::vector<ModeSample> modes = modes_;
+  std::sort(modes.begin(), modes.end(), by_stamp);
+  std::vector<BalancerSample> bal = balancer_;
+  std::sort(bal.begin(), bal.end(), by_stamp);
+  std::vector<TruthSample> truth = truth_;
+  std::sort(truth.begin(), truth.end(), by_stamp);
+
+  // time: first lift-off (mode leaves FullStance) to the final FullStance
+  std::uint64_t t_start = 0, t_end = 0, steps = 0;
+  bool walking = false, finished = false;
+  int previous = -1;
+  for (const ModeSample& s : modes) {
+    if (!walking && s.mode != 0) {
+      walking = true;
+      t_start = s.stamp_ns;
+    } else if (walking && !finished && s.mode == 0) {
+      finished = true;
+      t_end = s.stamp_ns;
+    }
+    // a step: a touch-down (TD14 = 4, TD23 = 8) that ends
+    if ((previous == 4 || previous == 8) && s.mode != previous) ++steps;
+    previous = s.mode;
+  }
+  m["time_s"] = finished ? static_cast<double>(t_end - t_start) * 1e-9 : -1.0;
+  m["walk_finished"] = finished;
+  m["steps"] = static_cast<double>(steps);
+  m["cycles"] = static_cast<double>(steps) / 2.0;
+
+  // the largest |L_dot| per motion mode
+  std::map<std::string, double> peak;
+  std::size_t k = 0;
+  int mode = -1;
+  for (const BalancerSample& b : bal) {
+    while (k < modes.size() && modes[k].stamp_ns <= b.stamp_ns) mode = modes[k++].mode;
+    if (mode < 0 || b.stance_pair == 0) continue;
+    double& p = peak[modeName(mode)];
+    p = std::max(p, std::abs(b.L_dot));
+  }
+  for (const auto& [name, v] : peak) m["max_abs_L_dot_" + name] = v;
+
+  // contacts: off the bridge's top while over the pit; non-foot; the end
+  const double x0 = bridge_.start_x, x1 = bridge_.start_x + bridge_.length, half = bridge_.width / 2;
+  const double top_z = bridge_.height + bridge_.foot_radius;
+  std::uint64_t off = 0, non_foot = 0;
+  double margin = 1e9;
+  std::array<bool, 4> was_off{};
+  bool fell = false;
+  for (const TruthSample& t : truth) {
+    if (t.non_foot_contact) ++non_foot;
+    if (t.base_position.z() < fall_height_) fell = true;
+    for (int f = 0; f < 4; ++f) {
+      bool is_off = false;
+      if (t.foot_contact[f]) {
+        const Eigen::Vector3d& p = t.feet_position[f];
+        const bool over_pit = p.x() > x0 && p.x() < x1;
+        const bool on_top_level = std::abs(p.z() - top_z) < 0.01;
+        if (over_pit) {
+          is_off = !on_top_level || std::abs(p.y()) > half;
+          margin = std::min(margin, half - std::abs(p.y()));
+        } else {
+          is_off = !on_top_level;  // the pit's floor or a wall
+        }
+      }
+      if (is_off && !was_off[f]) ++off;
+      was_off[f] = is_off;
+    }
+  }
+  bool crossed = !truth.empty();
+  if (crossed)
+    for (int f = 0; f < 4; ++f)
+      crossed = crossed && truth.back().foot_contact[f] && truth.back().feet_position[f].x() > x1;
+  m["crossed"] = crossed;
+  m["foot_off_bridge"] = static_cast<double>(off);
+  m["foot_edge_margin_min_m"] = margin < 1e9 ? margin : 0.0;
+  m["non_foot_contacts"] = static_cast<double>(non_foot);
+  m["walk_fell"] = fell;
+}
+
 }  // namespace hyq::scenario

@@ -99,6 +99,18 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
   if (opt.realtime) mode = "realtime";
   const std::uint64_t seed = opt.seed ? *opt.seed : sc.get<std::uint64_t>("seed", 1);
   const std::string world = sc.get<std::string>("world", "flat");
+  // metrics to compute (checked before anything runs)
+  std::set<std::string> kinds{"stand"};
+  if (sc.has("metrics.kinds")) {
+    kinds.clear();
+    for (const auto& k : sc.get<std::vector<std::string>>("metrics.kinds")) {
+      if (k != "stand" && k != "estimator" && k != "balance" && k != "disturbance" && k != "tracking" &&
+          k != "walk")
+        sc.fail("metrics.kinds", "unknown kind '" + k + "' (known: stand, estimator, balance, disturbance, tracking, walk)");
+      kinds.insert(k);
+    }
+  }
+  if (kinds.count("walk") && world != "bridge") sc.fail("metrics.kinds", "walk needs world: bridge");
 
   // --- the processes
   std::vector<ProcessEntry> entries;
@@ -332,15 +344,6 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
   // --- metrics, from the ground truth (and the estimates) in the trace
   hyq::scenario::StandMetrics stand(sc.get<double>("metrics.settle_s", 2.0),
                                     sc.get<double>("metrics.fall_height_m", 0.3));
-  std::set<std::string> kinds{"stand"};
-  if (sc.has("metrics.kinds")) {
-    kinds.clear();
-    for (const auto& k : sc.get<std::vector<std::string>>("metrics.kinds")) {
-      if (k != "stand" && k != "estimator" && k != "balance" && k != "disturbance" && k != "tracking")
-        sc.fail("metrics.kinds", "unknown kind '" + k + "' (known: stand, estimator, balance, disturbance, tracking)");
-      kinds.insert(k);
-    }
-  }
   hyq::scenario::EstimatorMetrics estimator_metrics(sc.get<double>("metrics.settle_s", 2.0));
   hyq::scenario::DisturbanceMetrics disturbance_metrics(force_levels, sc.get<double>("metrics.fall_height_m", 0.3),
                                                         sc.get<double>("metrics.steady_s", 3.0));
@@ -348,6 +351,19 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
                                                   sc.get<double>("metrics.lean_window_s", 0.5));
   hyq::scenario::BalanceMetrics balance_metrics(sc.get<double>("metrics.balance_settle_s", 3.0),
                                                 sc.get<double>("metrics.fall_height_m", 0.3));
+  // the walk's bridge: the simulator's own world settings
+  hyq::scenario::BridgeGeometry bridge;
+  if (kinds.count("walk")) {
+    for (const ProcessEntry& e : entries) {
+      if (e.executable != "hyq_sim" || e.config.empty()) continue;
+      const hyq::runtime::Config sim_cfg = hyq::runtime::Config::load(e.config);
+      bridge.start_x = sim_cfg.get<double>("world.bridge.start_x");
+      bridge.length = sim_cfg.get<double>("world.bridge.length");
+      bridge.width = sim_cfg.get<double>("world.bridge.width");
+      bridge.height = sim_cfg.get<double>("world.bridge.height");
+    }
+  }
+  hyq::scenario::WalkMetrics walk_metrics(bridge, sc.get<double>("metrics.fall_height_m", 0.3));
   const fs::path trace = out_dir / "trace.mcap";
   if (!fs::exists(trace)) {
     failure = "no trace was written (the scenario needs hyq_recorder)";
@@ -360,10 +376,12 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
       if (kinds.count("estimator") && !ch_est) throw std::runtime_error(trace.string() + ": no estimator base state");
       const auto* ch_bal = reader.find_channel(topic::balancer_state.name);
       const auto* ch_mc = reader.find_channel(topic::motion_command.name);
-      if (kinds.count("tracking") && !ch_mc) throw std::runtime_error(trace.string() + ": no motion command");
+      if ((kinds.count("tracking") || kinds.count("walk")) && !ch_mc)
+        throw std::runtime_error(trace.string() + ": no motion command");
       hyq::msg::MotionCommandPubSubType mc_type;
       hyq::msg::MotionCommand mc;
-      const bool want_bal = kinds.count("balance") || kinds.count("disturbance") || kinds.count("tracking");
+      const bool want_bal =
+          kinds.count("balance") || kinds.count("disturbance") || kinds.count("tracking") || kinds.count("walk");
       if (want_bal && !ch_bal) throw std::runtime_error(trace.string() + ": no balancer state");
       hyq::msg::BalancerStatePubSubType bal_type;
       hyq::msg::BalancerState bal;
@@ -375,7 +393,7 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
       std::set<std::uint16_t> ids{ch->id};
       if (ch_est && kinds.count("estimator")) ids.insert(ch_est->id);
       if (ch_bal && want_bal) ids.insert(ch_bal->id);
-      if (ch_mc && kinds.count("tracking")) ids.insert(ch_mc->id);
+      if (ch_mc && (kinds.count("tracking") || kinds.count("walk"))) ids.insert(ch_mc->id);
       auto v3 = [](const auto& a, int o = 0) { return Eigen::Vector3d(a[o], a[o + 1], a[o + 2]); };
       reader.read_messages(
           [&](const hyq::mcap::MessageView& msg) {
@@ -401,6 +419,7 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
               if (kinds.count("estimator")) estimator_metrics.add_truth(s);
               if (kinds.count("balance")) balance_metrics.add_truth(s);
               if (kinds.count("disturbance")) disturbance_metrics.add_truth(s);
+              if (kinds.count("walk")) walk_metrics.add_truth(s);
             } else if (ch_bal && msg.channel->id == ch_bal->id) {
               if (!bal_type.deserialize(&payload, &bal)) return;
               hyq::scenario::BalancerSample b;
@@ -416,10 +435,12 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
               balance_metrics.add_balancer(b);
               disturbance_metrics.add_balancer(b);
               tracking_metrics.add_balancer(b);
+              walk_metrics.add_balancer(b);
             } else if (ch_mc && msg.channel->id == ch_mc->id) {
               if (!mc_type.deserialize(&payload, &mc)) return;
               tracking_metrics.add_reference({mc.header().stamp_ns(), mc.y_h_preview()[0],
                                               mc.stance_pair() != hyq::msg::STANCE_NONE && mc.y_h_preview_len() > 0});
+              walk_metrics.add_mode({mc.header().stamp_ns(), mc.mode()});
             } else {
               if (!est_type.deserialize(&payload, &est)) return;
               hyq::scenario::EstimateSample e;
@@ -445,6 +466,7 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
   if (kinds.count("balance")) balance_metrics.write(m);
   if (kinds.count("disturbance")) disturbance_metrics.write(m);
   if (kinds.count("tracking")) tracking_metrics.write(m);
+  if (kinds.count("walk")) walk_metrics.write(m);
   const double sim_time = stand.last_stamp_ns() * 1e-9;
   m["scenario"] = name;
   m["mode"] = mode;

@@ -157,6 +157,43 @@ class TrackingMetrics {
   std::vector<BalancerSample> balancer_;
 };
 
+// The Ninja walk (issue 6) on the bridge world: whether all four feet end
+// on the far platform in contact, the time from the first lift-off to the
+// final full stance (the paper counts "from the initial to the final
+// full-stance configurations"), foot contacts outside the bridge's top while
+// over the pit (counted per touch: a contact episode of one foot), the
+// smallest distance of a touching foot's centre from the bridge's edge,
+// non-foot contacts, the walk's steps and cycles, and the largest |L_dot| per
+// motion mode (the paper's Fig. 6). The motion mode in force at a stamp is the
+// newest motion command not after it.
+struct BridgeGeometry {
+  double start_x = 0.0, length = 1.5, width = 0.06, height = 0.6;  ///< m; the bridge along +x centred on y = 0
+  double foot_radius = 0.02175;
+};
+
+struct ModeSample {
+  std::uint64_t stamp_ns = 0;
+  int mode = 0;  ///< hyq::msg::MotionMode value
+};
+
+class WalkMetrics {
+ public:
+  WalkMetrics(const BridgeGeometry& bridge, double fall_height_m) : bridge_(bridge), fall_height_(fall_height_m) {}
+  void add_truth(const TruthSample& s) { truth_.push_back(s); }
+  void add_balancer(const BalancerSample& s) { balancer_.push_back(s); }
+  void add_mode(const ModeSample& s) { modes_.push_back(s); }
+  void write(Metrics& m) const;
+  /// Metric-name suffix of a motion mode: FS, LO14, MAL23, LI14, TD14, LO23, MAL14, LI23, TD23, BAL.
+  static const char* modeName(int mode);
+
+ private:
+  BridgeGeometry bridge_;
+  double fall_height_;
+  std::vector<TruthSample> truth_;
+  std::vector<BalancerSample> balancer_;
+  std::vector<ModeSample> modes_;
+};
+
 struct Criterion {
   std::string metric;
   std::string op;     // "equals", "max", "min"
