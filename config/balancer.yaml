@@ -24,6 +24,10 @@ external_moment:
   observer_bandwidth: 2.0       # 1/s, both observer poles; 0 = off
   max_n_m: 50.0                 # the estimate is clamped to +-this
 
+# At a change of stance pair (a walk's lift-off), tau_ff blends from the old
+# pair's to the new pair's over this long; 0 = an abrupt switch (the paper).
+load_transfer_s: 0.15
+
 # All four closed-loop poles at -p (note §2): p = pole_factor / T_c when
 # pole_factor > 0, else p = pole [1/s].
 pole: 7.5

@@ -262,6 +262,26 @@ BalancerVerdict Balancer::step(const BalancerInput& in, BalancerOutput& out) {
   }
   out.tau_paper += ws_.gravity_compensation.tau;
   out.tau_ff = params_.feedforward == Feedforward::Paper ? out.tau_paper : out.tau_inverse_dynamics;
+  // Load transfer at a change of stance pair: from the old pair's last
+  // tau_ff to the new one's, consecutive cycles only (dt > 0).
+  if (params_.load_transfer_s > 0.0) {
+    if (have_last_tau_ && in.stance != last_pair_ && in.dt_s > 0.0) {
+      transfer_tau0_ = last_tau_ff_;
+      transfer_elapsed_ = 0.0;
+    } else if (transfer_elapsed_ >= 0.0) {
+      transfer_elapsed_ = in.dt_s > 0.0 ? transfer_elapsed_ + in.dt_s : -1.0;
+    }
+    if (transfer_elapsed_ >= 0.0 && transfer_elapsed_ < params_.load_transfer_s) {
+      const double x = transfer_elapsed_ / params_.load_transfer_s;
+      const double a = x * x * (3.0 - 2.0 * x);
+      out.tau_ff = (1.0 - a) * transfer_tau0_ + a * out.tau_ff;
+    } else {
+      transfer_elapsed_ = -1.0;
+    }
+    last_tau_ff_ = out.tau_ff;
+    last_pair_ = in.stance;
+    have_last_tau_ = true;
+  }
   impedanceGains(in.stance, out);
   out.verdict = BalancerVerdict::Ok;
   return out.verdict;

@@ -69,6 +69,8 @@ hb::BalancerParams read_params(const Config& cfg) {
   p.sigma_joint_rate = cfg.get<double>("velocity_estimate.sigma_joint_rate", p.sigma_joint_rate);
   p.observer_bandwidth = cfg.get<double>("external_moment.observer_bandwidth", p.observer_bandwidth);
   p.max_external_moment = cfg.get<double>("external_moment.max_n_m", p.max_external_moment);
+  p.load_transfer_s = cfg.get<double>("load_transfer_s", p.load_transfer_s);
+  if (!(p.load_transfer_s >= 0.0)) cfg.fail("load_transfer_s", "must not be negative");
   p.motion_kp = Eigen::Map<const hb::MotionVector>(mkp.data());
   p.motion_kd = Eigen::Map<const hb::MotionVector>(mkd.data());
   return p;

@@ -143,6 +143,7 @@ void LineWalk::latch(const WalkInput& in, double lift_m, double spread_m) {
     swing_q_[j] = q_leg;
     swing_[j].p0 = hm::legForwardKinematics(model_, leg, q_leg);
     swing_[j].p1 = swing_[j].p0 + lift_m * up_base + (isLeft(leg) ? 1.0 : -1.0) * spread_m * lateral_base;
+    swing_[j].world = false;
     swing_[j].frozen = false;
   }
 }
@@ -173,10 +174,20 @@ void LineWalk::planFootholds(const WalkInput& in) {
     Eigen::Vector3d world = walk_R_ * w[j] + walk_origin_;
     world.z() = surface_z_;
     foothold_[j] = world;
-    swing_[j].p0 = hm::legForwardKinematics(model_, legs.swing[j], swing_q_[j]);
-    swing_[j].p1 = R.transpose() * (world + Eigen::Vector3d(0, 0, p_.clearance_m) - base);
+    // in the world frame: the foothold is reached whatever the trunk's sway
+    // (the paper's kinematic adjustment)
+    swing_[j].p0 = R * hm::legForwardKinematics(model_, legs.swing[j], swing_q_[j]) + base;
+    swing_[j].p1 = world + Eigen::Vector3d(0, 0, p_.clearance_m);
+    swing_[j].world = true;
     swing_[j].frozen = false;
   }
+}
+
+Eigen::Vector3d LineWalk::pathPoint(const SwingPath& path, const WalkInput& in, double s) const {
+  const Eigen::Vector3d p = path.p0 + (path.p1 - path.p0) * s;
+  if (!path.world) return p;
+  const Eigen::Matrix3d R = hm::baseQuaternion(in.q).normalized().toRotationMatrix();
+  return R.transpose() * (p - in.q.head<3>());
 }
 
 void LineWalk::hold(int j, const WalkInput& in, const Eigen::Vector3d& p_base) {
@@ -205,7 +216,7 @@ void LineWalk::enter(WalkMode m, const WalkInput& in) {
       // put down stay where they stopped
       y_m_from_ = y_m_to_;
       for (int j = 0; j < 2; ++j)
-        if (!swing_[j].frozen) hold(j, in, swing_[j].p1);
+        if (!swing_[j].frozen) hold(j, in, pathPoint(swing_[j], in, 1.0));
       break;
     case WalkMode::LiftOff:
       latch(in, p_.lift_m, p_.spread_m);
@@ -218,7 +229,10 @@ void LineWalk::enter(WalkMode m, const WalkInput& in) {
         const Eigen::Vector3d q_leg = hm::jointPositions(in.q).segment<3>(3 * hm::legIndex(leg));
         ahead += 0.5 * (hm::legForwardKinematics(model_, leg, q_leg).x() - p_.foot_x_base[isFront(leg) ? 0 : 1]);
       }
-      move_ = std::clamp(ahead + 0.5 * p_.step_m, 0.0, std::max(0.0, p_.distance_m - travelled_));
+      const double remaining = std::max(0.0, p_.distance_m - travelled_);
+      move_ = std::clamp(ahead + 0.5 * p_.step_m, 0.0, remaining);
+      // no last step of less than a quarter step: this one goes the rest of the way
+      if (remaining - move_ < 0.25 * p_.step_m) move_ = remaining;
       move_duration_ = p_.move_s * std::max(0.5, move_ / p_.step_m);
       y_m_from_ = y_m_to_;
       y_m_to_[hb::kMs] = y_m_from_[hb::kMs] + move_;
@@ -229,17 +243,16 @@ void LineWalk::enter(WalkMode m, const WalkInput& in) {
       y_m_from_ = y_m_to_;
       planFootholds(in);
       break;
-    case WalkMode::TouchDown: {
-      const Eigen::Matrix3d R = hm::baseQuaternion(in.q).normalized().toRotationMatrix();
-      const Eigen::Vector3d down = R.transpose() * Eigen::Vector3d(0, 0, -(p_.clearance_m + p_.touch_down_depth_m));
+    case WalkMode::TouchDown:
+      // straight down onto the foothold, in the world frame
       for (int j = 0; j < 2; ++j) {
-        swing_[j].p0 = hm::legForwardKinematics(model_, hb::stanceLegs(pair_).swing[j], swing_q_[j]);
-        swing_[j].p1 = swing_[j].p0 + down;
+        swing_[j].p0 = foothold_[j] + Eigen::Vector3d(0, 0, p_.clearance_m);
+        swing_[j].p1 = foothold_[j] - Eigen::Vector3d(0, 0, p_.touch_down_depth_m);
+        swing_[j].world = true;
         swing_[j].frozen = false;
         contact_steps_[j] = 0;
       }
       break;
-    }
   }
 }
 
@@ -257,7 +270,7 @@ void LineWalk::swingReference(const WalkInput& in, double tau, double duration) 
     // a foot on the ground is held where it is in the world, whatever the
     // trunk does (the paper's kinematic adjustment): it is not dragged along
     const Eigen::Vector3d p = path.frozen ? Eigen::Vector3d(R.transpose() * (path.p_world - in.q.head<3>()))
-                                          : Eigen::Vector3d(path.p0 + (path.p1 - path.p0) * s);
+                                          : pathPoint(path, in, s);
     const auto ik = hm::legInverseKinematics(model_, leg, p, swing_q_[j]);
     if (ik.ok()) swing_q_[j] = ik.q;
     else ++counters_.ik_failures;
@@ -266,8 +279,9 @@ void LineWalk::swingReference(const WalkInput& in, double tau, double duration) 
       const hm::LegJacobian lj = hm::legJacobian(model_, leg, swing_q_[j]);
       if (lj.inverse_condition > 1e-3) {
         const Eigen::Matrix3d Jinv = lj.J.inverse();
-        qd = Jinv * ((path.p1 - path.p0) * (ds / duration));
-        qdd = Jinv * ((path.p1 - path.p0) * (dds / (duration * duration)));
+        const Eigen::Vector3d d = path.world ? Eigen::Vector3d(R.transpose() * (path.p1 - path.p0)) : path.p1 - path.p0;
+        qd = Jinv * (d * (ds / duration));
+        qdd = Jinv * (d * (dds / (duration * duration)));
       }
     }
     out_.y_m_ref.segment<3>(hb::kMswing + 3 * j) = swing_q_[j];
@@ -333,14 +347,15 @@ const MotionOutput& LineWalk::step(const WalkInput& in) {
       for (int j = 0; j < 2; ++j) {
         contact_steps_[j] = in.contact[hm::legIndex(legs.swing[j])] ? contact_steps_[j] + 1 : 0;
         // a foot stops where its contact is made (three samples in a row)
-        if (!swing_[j].frozen && contact_steps_[j] >= 3) hold(j, in, swing_[j].p0 + (swing_[j].p1 - swing_[j].p0) * s);
+        if (!swing_[j].frozen && contact_steps_[j] >= 3) hold(j, in, pathPoint(swing_[j], in, s));
       }
       const bool landed = swing_[0].frozen && swing_[1].frozen;
       const bool timeout = t >= p_.touch_down_s + p_.touch_down_timeout_s;
       if (landed || timeout) {
         if (!landed) ++counters_.touch_down_timeouts;
         ++counters_.steps;
-        if (travelled_ >= p_.distance_m - 1e-9) {
+        // done when what is left is within the position tolerance (no step for a few mm)
+        if (travelled_ >= p_.distance_m - p_.position_tolerance_m) {
           enter(WalkMode::Done, in);
         } else {
           pair_ = other(pair_);

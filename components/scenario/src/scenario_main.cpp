@@ -239,7 +239,16 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
 
   // --- the timeline: disturbances are sent ahead with their robot start
   // time, so a lockstep run applies them at the same step every time.
-  std::vector<std::string> timeline_log;
+  // An event's time may be drawn from the run's seed (`at_random_s: [from,
+  // to]`), and a disturbance's sign too (`random_sign: true`): the same seed,
+  // the same run. Drawn with a 64-bit LCG (MMIX constants) and the top 53
+  // bits, so no library's distribution decides the numbers.
+  std::uint64_t draw_state = seed * 0x9E3779B97F4A7C15ull + 0x2545F4914F6CDD1Dull;
+  auto draw_uniform = [&draw_state]() {
+    draw_state = draw_state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(draw_state >> 11) * 0x1.0p-53;
+  };
+  std::map<std::string, double> drawn;
   std::vector<hyq::scenario::ForceLevel> force_levels;
   const YAML::Node timeline = sc.root()["timeline"];
   if (timeline && timeline.IsSequence()) {
@@ -257,10 +266,27 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
           msg.force()[k] = f[k];
           msg.torque()[k] = t[k];
         }
-        const double at = ev["at_s"] ? ev["at_s"].as<double>() : 0.0;
+        double at = ev["at_s"] ? ev["at_s"].as<double>() : 0.0;
+        if (ev["at_random_s"]) {
+          const auto range = sc.get_vector(where + ".at_random_s", 2);
+          if (!(range[1] >= range[0])) sc.fail(where + ".at_random_s", "needs [from, to] with from <= to");
+          at = range[0] + (range[1] - range[0]) * draw_uniform();
+          drawn["timeline_" + std::to_string(i) + "_at_s"] = at;
+        }
+        if (d["random_sign"] && d["random_sign"].as<bool>()) {
+          const double sign = draw_uniform() < 0.5 ? -1.0 : 1.0;
+          for (int k = 0; k < 3; ++k) {
+            msg.force()[k] *= sign;
+            msg.torque()[k] *= sign;
+          }
+          drawn["timeline_" + std::to_string(i) + "_sign"] = sign;
+        }
         msg.start_ns(static_cast<std::uint64_t>(std::llround(std::max(at, 1e-9) * 1e9)));
         msg.duration_ns(static_cast<std::uint64_t>(std::llround(d["duration_s"].as<double>() * 1e9)));
         dist_writer.write(msg);
+        log.info("timeline: ({}, {}, {}) N on the {} from t = {:.3f} s for {:.3f} s", msg.force()[0], msg.force()[1],
+                 msg.force()[2], msg.body(), at,
+                 d["duration_s"].as<double>());
       } else if (ev["force_ramp"]) {
         // a constant push rising level by level (the paper's Fig. 4): one
         // disturbance per level, back to back
@@ -469,6 +495,7 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
   if (kinds.count("walk")) walk_metrics.write(m);
   const double sim_time = stand.last_stamp_ns() * 1e-9;
   m["scenario"] = name;
+  for (const auto& [key, v] : drawn) m[key] = v;
   m["mode"] = mode;
   m["seed"] = static_cast<double>(seed);
   m["sim_time_s"] = sim_time;

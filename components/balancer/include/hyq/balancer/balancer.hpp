@@ -72,6 +72,11 @@ struct BalancerParams {
   /// Observer poles both at -observer_bandwidth [1/s]; 0 = off (M = 0).
   double observer_bandwidth = 0.0;
   double max_external_moment = 50.0;  ///< [N m] the estimate is clamped to +-this
+  /// Load transfer at a change of stance pair (a walk's lift-off): tau_ff
+  /// blends from the last one of the old pair to the new pair's over this
+  /// long (smoothstep), so the legs that were carrying the robot are not
+  /// unloaded in one cycle; 0 = off (the paper: an abrupt switch).
+  double load_transfer_s = 0.0;
 };
 
 /// Momentum observer of the external moment M about the support line:
@@ -176,6 +181,11 @@ class Balancer {
   BalancerWorkspace ws_;
   ExternalMomentObserver observer_;
   StancePair observer_pair_ = StancePair::RF_LH;
+  // load transfer (BalancerParams::load_transfer_s)
+  bool have_last_tau_ = false;
+  StancePair last_pair_ = StancePair::RF_LH;
+  model::JointVector last_tau_ff_ = model::JointVector::Zero(), transfer_tau0_ = model::JointVector::Zero();
+  double transfer_elapsed_ = -1.0;  ///< < 0: no transfer under way
   double gravity_;
 };
 

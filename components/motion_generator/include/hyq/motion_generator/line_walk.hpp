@@ -111,8 +111,9 @@ class LineWalk {
   const std::array<Eigen::Vector3d, 2>& footholds() const { return foothold_; }
 
  private:
-  struct SwingPath {  // base-frame foot path of one swing leg: quintic from p0 to p1
+  struct SwingPath {  // foot path of one swing leg: quintic from p0 to p1
     Eigen::Vector3d p0 = Eigen::Vector3d::Zero(), p1 = Eigen::Vector3d::Zero();
+    bool world = false;   ///< p0, p1 in the world frame (else the base frame)
     bool frozen = false;  ///< on the ground: held at p_world
     Eigen::Vector3d p_world = Eigen::Vector3d::Zero();
   };
@@ -122,6 +123,8 @@ class LineWalk {
   void planFootholds(const WalkInput& in);
   void swingReference(const WalkInput& in, double tau, double duration);
   void hold(int j, const WalkInput& in, const Eigen::Vector3d& p_base);
+  /// Base-frame point at s in [0, 1] of a path (world paths through the measured pose).
+  Eigen::Vector3d pathPoint(const SwingPath& path, const WalkInput& in, double s) const;
   bool balanced(const WalkInput& in, double dt);
   Eigen::Vector3d toWalkFrame(const Eigen::Vector3d& p_world) const;
 

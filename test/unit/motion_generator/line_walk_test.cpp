@@ -1,0 +1,255 @@
+// The Ninja walk's state machine (hyq/motion_generator/line_walk.hpp) driving
+// an ideal robot: the posture is q(y) (eq. 21) of the references, i.e. the
+// balancer tracks y_m exactly and the pendulum coordinates stay where they
+// were; stance feet stay put, a swing foot is in contact once it reaches the
+// surface. Checks the order of the modes (paper Fig. 3), the distance, the
+// footholds on the line, the swing feet's clearance, the events' timeouts and
+// bad parameters.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "hyq/balancer/kinematic_mapping.hpp"
+#include "hyq/motion_generator/line_walk.hpp"
+
+namespace {
+
+namespace mg = hyq::motion_generator;
+namespace hb = hyq::balancer;
+namespace hm = hyq::model;
+
+const hm::Model& model() {
+  static const hm::Model m = hm::Model::fromUrdfFile(HYQ_TEST_URDF);
+  return m;
+}
+
+constexpr double kSurface = 0.62175;  // foot-centre height on a top at 0.6 m
+
+// The scenario's start: four feet in line, RF and LH 0.2 m ahead of LF and RH.
+struct IdealRobot {
+  hm::ConfigVector q;
+  std::array<Eigen::Vector3d, 4> feet{};
+  std::array<bool, 4> contact{true, true, true, true};
+  hm::IkStatus last_ik = hm::IkStatus::Ok;
+
+  IdealRobot() {
+    hm::JointVector j;
+    j << 0.3258, 0.9179, -1.3670, 0.3258, 0.5640, -1.4180, 0.3258, -0.9179, 1.3670, 0.3258, -0.5640, 1.4180;
+    q = hm::makeConfiguration(Eigen::Vector3d(-0.4735, 0, 1.19), Eigen::Quaterniond::Identity(), j);
+    updateFeet();
+  }
+  void updateFeet() {
+    hm::Data d(model());
+    hm::forwardKinematics(model(), d, q);
+    hm::updateFramePlacements(model(), d);
+    feet = d.foot_pos_world;
+  }
+  mg::WalkInput input(double t) const {
+    mg::WalkInput in;
+    in.t_s = t;
+    in.q = q;
+    in.feet_world = feet;
+    in.contact = contact;
+    hm::Data d(model());
+    hm::computeCenterOfMass(model(), d, q);
+    in.com_world = d.com;
+    in.balancing = true;
+    return in;
+  }
+  // q(y) of the references: the pendulum coordinates as they are, y_m as commanded
+  void follow(const mg::MotionOutput& out) {
+    const hb::StanceLegs legs = hb::stanceLegs(out.pair);
+    const auto line = hb::makeSupportLine(feet[hm::legIndex(legs.front)], feet[hm::legIndex(legs.hind)]);
+    hb::VirtualVector y = hb::virtualCoordinates(line, out.pair, q);
+    y.tail<hb::kNumMotion>() = out.y_m_ref;
+    hm::ConfigVector q_new;
+    last_ik = hb::configurationFromVirtual(model(), line, out.pair, y, hm::jointPositions(q), q_new);
+    if (last_ik == hm::IkStatus::Ok) q = q_new;
+    const std::array<Eigen::Vector3d, 4> before = feet;
+    updateFeet();
+    for (int f = 0; f < 4; ++f) {
+      const hm::Leg leg = static_cast<hm::Leg>(f);
+      const bool stance = leg == legs.front || leg == legs.hind;
+      if (stance) feet[f] = before[f];  // numerically: they do not move
+      contact[f] = stance || feet[f].z() <= kSurface + 1e-4;
+    }
+  }
+};
+
+mg::LineWalkParams walkParams(double distance) {
+  mg::LineWalkParams p;
+  p.distance_m = distance;
+  p.step_m = 0.2;
+  return p;
+}
+
+struct WalkRun {
+  std::vector<int> modes;                       // paper modes, each change
+  std::vector<std::array<Eigen::Vector3d, 2>> footholds;
+  double min_swing_height_above_surface = 1e9;  // outside TouchDown and FullStance
+  double t_end = 0;
+  int ik_failures = 0;
+  mg::WalkMode final_mode = mg::WalkMode::FullStance;
+  mg::WalkCounters counters;
+  double travelled = 0;
+  Eigen::Vector3d base_start, base_end;
+  std::array<Eigen::Vector3d, 4> feet_end{};
+};
+
+WalkRun walk(const mg::LineWalkParams& params, double max_t = 80.0, bool balanced = true, bool contacts = true) {
+  IdealRobot robot;
+  mg::LineWalk w(model(), params, {});
+  WalkRun r;
+  r.base_start = robot.q.head<3>();
+  mg::WalkMode last_mode = mg::WalkMode::FullStance;
+  for (double t = 0; t < max_t; t += 0.004) {
+    mg::WalkInput in = robot.input(t);
+    in.balancing = balanced;
+    if (!contacts)
+      for (int f = 0; f < 4; ++f) in.contact[f] = false;
+    const mg::MotionOutput& out = w.step(in);
+    if (r.modes.empty() || r.modes.back() != out.paper_mode) r.modes.push_back(out.paper_mode);
+    if (w.mode() == mg::WalkMode::LineIntersection && last_mode != mg::WalkMode::LineIntersection)
+      r.footholds.push_back(w.footholds());
+    last_mode = w.mode();
+    robot.follow(out);
+    if (robot.last_ik != hm::IkStatus::Ok) ++r.ik_failures;
+    if (w.mode() == mg::WalkMode::LineIntersection || w.mode() == mg::WalkMode::MoveAlongLine) {
+      // the surface: where the stance feet stand
+      const hb::StanceLegs legs = hb::stanceLegs(w.pair());
+      const double surface = 0.5 * (robot.feet[hm::legIndex(legs.front)].z() + robot.feet[hm::legIndex(legs.hind)].z());
+      for (const hm::Leg leg : legs.swing)
+        r.min_swing_height_above_surface =
+            std::min(r.min_swing_height_above_surface, robot.feet[hm::legIndex(leg)].z() - surface);
+    }
+    r.t_end = t;
+    if (w.mode() == mg::WalkMode::Done && t > 1.0) break;
+  }
+  r.final_mode = w.mode();
+  r.counters = w.counters();
+  r.travelled = w.travelled_m();
+  r.base_end = robot.q.head<3>();
+  r.feet_end = robot.feet;
+  return r;
+}
+
+TEST(LineWalk, ModesFollowThePapersStateMachine) {
+  const WalkRun r = walk(walkParams(0.8));
+  ASSERT_EQ(r.final_mode, mg::WalkMode::Done);
+  // FullStance, then LO14 MAL23 LI14 TD14 LO23 MAL14 LI23 TD23 ..., then FullStance
+  ASSERT_GE(r.modes.size(), 10u);
+  EXPECT_EQ(r.modes.front(), 0);
+  EXPECT_EQ(r.modes.back(), 0);
+  for (std::size_t i = 1; i + 1 < r.modes.size(); ++i) {
+    const int expected = (static_cast<int>(i) - 1) % 8 + 1;
+    EXPECT_EQ(r.modes[i], expected) << "mode change " << i;
+  }
+  // 0.8 m in steps of 0.2 m: four MoveAlongLine, four touch-downs
+  EXPECT_EQ(r.modes.size(), 2u + 4u * 4u);
+  EXPECT_EQ(r.counters.steps, 4u);
+  EXPECT_EQ(r.counters.balanced_timeouts + r.counters.position_timeouts + r.counters.touch_down_timeouts, 0u);
+  EXPECT_EQ(r.ik_failures, 0);
+  EXPECT_EQ(r.counters.ik_failures, 0u);
+}
+
+TEST(LineWalk, TheTrunkTravelsTheDistanceAlongTheLine) {
+  const WalkRun r = walk(walkParams(1.0));
+  ASSERT_EQ(r.final_mode, mg::WalkMode::Done);
+  EXPECT_NEAR(r.travelled, 1.0, 1e-9);
+  EXPECT_NEAR(r.base_end.x() - r.base_start.x(), 1.0, 0.02);
+  EXPECT_NEAR(r.base_end.y(), 0.0, 0.01);
+  // the feet moved forward by the distance on average, each within a step
+  // of it (five steps: the last pair put down ends a step ahead)
+  const IdealRobot start;
+  double mean = 0;
+  for (int f = 0; f < 4; ++f) {
+    const double dx = r.feet_end[f].x() - start.feet[f].x();
+    EXPECT_NEAR(dx, 1.0, 0.2 + 0.01) << "foot " << f;
+    mean += dx / 4;
+  }
+  EXPECT_NEAR(mean, 1.0, 0.01);
+}
+
+TEST(LineWalk, FootholdsLieOnTheLineAndUnderTheCom) {
+  const mg::LineWalkParams p = walkParams(1.0);
+  const WalkRun r = walk(p);
+  ASSERT_EQ(r.footholds.size(), 5u);
+  for (const auto& pair : r.footholds) {
+    for (const auto& f : pair) {
+      EXPECT_LE(std::abs(f.y()), p.lateral_offset_m + p.max_lateral_correction_m + 1e-9);
+      EXPECT_NEAR(f.z(), kSurface, 3e-3);  // the ideal robot's feet sink a little at each contact
+    }
+    // a left and a right foot: opposite sides of the line, front one ahead
+    EXPECT_LT(pair[0].y() * pair[1].y(), 0.0);
+  }
+  // the feet ended where the footholds were (the ideal robot tracks exactly)
+  for (int f = 0; f < 4; ++f) EXPECT_LE(std::abs(r.feet_end[f].y()), 0.03);
+}
+
+TEST(LineWalk, SwingFeetStayAboveTheSurfaceUntilTouchDown) {
+  const mg::LineWalkParams p = walkParams(0.6);
+  const WalkRun r = walk(p);
+  ASSERT_EQ(r.final_mode, mg::WalkMode::Done);
+  EXPECT_GE(r.min_swing_height_above_surface, p.clearance_m - 1e-3);
+}
+
+TEST(LineWalk, WaitsForBalanceAndCountsTheTimeout) {
+  mg::LineWalkParams p = walkParams(0.2);
+  p.balanced_timeout_s = 2.0;
+  // balanced: the first MoveAlongLine starts right after the lift-off
+  IdealRobot robot;
+  mg::LineWalk w(model(), p, {});
+  double t_move_balanced = -1, t_move_unbalanced = -1;
+  for (double t = 0; t < 10 && t_move_balanced < 0; t += 0.004) {
+    const auto& out = w.step(robot.input(t));
+    robot.follow(out);
+    if (w.mode() == mg::WalkMode::MoveAlongLine) t_move_balanced = t;
+  }
+  IdealRobot robot2;
+  mg::LineWalk w2(model(), p, {});
+  for (double t = 0; t < 10 && t_move_unbalanced < 0; t += 0.004) {
+    mg::WalkInput in = robot2.input(t);
+    in.L = 5.0;  // not balanced
+    robot2.follow(w2.step(in));
+    if (w2.mode() == mg::WalkMode::MoveAlongLine) t_move_unbalanced = t;
+  }
+  ASSERT_GT(t_move_balanced, 0);
+  ASSERT_GT(t_move_unbalanced, 0);
+  EXPECT_NEAR(t_move_balanced, p.full_stance_s + p.lift_off_s + p.balanced_hold_s, 0.02);
+  EXPECT_NEAR(t_move_unbalanced, p.full_stance_s + p.lift_off_s + p.balanced_timeout_s, 0.02);
+  EXPECT_EQ(w.counters().balanced_timeouts, 0u);
+  EXPECT_EQ(w2.counters().balanced_timeouts, 1u);
+}
+
+TEST(LineWalk, TouchDownWithoutContactTimesOutAndIsCounted) {
+  mg::LineWalkParams p = walkParams(0.2);
+  const WalkRun r = walk(p, 30.0, true, false);
+  EXPECT_EQ(r.final_mode, mg::WalkMode::Done);
+  EXPECT_EQ(r.counters.touch_down_timeouts, 1u);
+}
+
+TEST(LineWalk, ZeroDistanceStaysInFullStance) {
+  const WalkRun r = walk(walkParams(0.0), 5.0);
+  EXPECT_EQ(r.final_mode, mg::WalkMode::Done);
+  for (int m : r.modes) EXPECT_EQ(m, 0);
+}
+
+TEST(LineWalk, InconsistentParametersAreRejected) {
+  auto bad = [](auto edit) {
+    mg::LineWalkParams p = walkParams(1.0);
+    edit(p);
+    EXPECT_THROW(mg::LineWalk(model(), p, {}), std::invalid_argument);
+  };
+  bad([](mg::LineWalkParams& p) { p.step_m = 0; });
+  bad([](mg::LineWalkParams& p) { p.distance_m = -1; });
+  bad([](mg::LineWalkParams& p) { p.move_s = 0; });
+  bad([](mg::LineWalkParams& p) { p.lift_m = -0.1; });
+  bad([](mg::LineWalkParams& p) { p.foot_x_base = {-0.3, 0.3}; });
+  bad([](mg::LineWalkParams& p) { p.step_m = 2.0; });
+  bad([](mg::LineWalkParams& p) { p.balanced_max_L = std::nan(""); });
+  mg::MotionParams preview;
+  preview.preview_samples = 0;
+  EXPECT_THROW(mg::LineWalk(model(), walkParams(1.0), preview), std::invalid_argument);
+}
+
+}  // namespace
