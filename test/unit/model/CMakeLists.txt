@@ -7,7 +7,7 @@ add_executable(hyq_model_tests
   test_leg_ik.cpp
   test_no_alloc.cpp
   test_tool.cpp)
-target_link_libraries(hyq_model_tests PRIVATE hyq_model urdfdom::urdfdom_model GTest::gtest_main)
+target_link_libraries(hyq_model_tests PRIVATE hyq_test_alloc_counter hyq_model urdfdom::urdfdom_model GTest::gtest_main)
 target_compile_definitions(hyq_model_tests PRIVATE
   HYQ_TEST_URDF="${HYQ_CONFIG_DIR}/robot/hyq.urdf"
   HYQ_MODEL_TOOL="$<TARGET_FILE:hyq_model_cli>")
