@@ -5,22 +5,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "hyq/motion_generator/quintic.hpp"
+
 namespace hyq::motion_generator {
 namespace {
-
-// Quintic s(tau) with zero velocity and acceleration at both ends, and its
-// derivatives with respect to tau.
-void quintic(double tau, double& s, double& ds, double& dds) {
-  if (tau <= 0.0 || tau >= 1.0) {
-    s = tau <= 0.0 ? 0.0 : 1.0;
-    ds = dds = 0.0;
-    return;
-  }
-  const double t2 = tau * tau, t3 = t2 * tau;
-  s = t3 * (10.0 - 15.0 * tau + 6.0 * t2);
-  ds = 30.0 * t2 * (1.0 - tau) * (1.0 - tau);
-  dds = 60.0 * tau * (1.0 - tau) * (1.0 - 2.0 * tau);
-}
 
 hb::StancePair other(hb::StancePair p) {
   return p == hb::StancePair::RF_LH ? hb::StancePair::LF_RH : hb::StancePair::RF_LH;
@@ -134,7 +122,7 @@ void LineWalk::latch(const WalkInput& in, double lift_m, double spread_m) {
   y_m_to_[hb::kMl] = l_nominal_;
   y_m_to_[hb::kMpitch] = pitch_nominal_;
   surface_z_ = 0.5 * (line.foot_front.z() + line.foot_hind.z());
-  const Eigen::Matrix3d R = hm::baseQuaternion(in.q).normalized().toRotationMatrix();
+  const Eigen::Matrix3d& R = R_;
   const Eigen::Vector3d lateral_base = R.transpose() * walk_R_.col(1);
   const Eigen::Vector3d up_base = R.transpose() * Eigen::Vector3d::UnitZ();
   for (int j = 0; j < 2; ++j) {
@@ -150,7 +138,7 @@ void LineWalk::latch(const WalkInput& in, double lift_m, double spread_m) {
 
 void LineWalk::planFootholds(const WalkInput& in) {
   const hb::StanceLegs legs = hb::stanceLegs(pair_);
-  const Eigen::Matrix3d R = hm::baseQuaternion(in.q).normalized().toRotationMatrix();
+  const Eigen::Matrix3d& R = R_;
   const Eigen::Vector3d base = in.q.head<3>();
   // along the line: step/2 ahead of the nominal x (base frame), in the walk frame
   std::array<Eigen::Vector3d, 2> w;
@@ -186,12 +174,12 @@ void LineWalk::planFootholds(const WalkInput& in) {
 Eigen::Vector3d LineWalk::pathPoint(const SwingPath& path, const WalkInput& in, double s) const {
   const Eigen::Vector3d p = path.p0 + (path.p1 - path.p0) * s;
   if (!path.world) return p;
-  const Eigen::Matrix3d R = hm::baseQuaternion(in.q).normalized().toRotationMatrix();
+  const Eigen::Matrix3d& R = R_;
   return R.transpose() * (p - in.q.head<3>());
 }
 
 void LineWalk::hold(int j, const WalkInput& in, const Eigen::Vector3d& p_base) {
-  const Eigen::Matrix3d R = hm::baseQuaternion(in.q).normalized().toRotationMatrix();
+  const Eigen::Matrix3d& R = R_;
   swing_[j].p_world = R * p_base + in.q.head<3>();
   swing_[j].frozen = true;
 }
@@ -207,7 +195,7 @@ void LineWalk::enter(WalkMode m, const WalkInput& in) {
       // pair from the start, the other two feet held where they stand
       // (pressed down by hold_depth_m, so that they keep some load)
       latch(in, 0.0, 0.0);
-      const Eigen::Matrix3d R = hm::baseQuaternion(in.q).normalized().toRotationMatrix();
+      const Eigen::Matrix3d& R = R_;
       for (int j = 0; j < 2; ++j) hold(j, in, swing_[j].p0 - R.transpose() * Eigen::Vector3d(0, 0, p_.hold_depth_m));
       break;
     }
@@ -263,7 +251,7 @@ void LineWalk::swingReference(const WalkInput& in, double tau, double duration) 
   double s, ds, dds;
   quintic(tau, s, ds, dds);
   const hb::StanceLegs legs = hb::stanceLegs(pair_);
-  const Eigen::Matrix3d R = hm::baseQuaternion(in.q).normalized().toRotationMatrix();
+  const Eigen::Matrix3d& R = R_;
   for (int j = 0; j < 2; ++j) {
     const hm::Leg leg = legs.swing[j];
     const SwingPath& path = swing_[j];
@@ -291,11 +279,12 @@ void LineWalk::swingReference(const WalkInput& in, double tau, double duration) 
 }
 
 const MotionOutput& LineWalk::step(const WalkInput& in) {
+  R_ = hm::baseQuaternion(in.q).normalized().toRotationMatrix();
   if (!started_) {
     started_ = true;
     out_.phase = -1;
     // the walk's frame: heading of the trunk, origin at the feet's centre
-    const Eigen::Matrix3d R = hm::baseQuaternion(in.q).normalized().toRotationMatrix();
+    const Eigen::Matrix3d& R = R_;
     const double yaw = std::atan2(R(1, 0), R(0, 0));
     walk_R_ = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     walk_origin_.setZero();

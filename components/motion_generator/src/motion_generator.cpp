@@ -4,21 +4,10 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "hyq/motion_generator/quintic.hpp"
+
 namespace hyq::motion_generator {
 namespace {
-
-// Quintic blend s(tau) and its derivatives: zero velocity and acceleration at both ends.
-void blend(double tau, double& s, double& ds, double& dds) {
-  if (tau <= 0.0 || tau >= 1.0) {
-    s = tau <= 0.0 ? 0.0 : 1.0;
-    ds = dds = 0.0;
-    return;
-  }
-  const double t2 = tau * tau, t3 = t2 * tau;
-  s = t3 * (10.0 - 15.0 * tau + 6.0 * t2);
-  ds = 30.0 * t2 * (1.0 - tau) * (1.0 - tau);
-  dds = 60.0 * tau * (1.0 - tau) * (1.0 - 2.0 * tau);
-}
 
 // hyq::msg::MotionMode values (idl/MotionCommand.idl; the paper's Fig. 3 names:
 // "14" lifts LF and RH, so the stance is RF-LH).
@@ -154,7 +143,7 @@ const MotionOutput& MotionGenerator::step(const MotionInput& in) {
   }
   double s, ds, dds;
   const bool moving = ph.kind == PhaseKind::LiftOff || ph.kind == PhaseKind::TouchDown;
-  blend(moving ? t / ph.duration_s : 1.0, s, ds, dds);
+  quintic(moving ? t / ph.duration_s : 1.0, s, ds, dds);
   const hb::MotionVector delta = y_m_to_ - y_m_from_;
   out_.y_m_ref = y_m_from_ + delta * s;
   out_.yd_m_ref = delta * (ds / ph.duration_s);

@@ -144,8 +144,7 @@ int run(Process& p) {
   bool have_bs = false, have_js = false;
   std::uint64_t session = 0;
   int last_phase = -1;
-  mg::MotionInput in;
-  mg::WalkInput win;
+  mg::WalkInput in;  // a MotionInput with the walk's extra inputs
   std::optional<std::uint64_t> t0;
 
   state_reader.on_data([&] {
@@ -179,17 +178,14 @@ int run(Process& p) {
                                            bs.feet_position_world()[3 * f + 2]);
       const mg::MotionOutput* out = nullptr;
       if (walk) {
-        win.t_s = in.t_s;
-        win.q = in.q;
-        win.feet_world = in.feet_world;
-        for (int f = 0; f < 4; ++f) win.contact[f] = bs.contact()[f];
-        win.com_world = Eigen::Vector3d(bs.com_position()[0], bs.com_position()[1], bs.com_position()[2]);
-        win.balancing = bstate.mode() == hyq::msg::BALANCER_BALANCE || bstate.mode() == hyq::msg::BALANCER_LIFT_OFF ||
-                        bstate.mode() == hyq::msg::BALANCER_TOUCH_DOWN;
-        win.L = bstate.L();
-        win.L_dot = bstate.Ld();
-        win.com_line_distance = bstate.com_line_distance();
-        out = &walk->step(win);
+        for (int f = 0; f < 4; ++f) in.contact[f] = bs.contact()[f];
+        in.com_world = Eigen::Vector3d(bs.com_position()[0], bs.com_position()[1], bs.com_position()[2]);
+        in.balancing = bstate.mode() == hyq::msg::BALANCER_BALANCE || bstate.mode() == hyq::msg::BALANCER_LIFT_OFF ||
+                       bstate.mode() == hyq::msg::BALANCER_TOUCH_DOWN;
+        in.L = bstate.L();
+        in.L_dot = bstate.Ld();
+        in.com_line_distance = bstate.com_line_distance();
+        out = &walk->step(in);
         const mg::WalkCounters& wc = walk->counters();
         st.set(c_walk_steps, wc.steps);
         st.set(c_walk_timeouts, wc.balanced_timeouts + wc.position_timeouts + wc.touch_down_timeouts);

@@ -382,7 +382,8 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
   if (kinds.count("walk")) {
     for (const ProcessEntry& e : entries) {
       if (e.executable != "hyq_sim" || e.config.empty()) continue;
-      const hyq::runtime::Config sim_cfg = hyq::runtime::Config::load(e.config);
+      hyq::runtime::Config sim_cfg = hyq::runtime::Config::load(e.config);
+      for (const auto& assignment : e.sets) sim_cfg.apply_override(assignment);  // as the simulator will see it
       bridge.start_x = sim_cfg.get<double>("world.bridge.start_x");
       bridge.length = sim_cfg.get<double>("world.bridge.length");
       bridge.width = sim_cfg.get<double>("world.bridge.width");
@@ -548,7 +549,7 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
   // keys for that mode (a null value drops a criterion)
   std::vector<hyq::scenario::Criterion> criteria;
   std::map<std::string, YAML::Node> pass;
-  for (const std::string section : {std::string("pass"), "pass_" + mode}) {
+  for (const std::string& section : {std::string("pass"), "pass_" + mode}) {
     const YAML::Node n = sc.root()[section];
     if (!n) continue;
     if (!n.IsMap()) sc.fail(section, "must be a mapping of metric: criterion");

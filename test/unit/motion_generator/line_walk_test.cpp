@@ -11,17 +11,9 @@
 
 #include "hyq/balancer/kinematic_mapping.hpp"
 #include "hyq/motion_generator/line_walk.hpp"
+#include "mg_test_util.hpp"
 
 namespace {
-
-namespace mg = hyq::motion_generator;
-namespace hb = hyq::balancer;
-namespace hm = hyq::model;
-
-const hm::Model& model() {
-  static const hm::Model m = hm::Model::fromUrdfFile(HYQ_TEST_URDF);
-  return m;
-}
 
 constexpr double kSurface = 0.62175;  // foot-centre height on a top at 0.6 m
 

@@ -3,17 +3,9 @@
 #include <gtest/gtest.h>
 
 #include "hyq/motion_generator/motion_generator.hpp"
+#include "mg_test_util.hpp"
 
 namespace {
-
-namespace mg = hyq::motion_generator;
-namespace hb = hyq::balancer;
-namespace hm = hyq::model;
-
-const hm::Model& model() {
-  static const hm::Model m = hm::Model::fromUrdfFile(HYQ_TEST_URDF);
-  return m;
-}
 
 // HyQ standing in its home posture with the base at 0.6 m.
 mg::MotionInput standing(double t) {

@@ -78,12 +78,10 @@ struct LineWalkParams {
   double position_timeout_s = 1.0;  ///< after the trajectory; then go on (counted)
 };
 
-/// Inputs of one step (robot time, the estimated posture and contacts, and
-/// the balancer's virtual-pendulum feedback of the same stamp).
-struct WalkInput {
-  double t_s = 0.0;
-  hm::ConfigVector q;                            ///< estimated base pose + measured joints
-  std::array<Eigen::Vector3d, 4> feet_world{};   ///< estimated foot (sphere centre) positions
+/// Inputs of one step: those of the scripted phases (robot time, the
+/// estimated posture and feet), the estimated contacts and CoM, and the
+/// balancer's virtual-pendulum feedback of the same stamp.
+struct WalkInput : MotionInput {
   std::array<bool, 4> contact{};                 ///< estimated contacts
   Eigen::Vector3d com_world = Eigen::Vector3d::Zero();
   bool balancing = false;                        ///< the balancer balances (not refused) on the commanded pair
@@ -140,6 +138,7 @@ class LineWalk {
   // the walk frame: origin on the line, x along the heading (horizontal)
   Eigen::Vector3d walk_origin_ = Eigen::Vector3d::Zero();
   Eigen::Matrix3d walk_R_ = Eigen::Matrix3d::Identity();  ///< walk -> world
+  Eigen::Matrix3d R_ = Eigen::Matrix3d::Identity();      ///< the trunk's orientation of this step (base -> world)
   double surface_z_ = 0.0;                                 ///< foot-centre height of the stance feet
   hb::VirtualVector y_lift_ = hb::VirtualVector::Zero();   ///< latched at lift-off
   bool y_lift_valid_ = false;

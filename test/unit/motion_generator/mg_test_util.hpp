@@ -1,0 +1,13 @@
+#pragma once
+// Shared by the motion generator's tests: namespace aliases and the HyQ model
+// of config/robot/hyq.urdf, loaded once.
+#include "hyq/model/hyq_model.hpp"
+
+namespace mg = hyq::motion_generator;
+namespace hb = hyq::balancer;
+namespace hm = hyq::model;
+
+inline const hm::Model& model() {
+  static const hm::Model m = hm::Model::fromUrdfFile(HYQ_TEST_URDF);
+  return m;
+}
