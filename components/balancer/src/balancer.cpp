@@ -282,6 +282,9 @@ BalancerVerdict Balancer::step(const BalancerInput& in, BalancerOutput& out) {
     last_pair_ = in.stance;
     have_last_tau_ = true;
   }
+  const model::JointVector& effort = model_.effortLimits();
+  out.tau_ff_saturated = (out.tau_ff.array().abs() > effort.array()).any();
+  out.tau_ff = out.tau_ff.cwiseMax(-effort).cwiseMin(effort);
   impedanceGains(in.stance, out);
   out.verdict = BalancerVerdict::Ok;
   return out.verdict;

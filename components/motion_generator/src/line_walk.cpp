@@ -54,7 +54,7 @@ const char* toString(WalkMode m) {
 }
 
 LineWalk::LineWalk(const hm::Model& model, const LineWalkParams& params, const MotionParams& preview)
-    : model_(model), p_(params), preview_(preview), pair_(params.first_pair) {
+    : model_(model), data_(model), p_(params), preview_(preview), pair_(params.first_pair) {
   auto positive = [](double v, const char* name) {
     if (!(v > 0.0) || !std::isfinite(v)) throw std::invalid_argument(std::string(name) + " must be positive");
   };
@@ -117,6 +117,16 @@ void LineWalk::latch(const WalkInput& in, double lift_m, double spread_m) {
     y_lift_valid_ = true;
   }
   y_lift_ = y;
+  // y_h goes to the value of a level trunk (about the line), not the one it
+  // happens to have: re-latching the measured y_h at every lift-off let the
+  // trunk's roll random-walk from step to step into the HAA limits
+  {
+    const double yaw = std::atan2(R_(1, 0), R_(0, 0));
+    const hm::ConfigVector q_level = hm::makeConfiguration(
+        in.q.head<3>(), Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())), hm::jointPositions(in.q));
+    y_h_level_ = hb::virtualCoordinates(line, pair_, q_level)[hb::kYh];
+  }
+  latch_t_ = in.t_s;
   y_m_from_ = y.tail<hb::kNumMotion>();
   y_m_to_ = y_m_from_;
   y_m_to_[hb::kMl] = l_nominal_;
@@ -150,7 +160,23 @@ void LineWalk::planFootholds(const WalkInput& in) {
     w[j].y() = (isLeft(leg) ? 1.0 : -1.0) * p_.lateral_offset_m;
   }
   // across: shift both so that the line through them passes under the CoM
-  const Eigen::Vector3d c = toWalkFrame(in.com_world);
+  // as it will be once the swing legs are there. The swing legs' own step
+  // moves the CoM forward (~4 cm for a 0.2 m step); the balancer keeps it on
+  // the stance line, so that shift goes along the line, and where the lines
+  // cross at a few degrees it would leave the CoM mm off the new one.
+  hm::ConfigVector q_there = in.q;
+  for (int j = 0; j < 2; ++j) {
+    const hm::Leg leg = legs.swing[j];
+    Eigen::Vector3d world = walk_R_ * w[j] + walk_origin_;
+    world.z() = surface_z_;
+    const auto ik = hm::legInverseKinematics(model_, leg, R.transpose() * (world - base), swing_q_[j]);
+    if (ik.ok()) q_there.segment<3>(hm::qIndexOfJoint(3 * hm::legIndex(leg))) = ik.q;
+  }
+  hm::computeCenterOfMass(model_, data_, in.q);
+  const Eigen::Vector3d com_now = data_.com;
+  hm::computeCenterOfMass(model_, data_, q_there);
+  const Eigen::Vector3d a = (in.feet_world[hm::legIndex(legs.front)] - in.feet_world[hm::legIndex(legs.hind)]).normalized();
+  const Eigen::Vector3d c = toWalkFrame(in.com_world + a * a.dot(data_.com - com_now));
   const double dx = w[1].x() - w[0].x();
   if (std::abs(dx) > 1e-3) {
     const double y_line = w[0].y() + (w[1].y() - w[0].y()) * (c.x() - w[0].x()) / dx;
@@ -246,7 +272,10 @@ void LineWalk::enter(WalkMode m, const WalkInput& in) {
 
 // The swing legs' joint references along their base-frame paths: IK of the
 // foot position, rates and feedforward accelerations through the leg
-// Jacobian (J qd = pd; the J_dot qd term is left out: slow swing).
+// Jacobian (J qd = pd; the J_dot qd term is left out: slow swing). A point
+// fixed or moving in the world moves in the base frame with the trunk's
+// twist too: pd_base = R^T (pd_world - v) - omega x p_base; without that term
+// the foot lags the trunk's sway and lands several mm off its foothold.
 void LineWalk::swingReference(const WalkInput& in, double tau, double duration) {
   double s, ds, dds;
   quintic(tau, s, ds, dds);
@@ -262,15 +291,20 @@ void LineWalk::swingReference(const WalkInput& in, double tau, double duration) 
     const auto ik = hm::legInverseKinematics(model_, leg, p, swing_q_[j]);
     if (ik.ok()) swing_q_[j] = ik.q;
     else ++counters_.ik_failures;
-    Eigen::Vector3d qd = Eigen::Vector3d::Zero(), qdd = Eigen::Vector3d::Zero();
+    // the path's own rate and acceleration, in the base frame
+    Eigen::Vector3d pd = Eigen::Vector3d::Zero(), pdd = Eigen::Vector3d::Zero();
     if (!path.frozen) {
-      const hm::LegJacobian lj = hm::legJacobian(model_, leg, swing_q_[j]);
-      if (lj.inverse_condition > 1e-3) {
-        const Eigen::Matrix3d Jinv = lj.J.inverse();
-        const Eigen::Vector3d d = path.world ? Eigen::Vector3d(R.transpose() * (path.p1 - path.p0)) : path.p1 - path.p0;
-        qd = Jinv * (d * (ds / duration));
-        qdd = Jinv * (d * (dds / (duration * duration)));
-      }
+      const Eigen::Vector3d d = path.world ? Eigen::Vector3d(R.transpose() * (path.p1 - path.p0)) : path.p1 - path.p0;
+      pd = d * (ds / duration);
+      pdd = d * (dds / (duration * duration));
+    }
+    if (path.world && !path.frozen) pd -= R.transpose() * in.base_linear_velocity + in.base_angular_velocity.cross(p);
+    Eigen::Vector3d qd = Eigen::Vector3d::Zero(), qdd = Eigen::Vector3d::Zero();
+    const hm::LegJacobian lj = hm::legJacobian(model_, leg, swing_q_[j]);
+    if (lj.inverse_condition > 1e-3) {
+      const Eigen::Matrix3d Jinv = lj.J.inverse();
+      qd = Jinv * pd;
+      qdd = Jinv * pdd;
     }
     out_.y_m_ref.segment<3>(hb::kMswing + 3 * j) = swing_q_[j];
     out_.yd_m_ref.segment<3>(hb::kMswing + 3 * j) = qd;
@@ -392,8 +426,13 @@ const MotionOutput& LineWalk::step(const WalkInput& in) {
   // y_h: held at its value of the lift-off
   out_.preview.dt = preview_.preview_dt_s;
   out_.preview.count = preview_.preview_samples;
-  for (int i = 0; i < preview_.preview_samples; ++i) out_.preview.y_d[i] = y_lift_[hb::kYh];
-  out_.y_h_ref = y_lift_[hb::kYh];
+  // y_h: from its value at the lift-off to a level trunk's over the lift-off
+  for (int i = 0; i < preview_.preview_samples; ++i) {
+    double b, db, ddb;
+    quintic((in.t_s - latch_t_ + i * preview_.preview_dt_s) / p_.lift_off_s, b, db, ddb);
+    out_.preview.y_d[i] = y_lift_[hb::kYh] + (y_h_level_ - y_lift_[hb::kYh]) * b;
+  }
+  out_.y_h_ref = out_.preview.y_d[0];
   return out_;
 }
 

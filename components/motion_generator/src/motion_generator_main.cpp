@@ -180,6 +180,10 @@ int run(Process& p) {
       if (walk) {
         for (int f = 0; f < 4; ++f) in.contact[f] = bs.contact()[f];
         in.com_world = Eigen::Vector3d(bs.com_position()[0], bs.com_position()[1], bs.com_position()[2]);
+        in.base_linear_velocity =
+            Eigen::Vector3d(bs.linear_velocity()[0], bs.linear_velocity()[1], bs.linear_velocity()[2]);
+        in.base_angular_velocity =
+            Eigen::Vector3d(bs.angular_velocity()[0], bs.angular_velocity()[1], bs.angular_velocity()[2]);
         in.balancing = bstate.mode() == hyq::msg::BALANCER_BALANCE || bstate.mode() == hyq::msg::BALANCER_LIFT_OFF ||
                        bstate.mode() == hyq::msg::BALANCER_TOUCH_DOWN;
         in.L = bstate.L();
@@ -219,6 +223,11 @@ int run(Process& p) {
                                    (walk ? " (travelled " + std::to_string(walk->travelled_m()) + " m)" : "");
         st.set_state(ProcessState::running, detail);
         log.info("t = {:.3f} s: phase {} {}", stamp * 1e-9, m.phase, detail);
+        if (walk && walk->mode() == mg::WalkMode::LineIntersection) {
+          const auto& f = walk->footholds();
+          log.info("footholds (world): ({:.4f}, {:.4f}, {:.4f}) ({:.4f}, {:.4f}, {:.4f})", f[0].x(), f[0].y(), f[0].z(),
+                   f[1].x(), f[1].y(), f[1].z());
+        }
       }
     }
   });

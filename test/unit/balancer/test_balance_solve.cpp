@@ -93,9 +93,11 @@ TEST(BalanceSolve, InverseDynamicsTorquesRealiseTheSolution) {
     ASSERT_EQ(bal.step(in, out), hb::BalancerVerdict::Ok) << hb::toString(out.verdict);
     EXPECT_LT((bal.workspace().v - f.v).norm(), 1e-9);  // the feet-fixed input is kept
     EXPECT_LT(out.base_wrench_residual, 1e-8 * m.totalMass() * 9.81);
-    EXPECT_EQ(out.tau_ff, out.tau_inverse_dynamics);
+    // tau_ff is these torques within the effort limits (the random states can ask for more)
+    EXPECT_EQ(out.tau_ff, out.tau_inverse_dynamics.cwiseMax(-m.effortLimits()).cwiseMin(m.effortLimits()));
     Eigen::Matrix<double, 6, 1> lambda;
-    const hm::TangentVector vdot = btest::constrainedForwardDynamics(m, d, pair, f.q, f.v, out.tau_ff, nullptr, 0, 0, &lambda);
+    const hm::TangentVector vdot =
+        btest::constrainedForwardDynamics(m, d, pair, f.q, f.v, out.tau_inverse_dynamics, nullptr, 0, 0, &lambda);
     EXPECT_LT(btest::relErr(vdot, bal.workspace().vdot), 1e-8) << vdot.transpose() << "\n" << bal.workspace().vdot.transpose();
     EXPECT_LT((lambda.head<3>() - out.foot_force[0]).norm(), 1e-7 * m.totalMass());
     EXPECT_LT((lambda.tail<3>() - out.foot_force[1]).norm(), 1e-7 * m.totalMass());
@@ -104,7 +106,7 @@ TEST(BalanceSolve, InverseDynamicsTorquesRealiseTheSolution) {
     EXPECT_NEAR(line.a.dot(out.foot_force[0] - out.foot_force[1]), 0.0, 1e-7 * m.totalMass());
     // G^T [0; tau] = w for the hip and motion rows.
     hm::TangentVector tau_full = hm::TangentVector::Zero();
-    tau_full.tail<hm::kNumJoints>() = out.tau_ff;
+    tau_full.tail<hm::kNumJoints>() = out.tau_inverse_dynamics;
     const hb::VirtualVector Gt_tau = bal.workspace().mapping.G.transpose() * tau_full;
     EXPECT_LT((Gt_tau.tail<hb::kNumVirtual - 2>() - bal.workspace().solution.w.tail<hb::kNumVirtual - 2>()).norm(),
               1e-8 * (1 + bal.workspace().solution.w.norm()));

@@ -69,6 +69,28 @@ TEST(Balancer, LeanProducesRestoringCommand) {
   EXPECT_LT(out.L_dddot, out0.L_dddot);
 }
 
+TEST(Balancer, FeedforwardStaysWithinTheEffortLimits) {
+  // A large lean asks for more than the joints can give: tau_ff is clamped to
+  // the URDF's effort limits (the joint impedance rejects a reference beyond
+  // them whole) and the step says so; a standing posture is not clamped.
+  const hm::Model& m = hyqModel();
+  const hb::StancePair pair = hb::StancePair::RF_LH;
+  const hm::ConfigVector q0 = btest::stanceConfiguration(pair, btest::balancedLean(pair, 0.0), 0.0);  // at rest, d = 0
+  hb::Balancer bal(m, hb::BalancerParams{});
+  hb::BalancerOutput out;
+  ASSERT_EQ(bal.step(holdInput(q0, pair), out), hb::BalancerVerdict::Ok);
+  EXPECT_FALSE(out.tau_ff_saturated);
+  EXPECT_EQ(out.tau_ff, out.tau_inverse_dynamics);
+  hb::Balancer bal2(m, hb::BalancerParams{});
+  const hm::ConfigVector q = rotateAboutLine(q0, btest::lineOf(q0, pair), 0.25);
+  hb::BalancerInput in = holdInput(q, pair);
+  in.base_angular_velocity = btest::lineOf(q0, pair).a * 3.0;  // falling fast
+  ASSERT_EQ(bal2.step(in, out), hb::BalancerVerdict::Ok);
+  EXPECT_TRUE(out.tau_ff_saturated);
+  EXPECT_TRUE((out.tau_ff.array().abs() <= m.effortLimits().array()).all());
+  EXPECT_GT(out.tau_inverse_dynamics.cwiseAbs().maxCoeff(), m.effortLimits().maxCoeff());
+}
+
 TEST(Balancer, VelocityReferenceAndIkPose) {
   const hm::Model& m = hyqModel();
   hb::Balancer bal(m, hb::BalancerParams{});
@@ -166,7 +188,8 @@ TEST(Balancer, FeedforwardChoiceAndPoleFactor) {
   hb::Balancer bal(m, p);
   hb::BalancerOutput out;
   ASSERT_EQ(bal.step(holdInput(q, pair), out), hb::BalancerVerdict::Ok);
-  EXPECT_EQ(out.tau_ff, out.tau_paper);
+  // (within the effort limits: the clamp of FeedforwardStaysWithinTheEffortLimits)
+  EXPECT_EQ(out.tau_ff, out.tau_paper.cwiseMax(-m.effortLimits()).cwiseMin(m.effortLimits()));
   EXPECT_NEAR(out.pole, 3.0 / out.T_c, 1e-12);
   // Paper feedforward = K_B q''_bal + gravity compensation.
   hm::Data d(m);

@@ -150,7 +150,7 @@ TEST(ClosedLoop, RecoversFromAPush) {
   LoopConfig c;
   c.lean = 0.0;
   c.push = 0.15;  // rad/s about the line
-  c.params.pole_factor = 3.0;
+  c.params.pole_factor = 2.0;  // the configured poles: at 3/T_c the recovery needs more than the 150 N m the joints have
   c.duration = 4.0;
   const LoopResult r = runLoop(c);
   expectBalanced(r, 0.0);

@@ -124,6 +124,9 @@ struct BalancerOutput {
   model::JointVector q_vip = model::JointVector::Zero(), qd_vip = model::JointVector::Zero();
   model::JointVector tau_ff = model::JointVector::Zero(), kp = model::JointVector::Zero(),
                      kd = model::JointVector::Zero();
+  /// tau_ff was clamped to the URDF's effort limits (a reference beyond them
+  /// is out of range for the joint impedance, which would reject all of it)
+  bool tau_ff_saturated = false;
   model::JointVector qdd_bal = model::JointVector::Zero();    ///< joint part of G_j y_ddot + g_j
   model::JointVector tau_inverse_dynamics = model::JointVector::Zero();  ///< feedforward (a) and (b), both
   model::JointVector tau_paper = model::JointVector::Zero();

@@ -83,6 +83,8 @@ struct LineWalkParams {
 /// balancer's virtual-pendulum feedback of the same stamp.
 struct WalkInput : MotionInput {
   std::array<bool, 4> contact{};                 ///< estimated contacts
+  Eigen::Vector3d base_linear_velocity = Eigen::Vector3d::Zero();   ///< estimated, world frame
+  Eigen::Vector3d base_angular_velocity = Eigen::Vector3d::Zero();  ///< estimated, base frame
   Eigen::Vector3d com_world = Eigen::Vector3d::Zero();
   bool balancing = false;                        ///< the balancer balances (not refused) on the commanded pair
   double L = 0.0, L_dot = 0.0, com_line_distance = 0.0;
@@ -127,6 +129,7 @@ class LineWalk {
   Eigen::Vector3d toWalkFrame(const Eigen::Vector3d& p_world) const;
 
   const hm::Model& model_;
+  hm::Data data_;  ///< preallocated (CoM of the planned posture)
   LineWalkParams p_;
   MotionParams preview_;
   WalkMode mode_ = WalkMode::FullStance;
@@ -143,6 +146,8 @@ class LineWalk {
   hb::VirtualVector y_lift_ = hb::VirtualVector::Zero();   ///< latched at lift-off
   bool y_lift_valid_ = false;
   double l_nominal_ = 0.0, pitch_nominal_ = 0.0;           ///< of the first lift-off
+  double y_h_level_ = 0.0;                                 ///< y_h of a level trunk, at the latch
+  double latch_t_ = 0.0;
   std::array<Eigen::Vector3d, 2> swing_q_{};               ///< swing legs' joint references
   hb::MotionVector y_m_from_ = hb::MotionVector::Zero(), y_m_to_ = hb::MotionVector::Zero();
   std::array<SwingPath, 2> swing_{};
