@@ -227,11 +227,15 @@ BalancerVerdict Balancer::step(const BalancerInput& in, BalancerOutput& out) {
   y_des[kY0] = 0.0;
   y_des.tail<kNumMotion>() = in.y_m_ref;
   const model::IkStatus ik = configurationFromVirtual(model_, line, in.stance, y_des, in.q, ws_.q_vip);
-  if (ik != model::IkStatus::Ok) {
+  if (ik != model::IkStatus::Ok && ik != model::IkStatus::OutOfLimits) {
     hold(in, BalancerVerdict::IkFailed, out);
     return out.verdict;
   }
-  out.q_vip = ws_.q_vip.tail<model::kNumJoints>();
+  // A posture reachable only beyond a joint's limits (a stance HAA at its
+  // stop while the hip swings): the joint stays at its limit, the balancer
+  // goes on and says so; refusing would drop the robot.
+  out.q_vip = ws_.q_vip.tail<model::kNumJoints>().cwiseMax(model_.lowerLimits()).cwiseMin(model_.upperLimits());
+  out.q_vip_saturated = ik == model::IkStatus::OutOfLimits;
 
   // 8a. Inverse dynamics: H v_dot + C = [0; tau] + J_c^T lambda. The base rows
   // fix lambda up to the squeeze along the line (null vector [a; -a]); the

@@ -153,6 +153,7 @@ int run(Process& p) {
   const auto c_steps = st.add_counter("steps");
   const auto c_refused = st.add_counter("refused_steps");
   const auto c_saturated = st.add_counter("tau_ff_saturated_steps");
+  const auto c_q_saturated = st.add_counter("q_vip_saturated_steps");
   const auto c_bad_js = st.add_counter("rejected_joint_state");
   const auto c_bad_mc = st.add_counter("rejected_motion_command");
   const auto c_no_bs = st.add_counter("missing_base_state");
@@ -319,6 +320,7 @@ int run(Process& p) {
         last_balance_stamp = stamp;
         const auto verdict = balancer.step(in, out);
         if (out.tau_ff_saturated) st.increment(c_saturated);
+        if (out.q_vip_saturated) st.increment(c_q_saturated);
         q_des = out.q_vip;
         qd_des = out.qd_vip;
         tau_ff = out.tau_ff;

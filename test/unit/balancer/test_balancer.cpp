@@ -91,6 +91,35 @@ TEST(Balancer, FeedforwardStaysWithinTheEffortLimits) {
   EXPECT_GT(out.tau_inverse_dynamics.cwiseAbs().maxCoeff(), m.effortLimits().maxCoeff());
 }
 
+TEST(Balancer, PostureBeyondAJointLimitIsClampedNotRefused) {
+  const hm::Model& m = hyqModel();
+  const hb::StancePair pair = hb::StancePair::RF_LH;
+  const hm::ConfigVector q = btest::stanceConfiguration(pair, btest::balancedLean(pair, 0.0), 0.0);
+  const hb::SupportLine line = btest::lineOf(q, pair);
+  int found = 0;
+  for (double yaw : {0.3, 0.5, 0.7, 0.9, -0.3, -0.5, -0.7, -0.9}) {
+    hb::BalancerInput in = holdInput(q, pair);
+    in.y_m_ref[hb::kMyaw] += yaw;  // trunk yaw: the stance legs' HAA swing far
+    hb::VirtualVector y = hb::virtualCoordinates(line, pair, q);
+    y.tail<hb::kNumMotion>() = in.y_m_ref;
+    hm::ConfigVector q_ik;
+    if (hb::configurationFromVirtual(m, line, pair, y, q.tail<hm::kNumJoints>(), q_ik) != hm::IkStatus::OutOfLimits)
+      continue;
+    ++found;
+    hb::Balancer bal(m, hb::BalancerParams{});
+    hb::BalancerOutput out;
+    EXPECT_EQ(bal.step(in, out), hb::BalancerVerdict::Ok) << "yaw " << yaw;
+    EXPECT_TRUE(out.q_vip_saturated);
+    EXPECT_TRUE((out.q_vip.array() >= m.lowerLimits().array()).all() &&
+                (out.q_vip.array() <= m.upperLimits().array()).all());
+  }
+  EXPECT_GT(found, 0) << "no trunk yaw put a stance joint beyond its limits";
+  hb::Balancer bal(m, hb::BalancerParams{});
+  hb::BalancerOutput out;
+  ASSERT_EQ(bal.step(holdInput(q, pair), out), hb::BalancerVerdict::Ok);
+  EXPECT_FALSE(out.q_vip_saturated);
+}
+
 TEST(Balancer, VelocityReferenceAndIkPose) {
   const hm::Model& m = hyqModel();
   hb::Balancer bal(m, hb::BalancerParams{});

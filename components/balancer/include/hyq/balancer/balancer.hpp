@@ -113,7 +113,7 @@ enum class BalancerVerdict : int {
   TcNotPositive,      ///< T_c^2 <= min_T_c2: the posture topples the wrong way / cannot balance
   GvTooSmall,         ///< |G_v| < min_abs_G_v: the hip cannot move the CoM across the line
   SolveFailed,
-  IkFailed,           ///< q_vip unreachable
+  IkFailed,           ///< q_vip unreachable (beyond the joint limits only: clamped, see q_vip_saturated)
 };
 const char* toString(BalancerVerdict v);
 
@@ -127,6 +127,8 @@ struct BalancerOutput {
   /// tau_ff was clamped to the URDF's effort limits (a reference beyond them
   /// is out of range for the joint impedance, which would reject all of it)
   bool tau_ff_saturated = false;
+  /// q_vip was reachable only beyond a joint limit and is clamped to it
+  bool q_vip_saturated = false;
   model::JointVector qdd_bal = model::JointVector::Zero();    ///< joint part of G_j y_ddot + g_j
   model::JointVector tau_inverse_dynamics = model::JointVector::Zero();  ///< feedforward (a) and (b), both
   model::JointVector tau_paper = model::JointVector::Zero();
