@@ -177,12 +177,15 @@ void LineWalk::planFootholds(const WalkInput& in) {
   hm::computeCenterOfMass(model_, data_, q_there);
   const Eigen::Vector3d a = (in.feet_world[hm::legIndex(legs.front)] - in.feet_world[hm::legIndex(legs.hind)]).normalized();
   const Eigen::Vector3d c = toWalkFrame(in.com_world + a * a.dot(data_.com - com_now));
-  const double dx = w[1].x() - w[0].x();
-  if (std::abs(dx) > 1e-3) {
-    const double y_line = w[0].y() + (w[1].y() - w[0].y()) * (c.x() - w[0].x()) / dx;
-    const double shift = std::clamp(c.y() - y_line, -p_.max_lateral_correction_m, p_.max_lateral_correction_m);
-    w[0].y() += shift;
-    w[1].y() += shift;
+  // The front foothold stays at its place on the walk's line and the hind one
+  // moves (within max_lateral_correction_m) to put the line under the CoM:
+  // moving along that line then takes the CoM back towards the walk's line.
+  // (Shifting both feet would let the CoM, and the feet with it, random-walk
+  // off the line from step to step.)
+  const double dx_c = c.x() - w[0].x();
+  if (std::abs(dx_c) > 1e-3) {
+    const double y_hind = w[0].y() + (c.y() - w[0].y()) * (w[1].x() - w[0].x()) / dx_c;
+    w[1].y() += std::clamp(y_hind - w[1].y(), -p_.max_lateral_correction_m, p_.max_lateral_correction_m);
   }
   for (int j = 0; j < 2; ++j) {
     Eigen::Vector3d world = walk_R_ * w[j] + walk_origin_;

@@ -15,7 +15,9 @@
 //    the swing feet ride with the trunk. Ends when s is reached.
 //  - LineIntersection: the swing feet go to footholds `step/2` ahead of
 //    their nominal x, at `clearance_m` above the stance feet's surface, with
-//    the line through them passing under the current CoM (x, y).
+//    the line through them passing under the CoM (x, y) as it will be with
+//    the swing legs there: the front foothold on the walk's line, the hind
+//    one moved across as needed.
 //  - TouchDown: they go straight down; each foot stops where the estimator
 //    reports its contact; ends when both are in contact.
 // Four feet in line are no support polygon (leg compliance makes even a few
@@ -55,7 +57,7 @@ struct LineWalkParams {
   hb::StancePair first_pair = hb::StancePair::RF_LH;  ///< first stance pair (RF_LH: LiftOff14 first)
   std::array<double, 2> foot_x_base{0.3435, -0.3435};  ///< nominal foot x in the base frame: front, hind [m]
   double lateral_offset_m = 0.015;  ///< left feet at +, right feet at - this from the line
-  double max_lateral_correction_m = 0.01;  ///< limit of the shift that puts the swing line under the CoM
+  double max_lateral_correction_m = 0.01;  ///< limit of the hind foothold's shift that puts the swing line under the CoM
   double full_stance_s = 1.0;       ///< the initial full stance
   double lift_off_s = 0.6;
   double lift_m = 0.06;             ///< swing feet rise (above their foothold)
