@@ -17,3 +17,4 @@ walk:
   move_along_line: {duration_s: 1.5, tolerance_m: 0.01, timeout_s: 1.0}
   line_intersection: {duration_s: 0.8, clearance_m: 0.02}
   touch_down: {duration_s: 0.5, depth_m: 0.03, timeout_s: 1.0}
+  align: {duration_s: 0.4, max_shift_m: 0.05}   # then along the stance line to where the next pair's line crosses it

@@ -21,21 +21,27 @@ initial_posture:
 processes:
   - executable: hyq_recorder
     nice: 5
+    rt_priority: 20
   - executable: hyq_joint_impedance
     nice: -10
+    rt_priority: 60
     config: joint_impedance.yaml
     set: {standing_posture: *line_posture}
   - executable: hyq_estimator
     nice: -5
+    rt_priority: 50
     config: estimator.yaml
   - executable: hyq_balancer
     nice: -5
+    rt_priority: 50
     config: balancer.yaml
   - executable: hyq_motion_generator
     nice: -5
+    rt_priority: 40
     config: motion/ninja_walk.yaml
   - executable: hyq_sim
     nice: -10
+    rt_priority: 60
     config: sim.yaml
 
 metrics:

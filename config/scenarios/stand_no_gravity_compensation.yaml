@@ -15,16 +15,20 @@ initial_posture:
   base_orientation: [1.0, 0.0, 0.0, 0.0]
   q: [-0.2, 0.75, -1.5,  -0.2, 0.75, -1.5,  -0.2, -0.75, 1.5,  -0.2, -0.75, 1.5]
 
-# The control path first when the cores are busy (nice, best effort; realtime runs only).
+# The control path first when the cores are busy (nice, and SCHED_FIFO rt_priority;
+# best effort, realtime runs only).
 processes:
   - executable: hyq_recorder
     nice: 5
+    rt_priority: 20
   - executable: hyq_joint_impedance
     nice: -10
+    rt_priority: 60
     config: joint_impedance.yaml
     set: {gravity_compensation: false}
   - executable: hyq_sim
     nice: -10
+    rt_priority: 60
     config: sim.yaml
 
 metrics:

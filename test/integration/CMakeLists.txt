@@ -1,6 +1,6 @@
 # Separate processes over real DDS on loopback, each test on a DDS domain of
 # its own (hyq::launcher::DomainLease), so ctest -j runs them side by side.
-add_executable(hyq_integration_tests test_system.cpp test_bad_input.cpp test_scenario.cpp test_sim_io.cpp)
+add_executable(hyq_integration_tests test_system.cpp test_bad_input.cpp test_scenario.cpp test_sim_io.cpp test_launcher.cpp)
 target_link_libraries(hyq_integration_tests PRIVATE hyq_runtime hyq_launcher hyq_mcap GTest::gtest_main)
 target_compile_definitions(hyq_integration_tests PRIVATE HYQ_CONFIG_DIR="${HYQ_CONFIG_DIR}"
                            HYQ_SOURCE_DIR="${HYQ_SOURCE_DIR}")
@@ -20,4 +20,14 @@ foreach(name estimator balance balance_noise disturbance tracking ninja_walk)
   add_test(NAME scenario.${name}
            COMMAND hyq_scenario ${name} --lockstep --quiet --out ${CMAKE_BINARY_DIR}/test-out/${name})
   set_tests_properties(scenario.${name} PROPERTIES LABELS scenario TIMEOUT 1200)
+endforeach()
+
+# Issue 6's robustness run: the Ninja walk with sensor noise and a lateral
+# push at a moment (and side) drawn from the seed, for ten seeds (long: about
+# a minute each).
+foreach(seed RANGE 1 10)
+  add_test(NAME scenario.ninja_walk_robust.seed${seed}
+           COMMAND hyq_scenario ninja_walk_robust --lockstep --quiet --seed ${seed}
+                   --out ${CMAKE_BINARY_DIR}/test-out/ninja_walk_robust-seed${seed})
+  set_tests_properties(scenario.ninja_walk_robust.seed${seed} PROPERTIES LABELS "scenario;long" TIMEOUT 1200)
 endforeach()

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sched.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/file.h>
@@ -11,6 +12,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <random>
@@ -68,7 +70,25 @@ std::size_t ProcessGroup::start(const ChildSpec& spec) {
       }
     }
     // best effort: without the privilege the process runs at the default
+    // (said in its log). SCHED_FIFO is inherited by every thread the
+    // process starts, DDS's receive threads included; the kernel's RT
+    // throttling (sched_rt_runtime_us) still leaves the rest of the machine
+    // its share.
     if (spec.nice != 0) (void)setpriority(PRIO_PROCESS, 0, spec.nice);
+    if (!spec.cpus.empty()) {
+      cpu_set_t set;
+      CPU_ZERO(&set);
+      for (const int c : spec.cpus) CPU_SET(c, &set);
+      if (sched_setaffinity(0, sizeof(set), &set) != 0)
+        dprintf(STDERR_FILENO, "launcher: CPU affinity not set (%s); running on every CPU\n", std::strerror(errno));
+    }
+    if (spec.rt_priority > 0) {
+      sched_param sp{};
+      sp.sched_priority = spec.rt_priority;
+      if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0)
+        dprintf(STDERR_FILENO, "launcher: SCHED_FIFO priority %d not granted (%s); running at the default policy\n",
+                spec.rt_priority, std::strerror(errno));
+    }
     execve(spec.executable.c_str(), argv.data(), envp.data());
     _exit(127);
   }

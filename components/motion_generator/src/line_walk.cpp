@@ -75,6 +75,8 @@ LineWalk::LineWalk(const hm::Model& model, const LineWalkParams& params, const M
   non_negative(p_.touch_down_depth_m, "touch_down_depth_m");
   non_negative(p_.lateral_offset_m, "lateral_offset_m");
   non_negative(p_.max_lateral_correction_m, "max_lateral_correction_m");
+  non_negative(p_.align_s, "align.duration_s");
+  non_negative(p_.align_max_shift_m, "align.max_shift_m");
   positive(p_.balanced_max_L, "balanced.max_L");
   positive(p_.balanced_max_Ld, "balanced.max_L_dot");
   positive(p_.balanced_max_d_m, "balanced.max_com_line_distance_m");
@@ -144,6 +146,29 @@ void LineWalk::latch(const WalkInput& in, double lift_m, double spread_m) {
     swing_[j].world = false;
     swing_[j].frozen = false;
   }
+}
+
+double alignShift(const Eigen::Vector3d& stance_front, const Eigen::Vector3d& stance_hind,
+                  const Eigen::Vector3d& new_front, const Eigen::Vector3d& new_hind, const Eigen::Vector3d& com,
+                  double max_shift, bool* clamped) {
+  const Eigen::Vector2d h0 = stance_hind.head<2>(), h1 = new_hind.head<2>();
+  const Eigen::Vector2d a0 = (stance_front.head<2>() - h0).normalized();
+  const Eigen::Vector2d a1 = (new_front.head<2>() - h1).normalized();
+  const Eigen::Vector2d n1(-a1.y(), a1.x());  // up x a1
+  const Eigen::Vector2d p = h0 + a0 * a0.dot(com.head<2>() - h0);  // the CoM on the stance line
+  const double d = n1.dot(p - h1);  // its distance across the new line
+  const double k = a0.dot(n1);      // that distance's change per metre along the stance line
+  double shift = 0.0;
+  bool cut = false;
+  if (std::abs(k) < 0.02) {
+    cut = std::abs(d) > 1e-4;
+  } else {
+    shift = -d / k;
+    cut = std::abs(shift) > max_shift;
+    shift = std::clamp(shift, -max_shift, max_shift);
+  }
+  if (clamped) *clamped = cut;
+  return shift;
 }
 
 void LineWalk::planFootholds(const WalkInput& in) {
@@ -261,6 +286,7 @@ void LineWalk::enter(WalkMode m, const WalkInput& in) {
       planFootholds(in);
       break;
     case WalkMode::TouchDown:
+      aligning_ = false;
       // straight down onto the foothold, in the world frame
       for (int j = 0; j < 2; ++j) {
         swing_[j].p0 = foothold_[j] + Eigen::Vector3d(0, 0, p_.clearance_m);
@@ -377,12 +403,30 @@ const MotionOutput& LineWalk::step(const WalkInput& in) {
       }
       const bool landed = swing_[0].frozen && swing_[1].frozen;
       const bool timeout = t >= p_.touch_down_s + p_.touch_down_timeout_s;
-      if (landed || timeout) {
+      if (aligning_) {
+        if (in.t_s - align_start_ >= p_.align_s) {
+          pair_ = other(pair_);
+          enter(WalkMode::LiftOff, in);
+        }
+      } else if (landed || timeout) {
         if (!landed) ++counters_.touch_down_timeouts;
         ++counters_.steps;
         // done when what is left is within the position tolerance (no step for a few mm)
         if (travelled_ >= p_.distance_m - p_.position_tolerance_m) {
           enter(WalkMode::Done, in);
+        } else if (p_.align_s > 0.0 && landed) {
+          // on four feet: the trunk along the stance line to where the new
+          // pair's line crosses it (the feet where the estimator has them)
+          const hb::StanceLegs now = hb::stanceLegs(pair_), next = hb::stanceLegs(other(pair_));
+          bool clamped = false;
+          const double shift = alignShift(in.feet_world[hm::legIndex(now.front)], in.feet_world[hm::legIndex(now.hind)],
+                                          in.feet_world[hm::legIndex(next.front)], in.feet_world[hm::legIndex(next.hind)],
+                                          in.com_world, p_.align_max_shift_m, &clamped);
+          if (clamped) ++counters_.align_clamped;
+          y_m_from_ = y_m_to_;
+          y_m_to_[hb::kMs] += shift;
+          aligning_ = true;
+          align_start_ = in.t_s;
         } else {
           pair_ = other(pair_);
           enter(WalkMode::LiftOff, in);
@@ -401,11 +445,15 @@ const MotionOutput& LineWalk::step(const WalkInput& in) {
   out_.finished = mode_ == WalkMode::Done;
   out_.paper_mode = paperMode(mode_, pair_);
   out_.ik_failed = false;
-  // trunk coordinates: blends from y_m_from_ to y_m_to_ (LiftOff, MoveAlongLine)
+  // trunk coordinates: blends from y_m_from_ to y_m_to_ (LiftOff, MoveAlongLine, the alignment)
   double s = 1.0, ds = 0.0, dds = 0.0, T = 1.0;
   if (mode_ == WalkMode::LiftOff) T = p_.lift_off_s;
   if (mode_ == WalkMode::MoveAlongLine) T = move_duration_;
   if (mode_ == WalkMode::LiftOff || mode_ == WalkMode::MoveAlongLine) quintic(t / T, s, ds, dds);
+  if (mode_ == WalkMode::TouchDown && aligning_) {
+    T = p_.align_s;
+    quintic((in.t_s - align_start_) / T, s, ds, dds);
+  }
   const hb::MotionVector delta = y_m_to_ - y_m_from_;
   out_.y_m_ref = y_m_from_ + delta * s;
   out_.yd_m_ref = delta * (ds / T);

@@ -100,6 +100,8 @@ mg::LineWalkParams read_walk(const Config& cfg) {
   w.touch_down_s = c.get<double>("touch_down.duration_s", w.touch_down_s);
   w.touch_down_depth_m = c.get<double>("touch_down.depth_m", w.touch_down_depth_m);
   w.touch_down_timeout_s = c.get<double>("touch_down.timeout_s", w.touch_down_timeout_s);
+  w.align_s = c.get<double>("align.duration_s", w.align_s);
+  w.align_max_shift_m = c.get<double>("align.max_shift_m", w.align_max_shift_m);
   return w;
 }
 
@@ -135,6 +137,7 @@ int run(Process& p) {
   const auto c_phase = st.add_counter("phase");
   const auto c_walk_steps = st.add_counter("walk_steps");
   const auto c_walk_timeouts = st.add_counter("walk_event_timeouts");
+  const auto c_walk_align_clamped = st.add_counter("walk_align_clamped");
   st.set_state(ProcessState::waiting, "waiting for the balancer");
 
   hyq::msg::BalancerState bstate;
@@ -193,6 +196,7 @@ int run(Process& p) {
         const mg::WalkCounters& wc = walk->counters();
         st.set(c_walk_steps, wc.steps);
         st.set(c_walk_timeouts, wc.balanced_timeouts + wc.position_timeouts + wc.touch_down_timeouts);
+        st.set(c_walk_align_clamped, wc.align_clamped);
       } else {
         out = &gen->step(in);
       }

@@ -1,6 +1,7 @@
 #include "hyq/scenario/metrics.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <unordered_map>
 #include <cstdio>
@@ -385,6 +386,43 @@ void WalkMetrics::write(Metrics& m) const {
     p = std::max(p, std::abs(b.L_dot));
   }
   for (const auto& [name, v] : peak) m["max_abs_L_dot_" + name] = v;
+
+  // the stance legs' distance from their joint limits while walking (from
+  // the first lift-off to the final FullStance, or to the end), under the
+  // stance pair the balancer reports at each joint state's stamp
+  if (has_limits_ && !joints_.empty() && walking) {
+    std::vector<JointSample> js = joints_;
+    std::sort(js.begin(), js.end(), by_stamp);
+    static constexpr const char* kJointNames[12] = {"lf_haa", "lf_hfe", "lf_kfe", "rf_haa", "rf_hfe", "rf_kfe",
+                                                    "lh_haa", "lh_hfe", "lh_kfe", "rh_haa", "rh_hfe", "rh_kfe"};
+    const std::uint64_t t_stop = finished ? t_end : std::numeric_limits<std::uint64_t>::max();
+    double least = std::numeric_limits<double>::infinity();
+    int least_joint = -1;
+    std::uint64_t least_at = 0;
+    std::size_t kb = 0;
+    int pair = 0;
+    for (const JointSample& j : js) {
+      if (j.stamp_ns < t_start || j.stamp_ns > t_stop) continue;
+      while (kb < bal.size() && bal[kb].stamp_ns <= j.stamp_ns) pair = bal[kb++].stance_pair;
+      if (pair != 1 && pair != 2) continue;
+      const int legs[2] = {pair == 1 ? 0 : 1, pair == 1 ? 3 : 2};  // LF-RH or RF-LH
+      for (const int leg : legs)
+        for (int k = 0; k < 3; ++k) {
+          const int i = 3 * leg + k;
+          const double margin = std::min(j.q[i] - limits_.lower[i], limits_.upper[i] - j.q[i]);
+          if (margin < least) {
+            least = margin;
+            least_joint = i;
+            least_at = j.stamp_ns;
+          }
+        }
+    }
+    if (least_joint >= 0) {
+      m["stance_joint_limit_margin_min_rad"] = least;
+      m["stance_joint_limit_margin_joint"] = std::string(kJointNames[least_joint]);
+      m["stance_joint_limit_margin_at_s"] = static_cast<double>(least_at) * 1e-9;
+    }
+  }
 
   // contacts: off the bridge's top while over the pit; non-foot; the end
   const double x0 = bridge_.start_x, x1 = bridge_.start_x + bridge_.length, half = bridge_.width / 2;

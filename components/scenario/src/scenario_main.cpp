@@ -3,10 +3,13 @@
 // progress, stops every process cleanly, and writes DIR/trace.mcap (by the
 // recorder) and DIR/metrics.json. Exit status 0 iff the pass criteria hold
 // and every process exited 0.
+#include <sched.h>
+
 #include <hyq/msgs/BalancerStatePubSubTypes.h>
 #include <hyq/msgs/BaseStatePubSubTypes.h>
 #include <hyq/msgs/DisturbancePubSubTypes.h>
 #include <hyq/msgs/GroundTruthPubSubTypes.h>
+#include <hyq/msgs/JointStatePubSubTypes.h>
 #include <hyq/msgs/MotionCommandPubSubTypes.h>
 #include <hyq/msgs/SimControlPubSubTypes.h>
 #include <hyq/msgs/StatusPubSubTypes.h>
@@ -21,6 +24,7 @@
 #include <iostream>
 #include <map>
 #include <set>
+#include <thread>
 #include <cstring>
 #include <sstream>
 
@@ -53,6 +57,8 @@ struct ProcessEntry {
   std::vector<std::string> sets;
   std::vector<std::string> args;
   int nice = 0;
+  int rt_priority = 0;
+  std::vector<int> cpus;
 };
 
 std::string yaml_inline(const YAML::Node& n) {
@@ -124,6 +130,20 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
     e.key = n["name"] ? n["name"].as<std::string>() : e.executable;
     if (n["config"]) e.config = Process::config_path(n["config"].as<std::string>());
     if (n["nice"]) e.nice = n["nice"].as<int>();
+    if (n["rt_priority"]) {
+      e.rt_priority = n["rt_priority"].as<int>();
+      if (e.rt_priority < 1 || e.rt_priority > 99)
+        sc.fail("processes[" + std::to_string(i) + "].rt_priority", "must be a SCHED_FIFO priority in 1..99");
+    }
+    if (n["cpus"]) {
+      const std::string key = "processes[" + std::to_string(i) + "].cpus";
+      if (!n["cpus"].IsSequence()) sc.fail(key, "must be a list of CPU numbers");
+      for (const auto& c : n["cpus"]) {
+        const int cpu = c.as<int>();
+        if (cpu < 0 || cpu >= CPU_SETSIZE) sc.fail(key, "CPU " + std::to_string(cpu) + " out of range");
+        e.cpus.push_back(cpu);
+      }
+    }
     if (n["set"]) {
       if (!n["set"].IsMap()) sc.fail("processes[" + std::to_string(i) + "].set", "must be a mapping");
       for (const auto& kv : n["set"]) e.sets.push_back(kv.first.as<std::string>() + "=" + yaml_inline(kv.second));
@@ -151,6 +171,12 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
     // priorities matter only when paced by the wall clock; in lockstep they
     // would only starve the recorder and whatever else shares the machine
     spec.nice = mode == "realtime" ? e.nice : 0;
+    spec.rt_priority = mode == "realtime" ? e.rt_priority : 0;
+    // CPUs this machine does not have are dropped (the process then runs on
+    // the others; on none: anywhere)
+    if (mode == "realtime")
+      for (const int c : e.cpus)
+        if (c < static_cast<int>(std::thread::hardware_concurrency())) spec.cpus.push_back(c);
     spec.args = {"--domain", std::to_string(domain), "--name", e.key};
     if (!e.config.empty()) spec.args.insert(spec.args.end(), {"--config", e.config});
     for (const auto& s : e.sets) spec.args.insert(spec.args.end(), {"--set", s});
@@ -403,6 +429,18 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
       if (kinds.count("estimator") && !ch_est) throw std::runtime_error(trace.string() + ": no estimator base state");
       const auto* ch_bal = reader.find_channel(topic::balancer_state.name);
       const auto* ch_mc = reader.find_channel(topic::motion_command.name);
+      const auto* ch_js = kinds.count("walk") ? reader.find_channel(topic::joint_state.name) : nullptr;
+      if (ch_js) {
+        const auto model = hyq::model::Model::fromUrdfFile(Process::config_path("robot/hyq.urdf"));
+        hyq::scenario::JointLimits limits;
+        for (int i = 0; i < 12; ++i) {
+          limits.lower[i] = model.lowerLimits()[i];
+          limits.upper[i] = model.upperLimits()[i];
+        }
+        walk_metrics.set_joint_limits(limits);
+      }
+      hyq::msg::JointStatePubSubType js_type;
+      hyq::msg::JointState js;
       if ((kinds.count("tracking") || kinds.count("walk")) && !ch_mc)
         throw std::runtime_error(trace.string() + ": no motion command");
       hyq::msg::MotionCommandPubSubType mc_type;
@@ -421,6 +459,7 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
       if (ch_est && kinds.count("estimator")) ids.insert(ch_est->id);
       if (ch_bal && want_bal) ids.insert(ch_bal->id);
       if (ch_mc && (kinds.count("tracking") || kinds.count("walk"))) ids.insert(ch_mc->id);
+      if (ch_js) ids.insert(ch_js->id);
       auto v3 = [](const auto& a, int o = 0) { return Eigen::Vector3d(a[o], a[o + 1], a[o + 2]); };
       reader.read_messages(
           [&](const hyq::mcap::MessageView& msg) {
@@ -463,6 +502,12 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
               disturbance_metrics.add_balancer(b);
               tracking_metrics.add_balancer(b);
               walk_metrics.add_balancer(b);
+            } else if (ch_js && msg.channel->id == ch_js->id) {
+              if (!js_type.deserialize(&payload, &js)) return;
+              hyq::scenario::JointSample j;
+              j.stamp_ns = js.header().stamp_ns();
+              for (int i = 0; i < 12; ++i) j.q[i] = js.q()[i];
+              walk_metrics.add_joints(j);
             } else if (ch_mc && msg.channel->id == ch_mc->id) {
               if (!mc_type.deserialize(&payload, &mc)) return;
               tracking_metrics.add_reference({mc.header().stamp_ns(), mc.y_h_preview()[0],

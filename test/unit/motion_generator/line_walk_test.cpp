@@ -149,7 +149,10 @@ TEST(LineWalk, TheTrunkTravelsTheDistanceAlongTheLine) {
   ASSERT_EQ(r.final_mode, mg::WalkMode::Done);
   EXPECT_NEAR(r.travelled, 1.0, 1e-9);
   EXPECT_NEAR(r.base_end.x() - r.base_start.x(), 1.0, 0.02);
-  EXPECT_NEAR(r.base_end.y(), 0.0, 0.01);
+  // (the ideal robot does not balance: its CoM leaves the stance line as the
+  // swing legs move, and the alignments along the slanted stance lines move
+  // the trunk sideways by a few mm per step)
+  EXPECT_NEAR(r.base_end.y(), 0.0, 0.015);
   // the feet moved forward by the distance on average, each within a step
   // of it (five steps: the last pair put down ends a step ahead)
   const IdealRobot start;
@@ -213,6 +216,82 @@ TEST(LineWalk, WaitsForBalanceAndCountsTheTimeout) {
   EXPECT_EQ(w2.counters().balanced_timeouts, 1u);
 }
 
+// Two in-line diagonals 3 cm apart at the ends: the CoM, moved along the
+// stance line by the shift, lands on the new line.
+TEST(AlignShift, PutsTheComOnTheLinesCrossing) {
+  const Eigen::Vector3d rf(0.35, -0.015, 0.6), lh(-0.35, 0.015, 0.6);  // stance RF-LH
+  const Eigen::Vector3d lf(0.55, 0.015, 0.6), rh(-0.15, -0.02, 0.6);   // the new pair LF-RH
+  const Eigen::Vector3d a = Eigen::Vector3d(rf - lh).normalized();
+  for (const double along : {-0.03, 0.0, 0.04}) {
+    const Eigen::Vector3d com = lh + a * (0.35 + along) + Eigen::Vector3d(0, 0, 0.6);
+    bool clamped = true;
+    const double shift = mg::alignShift(rf, lh, lf, rh, com, 0.5, &clamped);
+    EXPECT_FALSE(clamped);
+    const Eigen::Vector2d p = (com + a * shift).head<2>();
+    const Eigen::Vector2d a1 = (lf - rh).head<2>().normalized();
+    const double d_new = a1.x() * (p.y() - rh.y()) - a1.y() * (p.x() - rh.x());
+    EXPECT_NEAR(d_new, 0.0, 1e-12) << "CoM " << along << " m along the line";
+  }
+  // a CoM off the stance line counts where it projects onto it
+  const Eigen::Vector3d on = lh + a * 0.35, off = on + 0.004 * Eigen::Vector3d(-a.y(), a.x(), 0.0);
+  EXPECT_NEAR(mg::alignShift(rf, lh, lf, rh, on, 0.5), mg::alignShift(rf, lh, lf, rh, off, 0.5), 1e-12);
+}
+
+TEST(AlignShift, IsClampedAndZeroForParallelLines) {
+  const Eigen::Vector3d rf(0.35, -0.015, 0.6), lh(-0.35, 0.015, 0.6);
+  const Eigen::Vector3d lf(0.55, 0.015, 0.6), rh(-0.15, -0.02, 0.6);
+  const Eigen::Vector3d com(0.0, 0.0, 1.2);
+  bool clamped = false;
+  const double free = mg::alignShift(rf, lh, lf, rh, com, 1.0, &clamped);
+  ASSERT_FALSE(clamped);
+  ASSERT_GT(std::abs(free), 0.01);
+  EXPECT_NEAR(mg::alignShift(rf, lh, lf, rh, com, 0.01, &clamped), std::copysign(0.01, free), 1e-15);
+  EXPECT_TRUE(clamped);
+  // the new line parallel to the stance line, 1 cm beside it: no shift helps
+  const Eigen::Vector3d side(0, 0.01, 0);
+  EXPECT_EQ(mg::alignShift(rf, lh, rf + side, lh + side, com, 1.0, &clamped), 0.0);
+  EXPECT_TRUE(clamped);
+}
+
+// In the walk: at every lift-off the CoM, on the old stance line, is where
+// the new stance line crosses it (with the alignment; without it the next
+// pair takes the CoM mm off its line).
+TEST(LineWalk, EachLiftOffFindsTheComOnTheNewLine) {
+  auto worst = [](double align_s) {
+    mg::LineWalkParams p = walkParams(0.8);
+    p.align_s = align_s;
+    IdealRobot robot;
+    mg::LineWalk w(model(), p, {});
+    mg::WalkMode last = mg::WalkMode::FullStance;
+    hb::StancePair last_pair = p.first_pair;
+    double worst_d = 0.0;
+    int lift_offs = 0;
+    for (double t = 0; t < 60 && !(w.mode() == mg::WalkMode::Done && t > 1.0); t += 0.004) {
+      const mg::WalkInput in = robot.input(t);
+      const mg::MotionOutput& out = w.step(in);
+      if (w.mode() == mg::WalkMode::LiftOff && last != mg::WalkMode::LiftOff && lift_offs++ > 0) {
+        // the CoM projected onto the old pair's line, against the new pair's line
+        const hb::StanceLegs old_legs = hb::stanceLegs(last_pair), new_legs = hb::stanceLegs(w.pair());
+        const Eigen::Vector3d f0 = in.feet_world[hm::legIndex(old_legs.front)], h0 = in.feet_world[hm::legIndex(old_legs.hind)];
+        const Eigen::Vector3d f1 = in.feet_world[hm::legIndex(new_legs.front)], h1 = in.feet_world[hm::legIndex(new_legs.hind)];
+        const Eigen::Vector2d a0 = (f0 - h0).head<2>().normalized(), a1 = (f1 - h1).head<2>().normalized();
+        const Eigen::Vector2d c = h0.head<2>() + a0 * a0.dot((in.com_world - h0).head<2>());
+        const double d = a1.x() * (c.y() - h1.y()) - a1.y() * (c.x() - h1.x());
+        worst_d = std::max(worst_d, std::abs(d));
+      }
+      last = w.mode();
+      last_pair = w.pair();
+      robot.follow(out);
+    }
+    EXPECT_GE(lift_offs, 4);
+    EXPECT_EQ(w.counters().align_clamped, 0u);
+    return worst_d;
+  };
+  const double aligned = worst(0.4), unaligned = worst(0.0);
+  EXPECT_LT(aligned, 5e-4);  // the ideal robot's feet sink a little at each contact
+  EXPECT_GT(unaligned, aligned);
+}
+
 TEST(LineWalk, TouchDownWithoutContactTimesOutAndIsCounted) {
   mg::LineWalkParams p = walkParams(0.2);
   const WalkRun r = walk(p, 30.0, true, false);
@@ -238,6 +317,7 @@ TEST(LineWalk, InconsistentParametersAreRejected) {
   bad([](mg::LineWalkParams& p) { p.lift_m = -0.1; });
   bad([](mg::LineWalkParams& p) { p.foot_x_base = {-0.3, 0.3}; });
   bad([](mg::LineWalkParams& p) { p.step_m = 2.0; });
+  bad([](mg::LineWalkParams& p) { p.align_s = -0.1; });
   bad([](mg::LineWalkParams& p) { p.balanced_max_L = std::nan(""); });
   mg::MotionParams preview;
   preview.preview_samples = 0;

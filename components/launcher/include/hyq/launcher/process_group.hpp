@@ -19,6 +19,8 @@ struct ChildSpec {
   std::map<std::string, std::string> env;  // added to the inherited environment
   std::string log_path;                 // stdout and stderr; empty: inherit
   int nice = 0;                         // scheduling niceness (-20..19); < 0 needs the privilege
+  int rt_priority = 0;                  // > 0: SCHED_FIFO at this priority (1..99), needs the privilege
+  std::vector<int> cpus;                // not empty: the CPUs it may run on (sched_setaffinity)
 };
 
 struct ExitInfo {

@@ -19,7 +19,11 @@
 //    the swing legs there: the front foothold on the walk's line, the hind
 //    one moved across as needed.
 //  - TouchDown: they go straight down; each foot stops where the estimator
-//    reports its contact; ends when both are in contact.
+//    reports its contact. Once both are, the trunk moves along the stance
+//    line (s, over align_s) to where the new pair's line crosses it, so that
+//    the next LiftOff hands the CoM over on the new line (not an addition of
+//    the paper's: a CoM 4 mm off the new line made the new pair's hip swing
+//    0.13 rad, as much as a 5 N push does); then the next LiftOff.
 // Four feet in line are no support polygon (leg compliance makes even a few
 // cm of foot spacing useless), so FullStance, at the start and at the end, is
 // balanced on a pair with the other two feet held on the ground.
@@ -69,6 +73,12 @@ struct LineWalkParams {
   double touch_down_depth_m = 0.03;
   double touch_down_timeout_s = 1.0;  ///< after the descent: go on without contact (counted)
   double hold_depth_m = 0.01;       ///< FullStance: the unbalanced pair's feet pressed this far down
+  // after a touch-down, before the next lift-off: the trunk moves along the
+  // stance line to where it crosses the new one, so that the next pair takes
+  // the CoM on its line (a CoM a few mm off it costs the new pair's hip a
+  // swing the size of a push's); 0 s = off
+  double align_s = 0.4;
+  double align_max_shift_m = 0.05;
   // "balanced" (end of LiftOff): all below, for balanced_hold_s
   double balanced_max_L = 1.0;      ///< N m s
   double balanced_max_Ld = 6.0;     ///< N m
@@ -94,11 +104,21 @@ struct WalkInput : MotionInput {
 
 struct WalkCounters {
   std::uint32_t steps = 0;                      ///< touch-downs completed
+  std::uint32_t align_clamped = 0;              ///< alignments cut to align_max_shift_m (or lines too parallel)
   std::uint32_t balanced_timeouts = 0;
   std::uint32_t position_timeouts = 0;
   std::uint32_t touch_down_timeouts = 0;
   std::uint32_t ik_failures = 0;
 };
+
+/// The shift along the stance line (front - hind, horizontal) that puts the
+/// CoM, projected onto that line, on the line through the new pair's feet:
+/// where the two lines cross. Clamped to +-max_shift; `clamped` tells when
+/// the cut (or lines within ~1 degree of parallel, where no shift helps) left
+/// the CoM off the new line.
+double alignShift(const Eigen::Vector3d& stance_front, const Eigen::Vector3d& stance_hind,
+                  const Eigen::Vector3d& new_front, const Eigen::Vector3d& new_hind, const Eigen::Vector3d& com,
+                  double max_shift, bool* clamped = nullptr);
 
 class LineWalk {
  public:
@@ -140,6 +160,8 @@ class LineWalk {
   double mode_start_ = 0.0, last_t_ = 0.0, balanced_for_ = 0.0;
   double travelled_ = 0.0, move_ = 0.0, move_duration_ = 0.0;
   int contact_steps_[2] = {0, 0};
+  bool aligning_ = false;     ///< TouchDown: both feet down, the trunk moving to the lines' crossing
+  double align_start_ = 0.0;
   // the walk frame: origin on the line, x along the heading (horizontal)
   Eigen::Vector3d walk_origin_ = Eigen::Vector3d::Zero();
   Eigen::Matrix3d walk_R_ = Eigen::Matrix3d::Identity();  ///< walk -> world

@@ -176,12 +176,30 @@ struct ModeSample {
   int mode = 0;  ///< hyq::msg::MotionMode value
 };
 
+// One joint state (hyq/robot/joint_state): positions in the model's order,
+// LF, RF, LH, RH x HAA, HFE, KFE.
+struct JointSample {
+  std::uint64_t stamp_ns = 0;
+  std::array<double, 12> q{};
+};
+
+// Position limits of the 12 joints (the URDF's), same order.
+struct JointLimits {
+  std::array<double, 12> lower{}, upper{};
+};
+
 class WalkMetrics {
  public:
   WalkMetrics(const BridgeGeometry& bridge, double fall_height_m) : bridge_(bridge), fall_height_(fall_height_m) {}
   void add_truth(const TruthSample& s) { truth_.push_back(s); }
   void add_balancer(const BalancerSample& s) { balancer_.push_back(s); }
   void add_mode(const ModeSample& s) { modes_.push_back(s); }
+  /// With limits and joint states: the stance legs' smallest distance from a
+  /// joint limit while walking (in the in-line posture the stance HAA joints
+  /// work close to their adduction stop; how close bounds the pushes the walk
+  /// can take).
+  void set_joint_limits(const JointLimits& l) { limits_ = l; has_limits_ = true; }
+  void add_joints(const JointSample& s) { joints_.push_back(s); }
   void write(Metrics& m) const;
   /// Metric-name suffix of a motion mode: FS, LO14, MAL23, LI14, TD14, LO23, MAL14, LI23, TD23, BAL.
   static const char* modeName(int mode);
@@ -192,6 +210,9 @@ class WalkMetrics {
   std::vector<TruthSample> truth_;
   std::vector<BalancerSample> balancer_;
   std::vector<ModeSample> modes_;
+  JointLimits limits_;
+  bool has_limits_ = false;
+  std::vector<JointSample> joints_;
 };
 
 struct Criterion {
