@@ -26,26 +26,32 @@ processes:
   - executable: hyq_recorder
     nice: 5
     rt_priority: 20
+    cpus: [0]
   - executable: hyq_joint_impedance
     nice: -10
     rt_priority: 60
+    cpus: [1]
     config: joint_impedance.yaml
     set: {standing_posture: *line_posture}
   - executable: hyq_estimator
     nice: -5
     rt_priority: 50
+    cpus: [1]
     config: estimator.yaml
   - executable: hyq_balancer
     nice: -5
     rt_priority: 50
+    cpus: [1]
     config: balancer.yaml
   - executable: hyq_motion_generator
     nice: -5
     rt_priority: 40
+    cpus: [1]
     config: motion/ninja_walk.yaml
   - executable: hyq_sim
     nice: -10
     rt_priority: 60
+    cpus: [1]
     config: sim.yaml
     set: {noise.enabled: true}
 
