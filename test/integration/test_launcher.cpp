@@ -12,6 +12,23 @@
 
 namespace {
 
+// /bin/sleep 5: a child that stays long enough to be looked at
+hyq::launcher::ChildSpec sleeper() {
+  hyq::launcher::ChildSpec spec;
+  spec.name = "sleep";
+  spec.executable = "/bin/sleep";
+  spec.args = {"5"};
+  return spec;
+}
+
+// The child's scheduling is set between fork and exec: poll until `done`
+// (at most 5 s).
+template <typename Done>
+void pollUntil(Done done) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (!done() && std::chrono::steady_clock::now() < until) usleep(1000);
+}
+
 bool mayUseFifo(int priority) {
   if (geteuid() == 0) return true;
   rlimit rl{};
@@ -21,20 +38,11 @@ bool mayUseFifo(int priority) {
 TEST(Launcher, ChildRunsAtTheRequestedRtPriority) {
   if (!mayUseFifo(10)) GTEST_SKIP() << "no privilege for SCHED_FIFO here";
   hyq::launcher::ProcessGroup group;
-  hyq::launcher::ChildSpec spec;
-  spec.name = "sleep";
-  spec.executable = "/bin/sleep";
-  spec.args = {"5"};
+  hyq::launcher::ChildSpec spec = sleeper();
   spec.rt_priority = 10;
   const std::size_t i = group.start(spec);
-  // the policy is set between fork and exec: wait until the child has exec'd
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
   int policy = -1;
-  while (std::chrono::steady_clock::now() < until) {
-    policy = sched_getscheduler(group.pid(i));
-    if (policy == SCHED_FIFO) break;
-    usleep(1000);
-  }
+  pollUntil([&] { return (policy = sched_getscheduler(group.pid(i))) == SCHED_FIFO; });
   sched_param sp{};
   ASSERT_EQ(sched_getparam(group.pid(i), &sp), 0);
   EXPECT_EQ(policy, SCHED_FIFO);
@@ -44,22 +52,16 @@ TEST(Launcher, ChildRunsAtTheRequestedRtPriority) {
 
 TEST(Launcher, ChildRunsOnTheRequestedCpus) {
   hyq::launcher::ProcessGroup group;
-  hyq::launcher::ChildSpec spec;
-  spec.name = "sleep";
-  spec.executable = "/bin/sleep";
-  spec.args = {"5"};
+  hyq::launcher::ChildSpec spec = sleeper();
   spec.cpus = {0};
   const std::size_t i = group.start(spec);
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
   cpu_set_t set;
   int count = -1;
-  while (std::chrono::steady_clock::now() < until) {
+  pollUntil([&] {
     CPU_ZERO(&set);
-    ASSERT_EQ(sched_getaffinity(group.pid(i), sizeof(set), &set), 0);
-    count = CPU_COUNT(&set);
-    if (count == 1) break;
-    usleep(1000);
-  }
+    count = sched_getaffinity(group.pid(i), sizeof(set), &set) == 0 ? CPU_COUNT(&set) : -1;
+    return count == 1;
+  });
   EXPECT_EQ(count, 1);
   EXPECT_TRUE(CPU_ISSET(0, &set));
   group.kill(i);
@@ -67,11 +69,7 @@ TEST(Launcher, ChildRunsOnTheRequestedCpus) {
 
 TEST(Launcher, ChildWithoutRtPriorityKeepsTheDefaultPolicy) {
   hyq::launcher::ProcessGroup group;
-  hyq::launcher::ChildSpec spec;
-  spec.name = "sleep";
-  spec.executable = "/bin/sleep";
-  spec.args = {"5"};
-  const std::size_t i = group.start(spec);
+  const std::size_t i = group.start(sleeper());
   usleep(20000);
   EXPECT_EQ(sched_getscheduler(group.pid(i)), SCHED_OTHER);
   group.kill(i);
