@@ -269,10 +269,11 @@ int run(Process& p, const CliExtras& extras) {
     }
     gt.non_foot_contact(s.non_foot_contact);
     gt.non_foot_contact_links(s.non_foot_contact_bodies);
-    // IMU first: a controller stepping on the joint state finds the IMU
-    // sample of the same stamp already there.
-    imu_writer.write(imu);
+    // The joint state first: it is what the 1 kHz loop answers, and every
+    // notification of a reader costs the writer a wake-up; the estimator pairs
+    // the joint state and the IMU by stamp, in either order.
     js_writer.write(js);
+    imu_writer.write(imu);
     gt_writer.write(gt);
     p.status().set_stamp(stamp);
   };
@@ -375,8 +376,8 @@ int run(Process& p, const CliExtras& extras) {
     published = true;
   };
   auto resend = [&] {  // the same state again, unchanged
-    imu_writer.write(imu);
     js_writer.write(js);
+    imu_writer.write(imu);
     gt_writer.write(gt);
   };
 
@@ -557,7 +558,14 @@ int run(Process& p, const CliExtras& extras) {
 
   while (!p.stop_requested()) {
     {
-      std::lock_guard<std::mutex> lock(step_mutex);
+      // Never wait for the step under way: a waiter here would cost the
+      // delivery thread a wake-up on every step it unlocks (measured: one
+      // futex wake and one context switch per step). Busy means running.
+      std::unique_lock<std::mutex> lock(step_mutex, std::try_to_lock);
+      if (!lock.owns_lock()) {
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+        continue;
+      }
       const bool was_paused = paused;
       const std::uint64_t before = t_ns;
       handle_events();

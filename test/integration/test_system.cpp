@@ -240,5 +240,7 @@ TEST(System, EstimatorReinitialisesWhenTheBackendIsSwapped) {
   EXPECT_EQ(status.counter("estimator", "rejected_input"), 0u);
   EXPECT_TRUE(sys.group().running(est));
   for (std::size_t i = 0; i < sys.group().size(); ++i)
-    if (sys.group().running(i)) EXPECT_EQ(sys.group().stop(i).code, 0) << sys.group().spec(i).name;
+    if (sys.group().running(i)) {
+      EXPECT_EQ(sys.group().stop(i).code, 0) << sys.group().spec(i).name;
+    }
 }

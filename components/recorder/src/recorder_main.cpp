@@ -24,9 +24,12 @@
 #include <chrono>
 #include <ctime>
 #include <filesystem>
+#include <mutex>
+#include <thread>
 
 #include "hyq/mcap/writer.hpp"
 #include "hyq/runtime/process.hpp"
+#include "hyq/runtime/pubsub.hpp"
 #include "raw_type.hpp"
 
 namespace {
@@ -68,6 +71,11 @@ struct Channel {
   void* real_sample = nullptr;
   std::uint16_t channel_id = 0;
   std::uint64_t count = 0;
+  // Each channel is drained by its reader's own delivery thread: buffers of its own.
+  hyq::recorder::RawSample sample;
+  std::unique_ptr<eprosima::fastrtps::rtps::SerializedPayload_t> payload;
+  dds::SampleInfo info;
+  std::unique_ptr<hyq::runtime::DataCallback> callback;
 };
 
 int run(Process& p, const std::string& output_arg) {
@@ -99,9 +107,11 @@ int run(Process& p, const std::string& output_arg) {
     if (!real || !idl) throw hyq::runtime::StartupError("no type support for " + std::string(topic.type_name));
     const bool own_topic = topic.name == hyq::runtime::topic::status.name;
     Channel ch;
+    ch.sample.bytes.resize(1 << 16);
     if (own_topic) {
       ch.real = make_type(topic.type_name);
       ch.real_sample = ch.real->createData();
+      ch.payload = std::make_unique<eprosima::fastrtps::rtps::SerializedPayload_t>(1 << 16);
     }
     dds::TypeSupport type(own_topic ? static_cast<dds::TopicDataType*>(real.release())
                                     : new hyq::recorder::RawType(std::move(real)));
@@ -117,53 +127,71 @@ int run(Process& p, const std::string& output_arg) {
   st.set_state(ProcessState::running, "recording to " + output);
   log.info("recording {} topics to {}", channels.size(), output);
 
-  hyq::recorder::RawSample sample;
-  sample.bytes.resize(1 << 16);
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(1 << 16);
-  dds::SampleInfo info;
-  auto take = [&](Channel& ch) {
-    if (!ch.real) return ch.reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK;
-    if (ch.reader->take_next_sample(ch.real_sample, &info) != ReturnCode_t::RETCODE_OK) return false;
-    payload.length = 0;
-    payload.pos = 0;
-    if (info.valid_data && ch.real->serialize(ch.real_sample, &payload)) {
-      std::memcpy(sample.bytes.data(), payload.data, payload.length);
-      sample.size = payload.length;
+  // Channels are drained in their readers' DDS delivery threads, one at a
+  // time into the file.
+  std::mutex file_mutex;
+  auto take = [](Channel& ch) {
+    if (!ch.real) return ch.reader->take_next_sample(&ch.sample, &ch.info) == ReturnCode_t::RETCODE_OK;
+    if (ch.reader->take_next_sample(ch.real_sample, &ch.info) != ReturnCode_t::RETCODE_OK) return false;
+    ch.payload->length = 0;
+    ch.payload->pos = 0;
+    if (ch.info.valid_data && ch.real->serialize(ch.real_sample, ch.payload.get())) {
+      std::memcpy(ch.sample.bytes.data(), ch.payload->data, ch.payload->length);
+      ch.sample.size = ch.payload->length;
     } else {
-      sample.size = 0;
+      ch.sample.size = 0;
     }
     return true;
   };
-  auto drain = [&] {
-    for (Channel& ch : channels) {
-      while (take(ch)) {
-        if (!info.valid_data) continue;
-        // every topic starts with its header: stamp_ns, seq after the 4-byte encapsulation
-        if (sample.size < 4 + 24 || sample.bytes[1] != 0x01) {
-          st.increment(c_bad);
-          continue;
-        }
-        std::uint64_t stamp = 0, seq = 0;
-        std::memcpy(&stamp, sample.bytes.data() + 4, 8);
-        std::memcpy(&seq, sample.bytes.data() + 12, 8);
-        const std::uint64_t log_time = static_cast<std::uint64_t>(info.reception_timestamp.to_ns());
-        writer.write(ch.channel_id, static_cast<std::uint32_t>(seq), log_time, stamp, sample.bytes.data(), sample.size);
-        ++ch.count;
-        st.increment(c_messages);
+  // Writes what the channel's reader holds; the source time of the newest
+  // sample written (0: none).
+  auto drain = [&](Channel& ch) {
+    std::lock_guard<std::mutex> lock(file_mutex);
+    std::int64_t newest_source_ns = 0;
+    while (take(ch)) {
+      if (!ch.info.valid_data) continue;
+      // every topic starts with its header: stamp_ns, seq after the 4-byte encapsulation
+      if (ch.sample.size < 4 + 24 || ch.sample.bytes[1] != 0x01) {
+        st.increment(c_bad);
+        continue;
       }
+      std::uint64_t stamp = 0, seq = 0;
+      std::memcpy(&stamp, ch.sample.bytes.data() + 4, 8);
+      std::memcpy(&seq, ch.sample.bytes.data() + 12, 8);
+      const std::uint64_t log_time = static_cast<std::uint64_t>(ch.info.reception_timestamp.to_ns());
+      writer.write(ch.channel_id, static_cast<std::uint32_t>(seq), log_time, stamp, ch.sample.bytes.data(),
+                   ch.sample.size);
+      ++ch.count;
+      st.increment(c_messages);
+      newest_source_ns = ch.info.source_timestamp.to_ns();
     }
+    return newest_source_ns;
   };
-  auto last_check = std::chrono::steady_clock::now();
-  // Poll instead of waking on every sample: a wake-up per message costs the
-  // whole system more than the recorder's own work (4 topics at 1 kHz times
-  // the lockstep speed-up); the readers' histories hold what arrives between polls.
-  const auto poll = std::chrono::microseconds(static_cast<long>(p.config().get<double>("poll_period_s", 0.005) * 1e6));
+  // Once a reader has caught up with its writers (the sample it just wrote
+  // is fresh), its delivery thread waits out `delivery_hold_s` before it
+  // takes the next ones. A data-sharing writer wakes a reader's delivery
+  // thread on every sample it writes if that thread is waiting, and the wake
+  // costs the writer (the simulator, on the 1 kHz path) more than the
+  // sample itself; meanwhile the samples wait in the writer's history
+  // (1000 deep). A reader that falls behind finds its samples old and does
+  // not hold, so holding never loses anything. The receive times in the
+  // trace are then those of the batch, within delivery_hold_s.
+  const auto hold = std::chrono::nanoseconds(static_cast<long>(p.config().get<double>("delivery_hold_s", 0.002) * 1e9));
+  const std::int64_t fresh_ns = static_cast<std::int64_t>(p.config().get<double>("delivery_fresh_s", 0.0005) * 1e9);
+  for (Channel& ch : channels) {
+    ch.callback = std::make_unique<hyq::runtime::DataCallback>([&, chp = &ch] {
+      const std::int64_t newest = drain(*chp);
+      if (newest == 0 || hold.count() <= 0) return;
+      eprosima::fastrtps::rtps::Time_t now;
+      eprosima::fastrtps::rtps::Time_t::now(now);
+      const std::int64_t age = now.to_ns() - newest;
+      if (age >= 0 && age < fresh_ns) std::this_thread::sleep_for(hold);
+    });
+    ch.reader->set_listener(ch.callback.get(), dds::StatusMask::data_available());
+  }
   while (!p.stop_requested()) {
-    std::this_thread::sleep_for(poll);
-    drain();
-    const auto now = std::chrono::steady_clock::now();
-    if (now - last_check > std::chrono::milliseconds(250)) {
-      last_check = now;
+    std::this_thread::sleep_for(std::chrono::milliseconds(250));
+    {
       std::uint64_t matched = 0, lost = 0;
       for (const Channel& ch : channels) {
         dds::SubscriptionMatchedStatus ms;
@@ -177,7 +205,12 @@ int run(Process& p, const std::string& output_arg) {
       st.set(c_lost, lost);
     }
   }
-  drain();
+  // No delivery thread writes any more; then what is left.
+  for (Channel& ch : channels) {
+    ch.reader->set_listener(nullptr);
+    ch.callback->stop();
+  }
+  for (Channel& ch : channels) drain(ch);
   writer.close();
   for (Channel& ch : channels)
     if (ch.real) ch.real->deleteData(ch.real_sample);

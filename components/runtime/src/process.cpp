@@ -185,6 +185,8 @@ dds::DataWriter* Process::create_writer(const TopicInfo& topic, dds::TypeSupport
   }
   dds::DataWriter* w = publisher_->create_datawriter(topic_for(topic, type), qos);
   if (!w) throw StartupError(qos_file_ + ": profile '" + profile + "' cannot make a writer for " + std::string(topic.name));
+  std::lock_guard<std::mutex> lock(endpoints_mutex_);
+  endpoints_.push_back({std::string(topic.name), w, nullptr});
   return w;
 }
 
@@ -196,6 +198,8 @@ dds::DataReader* Process::create_reader(const TopicInfo& topic, dds::TypeSupport
     throw StartupError(qos_file_ + ": no data_reader profile '" + profile + "' (topic " + std::string(topic.name) + ")");
   dds::DataReader* r = subscriber_->create_datareader(topic_for(topic, type), qos);
   if (!r) throw StartupError(qos_file_ + ": profile '" + profile + "' cannot make a reader for " + std::string(topic.name));
+  std::lock_guard<std::mutex> lock(endpoints_mutex_);
+  endpoints_.push_back({std::string(topic.name), nullptr, r});
   return r;
 }
 
@@ -213,10 +217,51 @@ void Process::publish_status() {
   status_writer_->write(&m);
 }
 
+namespace {
+const char* qos_policy_name(dds::QosPolicyId_t id) {
+  switch (id) {
+    case dds::DURABILITY_QOS_POLICY_ID: return "DURABILITY";
+    case dds::DEADLINE_QOS_POLICY_ID: return "DEADLINE";
+    case dds::OWNERSHIP_QOS_POLICY_ID: return "OWNERSHIP";
+    case dds::LIVELINESS_QOS_POLICY_ID: return "LIVELINESS";
+    case dds::RELIABILITY_QOS_POLICY_ID: return "RELIABILITY";
+    case dds::DESTINATIONORDER_QOS_POLICY_ID: return "DESTINATION_ORDER";
+    case dds::DATAREPRESENTATION_QOS_POLICY_ID: return "DATA_REPRESENTATION";
+    default: return "other";
+  }
+}
+}  // namespace
+
+void Process::check_qos_matches() {
+  std::lock_guard<std::mutex> lock(endpoints_mutex_);
+  for (Endpoint& e : endpoints_) {
+    std::int32_t count = 0;
+    dds::QosPolicyId_t policy = dds::INVALID_QOS_POLICY_ID;
+    if (e.writer) {
+      dds::OfferedIncompatibleQosStatus s;
+      if (e.writer->get_offered_incompatible_qos_status(s) != ReturnCode_t::RETCODE_OK) continue;
+      count = s.total_count;
+      policy = s.last_policy_id;
+    } else {
+      dds::RequestedIncompatibleQosStatus s;
+      if (e.reader->get_requested_incompatible_qos_status(s) != ReturnCode_t::RETCODE_OK) continue;
+      count = s.total_count;
+      policy = s.last_policy_id;
+    }
+    if (count <= e.incompatible_seen) continue;
+    e.incompatible_seen = count;
+    log_->warn("{} {}: a remote {} has incompatible QoS (policy {}, {} so far) and is not connected; "
+               "do all processes use the same QoS file ({})?",
+               e.topic, e.writer ? "writer" : "reader", e.writer ? "reader" : "writer",
+               qos_policy_name(policy), count, qos_file_);
+  }
+}
+
 void Process::status_loop() {
   // 2 Hz, on the wall clock: status is for people and monitors, not control.
   while (!status_thread_stop_.load()) {
     publish_status();
+    check_qos_matches();
     for (int i = 0; i < 10 && !status_thread_stop_.load(); ++i)
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }

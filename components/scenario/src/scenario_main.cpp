@@ -163,6 +163,7 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
     auto rank = [](const ProcessEntry& e) { return e.executable == "hyq_recorder" ? 0 : e.executable == "hyq_sim" ? 2 : 1; };
     return rank(a) < rank(b);
   });
+  const std::string lockstep_qos = Process::config_path("dds/hyq_qos_lockstep.xml");
   for (const ProcessEntry& e : entries) {
     hyq::launcher::ChildSpec spec;
     spec.name = e.key;
@@ -178,6 +179,9 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
       for (const int c : e.cpus)
         if (c < static_cast<int>(std::thread::hardware_concurrency())) spec.cpus.push_back(c);
     spec.args = {"--domain", std::to_string(domain), "--name", e.key};
+    // Lockstep: robot time is not the wall clock's, so the profiles without
+    // the wall-clock monitors (config/dds/hyq_qos_lockstep.xml says why).
+    if (mode == "lockstep") spec.args.insert(spec.args.end(), {"--qos-file", lockstep_qos});
     if (!e.config.empty()) spec.args.insert(spec.args.end(), {"--config", e.config});
     for (const auto& s : e.sets) spec.args.insert(spec.args.end(), {"--set", s});
     if (e.executable == "hyq_sim") {

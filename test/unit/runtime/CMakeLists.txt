@@ -1,9 +1,10 @@
 # Unit tests of hyq_runtime (components/runtime): configuration, loop
-# statistics, latency histogram, status board, input checks.
+# statistics, latency histogram, status board, input checks, QoS files.
 add_executable(hyq_runtime_tests
   config_test.cpp
   loop_stats_test.cpp
   latency_histogram_test.cpp
+  qos_files_test.cpp
   status_test.cpp
   validate_test.cpp)
 target_link_libraries(hyq_runtime_tests PRIVATE hyq_runtime hyq_msgs GTest::gmock GTest::gtest_main)

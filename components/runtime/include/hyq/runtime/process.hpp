@@ -15,6 +15,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -96,6 +97,10 @@ class Process {
   eprosima::fastdds::dds::Topic* topic_for(const TopicInfo& topic,
                                            eprosima::fastdds::dds::TypeSupport& type);
   void status_loop();
+  // Logs a warning when an endpoint meets a remote one of incompatible QoS
+  // (e.g. processes started with different QoS files): DDS then silently
+  // does not connect them.
+  void check_qos_matches();
 
   std::string kind_;
   CommandLine cli_;
@@ -107,6 +112,14 @@ class Process {
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+  struct Endpoint {
+    std::string topic;
+    eprosima::fastdds::dds::DataWriter* writer = nullptr;
+    eprosima::fastdds::dds::DataReader* reader = nullptr;
+    std::int32_t incompatible_seen = 0;
+  };
+  std::mutex endpoints_mutex_;
+  std::vector<Endpoint> endpoints_;
   StatusBoard status_;
   eprosima::fastdds::dds::DataWriter* status_writer_ = nullptr;
   std::unique_ptr<hyq::msg::Status> status_msg_;
