@@ -29,12 +29,25 @@ void BM_LoopRoundTrip(benchmark::State& state) {
   hyq::launcher::ChildSpec spec;
   spec.name = "impedance";
   spec.executable = hyq::launcher::bin_dir() + "/hyq_joint_impedance";
-  spec.args = {"--domain", std::to_string(lease.domain())};
+  // 0: the real-time profiles (config/dds/hyq_qos.xml), 1: the lockstep ones
+  const std::string qos_file = hyq::runtime::Process::config_path(
+      state.range(0) == 0 ? "dds/hyq_qos.xml" : "dds/hyq_qos_lockstep.xml");
+  state.SetLabel(state.range(0) == 0 ? "hyq_qos.xml" : "hyq_qos_lockstep.xml");
+  // Fast DDS keeps the first file's profiles for the whole process (a second
+  // file of the same names does not replace them): one file per run.
+  static std::string loaded_qos_file;
+  if (!loaded_qos_file.empty() && loaded_qos_file != qos_file) {
+    state.SkipWithError("one QoS file per process: run again with --benchmark_filter=BM_LoopRoundTrip/1");
+    return;
+  }
+  loaded_qos_file = qos_file;
+  spec.args = {"--domain", std::to_string(lease.domain()), "--qos-file", qos_file};
   spec.log_path = "/tmp/bench_loop_impedance.log";
   group.start(spec);
 
   hyq::runtime::CommandLine cli;
   cli.domain = lease.domain();
+  cli.qos_file = qos_file;
   cli.name = "bench_backend";
   cli.log_level = "warn";
   hyq::runtime::Process p("hyq_bench", cli);
@@ -96,7 +109,7 @@ void BM_LoopRoundTrip(benchmark::State& state) {
   state.counters["rt_p99_us"] = hist->percentile(0.99);
   group.stop(0);
 }
-BENCHMARK(BM_LoopRoundTrip)->Iterations(20000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_LoopRoundTrip)->Arg(0)->Arg(1)->Iterations(20000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
