@@ -563,7 +563,7 @@ int run(Process& p, const CliExtras& extras) {
       // futex wake and one context switch per step). Busy means running.
       std::unique_lock<std::mutex> lock(step_mutex, std::try_to_lock);
       if (!lock.owns_lock()) {
-        std::this_thread::sleep_for(std::chrono::microseconds(200));
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
         continue;
       }
       const bool was_paused = paused;
