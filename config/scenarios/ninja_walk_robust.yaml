@@ -5,77 +5,13 @@
 # issue's 5 N: in the in-line posture the stance HAA joints stand 0.05-0.1 rad
 # from their adduction stop and a 5 N push swings the hip ~0.16 rad (README,
 # "Where the Ninja walk's robustness stands"): 3 N passed 8 of 10 seeds, 4-5 N fail.
+# The rest is ninja_walk.yaml's.
+extends: ninja_walk.yaml
 name: ninja_walk_robust
-world: bridge
-mode: lockstep
-duration_s: 55
-seed: 1
-
-# Four feet in line on the start platform (top at z = 0.6), front feet at the
-# bridge's start, legs adducted; the first stance pair's feet (RF, LH) 0.2 m
-# ahead of the others'. Computed with
-#   hyq_model ik --base -0.4735 0 1.19 0 0 0 --feet -0.23 0.015 0.62175 \
-#     -0.03 -0.015 0.62175 -0.717 0.015 0.62175 -0.917 -0.015 0.62175
-# and dropped from 0.5 mm above.
-initial_posture:
-  base_position: [-0.4735, 0.0, 1.1905]
-  base_orientation: [1.0, 0.0, 0.0, 0.0]
-  q: &line_posture [0.3258, 0.9179, -1.3670, 0.3258, 0.5640, -1.4180, 0.3258, -0.9179, 1.3670, 0.3258, -0.5640, 1.4180]
-
 processes:
-  - executable: hyq_recorder
-    nice: 5
-    rt_priority: 20
-    cpus: [0]
-  - executable: hyq_joint_impedance
-    nice: -10
-    rt_priority: 60
-    cpus: [1]
-    config: joint_impedance.yaml
-    set: {standing_posture: *line_posture}
-  - executable: hyq_estimator
-    nice: -5
-    rt_priority: 50
-    cpus: [1]
-    config: estimator.yaml
-  - executable: hyq_balancer
-    nice: -5
-    rt_priority: 50
-    cpus: [1]
-    config: balancer.yaml
-  - executable: hyq_motion_generator
-    nice: -5
-    rt_priority: 40
-    cpus: [1]
-    config: motion/ninja_walk.yaml
   - executable: hyq_sim
-    nice: -10
-    rt_priority: 60
-    cpus: [1]
-    config: sim.yaml
     set: {noise.enabled: true}
 
 timeline:
   - at_random_s: [1.0, 40.0]
     disturbance: {body: trunk, force: [0.0, 2.0, 0.0], duration_s: 2.0, random_sign: true}
-
-metrics:
-  kinds: [stand, walk]        # the bridge's geometry comes from the simulator's config
-  settle_s: 1.0
-  fall_height_m: 0.9          # trunk 0.3 m above the platforms' top
-  target_trunk_height_m: 1.19 # the start posture's, above the platforms' top at 0.6
-
-plots: [fig6]
-
-pass:
-  crossed: true
-  fell: false
-  foot_off_bridge: {max: 0}
-  non_foot_contacts: {max: 0}
-  time_s: {max: 60}
-  torque_commands_missed: {max: 0}
-
-pass_realtime:
-  torque_commands_missed: ~
-  torque_commands_missed_fraction: {max: 0.05}
-  watchdog_trips: {max: 0}

@@ -1,5 +1,6 @@
 #include "hyq/runtime/config.hpp"
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -46,14 +47,75 @@ void assign(YAML::Node node, const std::vector<std::string>& parts, std::size_t 
   if (!node[parts[i]].IsMap()) node[parts[i]] = YAML::Node(YAML::NodeType::Map);
   assign(node[parts[i]], parts, i + 1, value);
 }
+
+// The key that pairs an entry of a list with one of the base's: its `name`,
+// else its `executable` ("" if it has neither).
+std::string entry_key(const YAML::Node& entry) {
+  if (!entry.IsMap()) return "";
+  for (const char* k : {"name", "executable"})
+    if (entry[k] && entry[k].IsScalar()) return entry[k].as<std::string>();
+  return "";
+}
+bool keyed(const YAML::Node& list) {
+  for (const auto& entry : list)
+    if (entry_key(entry).empty()) return false;
+  return true;
+}
 }  // namespace
 
-Config Config::load(const std::string& path) {
+YAML::Node merge_yaml(const YAML::Node& base, const YAML::Node& over) {
+  if (base.IsMap() && over.IsMap()) {
+    YAML::Node out(YAML::NodeType::Map);
+    for (const auto& kv : base) out[kv.first.as<std::string>()] = YAML::Clone(kv.second);
+    for (const auto& kv : over) {
+      const std::string key = kv.first.as<std::string>();
+      const YAML::Node in_base = base[key];
+      out[key] = in_base ? merge_yaml(in_base, kv.second) : YAML::Clone(kv.second);
+    }
+    return out;
+  }
+  if (base.IsSequence() && over.IsSequence() && base.size() > 0 && keyed(base) && keyed(over)) {
+    YAML::Node out = YAML::Clone(base);
+    for (const auto& entry : over) {
+      bool paired = false;
+      for (std::size_t i = 0; i < out.size() && !paired; ++i)
+        if (entry_key(out[i]) == entry_key(entry)) {
+          out[i] = merge_yaml(YAML::Node(out[i]), entry);
+          paired = true;
+        }
+      if (!paired) out.push_back(YAML::Clone(entry));
+    }
+    return out;
+  }
+  return YAML::Clone(over);
+}
+
+namespace {
+Config load_extending(const std::string& path, int depth) {
   std::ifstream in(path);
   if (!in) throw ConfigError(path + ": cannot open the file");
   std::stringstream text;
   text << in.rdbuf();
-  return from_string(text.str(), path);
+  Config c = Config::from_string(text.str(), path);
+  const YAML::Node base_name = c.root()["extends"];
+  if (!base_name) return c;
+  if (!base_name.IsScalar()) c.fail("extends", "must be the path of another file");
+  if (depth >= 8) c.fail("extends", "more than 8 files deep (files extending each other?)");
+  const std::filesystem::path base_path = std::filesystem::path(path).parent_path() / base_name.as<std::string>();
+  const Config base = load_extending(base_path.string(), depth + 1);
+  YAML::Node own = YAML::Clone(c.root());
+  own.remove("extends");
+  return Config::from_node(merge_yaml(base.root(), own), path);
+}
+}  // namespace
+
+Config Config::load(const std::string& path) { return load_extending(path, 0); }
+
+Config Config::from_node(const YAML::Node& root, const std::string& origin) {
+  Config c;
+  c.origin_ = origin;
+  c.root_ = root;
+  return c;
 }
 
 Config Config::from_string(const std::string& text, const std::string& origin) {

@@ -268,3 +268,83 @@ TEST(ConfigListIndex, ChildOfAListElementKeepsTheFileAndThePath) {
     EXPECT_NE(std::string(e.what()).find("keyframes[1].trunk"), std::string::npos) << e.what();
   }
 }
+
+namespace {
+
+std::string basename_of(const std::string& path) { return path.substr(path.rfind('/') + 1); }
+
+}  // namespace
+
+TEST(ConfigExtends, MapsMergeAndTheExtendingFileWins) {
+  TempFile base("name: base\nduration_s: 30\nmetrics: {settle_s: 2.0, fall_height_m: 0.3}\n");
+  TempFile variant("extends: " + basename_of(base.path) + "\nname: variant\nmetrics: {settle_s: 1.0}\n");
+  const Config c = Config::load(variant.path);
+  EXPECT_EQ(c.get<std::string>("name"), "variant");
+  EXPECT_EQ(c.get<double>("duration_s"), 30.0);
+  EXPECT_EQ(c.get<double>("metrics.settle_s"), 1.0);
+  EXPECT_EQ(c.get<double>("metrics.fall_height_m"), 0.3);
+  EXPECT_FALSE(c.has("extends"));
+  EXPECT_EQ(c.origin(), variant.path);
+}
+
+TEST(ConfigExtends, ProcessListsMergeByNameOrExecutableAndNewEntriesAreAppended) {
+  TempFile base(
+      "processes:\n"
+      "  - {executable: hyq_recorder}\n"
+      "  - {executable: hyq_sim, config: sim.yaml, nice: -10}\n"
+      "  - {executable: hyq_joint_impedance, name: impedance_a}\n");
+  TempFile variant("extends: " + basename_of(base.path) +
+                   "\nprocesses:\n"
+                   "  - {executable: hyq_sim, set: {noise.enabled: true}}\n"
+                   "  - {executable: hyq_joint_impedance, name: impedance_b}\n");
+  const Config c = Config::load(variant.path);
+  const YAML::Node p = c.root()["processes"];
+  ASSERT_EQ(p.size(), 4u);
+  EXPECT_EQ(p[0]["executable"].as<std::string>(), "hyq_recorder");
+  EXPECT_EQ(p[1]["config"].as<std::string>(), "sim.yaml");  // kept from the base
+  EXPECT_EQ(p[1]["nice"].as<int>(), -10);
+  EXPECT_TRUE(p[1]["set"]["noise.enabled"].as<bool>());       // added by the variant
+  EXPECT_EQ(p[2]["name"].as<std::string>(), "impedance_a");
+  EXPECT_EQ(p[3]["name"].as<std::string>(), "impedance_b");   // no partner: appended
+}
+
+TEST(ConfigExtends, ListsWithoutKeysAreReplaced) {
+  TempFile base("timeline:\n  - {at_s: 1.0, force: 2.0}\n  - {at_s: 5.0, force: 3.0}\nq: [1, 2, 3]\n");
+  TempFile variant("extends: " + basename_of(base.path) + "\ntimeline:\n  - {at_s: 9.0, force: 5.0}\nq: [4]\n");
+  const Config c = Config::load(variant.path);
+  ASSERT_EQ(c.root()["timeline"].size(), 1u);
+  EXPECT_EQ(c.get<double>("timeline[0].at_s"), 9.0);
+  EXPECT_EQ(c.root()["q"].size(), 1u);
+}
+
+TEST(ConfigExtends, AChainOfFilesMerges) {
+  TempFile a("x: 1\ny: 1\nz: 1\n");
+  TempFile b("extends: " + basename_of(a.path) + "\ny: 2\n");
+  TempFile c("extends: " + basename_of(b.path) + "\nz: 3\n");
+  const Config cfg = Config::load(c.path);
+  EXPECT_EQ(cfg.get<int>("x"), 1);
+  EXPECT_EQ(cfg.get<int>("y"), 2);
+  EXPECT_EQ(cfg.get<int>("z"), 3);
+}
+
+TEST(ConfigExtends, AMissingBaseNamesTheBaseFile) {
+  TempFile variant("extends: hyq_no_such_base.yaml\nname: x\n");
+  const std::string msg = config_error([&] { Config::load(variant.path); });
+  EXPECT_THAT(msg, HasSubstr("hyq_no_such_base.yaml: cannot open the file"));
+}
+
+TEST(ConfigExtends, FilesExtendingEachOtherAreRejectedNamingTheKey) {
+  TempFile a("x: 1\n");
+  TempFile b("extends: " + basename_of(a.path) + "\n");
+  std::ofstream(a.path) << "extends: " << basename_of(b.path) << "\n";
+  const std::string msg = config_error([&] { Config::load(a.path); });
+  EXPECT_THAT(msg, HasSubstr("extends"));
+  EXPECT_THAT(msg, HasSubstr("deep"));
+}
+
+TEST(ConfigExtends, ABadExtendsValueNamesTheFileAndTheKey) {
+  TempFile variant("extends: [a, b]\n");
+  const std::string msg = config_error([&] { Config::load(variant.path); });
+  EXPECT_THAT(msg, StartsWith(variant.path));
+  EXPECT_THAT(msg, HasSubstr("extends"));
+}

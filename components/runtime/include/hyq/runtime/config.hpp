@@ -15,12 +15,21 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// `over` laid over `base`: mappings merge key by key (recursively), lists
+// whose entries all have a `name` or an `executable` merge entry by entry
+// (an entry of `over` without a partner is appended), anything else is
+// replaced by `over`'s.
+YAML::Node merge_yaml(const YAML::Node& base, const YAML::Node& over);
+
 class Config {
  public:
   Config() = default;
-  // Loads a YAML file; throws ConfigError naming the file on a read or parse error.
+  // Loads a YAML file; throws ConfigError naming the file on a read or parse
+  // error. A file with `extends: OTHER` (a path relative to it) is OTHER with
+  // this file's keys laid over it (merge_yaml).
   static Config load(const std::string& path);
   static Config from_string(const std::string& text, const std::string& origin);
+  static Config from_node(const YAML::Node& root, const std::string& origin);
 
   // Applies "a.b.c=value" overrides (value parsed as YAML).
   void apply_override(const std::string& assignment);
