@@ -4,7 +4,7 @@
 # the test suite (scenario.ninja_walk_robust.seedN). The push is 2 N, not the
 # issue's 5 N: in the in-line posture the stance HAA joints stand 0.05-0.1 rad
 # from their adduction stop and a 5 N push swings the hip ~0.16 rad (README,
-# "Where the Ninja walk's robustness stands"): 3 N passed 8 of 10 seeds, 4-5 N fail.
+# "Where the Ninja walk's robustness stands"): 3 N passed 10 of 10 seeds (at the stop), 4-5 N fail.
 # The rest is ninja_walk.yaml's.
 extends: ninja_walk.yaml
 name: ninja_walk_robust
