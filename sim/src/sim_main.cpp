@@ -556,16 +556,21 @@ int run(Process& p, const CliExtras& extras) {
     advance();
   });
 
+  int busy_tries = 0;
   while (!p.stop_requested()) {
     {
-      // Never wait for the step under way: a waiter here would cost the
-      // delivery thread a wake-up on every step it unlocks (measured: one
-      // futex wake and one context switch per step). Busy means running.
+      // Rather than wait for the step under way, look again in 1 ms: a
+      // waiter here costs the delivery thread a futex wake and a context
+      // switch when it unlocks. Busy means running; but after 10 busy looks
+      // in a row wait for the lock, so that an event (pause, reset) is
+      // handled within ~10 ms of wall time however fast the steps follow.
       std::unique_lock<std::mutex> lock(step_mutex, std::try_to_lock);
-      if (!lock.owns_lock()) {
+      if (!lock.owns_lock() && ++busy_tries < 10) {
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
         continue;
       }
+      if (!lock.owns_lock()) lock.lock();
+      busy_tries = 0;
       const bool was_paused = paused;
       const std::uint64_t before = t_ns;
       handle_events();

@@ -71,7 +71,8 @@ struct Channel {
   void* real_sample = nullptr;
   std::uint16_t channel_id = 0;
   std::uint64_t count = 0;
-  // Each channel is drained by its reader's own delivery thread: buffers of its own.
+  // Each channel is drained in the DDS thread(s) delivering to its reader
+  // (one at a time: file_mutex), into buffers of its own.
   hyq::recorder::RawSample sample;
   std::unique_ptr<eprosima::fastrtps::rtps::SerializedPayload_t> payload;
   dds::SampleInfo info;
@@ -145,9 +146,13 @@ int run(Process& p, const std::string& output_arg) {
   };
   // Writes what the channel's reader holds; the source time of the newest
   // sample written (0: none).
+  // A failure to write (a full disk) happens in a DDS thread: it is kept
+  // here and ends the process from the main thread, with its one line.
+  std::string write_error;
   auto drain = [&](Channel& ch) {
     std::lock_guard<std::mutex> lock(file_mutex);
     std::int64_t newest_source_ns = 0;
+    if (!write_error.empty()) return newest_source_ns;
     while (take(ch)) {
       if (!ch.info.valid_data) continue;
       // every topic starts with its header: stamp_ns, seq after the 4-byte encapsulation
@@ -159,29 +164,39 @@ int run(Process& p, const std::string& output_arg) {
       std::memcpy(&stamp, ch.sample.bytes.data() + 4, 8);
       std::memcpy(&seq, ch.sample.bytes.data() + 12, 8);
       const std::uint64_t log_time = static_cast<std::uint64_t>(ch.info.reception_timestamp.to_ns());
-      writer.write(ch.channel_id, static_cast<std::uint32_t>(seq), log_time, stamp, ch.sample.bytes.data(),
-                   ch.sample.size);
+      try {
+        writer.write(ch.channel_id, static_cast<std::uint32_t>(seq), log_time, stamp, ch.sample.bytes.data(),
+                     ch.sample.size);
+      } catch (const std::exception& e) {
+        write_error = e.what();
+        p.request_stop();
+        return newest_source_ns;
+      }
       ++ch.count;
       st.increment(c_messages);
       newest_source_ns = ch.info.source_timestamp.to_ns();
     }
     return newest_source_ns;
   };
-  // Once a reader has caught up with its writers (the sample it just wrote
-  // is fresh), its delivery thread waits out `delivery_hold_s` before it
-  // takes the next ones. A data-sharing writer wakes a reader's delivery
-  // thread on every sample it writes if that thread is waiting, and the wake
-  // costs the writer (the simulator, on the 1 kHz path) more than the
-  // sample itself; meanwhile the samples wait in the writer's history
-  // (1000 deep). A reader that falls behind finds its samples old and does
-  // not hold, so holding never loses anything. The receive times in the
-  // trace are then those of the batch, within delivery_hold_s.
+  // Once a reader of a periodic stream has caught up with its writers (the
+  // sample it just wrote is fresh), its delivery thread waits out
+  // `delivery_hold_s` before it takes the next ones. A data-sharing writer
+  // wakes a reader's delivery thread on every sample it writes if that
+  // thread is waiting, and the wake costs the writer (the simulator, on the
+  // 1 kHz path) more than the sample itself; meanwhile the samples wait in
+  // the writer's history (250 to 1000 deep; over a transport, in its
+  // buffers). A reader that falls behind finds its samples old and does not
+  // hold, so holding never loses anything. The receive times in the trace
+  // are then those of the batch, within delivery_hold_s. Status and events
+  // never hold: they are rare, and they come through threads that others
+  // share (the transport's receiver, this process's own status writer).
   const auto hold = std::chrono::nanoseconds(static_cast<long>(p.config().get<double>("delivery_hold_s", 0.002) * 1e9));
   const std::int64_t fresh_ns = static_cast<std::int64_t>(p.config().get<double>("delivery_fresh_s", 0.0005) * 1e9);
   for (Channel& ch : channels) {
-    ch.callback = std::make_unique<hyq::runtime::DataCallback>([&, chp = &ch] {
+    const bool may_hold = ch.topic->family != "status" && ch.topic->family != "event";
+    ch.callback = std::make_unique<hyq::runtime::DataCallback>([&, chp = &ch, may_hold] {
       const std::int64_t newest = drain(*chp);
-      if (newest == 0 || hold.count() <= 0) return;
+      if (!may_hold || newest == 0 || hold.count() <= 0) return;
       eprosima::fastrtps::rtps::Time_t now;
       eprosima::fastrtps::rtps::Time_t::now(now);
       const std::int64_t age = now.to_ns() - newest;
@@ -211,6 +226,7 @@ int run(Process& p, const std::string& output_arg) {
     ch.callback->stop();
   }
   for (Channel& ch : channels) drain(ch);
+  if (!write_error.empty()) throw hyq::runtime::StartupError(write_error);
   writer.close();
   for (Channel& ch : channels)
     if (ch.real) ch.real->deleteData(ch.real_sample);

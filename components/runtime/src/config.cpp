@@ -74,7 +74,8 @@ YAML::Node merge_yaml(const YAML::Node& base, const YAML::Node& over) {
     }
     return out;
   }
-  if (base.IsSequence() && over.IsSequence() && base.size() > 0 && keyed(base) && keyed(over)) {
+  if (base.IsSequence() && over.IsSequence() && base.size() > 0 && over.size() > 0 && keyed(base) &&
+      keyed(over)) {
     YAML::Node out = YAML::Clone(base);
     for (const auto& entry : over) {
       bool paired = false;
@@ -100,12 +101,23 @@ Config load_extending(const std::string& path, int depth) {
   const YAML::Node base_name = c.root()["extends"];
   if (!base_name) return c;
   if (!base_name.IsScalar()) c.fail("extends", "must be the path of another file");
-  if (depth >= 8) c.fail("extends", "more than 8 files deep (files extending each other?)");
-  const std::filesystem::path base_path = std::filesystem::path(path).parent_path() / base_name.as<std::string>();
-  const Config base = load_extending(base_path.string(), depth + 1);
+  if (depth >= 8) c.fail("extends", "nested more than 8 deep (files extending each other?)");
+  const std::string base_file = base_name.as<std::string>();
+  const std::filesystem::path base_path = std::filesystem::path(path).parent_path() / base_file;
+  Config base;
+  try {
+    base = load_extending(base_path.string(), depth + 1);
+  } catch (const ConfigError& e) {
+    throw ConfigError(path + ": extends " + base_file + ": " + e.what());
+  }
   YAML::Node own = YAML::Clone(c.root());
   own.remove("extends");
-  return Config::from_node(merge_yaml(base.root(), own), path);
+  try {
+    // errors name both files: a key may come from either
+    return Config::from_node(merge_yaml(base.root(), own), path + " (extends " + base_file + ")");
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(path + ": extends " + base_file + ": cannot merge: " + e.msg);
+  }
 }
 }  // namespace
 

@@ -284,7 +284,16 @@ TEST(ConfigExtends, MapsMergeAndTheExtendingFileWins) {
   EXPECT_EQ(c.get<double>("metrics.settle_s"), 1.0);
   EXPECT_EQ(c.get<double>("metrics.fall_height_m"), 0.3);
   EXPECT_FALSE(c.has("extends"));
-  EXPECT_EQ(c.origin(), variant.path);
+  // an error names both files: the key may come from either
+  const std::string msg = config_error([&] { c.get<int>("metrics.no_such_key"); });
+  EXPECT_THAT(msg, StartsWith(variant.path + " (extends " + basename_of(base.path) + ")"));
+  EXPECT_THAT(msg, HasSubstr("metrics.no_such_key"));
+}
+
+TEST(ConfigExtends, AnEmptyListReplacesTheBasesList) {
+  TempFile base("processes:\n  - {executable: hyq_sim}\n");
+  TempFile variant("extends: " + basename_of(base.path) + "\nprocesses: []\n");
+  EXPECT_EQ(Config::load(variant.path).root()["processes"].size(), 0u);
 }
 
 TEST(ConfigExtends, ProcessListsMergeByNameOrExecutableAndNewEntriesAreAppended) {
@@ -330,6 +339,7 @@ TEST(ConfigExtends, AChainOfFilesMerges) {
 TEST(ConfigExtends, AMissingBaseNamesTheBaseFile) {
   TempFile variant("extends: hyq_no_such_base.yaml\nname: x\n");
   const std::string msg = config_error([&] { Config::load(variant.path); });
+  EXPECT_THAT(msg, StartsWith(variant.path + ": extends hyq_no_such_base.yaml: "));
   EXPECT_THAT(msg, HasSubstr("hyq_no_such_base.yaml: cannot open the file"));
 }
 
