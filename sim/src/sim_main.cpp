@@ -227,6 +227,14 @@ int run(Process& p, const CliExtras& extras) {
   bool finished = false;
   std::uint8_t last_mode = hyq::msg::BACKEND_DAMPING;
 
+  // The joint state first: it is what the 1 kHz loop answers, and every
+  // notification of a reader costs the writer a wake-up; the estimator pairs
+  // the joint state and the IMU by stamp, in either order.
+  auto write_state = [&] {
+    js_writer.write(js);
+    imu_writer.write(imu);
+    gt_writer.write(gt);
+  };
   auto publish_state = [&](std::uint64_t stamp) {
     const auto& s = world.state();
     js.header().stamp_ns(stamp);
@@ -269,12 +277,7 @@ int run(Process& p, const CliExtras& extras) {
     }
     gt.non_foot_contact(s.non_foot_contact);
     gt.non_foot_contact_links(s.non_foot_contact_bodies);
-    // The joint state first: it is what the 1 kHz loop answers, and every
-    // notification of a reader costs the writer a wake-up; the estimator pairs
-    // the joint state and the IMU by stamp, in either order.
-    js_writer.write(js);
-    imu_writer.write(imu);
-    gt_writer.write(gt);
+    write_state();
     p.status().set_stamp(stamp);
   };
 
@@ -375,11 +378,7 @@ int run(Process& p, const CliExtras& extras) {
     publish_state(t_ns);
     published = true;
   };
-  auto resend = [&] {  // the same state again, unchanged
-    js_writer.write(js);
-    imu_writer.write(imu);
-    gt_writer.write(gt);
-  };
+  auto resend = write_state;  // the same state again, unchanged
 
   // One physics step from t_ns with the current command (or damping).
   auto physics_step = [&] {
