@@ -183,7 +183,15 @@ BalancerVerdict Balancer::step(const BalancerInput& in, BalancerOutput& out) {
 
   // External moment about the line: L_dot = -m g d + M (momentum balance).
   if (params_.observer_bandwidth > 0.0) {
-    if (!(in.dt_s > 0.0) || in.stance != observer_pair_) observer_.reset();
+    if (!(in.dt_s > 0.0)) {
+      observer_.reset();
+    } else if (in.stance != observer_pair_) {
+      if (params_.keep_moment_across_pairs) {
+        observer_.restartKeepingMoment();
+      } else {
+        observer_.reset();
+      }
+    }
     observer_pair_ = in.stance;
     observer_.update(vd.L, vd.L_dot, in.dt_s, params_.observer_bandwidth, params_.max_external_moment);
     out.external_moment = observer_.M_hat;
@@ -197,7 +205,10 @@ BalancerVerdict Balancer::step(const BalancerInput& in, BalancerOutput& out) {
   const double p = params_.pole_factor > 0.0 ? params_.pole_factor / vd.T_c : params_.pole;
   out.pole = p;
   out.gains = fourTermGains(p, vd.T_c2, vd.Y1);
-  out.y_c = previewFilter(in.y_h_reference, vd.T_c);
+  // The hip offset that carries the estimated moment: at constant L a hip
+  // move dy_h shifts the CoM by G_v dy_h, and L_dot = 0 at d = M/(m g);
+  // -Y2 = 1/(m g G_v) (note §1).
+  out.y_c = previewFilter(in.y_h_reference, vd.T_c) - params_.hip_share * out.external_moment * vd.Y2;
   out.L_dddot = balanceLaw(out.gains, vd.L, L_dot, vd.L_ddot, st.y_h, out.y_c);
 
   // 5. Motion controller on y_m.
@@ -297,7 +308,7 @@ BalancerVerdict Balancer::step(const BalancerInput& in, BalancerOutput& out) {
 void ExternalMomentObserver::update(double L, double gravity_moment, double dt, double bandwidth, double max_moment) {
   if (!started || !(dt > 0.0)) {
     L_hat = L;
-    M_hat = 0.0;
+    if (!(dt > 0.0)) M_hat = 0.0;
     started = true;
     return;
   }

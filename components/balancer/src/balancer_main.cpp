@@ -69,6 +69,9 @@ hb::BalancerParams read_params(const Config& cfg) {
   p.sigma_joint_rate = cfg.get<double>("velocity_estimate.sigma_joint_rate", p.sigma_joint_rate);
   p.observer_bandwidth = cfg.get<double>("external_moment.observer_bandwidth", p.observer_bandwidth);
   p.max_external_moment = cfg.get<double>("external_moment.max_n_m", p.max_external_moment);
+  p.hip_share = cfg.get<double>("external_moment.hip_share", p.hip_share);
+  if (!(p.hip_share >= 0.0 && p.hip_share <= 1.0)) cfg.fail("external_moment.hip_share", "must be within [0, 1]");
+  p.keep_moment_across_pairs = cfg.get<bool>("external_moment.keep_across_pairs", p.keep_moment_across_pairs);
   p.load_transfer_s = cfg.get<double>("load_transfer_s", p.load_transfer_s);
   if (!(p.load_transfer_s >= 0.0)) cfg.fail("load_transfer_s", "must not be negative");
   p.motion_kp = Eigen::Map<const hb::MotionVector>(mkp.data());

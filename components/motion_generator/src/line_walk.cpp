@@ -105,7 +105,14 @@ bool LineWalk::balanced(const WalkInput& in, double dt) {
   return now && balanced_for_ >= p_.balanced_hold_s;
 }
 
-void LineWalk::latch(const WalkInput& in, double lift_m, double spread_m) {
+hb::VirtualVector LineWalk::levelChart(const WalkInput& in, const hb::SupportLine& line, double world_yaw) const {
+  const hm::ConfigVector q_level = hm::makeConfiguration(
+      in.q.head<3>(), Eigen::Quaterniond(Eigen::AngleAxisd(world_yaw, Eigen::Vector3d::UnitZ())),
+      hm::jointPositions(in.q));
+  return hb::virtualCoordinates(line, pair_, q_level);
+}
+
+void LineWalk::latch(const WalkInput& in, double lift_m, double spread_m, bool turn) {
   const hb::StanceLegs legs = hb::stanceLegs(pair_);
   const auto line =
       hb::makeSupportLine(in.feet_world[hm::legIndex(legs.front)], in.feet_world[hm::legIndex(legs.hind)]);
@@ -122,15 +129,27 @@ void LineWalk::latch(const WalkInput& in, double lift_m, double spread_m) {
   // y_h goes to the value of a level trunk (about the line), not the one it
   // happens to have: re-latching the measured y_h at every lift-off let the
   // trunk's roll random-walk from step to step into the HAA limits
+  // The trunk's heading: the walk's, turned by stance_yaw towards the stance
+  // pair (the stance hips come closer to their feet on the line, which buys
+  // their HAA room from the adduction stop). Re-latching the measured yaw at
+  // every lift-off let the heading drift from step to step, and a drift of
+  // 0.04 rad costs one pair's HAA 0.026 rad.
+  const double yaw_now = std::atan2(R_(1, 0), R_(0, 0));
+  double yaw_target = yaw_now;
+  if (turn) {
+    const double walk_yaw = std::atan2(walk_R_(1, 0), walk_R_(0, 0));
+    // RF_LH: the front right and hind left hips move to the line with a positive (left) turn
+    yaw_target = walk_yaw + (pair_ == hb::StancePair::RF_LH ? 1.0 : -1.0) * p_.stance_yaw_rad;
+  }
   {
-    const double yaw = std::atan2(R_(1, 0), R_(0, 0));
-    const hm::ConfigVector q_level = hm::makeConfiguration(
-        in.q.head<3>(), Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())), hm::jointPositions(in.q));
-    y_h_level_ = hb::virtualCoordinates(line, pair_, q_level)[hb::kYh];
+    const hb::VirtualVector y_level = levelChart(in, line, yaw_target);
+    y_h_level_ = y_level[hb::kYh];
+    y_yaw_target_ = y_level[hb::kYm + hb::kMyaw];
   }
   latch_t_ = in.t_s;
   y_m_from_ = y.tail<hb::kNumMotion>();
   y_m_to_ = y_m_from_;
+  if (turn) y_m_to_[hb::kMyaw] = y_yaw_target_;
   y_m_to_[hb::kMl] = l_nominal_;
   y_m_to_[hb::kMpitch] = pitch_nominal_;
   surface_z_ = 0.5 * (line.foot_front.z() + line.foot_hind.z());
@@ -142,7 +161,10 @@ void LineWalk::latch(const WalkInput& in, double lift_m, double spread_m) {
     const Eigen::Vector3d q_leg = hm::jointPositions(in.q).segment<3>(3 * hm::legIndex(leg));
     swing_q_[j] = q_leg;
     swing_[j].p0 = hm::legForwardKinematics(model_, leg, q_leg);
-    swing_[j].p1 = swing_[j].p0 + lift_m * up_base + (isLeft(leg) ? 1.0 : -1.0) * spread_m * lateral_base;
+    // up first, out once clear of the ground: a foot that spreads while it
+    // still carries load slides outwards on the top (over its edge)
+    swing_[j].late = (isLeft(leg) ? 1.0 : -1.0) * spread_m * lateral_base;
+    swing_[j].p1 = swing_[j].p0 + lift_m * up_base + swing_[j].late;
     swing_[j].world = false;
     swing_[j].frozen = false;
   }
@@ -212,6 +234,8 @@ void LineWalk::planFootholds(const WalkInput& in) {
     const double y_hind = w[0].y() + (c.y() - w[0].y()) * (w[1].x() - w[0].x()) / dx_c;
     w[1].y() += std::clamp(y_hind - w[1].y(), -p_.max_lateral_correction_m, p_.max_lateral_correction_m);
   }
+  // and never so far out that a landing error puts the foot over the edge
+  w[1].y() = std::clamp(w[1].y(), -p_.max_foothold_offset_m, p_.max_foothold_offset_m);
   for (int j = 0; j < 2; ++j) {
     Eigen::Vector3d world = walk_R_ * w[j] + walk_origin_;
     world.z() = surface_z_;
@@ -220,13 +244,30 @@ void LineWalk::planFootholds(const WalkInput& in) {
     // (the paper's kinematic adjustment)
     swing_[j].p0 = R * hm::legForwardKinematics(model_, legs.swing[j], swing_q_[j]) + base;
     swing_[j].p1 = world + Eigen::Vector3d(0, 0, p_.clearance_m);
+    swing_[j].late.setZero();
     swing_[j].world = true;
     swing_[j].frozen = false;
   }
 }
 
+namespace {
+// The late part of a path starts at s = kLateStart and ends with the rest
+// (smoothstep in s): with the lift-off's quintic s the foot is 40 % up first.
+constexpr double kLateStart = 0.4;
+void lateProfile(double s, double& g, double& dg_ds, double& ddg_ds2) {
+  const double u = std::clamp((s - kLateStart) / (1.0 - kLateStart), 0.0, 1.0);
+  const double k = 1.0 / (1.0 - kLateStart);
+  const bool inside = s > kLateStart && s < 1.0;
+  g = u * u * (3.0 - 2.0 * u);
+  dg_ds = inside ? 6.0 * u * (1.0 - u) * k : 0.0;
+  ddg_ds2 = inside ? (6.0 - 12.0 * u) * k * k : 0.0;
+}
+}  // namespace
+
 Eigen::Vector3d LineWalk::pathPoint(const SwingPath& path, const WalkInput& in, double s) const {
-  const Eigen::Vector3d p = path.p0 + (path.p1 - path.p0) * s;
+  double g, dg, ddg;
+  lateProfile(s, g, dg, ddg);
+  const Eigen::Vector3d p = path.p0 + (path.p1 - path.p0 - path.late) * s + path.late * g;
   if (!path.world) return p;
   const Eigen::Matrix3d& R = R_;
   return R.transpose() * (p - in.q.head<3>());
@@ -248,7 +289,7 @@ void LineWalk::enter(WalkMode m, const WalkInput& in) {
       // four feet in line are no support polygon: balanced on the first
       // pair from the start, the other two feet held where they stand
       // (pressed down by hold_depth_m, so that they keep some load)
-      latch(in, 0.0, 0.0);
+      latch(in, 0.0, 0.0, false);
       const Eigen::Matrix3d& R = R_;
       for (int j = 0; j < 2; ++j) hold(j, in, swing_[j].p0 - R.transpose() * Eigen::Vector3d(0, 0, p_.hold_depth_m));
       break;
@@ -261,7 +302,7 @@ void LineWalk::enter(WalkMode m, const WalkInput& in) {
         if (!swing_[j].frozen) hold(j, in, pathPoint(swing_[j], in, 1.0));
       break;
     case WalkMode::LiftOff:
-      latch(in, p_.lift_m, p_.spread_m);
+      latch(in, p_.lift_m, p_.spread_m, true);
       break;
     case WalkMode::MoveAlongLine: {
       // the stance feet from where they are to foot_x_base - step/2
@@ -291,6 +332,7 @@ void LineWalk::enter(WalkMode m, const WalkInput& in) {
       for (int j = 0; j < 2; ++j) {
         swing_[j].p0 = foothold_[j] + Eigen::Vector3d(0, 0, p_.clearance_m);
         swing_[j].p1 = foothold_[j] - Eigen::Vector3d(0, 0, p_.touch_down_depth_m);
+        swing_[j].late.setZero();
         swing_[j].world = true;
         swing_[j].frozen = false;
         contact_steps_[j] = 0;
@@ -323,9 +365,13 @@ void LineWalk::swingReference(const WalkInput& in, double tau, double duration) 
     // the path's own rate and acceleration, in the base frame
     Eigen::Vector3d pd = Eigen::Vector3d::Zero(), pdd = Eigen::Vector3d::Zero();
     if (!path.frozen) {
-      const Eigen::Vector3d d = path.world ? Eigen::Vector3d(R.transpose() * (path.p1 - path.p0)) : path.p1 - path.p0;
-      pd = d * (ds / duration);
-      pdd = d * (dds / (duration * duration));
+      const Eigen::Vector3d d_all = path.world ? Eigen::Vector3d(R.transpose() * (path.p1 - path.p0)) : path.p1 - path.p0;
+      const Eigen::Vector3d d_late = path.world ? Eigen::Vector3d(R.transpose() * path.late) : path.late;
+      double g, dg, ddg;
+      lateProfile(s, g, dg, ddg);
+      // p = p0 + (d - late) s + late g(s): chain rule through s(tau)
+      pd = ((d_all - d_late) * ds + d_late * (dg * ds)) / duration;
+      pdd = ((d_all - d_late) * dds + d_late * (ddg * ds * ds + dg * dds)) / (duration * duration);
     }
     if (path.world && !path.frozen) pd -= R.transpose() * in.base_linear_velocity + in.base_angular_velocity.cross(p);
     Eigen::Vector3d qd = Eigen::Vector3d::Zero(), qdd = Eigen::Vector3d::Zero();
@@ -381,9 +427,17 @@ const MotionOutput& LineWalk::step(const WalkInput& in) {
         const auto line =
             hb::makeSupportLine(in.feet_world[hm::legIndex(legs.front)], in.feet_world[hm::legIndex(legs.hind)]);
         const double s = hb::virtualCoordinates(line, pair_, in.q)[hb::kYm + hb::kMs];
-        if (std::abs(s - y_m_to_[hb::kMs]) < p_.position_tolerance_m) {
+        const bool reached = std::abs(s - y_m_to_[hb::kMs]) < p_.position_tolerance_m;
+        // and balanced, when asked: the swing feet go to their footholds in
+        // the world frame, so a hip swing under way (a push) would be
+        // undone by the swing legs' HAA, up to their stops
+        const bool steady = !p_.balanced_before_intersection || balanced(in, dt);
+        if (reached && steady) {
           enter(WalkMode::LineIntersection, in);
-        } else if (t >= move_duration_ + p_.position_timeout_s) {
+        } else if (reached && t >= move_duration_ + p_.balanced_timeout_s) {
+          ++counters_.balanced_timeouts;
+          enter(WalkMode::LineIntersection, in);
+        } else if (!reached && t >= move_duration_ + p_.position_timeout_s) {
           ++counters_.position_timeouts;
           enter(WalkMode::LineIntersection, in);
         }
@@ -425,6 +479,13 @@ const MotionOutput& LineWalk::step(const WalkInput& in) {
           if (clamped) ++counters_.align_clamped;
           y_m_from_ = y_m_to_;
           y_m_to_[hb::kMs] += shift;
+          // and the trunk's heading back to the walk's: the next lift-off
+          // then starts with neither pair's hips turned away from the line
+          if (p_.stance_yaw_rad != 0.0) {
+            const auto line = hb::makeSupportLine(in.feet_world[hm::legIndex(now.front)],
+                                                  in.feet_world[hm::legIndex(now.hind)]);
+            y_m_to_[hb::kMyaw] = levelChart(in, line, std::atan2(walk_R_(1, 0), walk_R_(0, 0)))[hb::kYm + hb::kMyaw];
+          }
           aligning_ = true;
           align_start_ = in.t_s;
         } else {

@@ -82,11 +82,14 @@ mg::LineWalkParams read_walk(const Config& cfg) {
   w.foot_x_base[1] = c.get<double>("foot_x_base.hind", w.foot_x_base[1]);
   w.lateral_offset_m = c.get<double>("lateral_offset_m", w.lateral_offset_m);
   w.max_lateral_correction_m = c.get<double>("max_lateral_correction_m", w.max_lateral_correction_m);
+  w.max_foothold_offset_m = c.get<double>("max_foothold_offset_m", w.max_foothold_offset_m);
+  if (!(w.max_foothold_offset_m >= w.lateral_offset_m)) c.fail("max_foothold_offset_m", "must be at least lateral_offset_m");
   w.full_stance_s = c.get<double>("full_stance.duration_s", w.full_stance_s);
   w.hold_depth_m = c.get<double>("full_stance.hold_depth_m", w.hold_depth_m);
   w.lift_off_s = c.get<double>("lift_off.duration_s", w.lift_off_s);
   w.lift_m = c.get<double>("lift_off.lift_m", w.lift_m);
   w.spread_m = c.get<double>("lift_off.spread_m", w.spread_m);
+  w.stance_yaw_rad = c.get<double>("stance_yaw_rad", w.stance_yaw_rad);
   w.balanced_max_L = c.get<double>("balanced.max_L", w.balanced_max_L);
   w.balanced_max_Ld = c.get<double>("balanced.max_L_dot", w.balanced_max_Ld);
   w.balanced_max_d_m = c.get<double>("balanced.max_com_line_distance_m", w.balanced_max_d_m);
@@ -95,6 +98,7 @@ mg::LineWalkParams read_walk(const Config& cfg) {
   w.move_s = c.get<double>("move_along_line.duration_s", w.move_s);
   w.position_tolerance_m = c.get<double>("move_along_line.tolerance_m", w.position_tolerance_m);
   w.position_timeout_s = c.get<double>("move_along_line.timeout_s", w.position_timeout_s);
+  w.balanced_before_intersection = c.get<bool>("move_along_line.wait_balanced", w.balanced_before_intersection);
   w.intersection_s = c.get<double>("line_intersection.duration_s", w.intersection_s);
   w.clearance_m = c.get<double>("line_intersection.clearance_m", w.clearance_m);
   w.touch_down_s = c.get<double>("touch_down.duration_s", w.touch_down_s);

@@ -279,3 +279,45 @@ TEST(ExternalMomentObserver, RecoversAConstantMoment) {
   }
   EXPECT_NEAR(clamped.M_hat, 3.0, 1e-12);
 }
+
+// hip_share: the hip command carries the estimated moment, y_c + M/(m g G_v),
+// the hip offset whose CoM shift (G_v per rad at constant L) makes L_dot = 0;
+// keep_moment_across_pairs: the estimate survives a change of stance pair.
+TEST(Balancer, TheHipCarriesTheEstimatedMomentAndKeepsItAcrossPairs) {
+  const hm::Model& m = hyqModel();
+  const hb::StancePair pair = hb::StancePair::RF_LH;
+  const hm::ConfigVector q = btest::stanceConfiguration(pair, 0.0, 0.0);
+  hb::BalancerParams lean;
+  lean.observer_bandwidth = 2.0;
+  hb::BalancerParams carry = lean;
+  carry.hip_share = 1.0;
+  carry.keep_moment_across_pairs = true;
+  hb::Balancer b_lean(m, lean), b_carry(m, carry);
+  hb::BalancerOutput o_lean, o_carry;
+  hb::BalancerInput in = holdInput(q, pair);
+  in.dt_s = 0.004;
+  ASSERT_EQ(b_lean.step(in, o_lean), hb::BalancerVerdict::Ok);
+  ASSERT_EQ(b_carry.step(in, o_carry), hb::BalancerVerdict::Ok);
+  EXPECT_EQ(o_carry.external_moment, 0.0);
+  // angular momentum that the gravity moment does not explain: a push
+  hm::TangentVector v = hm::TangentVector::Zero();
+  v[3] = 0.2;
+  hb::BalancerInput pushed = btest::inputFrom(q, v, pair);
+  pushed.y_m_ref = in.y_m_ref;
+  pushed.dt_s = 0.004;
+  ASSERT_EQ(b_lean.step(pushed, o_lean), hb::BalancerVerdict::Ok);
+  ASSERT_EQ(b_carry.step(pushed, o_carry), hb::BalancerVerdict::Ok);
+  const double M = o_carry.external_moment;
+  ASSERT_GT(std::abs(M), 1e-3);
+  EXPECT_DOUBLE_EQ(o_lean.external_moment, M);
+  EXPECT_NEAR(o_carry.G_v * (o_carry.y_c - o_lean.y_c), M / (m.totalMass() * 9.81), 1e-9 * std::abs(M) + 1e-12);
+  // the next pair: restarted at 0 (lean), kept (carry)
+  const hb::StancePair next = hb::StancePair::LF_RH;
+  hb::BalancerInput in_next = holdInput(btest::stanceConfiguration(next, 0.0, 0.0), next);
+  in_next.dt_s = 0.004;
+  ASSERT_EQ(b_lean.step(in_next, o_lean), hb::BalancerVerdict::Ok);
+  ASSERT_EQ(b_carry.step(in_next, o_carry), hb::BalancerVerdict::Ok);
+  EXPECT_EQ(o_lean.external_moment, 0.0);
+  EXPECT_DOUBLE_EQ(o_carry.external_moment, M);
+  EXPECT_NE(o_carry.y_c, o_lean.y_c);
+}

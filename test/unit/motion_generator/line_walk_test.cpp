@@ -86,6 +86,9 @@ struct WalkRun {
   double travelled = 0;
   Eigen::Vector3d base_start, base_end;
   std::array<Eigen::Vector3d, 4> feet_end{};
+  // at the start of each LineIntersection: the stance pair and the trunk's heading (world yaw)
+  std::vector<std::pair<hb::StancePair, double>> headings;
+  double max_stance_haa_moving = -1e9;  // during MoveAlongLine
 };
 
 WalkRun walk(const mg::LineWalkParams& params, double max_t = 80.0, bool balanced = true, bool contacts = true) {
@@ -101,8 +104,16 @@ WalkRun walk(const mg::LineWalkParams& params, double max_t = 80.0, bool balance
       for (int f = 0; f < 4; ++f) in.contact[f] = false;
     const mg::MotionOutput& out = w.step(in);
     if (r.modes.empty() || r.modes.back() != out.paper_mode) r.modes.push_back(out.paper_mode);
-    if (w.mode() == mg::WalkMode::LineIntersection && last_mode != mg::WalkMode::LineIntersection)
+    if (w.mode() == mg::WalkMode::LineIntersection && last_mode != mg::WalkMode::LineIntersection) {
       r.footholds.push_back(w.footholds());
+      const Eigen::Matrix3d R = hm::baseQuaternion(robot.q).normalized().toRotationMatrix();
+      r.headings.emplace_back(w.pair(), std::atan2(R(1, 0), R(0, 0)));
+    }
+    if (w.mode() == mg::WalkMode::MoveAlongLine) {
+      const hb::StanceLegs legs = hb::stanceLegs(w.pair());
+      for (const hm::Leg leg : {legs.front, legs.hind})
+        r.max_stance_haa_moving = std::max(r.max_stance_haa_moving, hm::jointPositions(robot.q)[3 * hm::legIndex(leg)]);
+    }
     last_mode = w.mode();
     robot.follow(out);
     if (robot.last_ik != hm::IkStatus::Ok) ++r.ik_failures;
@@ -181,6 +192,64 @@ TEST(LineWalk, FootholdsLieOnTheLineAndUnderTheCom) {
   for (int f = 0; f < 4; ++f) EXPECT_LE(std::abs(r.feet_end[f].y()), 0.03);
 }
 
+TEST(LineWalk, FootholdsStayWithinTheirLargestOffset) {
+  mg::LineWalkParams p = walkParams(1.0);
+  p.max_foothold_offset_m = p.lateral_offset_m;  // no room for the hind foot's correction
+  const WalkRun r = walk(p);
+  ASSERT_EQ(r.footholds.size(), 5u);
+  for (const auto& pair : r.footholds)
+    for (const auto& f : pair) EXPECT_LE(std::abs(f.y()), p.lateral_offset_m + 1e-5);  // the walk's origin: the feet's mean
+  EXPECT_EQ(r.final_mode, mg::WalkMode::Done);
+}
+
+// From each lift-off the trunk heads along the walk turned by stance_yaw_rad
+// towards the stance pair (RF_LH: +), which takes the stance HAA joints away
+// from their adduction stop; back to the walk's heading on four feet.
+TEST(LineWalk, TheTrunkTurnsTowardsEachStancePair) {
+  mg::LineWalkParams straight = walkParams(0.6);
+  mg::LineWalkParams turned = straight;
+  turned.stance_yaw_rad = 0.05;
+  const WalkRun r0 = walk(straight), r1 = walk(turned);
+  ASSERT_EQ(r1.final_mode, mg::WalkMode::Done);
+  ASSERT_EQ(r1.headings.size(), 3u);
+  for (const auto& [pair, yaw] : r0.headings) EXPECT_NEAR(yaw, 0.0, 2e-3);
+  for (const auto& [pair, yaw] : r1.headings)
+    EXPECT_NEAR(yaw, (pair == hb::StancePair::RF_LH ? 1.0 : -1.0) * turned.stance_yaw_rad, 2e-3);
+  // the hips 0.3735 m x 0.05 rad closer to the line, ~0.57 m above it: the
+  // largest stance HAA comes down by 0.02 (the trunk's sideways motion along
+  // the slanted line takes some of the 0.03)
+  EXPECT_LT(r1.max_stance_haa_moving, r0.max_stance_haa_moving - 0.015);
+  EXPECT_EQ(r1.ik_failures, 0);
+}
+
+// A swing foot rises before it spreads: one that moves out while it still
+// carries load slides over the bridge's edge.
+TEST(LineWalk, LiftOffRaisesTheFeetBeforeSpreadingThem) {
+  const mg::LineWalkParams p = walkParams(0.2);
+  IdealRobot robot;
+  mg::LineWalk w(model(), p, {});
+  std::array<Eigen::Vector3d, 2> start{};
+  bool lifting = false, checked = false;
+  double spread_end = 0;
+  for (double t = 0; t < 5 && !checked; t += 0.004) {
+    robot.follow(w.step(robot.input(t)));
+    const hb::StanceLegs legs = hb::stanceLegs(w.pair());
+    if (w.mode() == mg::WalkMode::LiftOff && !lifting) {
+      lifting = true;
+      for (int j = 0; j < 2; ++j) start[j] = robot.feet[hm::legIndex(legs.swing[j])];
+    }
+    if (!lifting) continue;
+    for (int j = 0; j < 2; ++j) {
+      const Eigen::Vector3d d = robot.feet[hm::legIndex(legs.swing[j])] - start[j];
+      if (d.z() < 0.01) EXPECT_LT(std::abs(d.y()), 0.002) << "t " << t;  // not out before it is 1 cm up
+      spread_end = std::max(spread_end, std::abs(d.y()));
+    }
+    if (w.mode() != mg::WalkMode::LiftOff) checked = true;
+  }
+  ASSERT_TRUE(checked);
+  EXPECT_NEAR(spread_end, p.spread_m, 0.005);
+}
+
 TEST(LineWalk, SwingFeetStayAboveTheSurfaceUntilTouchDown) {
   const mg::LineWalkParams p = walkParams(0.6);
   const WalkRun r = walk(p);
@@ -214,6 +283,32 @@ TEST(LineWalk, WaitsForBalanceAndCountsTheTimeout) {
   EXPECT_NEAR(t_move_unbalanced, p.full_stance_s + p.lift_off_s + p.balanced_timeout_s, 0.02);
   EXPECT_EQ(w.counters().balanced_timeouts, 0u);
   EXPECT_EQ(w2.counters().balanced_timeouts, 1u);
+}
+
+TEST(LineWalk, TheLineIntersectionCanWaitForBalance) {
+  mg::LineWalkParams p = walkParams(0.2);
+  p.balanced_timeout_s = 2.0;
+  p.balanced_before_intersection = true;
+  // unbalanced from the end of the lift-off's wait on: the MoveAlongLine
+  // waits balanced_timeout_s after its trajectory, counted
+  IdealRobot robot;
+  mg::LineWalk w(model(), p, {});
+  double t_move = -1, t_intersection = -1;
+  for (double t = 0; t < 12 && t_intersection < 0; t += 0.004) {
+    mg::WalkInput in = robot.input(t);
+    if (t_move >= 0) in.L = 5.0;
+    robot.follow(w.step(in));
+    if (w.mode() == mg::WalkMode::MoveAlongLine && t_move < 0) t_move = t;
+    if (w.mode() == mg::WalkMode::LineIntersection) t_intersection = t;
+  }
+  ASSERT_GT(t_move, 0);
+  ASSERT_GT(t_intersection, 0);
+  EXPECT_NEAR(t_intersection - t_move, p.move_s + p.balanced_timeout_s, 0.02);
+  EXPECT_EQ(w.counters().balanced_timeouts, 1u);
+  // balanced: right after the trajectory (and balanced_hold_s)
+  const WalkRun r = walk(p);
+  EXPECT_EQ(r.counters.balanced_timeouts, 0u);
+  EXPECT_EQ(r.final_mode, mg::WalkMode::Done);
 }
 
 // Two in-line diagonals 3 cm apart at the ends: the CoM, moved along the

@@ -72,6 +72,15 @@ struct BalancerParams {
   /// Observer poles both at -observer_bandwidth [1/s]; 0 = off (M = 0).
   double observer_bandwidth = 0.0;
   double max_external_moment = 50.0;  ///< [N m] the estimate is clamped to +-this
+  /// Share of M_hat the hip carries: the hip command becomes
+  /// y_c + hip_share M_hat / (m g G_v), the hip offset that at constant L
+  /// puts the CoM where L_dot = 0 (d = M/(m g), note §1). 0 = the whole
+  /// robot leans (y_p) and a push's end swings the hip the other way as far
+  /// as its start did; 1 = the hip holds the offset and only returns.
+  double hip_share = 0.0;
+  /// Keep M_hat at a change of stance pair (the lines are nearly parallel, so
+  /// a push's moment about the new line is nearly the same); false = restart at 0.
+  bool keep_moment_across_pairs = false;
   /// Load transfer at a change of stance pair (a walk's lift-off): tau_ff
   /// blends from the last one of the old pair to the new pair's over this
   /// long (smoothstep), so the legs that were carrying the robot are not
@@ -86,6 +95,8 @@ struct ExternalMomentObserver {
   double L_hat = 0.0, M_hat = 0.0;
   bool started = false;
   void reset() { L_hat = M_hat = 0.0, started = false; }
+  /// A new line: L_hat restarts from the next L, M_hat is kept.
+  void restartKeepingMoment() { started = false; }
   void update(double L, double gravity_moment, double dt, double bandwidth, double max_moment);
 };
 

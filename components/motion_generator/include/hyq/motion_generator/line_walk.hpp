@@ -62,10 +62,14 @@ struct LineWalkParams {
   std::array<double, 2> foot_x_base{0.3435, -0.3435};  ///< nominal foot x in the base frame: front, hind [m]
   double lateral_offset_m = 0.015;  ///< left feet at +, right feet at - this from the line
   double max_lateral_correction_m = 0.01;  ///< limit of the hind foothold's shift that puts the swing line under the CoM
+  double max_foothold_offset_m = 1.0;      ///< and of its distance from the walk's line (the bridge's half width less the landing error)
   double full_stance_s = 1.0;       ///< the initial full stance
   double lift_off_s = 0.6;
   double lift_m = 0.06;             ///< swing feet rise (above their foothold)
   double spread_m = 0.04;           ///< and move outwards, away from the line
+  /// From each lift-off the trunk heads along the walk, turned by this towards
+  /// the stance pair (RF_LH: +, to the left); 0 = straight along the walk.
+  double stance_yaw_rad = 0.0;
   double move_s = 1.5;              ///< MoveAlongLine, for a full step (shorter steps: proportionally, at least half)
   double intersection_s = 0.8;
   double clearance_m = 0.02;        ///< LineIntersection ends this far above the foothold
@@ -88,6 +92,7 @@ struct LineWalkParams {
   // "position reached" (end of MoveAlongLine)
   double position_tolerance_m = 0.01;
   double position_timeout_s = 1.0;  ///< after the trajectory; then go on (counted)
+  bool balanced_before_intersection = false;  ///< MoveAlongLine also waits for "balanced" (at most balanced_timeout_s)
 };
 
 /// Inputs of one step: those of the scripted phases (robot time, the
@@ -135,13 +140,18 @@ class LineWalk {
  private:
   struct SwingPath {  // foot path of one swing leg: quintic from p0 to p1
     Eigen::Vector3d p0 = Eigen::Vector3d::Zero(), p1 = Eigen::Vector3d::Zero();
+    /// the part of p1 - p0 that waits until the rest is 40 % done (the lift-off's spread)
+    Eigen::Vector3d late = Eigen::Vector3d::Zero();
     bool world = false;   ///< p0, p1 in the world frame (else the base frame)
     bool frozen = false;  ///< on the ground: held at p_world
     Eigen::Vector3d p_world = Eigen::Vector3d::Zero();
   };
   void enter(WalkMode m, const WalkInput& in);
   // latches y_m of the measured posture; swing feet paths: up by lift_m, out by spread_m
-  void latch(const WalkInput& in, double lift_m, double spread_m);
+  /// turn: the trunk's heading goes to the walk's (+ stance_yaw_rad), else it is held.
+  void latch(const WalkInput& in, double lift_m, double spread_m, bool turn);
+  /// Chart coordinates (about `line`, the current pair) of the trunk where it is, level, heading world_yaw.
+  hb::VirtualVector levelChart(const WalkInput& in, const hb::SupportLine& line, double world_yaw) const;
   void planFootholds(const WalkInput& in);
   void swingReference(const WalkInput& in, double tau, double duration);
   void hold(int j, const WalkInput& in, const Eigen::Vector3d& p_base);
@@ -171,6 +181,7 @@ class LineWalk {
   bool y_lift_valid_ = false;
   double l_nominal_ = 0.0, pitch_nominal_ = 0.0;           ///< of the first lift-off
   double y_h_level_ = 0.0;                                 ///< y_h of a level trunk, at the latch
+  double y_yaw_target_ = 0.0;                              ///< chart yaw of the heading latched
   double latch_t_ = 0.0;
   std::array<Eigen::Vector3d, 2> swing_q_{};               ///< swing legs' joint references
   hb::MotionVector y_m_from_ = hb::MotionVector::Zero(), y_m_to_ = hb::MotionVector::Zero();
