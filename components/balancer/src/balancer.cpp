@@ -208,7 +208,9 @@ BalancerVerdict Balancer::step(const BalancerInput& in, BalancerOutput& out) {
   // The hip offset that carries the estimated moment: at constant L a hip
   // move dy_h shifts the CoM by G_v dy_h, and L_dot = 0 at d = M/(m g);
   // -Y2 = 1/(m g G_v) (note §1).
-  out.y_c = previewFilter(in.y_h_reference, vd.T_c) - params_.hip_share * out.external_moment * vd.Y2;
+  const double hip_offset =
+      std::clamp(-params_.hip_share * out.external_moment * vd.Y2, -params_.max_hip_offset, params_.max_hip_offset);
+  out.y_c = previewFilter(in.y_h_reference, vd.T_c) + hip_offset;
   out.L_dddot = balanceLaw(out.gains, vd.L, L_dot, vd.L_ddot, st.y_h, out.y_c);
 
   // 5. Motion controller on y_m.

@@ -71,6 +71,8 @@ hb::BalancerParams read_params(const Config& cfg) {
   p.max_external_moment = cfg.get<double>("external_moment.max_n_m", p.max_external_moment);
   p.hip_share = cfg.get<double>("external_moment.hip_share", p.hip_share);
   if (!(p.hip_share >= 0.0 && p.hip_share <= 1.0)) cfg.fail("external_moment.hip_share", "must be within [0, 1]");
+  p.max_hip_offset = cfg.get<double>("external_moment.max_hip_offset_rad", p.max_hip_offset);
+  if (!(p.max_hip_offset >= 0.0)) cfg.fail("external_moment.max_hip_offset_rad", "must not be negative");
   p.keep_moment_across_pairs = cfg.get<bool>("external_moment.keep_across_pairs", p.keep_moment_across_pairs);
   p.load_transfer_s = cfg.get<double>("load_transfer_s", p.load_transfer_s);
   if (!(p.load_transfer_s >= 0.0)) cfg.fail("load_transfer_s", "must not be negative");

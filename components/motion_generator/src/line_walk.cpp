@@ -98,8 +98,10 @@ Eigen::Vector3d LineWalk::toWalkFrame(const Eigen::Vector3d& p_world) const {
   return walk_R_.transpose() * (p_world - walk_origin_);
 }
 
-bool LineWalk::balanced(const WalkInput& in, double dt) {
-  const bool now = in.balancing && std::abs(in.L) < p_.balanced_max_L && std::abs(in.L_dot) < p_.balanced_max_Ld &&
+bool LineWalk::balanced(const WalkInput& in, double dt, bool settled) {
+  const double max_L = settled ? p_.settled_max_L : p_.balanced_max_L;
+  const double max_Ld = settled ? p_.settled_max_Ld : p_.balanced_max_Ld;
+  const bool now = in.balancing && std::abs(in.L) < max_L && std::abs(in.L_dot) < max_Ld &&
                    std::abs(in.com_line_distance) < p_.balanced_max_d_m;
   balanced_for_ = now ? balanced_for_ + dt : 0.0;
   return now && balanced_for_ >= p_.balanced_hold_s;
@@ -164,6 +166,9 @@ void LineWalk::latch(const WalkInput& in, double lift_m, double spread_m, bool t
     // up first, out once clear of the ground: a foot that spreads while it
     // still carries load slides outwards on the top (over its edge)
     swing_[j].late = (isLeft(leg) ? 1.0 : -1.0) * spread_m * lateral_base;
+    swing_[j].late_g = 0.0;
+    swing_[j].late_t0 = -1.0;
+    swing_[j].free_steps = 0;
     swing_[j].p1 = swing_[j].p0 + lift_m * up_base + swing_[j].late;
     swing_[j].world = false;
     swing_[j].frozen = false;
@@ -245,29 +250,41 @@ void LineWalk::planFootholds(const WalkInput& in) {
     swing_[j].p0 = R * hm::legForwardKinematics(model_, legs.swing[j], swing_q_[j]) + base;
     swing_[j].p1 = world + Eigen::Vector3d(0, 0, p_.clearance_m);
     swing_[j].late.setZero();
+    swing_[j].late_g = 1.0;
     swing_[j].world = true;
     swing_[j].frozen = false;
   }
 }
 
 namespace {
-// The late part of a path starts at s = kLateStart and ends with the rest
-// (smoothstep in s): with the lift-off's quintic s the foot is 40 % up first.
-constexpr double kLateStart = 0.4;
-void lateProfile(double s, double& g, double& dg_ds, double& ddg_ds2) {
-  const double u = std::clamp((s - kLateStart) / (1.0 - kLateStart), 0.0, 1.0);
-  const double k = 1.0 / (1.0 - kLateStart);
-  const bool inside = s > kLateStart && s < 1.0;
+// The late part of a path (the lift-off's spread) waits until the foot is off
+// the ground: a foot that moves out while it still carries load slides over
+// the bridge's edge, and an old stance leg keeps its foot down for a few
+// tenths of a second of the lift-off while the load moves over. It starts once
+// the rest is kLateStart done, the foot has been out of contact for three
+// samples and is kLateClearance above the stance feet (an unloaded foot
+// still touching reads as no contact), and takes kLateFraction of the path's
+// duration (smoothstep in time).
+constexpr double kLateStart = 0.3;
+constexpr double kLateClearance = 0.01;
+constexpr double kLateFraction = 0.5;
+void smoothstep(double u, double& g, double& dg_du, double& ddg_du2) {
+  const bool inside = u > 0.0 && u < 1.0;
+  u = std::clamp(u, 0.0, 1.0);
   g = u * u * (3.0 - 2.0 * u);
-  dg_ds = inside ? 6.0 * u * (1.0 - u) * k : 0.0;
-  ddg_ds2 = inside ? (6.0 - 12.0 * u) * k * k : 0.0;
+  dg_du = inside ? 6.0 * u * (1.0 - u) : 0.0;
+  ddg_du2 = inside ? 6.0 - 12.0 * u : 0.0;
 }
 }  // namespace
 
+bool LineWalk::spreadDone() const {
+  for (const SwingPath& path : swing_)
+    if (!path.late.isZero() && path.late_g < 1.0) return false;
+  return true;
+}
+
 Eigen::Vector3d LineWalk::pathPoint(const SwingPath& path, const WalkInput& in, double s) const {
-  double g, dg, ddg;
-  lateProfile(s, g, dg, ddg);
-  const Eigen::Vector3d p = path.p0 + (path.p1 - path.p0 - path.late) * s + path.late * g;
+  const Eigen::Vector3d p = path.p0 + (path.p1 - path.p0 - path.late) * s + path.late * path.late_g;
   if (!path.world) return p;
   const Eigen::Matrix3d& R = R_;
   return R.transpose() * (p - in.q.head<3>());
@@ -324,6 +341,15 @@ void LineWalk::enter(WalkMode m, const WalkInput& in) {
     case WalkMode::LineIntersection:
       travelled_ += move_;
       y_m_from_ = y_m_to_;
+      // the heading back to the walk's on the way to the footholds: the
+      // turn that brought the stance hips to the line takes the landing
+      // legs' hips away from it (their HAA would land near the stop)
+      if (p_.stance_yaw_rad != 0.0) {
+        const hb::StanceLegs legs = hb::stanceLegs(pair_);
+        const auto line =
+            hb::makeSupportLine(in.feet_world[hm::legIndex(legs.front)], in.feet_world[hm::legIndex(legs.hind)]);
+        y_m_to_[hb::kMyaw] = levelChart(in, line, std::atan2(walk_R_(1, 0), walk_R_(0, 0)))[hb::kYm + hb::kMyaw];
+      }
       planFootholds(in);
       break;
     case WalkMode::TouchDown:
@@ -333,6 +359,7 @@ void LineWalk::enter(WalkMode m, const WalkInput& in) {
         swing_[j].p0 = foothold_[j] + Eigen::Vector3d(0, 0, p_.clearance_m);
         swing_[j].p1 = foothold_[j] - Eigen::Vector3d(0, 0, p_.touch_down_depth_m);
         swing_[j].late.setZero();
+        swing_[j].late_g = 1.0;
         swing_[j].world = true;
         swing_[j].frozen = false;
         contact_steps_[j] = 0;
@@ -354,7 +381,20 @@ void LineWalk::swingReference(const WalkInput& in, double tau, double duration) 
   const Eigen::Matrix3d& R = R_;
   for (int j = 0; j < 2; ++j) {
     const hm::Leg leg = legs.swing[j];
-    const SwingPath& path = swing_[j];
+    SwingPath& path = swing_[j];
+    double late_gd = 0.0, late_gdd = 0.0;  // d/dt, d2/dt2 of late_g
+    if (!path.late.isZero()) {
+      path.free_steps = in.contact[hm::legIndex(leg)] ? 0 : path.free_steps + 1;
+      const bool clear = in.feet_world[hm::legIndex(leg)].z() >= surface_z_ + kLateClearance;
+      if (path.late_t0 < 0.0 && s >= kLateStart && path.free_steps >= 3 && clear) path.late_t0 = in.t_s;
+      if (path.late_t0 >= 0.0) {
+        const double T = kLateFraction * duration;
+        double dg, ddg;
+        smoothstep((in.t_s - path.late_t0) / T, path.late_g, dg, ddg);
+        late_gd = dg / T;
+        late_gdd = ddg / (T * T);
+      }
+    }
     // a foot on the ground is held where it is in the world, whatever the
     // trunk does (the paper's kinematic adjustment): it is not dragged along
     const Eigen::Vector3d p = path.frozen ? Eigen::Vector3d(R.transpose() * (path.p_world - in.q.head<3>()))
@@ -367,11 +407,9 @@ void LineWalk::swingReference(const WalkInput& in, double tau, double duration) 
     if (!path.frozen) {
       const Eigen::Vector3d d_all = path.world ? Eigen::Vector3d(R.transpose() * (path.p1 - path.p0)) : path.p1 - path.p0;
       const Eigen::Vector3d d_late = path.world ? Eigen::Vector3d(R.transpose() * path.late) : path.late;
-      double g, dg, ddg;
-      lateProfile(s, g, dg, ddg);
-      // p = p0 + (d - late) s + late g(s): chain rule through s(tau)
-      pd = ((d_all - d_late) * ds + d_late * (dg * ds)) / duration;
-      pdd = ((d_all - d_late) * dds + d_late * (ddg * ds * ds + dg * dds)) / (duration * duration);
+      // p = p0 + (d - late) s(tau) + late g(t)
+      pd = (d_all - d_late) * (ds / duration) + d_late * late_gd;
+      pdd = (d_all - d_late) * (dds / (duration * duration)) + d_late * late_gdd;
     }
     if (path.world && !path.frozen) pd -= R.transpose() * in.base_linear_velocity + in.base_angular_velocity.cross(p);
     Eigen::Vector3d qd = Eigen::Vector3d::Zero(), qdd = Eigen::Vector3d::Zero();
@@ -413,7 +451,7 @@ const MotionOutput& LineWalk::step(const WalkInput& in) {
       break;
     case WalkMode::LiftOff:
       if (t >= p_.lift_off_s) {
-        if (balanced(in, dt)) {
+        if (balanced(in, dt) && spreadDone()) {
           enter(WalkMode::MoveAlongLine, in);
         } else if (t >= p_.lift_off_s + p_.balanced_timeout_s) {
           ++counters_.balanced_timeouts;
@@ -431,7 +469,7 @@ const MotionOutput& LineWalk::step(const WalkInput& in) {
         // and balanced, when asked: the swing feet go to their footholds in
         // the world frame, so a hip swing under way (a push) would be
         // undone by the swing legs' HAA, up to their stops
-        const bool steady = !p_.balanced_before_intersection || balanced(in, dt);
+        const bool steady = !p_.balanced_before_intersection || balanced(in, dt, true);
         if (reached && steady) {
           enter(WalkMode::LineIntersection, in);
         } else if (reached && t >= move_duration_ + p_.balanced_timeout_s) {
@@ -458,7 +496,12 @@ const MotionOutput& LineWalk::step(const WalkInput& in) {
       const bool landed = swing_[0].frozen && swing_[1].frozen;
       const bool timeout = t >= p_.touch_down_s + p_.touch_down_timeout_s;
       if (aligning_) {
-        if (in.t_s - align_start_ >= p_.align_s) {
+        // and balanced, when asked: a new pair that takes over during a
+        // push's swing of the hip starts at its stop
+        const double waited = in.t_s - align_start_ - p_.align_s;
+        const bool steady = !p_.balanced_before_lift_off || balanced(in, dt, true);
+        if (waited >= 0.0 && (steady || waited >= p_.balanced_timeout_s)) {
+          if (!steady) ++counters_.balanced_timeouts;
           pair_ = other(pair_);
           enter(WalkMode::LiftOff, in);
         }
@@ -506,11 +549,13 @@ const MotionOutput& LineWalk::step(const WalkInput& in) {
   out_.finished = mode_ == WalkMode::Done;
   out_.paper_mode = paperMode(mode_, pair_);
   out_.ik_failed = false;
-  // trunk coordinates: blends from y_m_from_ to y_m_to_ (LiftOff, MoveAlongLine, the alignment)
+  // trunk coordinates: blends from y_m_from_ to y_m_to_ (LiftOff, MoveAlongLine, LineIntersection, the alignment)
   double s = 1.0, ds = 0.0, dds = 0.0, T = 1.0;
   if (mode_ == WalkMode::LiftOff) T = p_.lift_off_s;
   if (mode_ == WalkMode::MoveAlongLine) T = move_duration_;
-  if (mode_ == WalkMode::LiftOff || mode_ == WalkMode::MoveAlongLine) quintic(t / T, s, ds, dds);
+  if (mode_ == WalkMode::LineIntersection) T = p_.intersection_s;
+  if (mode_ == WalkMode::LiftOff || mode_ == WalkMode::MoveAlongLine || mode_ == WalkMode::LineIntersection)
+    quintic(t / T, s, ds, dds);
   if (mode_ == WalkMode::TouchDown && aligning_) {
     T = p_.align_s;
     quintic((in.t_s - align_start_) / T, s, ds, dds);

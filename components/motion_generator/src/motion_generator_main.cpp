@@ -99,6 +99,9 @@ mg::LineWalkParams read_walk(const Config& cfg) {
   w.position_tolerance_m = c.get<double>("move_along_line.tolerance_m", w.position_tolerance_m);
   w.position_timeout_s = c.get<double>("move_along_line.timeout_s", w.position_timeout_s);
   w.balanced_before_intersection = c.get<bool>("move_along_line.wait_balanced", w.balanced_before_intersection);
+  w.balanced_before_lift_off = c.get<bool>("align.wait_balanced", w.balanced_before_lift_off);
+  w.settled_max_L = c.get<double>("settled.max_L", w.settled_max_L);
+  w.settled_max_Ld = c.get<double>("settled.max_L_dot", w.settled_max_Ld);
   w.intersection_s = c.get<double>("line_intersection.duration_s", w.intersection_s);
   w.clearance_m = c.get<double>("line_intersection.clearance_m", w.clearance_m);
   w.touch_down_s = c.get<double>("touch_down.duration_s", w.touch_down_s);

@@ -311,6 +311,14 @@ TEST(Balancer, TheHipCarriesTheEstimatedMomentAndKeepsItAcrossPairs) {
   ASSERT_GT(std::abs(M), 1e-3);
   EXPECT_DOUBLE_EQ(o_lean.external_moment, M);
   EXPECT_NEAR(o_carry.G_v * (o_carry.y_c - o_lean.y_c), M / (m.totalMass() * 9.81), 1e-9 * std::abs(M) + 1e-12);
+  // bounded by max_hip_offset
+  hb::BalancerParams bounded = carry;
+  bounded.max_hip_offset = 1e-6;
+  hb::Balancer b_bounded(m, bounded);
+  hb::BalancerOutput o_bounded;
+  ASSERT_EQ(b_bounded.step(in, o_bounded), hb::BalancerVerdict::Ok);
+  ASSERT_EQ(b_bounded.step(pushed, o_bounded), hb::BalancerVerdict::Ok);
+  EXPECT_NEAR(std::abs(o_bounded.y_c - o_lean.y_c), 1e-6, 1e-12);
   // the next pair: restarted at 0 (lean), kept (carry)
   const hb::StancePair next = hb::StancePair::LF_RH;
   hb::BalancerInput in_next = holdInput(btest::stanceConfiguration(next, 0.0, 0.0), next);

@@ -311,6 +311,35 @@ TEST(LineWalk, TheLineIntersectionCanWaitForBalance) {
   EXPECT_EQ(r.final_mode, mg::WalkMode::Done);
 }
 
+TEST(LineWalk, TheChangeOfPairCanWaitForBalance) {
+  mg::LineWalkParams p = walkParams(0.6);
+  p.balanced_timeout_s = 1.5;
+  p.balanced_before_lift_off = true;
+  // unbalanced once the first touch-down has its feet down: the second
+  // lift-off waits balanced_timeout_s after the alignment, counted
+  IdealRobot robot;
+  mg::LineWalk w(model(), p, {});
+  double t_td = -1, t_lift2 = -1;
+  int lift_offs = 0;
+  mg::WalkMode last = mg::WalkMode::FullStance;
+  for (double t = 0; t < 20 && t_lift2 < 0; t += 0.004) {
+    mg::WalkInput in = robot.input(t);
+    if (t_td >= 0) in.L = 5.0;
+    robot.follow(w.step(in));
+    if (w.mode() == mg::WalkMode::TouchDown && t_td < 0) t_td = t;
+    if (w.mode() == mg::WalkMode::LiftOff && last != mg::WalkMode::LiftOff && ++lift_offs == 2) t_lift2 = t;
+    last = w.mode();
+  }
+  ASSERT_GT(t_lift2, 0);
+  // the descent (contact before its end), then the alignment and the wait
+  EXPECT_GT(t_lift2 - t_td, p.align_s + p.balanced_timeout_s);
+  EXPECT_LT(t_lift2 - t_td, p.touch_down_s + p.align_s + p.balanced_timeout_s + 0.02);
+  EXPECT_EQ(w.counters().balanced_timeouts, 1u);
+  const WalkRun r = walk(p);
+  EXPECT_EQ(r.counters.balanced_timeouts, 0u);
+  EXPECT_EQ(r.final_mode, mg::WalkMode::Done);
+}
+
 // Two in-line diagonals 3 cm apart at the ends: the CoM, moved along the
 // stance line by the shift, lands on the new line.
 TEST(AlignShift, PutsTheComOnTheLinesCrossing) {

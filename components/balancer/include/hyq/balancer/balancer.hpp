@@ -78,6 +78,7 @@ struct BalancerParams {
   /// robot leans (y_p) and a push's end swings the hip the other way as far
   /// as its start did; 1 = the hip holds the offset and only returns.
   double hip_share = 0.0;
+  double max_hip_offset = 0.1;  ///< [rad] bound of that offset (a model error read as a moment)
   /// Keep M_hat at a change of stance pair (the lines are nearly parallel, so
   /// a push's moment about the new line is nearly the same); false = restart at 0.
   bool keep_moment_across_pairs = false;

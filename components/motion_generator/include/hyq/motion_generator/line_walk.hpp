@@ -93,6 +93,11 @@ struct LineWalkParams {
   double position_tolerance_m = 0.01;
   double position_timeout_s = 1.0;  ///< after the trajectory; then go on (counted)
   bool balanced_before_intersection = false;  ///< MoveAlongLine also waits for "balanced" (at most balanced_timeout_s)
+  bool balanced_before_lift_off = false;      ///< the alignment on four feet too, before the pair changes
+  // those two waits' "balanced" is stricter: a push under way passes the
+  // lift-off's thresholds a few tenths of a second after it starts
+  double settled_max_L = 1.0;       ///< N m s
+  double settled_max_Ld = 6.0;      ///< N m
 };
 
 /// Inputs of one step: those of the scripted phases (robot time, the
@@ -140,8 +145,11 @@ class LineWalk {
  private:
   struct SwingPath {  // foot path of one swing leg: quintic from p0 to p1
     Eigen::Vector3d p0 = Eigen::Vector3d::Zero(), p1 = Eigen::Vector3d::Zero();
-    /// the part of p1 - p0 that waits until the rest is 40 % done (the lift-off's spread)
+    /// the part of p1 - p0 that waits until the foot is off the ground (the lift-off's spread)
     Eigen::Vector3d late = Eigen::Vector3d::Zero();
+    double late_g = 1.0;     ///< its progress in [0, 1]
+    double late_t0 = -1.0;   ///< when it started (robot time); < 0: not yet
+    int free_steps = 0;      ///< samples in a row without contact
     bool world = false;   ///< p0, p1 in the world frame (else the base frame)
     bool frozen = false;  ///< on the ground: held at p_world
     Eigen::Vector3d p_world = Eigen::Vector3d::Zero();
@@ -154,10 +162,12 @@ class LineWalk {
   hb::VirtualVector levelChart(const WalkInput& in, const hb::SupportLine& line, double world_yaw) const;
   void planFootholds(const WalkInput& in);
   void swingReference(const WalkInput& in, double tau, double duration);
+  bool spreadDone() const;  ///< the lift-off's spread is complete
   void hold(int j, const WalkInput& in, const Eigen::Vector3d& p_base);
   /// Base-frame point at s in [0, 1] of a path (world paths through the measured pose).
   Eigen::Vector3d pathPoint(const SwingPath& path, const WalkInput& in, double s) const;
-  bool balanced(const WalkInput& in, double dt);
+  /// "balanced" (settled: with the stricter settled_max_* thresholds), held for balanced_hold_s
+  bool balanced(const WalkInput& in, double dt, bool settled = false);
   Eigen::Vector3d toWalkFrame(const Eigen::Vector3d& p_world) const;
 
   const hm::Model& model_;
