@@ -14,4 +14,4 @@ processes:
 
 timeline:
   - at_random_s: [1.0, 40.0]
-    disturbance: {body: trunk, force: [0.0, 3.0, 0.0], duration_s: 2.0, random_sign: true}
+    disturbance: {body: trunk, force: [0.0, 2.0, 0.0], duration_s: 2.0, random_sign: true}
