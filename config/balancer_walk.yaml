@@ -12,8 +12,8 @@ extends: balancer.yaml
 pole_factor: 2.5
 
 external_moment:
-  # 4/s instead of 2/s: the estimate is there in ~0.5 s of a 2 s push (8/s:
-  # the noise made the walk fall without a push)
+  # 4/s instead of 2/s: the estimate is there in ~0.5 s of a 2 s push (with
+  # 8/s one noisy run fell at t = 1.5 s, before its push)
   observer_bandwidth: 4.0
   # The hip holds the offset that carries the estimated moment (y_c +
   # M/(m g G_v), ~0.05 rad for 5 N) instead of leaning the whole robot: when

@@ -11,18 +11,10 @@ walk:
   foot_x_base: {front: 0.3435, hind: -0.3435}   # middle of each foot's stroke, base frame
   lateral_offset_m: 0.015     # left feet +, right feet - from the line: on the 6 cm top
   max_lateral_correction_m: 0.01
-  max_foothold_offset_m: 0.022  # 8 mm inside the top's edge: room for a landing error
-  # From each lift-off the trunk heads along the walk turned towards the stance
-  # pair, back to the walk's heading during the line intersection: the stance
-  # hips come 19 mm closer to the line, which keeps their HAA ~0.02 rad further
-  # from the adduction stop, where a push drives one of them
-  stance_yaw_rad: 0.05
   full_stance: {duration_s: 0.5, hold_depth_m: 0.01}   # balanced on first_pair, the others held down
-  lift_off: {duration_s: 0.6, lift_m: 0.06, spread_m: 0.04}   # the spread once a foot is 1 cm clear of the top
+  lift_off: {duration_s: 0.6, lift_m: 0.06, spread_m: 0.04}
   balanced: {max_L: 1.0, max_L_dot: 6.0, max_com_line_distance_m: 0.006, hold_s: 0.1, timeout_s: 4.0}
-  # wait_balanced: the swing feet go to their footholds (and the pair changes)
-  # only once a push's first swing of the hip is over
-  move_along_line: {duration_s: 1.5, tolerance_m: 0.01, timeout_s: 1.0, wait_balanced: true}
+  move_along_line: {duration_s: 1.5, tolerance_m: 0.01, timeout_s: 1.0}
   line_intersection: {duration_s: 0.8, clearance_m: 0.02}
   touch_down: {duration_s: 0.5, depth_m: 0.03, timeout_s: 1.0}
-  align: {duration_s: 0.4, max_shift_m: 0.05, wait_balanced: true}   # then along the stance line to where the next pair's line crosses it
+  align: {duration_s: 0.4, max_shift_m: 0.05}   # then along the stance line to where the next pair's line crosses it

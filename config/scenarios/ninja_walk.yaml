@@ -38,7 +38,7 @@ processes:
     nice: -5
     rt_priority: 50
     cpus: [1]
-    config: balancer_walk.yaml   # balancer.yaml with the walk's push handling
+    config: balancer.yaml
   - executable: hyq_motion_generator
     nice: -5
     rt_priority: 40

@@ -9,6 +9,17 @@
 
 namespace hyq::motion_generator {
 namespace {
+// The late part of a path (the lift-off's spread) waits until the foot is off
+// the ground: a foot that moves out while it still carries load slides over
+// the bridge's edge, and an old stance leg keeps its foot down for a few
+// tenths of a second of the lift-off while the load moves over. It starts once
+// the rest is kLateStart done, the foot has been out of contact for three
+// samples and is kLateClearance above where it started (an unloaded foot
+// still touching reads as no contact), and takes kLateFraction of the path's
+// duration (quintic in time: no jump of the feedforward acceleration).
+constexpr double kLateStart = 0.3;
+constexpr double kLateClearance = 0.01;
+constexpr double kLateFraction = 0.5;
 
 hb::StancePair other(hb::StancePair p) {
   return p == hb::StancePair::RF_LH ? hb::StancePair::LF_RH : hb::StancePair::RF_LH;
@@ -82,6 +93,11 @@ LineWalk::LineWalk(const hm::Model& model, const LineWalkParams& params, const M
   positive(p_.balanced_max_d_m, "balanced.max_com_line_distance_m");
   non_negative(p_.balanced_hold_s, "balanced.hold_s");
   non_negative(p_.balanced_timeout_s, "balanced.timeout_s");
+  positive(p_.settled_max_L, "settled.max_L");
+  positive(p_.settled_max_Ld, "settled.max_L_dot");
+  non_negative(p_.max_foothold_offset_m, "max_foothold_offset_m");
+  if (p_.spread_when_clear && p_.spread_m > 0.0 && !(p_.lift_m > kLateClearance))
+    throw std::invalid_argument("lift_off.lift_m must exceed 1 cm when the feet spread (the spread waits for that clearance)");
   positive(p_.position_tolerance_m, "position_tolerance_m");
   non_negative(p_.position_timeout_s, "position_timeout_s");
   if (!(p_.foot_x_base[0] > p_.foot_x_base[1]))
@@ -138,6 +154,7 @@ void LineWalk::latch(const WalkInput& in, double lift_m, double spread_m, bool t
   // 0.04 rad costs one pair's HAA 0.026 rad.
   const double yaw_now = std::atan2(R_(1, 0), R_(0, 0));
   double yaw_target = yaw_now;
+  turn = turn && p_.hold_heading;
   if (turn) {
     const double walk_yaw = std::atan2(walk_R_(1, 0), walk_R_(0, 0));
     // RF_LH: the front right and hind left hips move to the line with a positive (left) turn
@@ -151,7 +168,9 @@ void LineWalk::latch(const WalkInput& in, double lift_m, double spread_m, bool t
   latch_t_ = in.t_s;
   y_m_from_ = y.tail<hb::kNumMotion>();
   y_m_to_ = y_m_from_;
-  if (turn) y_m_to_[hb::kMyaw] = y_yaw_target_;
+  // (the turn itself waits for the MoveAlongLine: during the lift-off the
+  // swing feet, on base-frame paths, would turn with the trunk while down)
+  turn_pending_ = turn;
   y_m_to_[hb::kMl] = l_nominal_;
   y_m_to_[hb::kMpitch] = pitch_nominal_;
   surface_z_ = 0.5 * (line.foot_front.z() + line.foot_hind.z());
@@ -165,11 +184,13 @@ void LineWalk::latch(const WalkInput& in, double lift_m, double spread_m, bool t
     swing_[j].p0 = hm::legForwardKinematics(model_, leg, q_leg);
     // up first, out once clear of the ground: a foot that spreads while it
     // still carries load slides outwards on the top (over its edge)
-    swing_[j].late = (isLeft(leg) ? 1.0 : -1.0) * spread_m * lateral_base;
+    swing_[j].late = p_.spread_when_clear ? Eigen::Vector3d((isLeft(leg) ? 1.0 : -1.0) * spread_m * lateral_base)
+                                          : Eigen::Vector3d::Zero();
     swing_[j].late_g = 0.0;
     swing_[j].late_t0 = -1.0;
     swing_[j].free_steps = 0;
-    swing_[j].p1 = swing_[j].p0 + lift_m * up_base + swing_[j].late;
+    swing_[j].start_z = in.feet_world[hm::legIndex(leg)].z();
+    swing_[j].p1 = swing_[j].p0 + lift_m * up_base + (isLeft(leg) ? 1.0 : -1.0) * spread_m * lateral_base;
     swing_[j].world = false;
     swing_[j].frozen = false;
   }
@@ -256,26 +277,6 @@ void LineWalk::planFootholds(const WalkInput& in) {
   }
 }
 
-namespace {
-// The late part of a path (the lift-off's spread) waits until the foot is off
-// the ground: a foot that moves out while it still carries load slides over
-// the bridge's edge, and an old stance leg keeps its foot down for a few
-// tenths of a second of the lift-off while the load moves over. It starts once
-// the rest is kLateStart done, the foot has been out of contact for three
-// samples and is kLateClearance above the stance feet (an unloaded foot
-// still touching reads as no contact), and takes kLateFraction of the path's
-// duration (smoothstep in time).
-constexpr double kLateStart = 0.3;
-constexpr double kLateClearance = 0.01;
-constexpr double kLateFraction = 0.5;
-void smoothstep(double u, double& g, double& dg_du, double& ddg_du2) {
-  const bool inside = u > 0.0 && u < 1.0;
-  u = std::clamp(u, 0.0, 1.0);
-  g = u * u * (3.0 - 2.0 * u);
-  dg_du = inside ? 6.0 * u * (1.0 - u) : 0.0;
-  ddg_du2 = inside ? 6.0 - 12.0 * u : 0.0;
-}
-}  // namespace
 
 bool LineWalk::spreadDone() const {
   for (const SwingPath& path : swing_)
@@ -336,6 +337,9 @@ void LineWalk::enter(WalkMode m, const WalkInput& in) {
       move_duration_ = p_.move_s * std::max(0.5, move_ / p_.step_m);
       y_m_from_ = y_m_to_;
       y_m_to_[hb::kMs] = y_m_from_[hb::kMs] + move_;
+      if (turn_pending_) y_m_to_[hb::kMyaw] = y_yaw_target_;
+      turn_pending_ = false;
+      reached_ = false;
       break;
     }
     case WalkMode::LineIntersection:
@@ -344,7 +348,7 @@ void LineWalk::enter(WalkMode m, const WalkInput& in) {
       // the heading back to the walk's on the way to the footholds: the
       // turn that brought the stance hips to the line takes the landing
       // legs' hips away from it (their HAA would land near the stop)
-      if (p_.stance_yaw_rad != 0.0) {
+      if (p_.hold_heading) {
         const hb::StanceLegs legs = hb::stanceLegs(pair_);
         const auto line =
             hb::makeSupportLine(in.feet_world[hm::legIndex(legs.front)], in.feet_world[hm::legIndex(legs.hind)]);
@@ -385,12 +389,12 @@ void LineWalk::swingReference(const WalkInput& in, double tau, double duration) 
     double late_gd = 0.0, late_gdd = 0.0;  // d/dt, d2/dt2 of late_g
     if (!path.late.isZero()) {
       path.free_steps = in.contact[hm::legIndex(leg)] ? 0 : path.free_steps + 1;
-      const bool clear = in.feet_world[hm::legIndex(leg)].z() >= surface_z_ + kLateClearance;
+      const bool clear = in.feet_world[hm::legIndex(leg)].z() >= path.start_z + kLateClearance;
       if (path.late_t0 < 0.0 && s >= kLateStart && path.free_steps >= 3 && clear) path.late_t0 = in.t_s;
       if (path.late_t0 >= 0.0) {
         const double T = kLateFraction * duration;
         double dg, ddg;
-        smoothstep((in.t_s - path.late_t0) / T, path.late_g, dg, ddg);
+        quintic((in.t_s - path.late_t0) / T, path.late_g, dg, ddg);
         late_gd = dg / T;
         late_gdd = ddg / (T * T);
       }
@@ -465,7 +469,10 @@ const MotionOutput& LineWalk::step(const WalkInput& in) {
         const auto line =
             hb::makeSupportLine(in.feet_world[hm::legIndex(legs.front)], in.feet_world[hm::legIndex(legs.hind)]);
         const double s = hb::virtualCoordinates(line, pair_, in.q)[hb::kYm + hb::kMs];
-        const bool reached = std::abs(s - y_m_to_[hb::kMs]) < p_.position_tolerance_m;
+        // once reached, only the balance wait's timeout applies (a push may
+        // take the trunk out of the tolerance again while it waits)
+        reached_ = reached_ || std::abs(s - y_m_to_[hb::kMs]) < p_.position_tolerance_m;
+        const bool reached = reached_;
         // and balanced, when asked: the swing feet go to their footholds in
         // the world frame, so a hip swing under way (a push) would be
         // undone by the swing legs' HAA, up to their stops
@@ -524,7 +531,7 @@ const MotionOutput& LineWalk::step(const WalkInput& in) {
           y_m_to_[hb::kMs] += shift;
           // and the trunk's heading back to the walk's: the next lift-off
           // then starts with neither pair's hips turned away from the line
-          if (p_.stance_yaw_rad != 0.0) {
+          if (p_.hold_heading) {
             const auto line = hb::makeSupportLine(in.feet_world[hm::legIndex(now.front)],
                                                   in.feet_world[hm::legIndex(now.hind)]);
             y_m_to_[hb::kMyaw] = levelChart(in, line, std::atan2(walk_R_(1, 0), walk_R_(0, 0)))[hb::kYm + hb::kMyaw];

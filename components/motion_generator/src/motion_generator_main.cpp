@@ -89,7 +89,9 @@ mg::LineWalkParams read_walk(const Config& cfg) {
   w.lift_off_s = c.get<double>("lift_off.duration_s", w.lift_off_s);
   w.lift_m = c.get<double>("lift_off.lift_m", w.lift_m);
   w.spread_m = c.get<double>("lift_off.spread_m", w.spread_m);
-  w.stance_yaw_rad = c.get<double>("stance_yaw_rad", w.stance_yaw_rad);
+  w.hold_heading = c.get<bool>("heading.hold", w.hold_heading);
+  w.stance_yaw_rad = c.get<double>("heading.stance_yaw_rad", w.stance_yaw_rad);
+  w.spread_when_clear = c.get<bool>("lift_off.spread_when_clear", w.spread_when_clear);
   w.balanced_max_L = c.get<double>("balanced.max_L", w.balanced_max_L);
   w.balanced_max_Ld = c.get<double>("balanced.max_L_dot", w.balanced_max_Ld);
   w.balanced_max_d_m = c.get<double>("balanced.max_com_line_distance_m", w.balanced_max_d_m);

@@ -88,7 +88,8 @@ struct WalkRun {
   std::array<Eigen::Vector3d, 4> feet_end{};
   // at the start of each LineIntersection: the stance pair and the trunk's heading (world yaw)
   std::vector<std::pair<hb::StancePair, double>> headings;
-  double max_stance_haa_moving = -1e9;  // during MoveAlongLine
+  std::vector<double> headings_touch_down;  // at the start of each TouchDown
+  double max_stance_haa_at_intersection = -1e9;  // stance HAA at the start of each LineIntersection
 };
 
 WalkRun walk(const mg::LineWalkParams& params, double max_t = 80.0, bool balanced = true, bool contacts = true) {
@@ -108,11 +109,14 @@ WalkRun walk(const mg::LineWalkParams& params, double max_t = 80.0, bool balance
       r.footholds.push_back(w.footholds());
       const Eigen::Matrix3d R = hm::baseQuaternion(robot.q).normalized().toRotationMatrix();
       r.headings.emplace_back(w.pair(), std::atan2(R(1, 0), R(0, 0)));
-    }
-    if (w.mode() == mg::WalkMode::MoveAlongLine) {
       const hb::StanceLegs legs = hb::stanceLegs(w.pair());
       for (const hm::Leg leg : {legs.front, legs.hind})
-        r.max_stance_haa_moving = std::max(r.max_stance_haa_moving, hm::jointPositions(robot.q)[3 * hm::legIndex(leg)]);
+        r.max_stance_haa_at_intersection =
+            std::max(r.max_stance_haa_at_intersection, hm::jointPositions(robot.q)[3 * hm::legIndex(leg)]);
+    }
+    if (w.mode() == mg::WalkMode::TouchDown && last_mode != mg::WalkMode::TouchDown) {
+      const Eigen::Matrix3d R = hm::baseQuaternion(robot.q).normalized().toRotationMatrix();
+      r.headings_touch_down.push_back(std::atan2(R(1, 0), R(0, 0)));
     }
     last_mode = w.mode();
     robot.follow(out);
@@ -202,11 +206,12 @@ TEST(LineWalk, FootholdsStayWithinTheirLargestOffset) {
   EXPECT_EQ(r.final_mode, mg::WalkMode::Done);
 }
 
-// From each lift-off the trunk heads along the walk turned by stance_yaw_rad
-// towards the stance pair (RF_LH: +), which takes the stance HAA joints away
-// from their adduction stop; back to the walk's heading on four feet.
+// During each MoveAlongLine the trunk turns by stance_yaw_rad towards the
+// stance pair (RF_LH: +), which takes the stance HAA joints away from their
+// adduction stop; back to the walk's heading for the touch-down.
 TEST(LineWalk, TheTrunkTurnsTowardsEachStancePair) {
   mg::LineWalkParams straight = walkParams(0.6);
+  straight.hold_heading = true;
   mg::LineWalkParams turned = straight;
   turned.stance_yaw_rad = 0.05;
   const WalkRun r0 = walk(straight), r1 = walk(turned);
@@ -215,17 +220,25 @@ TEST(LineWalk, TheTrunkTurnsTowardsEachStancePair) {
   for (const auto& [pair, yaw] : r0.headings) EXPECT_NEAR(yaw, 0.0, 2e-3);
   for (const auto& [pair, yaw] : r1.headings)
     EXPECT_NEAR(yaw, (pair == hb::StancePair::RF_LH ? 1.0 : -1.0) * turned.stance_yaw_rad, 2e-3);
+  // back to the walk's heading for the touch-down
+  ASSERT_EQ(r1.headings_touch_down.size(), 3u);
+  for (const double yaw : r1.headings_touch_down) EXPECT_NEAR(yaw, 0.0, 2e-3);
   // the hips 0.3735 m x 0.05 rad closer to the line, ~0.57 m above it: the
-  // largest stance HAA comes down by 0.02 (the trunk's sideways motion along
-  // the slanted line takes some of the 0.03)
-  EXPECT_LT(r1.max_stance_haa_moving, r0.max_stance_haa_moving - 0.015);
+  // largest stance HAA at the end of the move comes down by ~0.02 (the
+  // trunk's sideways motion along the slanted line takes some of the 0.03)
+  EXPECT_LT(r1.max_stance_haa_at_intersection, r0.max_stance_haa_at_intersection - 0.015);
   EXPECT_EQ(r1.ik_failures, 0);
 }
 
 // A swing foot rises before it spreads: one that moves out while it still
 // carries load slides over the bridge's edge.
 TEST(LineWalk, LiftOffRaisesTheFeetBeforeSpreadingThem) {
-  const mg::LineWalkParams p = walkParams(0.2);
+  for (const double yaw : {0.0, 0.05}) {  // the heading's turn must not drag them either
+  SCOPED_TRACE(yaw);
+  mg::LineWalkParams p = walkParams(0.2);
+  p.hold_heading = true;
+  p.stance_yaw_rad = yaw;
+  p.spread_when_clear = true;
   IdealRobot robot;
   mg::LineWalk w(model(), p, {});
   std::array<Eigen::Vector3d, 2> start{};
@@ -248,6 +261,7 @@ TEST(LineWalk, LiftOffRaisesTheFeetBeforeSpreadingThem) {
   }
   ASSERT_TRUE(checked);
   EXPECT_NEAR(spread_end, p.spread_m, 0.005);
+  }
 }
 
 TEST(LineWalk, SwingFeetStayAboveTheSurfaceUntilTouchDown) {

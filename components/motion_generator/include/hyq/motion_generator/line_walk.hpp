@@ -67,9 +67,15 @@ struct LineWalkParams {
   double lift_off_s = 0.6;
   double lift_m = 0.06;             ///< swing feet rise (above their foothold)
   double spread_m = 0.04;           ///< and move outwards, away from the line
-  /// From each lift-off the trunk heads along the walk, turned by this towards
-  /// the stance pair (RF_LH: +, to the left); 0 = straight along the walk.
+  /// hold_heading: the trunk heads along the walk (else each lift-off keeps
+  /// the yaw it has, which drifts), turned by stance_yaw_rad towards the
+  /// stance pair (RF_LH: +, to the left) during each MoveAlongLine and back
+  /// to the walk's heading for the line intersection and the touch-down.
+  bool hold_heading = false;
   double stance_yaw_rad = 0.0;
+  /// The lift-off's spread starts only once the foot is out of contact and
+  /// 1 cm up (else the path goes up and out at once).
+  bool spread_when_clear = false;
   double move_s = 1.5;              ///< MoveAlongLine, for a full step (shorter steps: proportionally, at least half)
   double intersection_s = 0.8;
   double clearance_m = 0.02;        ///< LineIntersection ends this far above the foothold
@@ -94,8 +100,8 @@ struct LineWalkParams {
   double position_timeout_s = 1.0;  ///< after the trajectory; then go on (counted)
   bool balanced_before_intersection = false;  ///< MoveAlongLine also waits for "balanced" (at most balanced_timeout_s)
   bool balanced_before_lift_off = false;      ///< the alignment on four feet too, before the pair changes
-  // those two waits' "balanced" is stricter: a push under way passes the
-  // lift-off's thresholds a few tenths of a second after it starts
+  // those two waits' "balanced" may be stricter (settled.*); by default the
+  // lift-off's (stricter ones, 0.3 / 3.0, made the walk fail more under pushes)
   double settled_max_L = 1.0;       ///< N m s
   double settled_max_Ld = 6.0;      ///< N m
 };
@@ -150,6 +156,7 @@ class LineWalk {
     double late_g = 1.0;     ///< its progress in [0, 1]
     double late_t0 = -1.0;   ///< when it started (robot time); < 0: not yet
     int free_steps = 0;      ///< samples in a row without contact
+    double start_z = 0.0;    ///< world height of the foot when the path began (estimated)
     bool world = false;   ///< p0, p1 in the world frame (else the base frame)
     bool frozen = false;  ///< on the ground: held at p_world
     Eigen::Vector3d p_world = Eigen::Vector3d::Zero();
@@ -192,6 +199,8 @@ class LineWalk {
   double l_nominal_ = 0.0, pitch_nominal_ = 0.0;           ///< of the first lift-off
   double y_h_level_ = 0.0;                                 ///< y_h of a level trunk, at the latch
   double y_yaw_target_ = 0.0;                              ///< chart yaw of the heading latched
+  bool turn_pending_ = false;                              ///< the latched heading is set at the MoveAlongLine
+  bool reached_ = false;                                   ///< MoveAlongLine: the position was reached
   double latch_t_ = 0.0;
   std::array<Eigen::Vector3d, 2> swing_q_{};               ///< swing legs' joint references
   hb::MotionVector y_m_from_ = hb::MotionVector::Zero(), y_m_to_ = hb::MotionVector::Zero();

@@ -1,0 +1,14 @@
+# ninja_walk_push (issue 6): ninja_walk_robust's noise and a 5 N lateral push
+# for 2 s (the issue's), with the walk's push handling: the balancer of
+# balancer_walk.yaml and the walk of motion/ninja_walk_push.yaml. Not in the
+# test suite: 6 of seeds 1-10 cross (README, "Where the robustness stands").
+extends: ninja_walk_robust.yaml
+name: ninja_walk_push
+processes:
+  - executable: hyq_balancer
+    config: balancer_walk.yaml
+  - executable: hyq_motion_generator
+    config: motion/ninja_walk_push.yaml
+timeline:
+  - at_random_s: [1.0, 40.0]
+    disturbance: {body: trunk, force: [0.0, 5.0, 0.0], duration_s: 2.0, random_sign: true}
