@@ -1,4 +1,4 @@
-# hyq_balancer for the Ninja walk (scenario ninja_walk): balancer.yaml with
+# hyq_balancer for the Ninja walk under pushes (scenario ninja_walk_push): balancer.yaml with
 # what a walk on the in-line posture needs to ride out a push (README, "Where
 # the Ninja walk's robustness stands"). There the stance HAA joints stand only
 # 0.06-0.12 rad from their 0.436 rad adduction stop, and a 5 N push at the

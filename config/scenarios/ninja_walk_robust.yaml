@@ -4,9 +4,8 @@
 # the test suite (scenario.ninja_walk_robust.seedN). The push is 2 N, not the
 # issue's 5 N: in the in-line posture the stance HAA joints stand 0.06-0.12 rad
 # from their adduction stop and a 5 N push swings the hip ~0.13 rad (README,
-# "Where the robustness stands"). With the walk's push handling
-# (balancer_walk.yaml, config/motion/ninja_walk.yaml), seeds 1-10: 2 N 10 of
-# 10 pass, 3 N 7 of 10, 5 N 6 of 10.
+# "Where the robustness stands"); 3 N passed 10 of 10 seeds (at the stop).
+# The opt-in push handling (scenario ninja_walk_push) crosses 6-9 of ten at 5 N.
 # The rest is ninja_walk.yaml's.
 extends: ninja_walk.yaml
 name: ninja_walk_robust
