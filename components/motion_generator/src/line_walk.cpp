@@ -130,6 +130,13 @@ hb::VirtualVector LineWalk::levelChart(const WalkInput& in, const hb::SupportLin
   return hb::virtualCoordinates(line, pair_, q_level);
 }
 
+double LineWalk::walkHeadingYaw(const WalkInput& in) const {
+  const hb::StanceLegs legs = hb::stanceLegs(pair_);
+  const auto line =
+      hb::makeSupportLine(in.feet_world[hm::legIndex(legs.front)], in.feet_world[hm::legIndex(legs.hind)]);
+  return levelChart(in, line, std::atan2(walk_R_(1, 0), walk_R_(0, 0)))[hb::kYm + hb::kMyaw];
+}
+
 void LineWalk::latch(const WalkInput& in, double lift_m, double spread_m, bool turn) {
   const hb::StanceLegs legs = hb::stanceLegs(pair_);
   const auto line =
@@ -348,12 +355,7 @@ void LineWalk::enter(WalkMode m, const WalkInput& in) {
       // the heading back to the walk's on the way to the footholds: the
       // turn that brought the stance hips to the line takes the landing
       // legs' hips away from it (their HAA would land near the stop)
-      if (p_.hold_heading) {
-        const hb::StanceLegs legs = hb::stanceLegs(pair_);
-        const auto line =
-            hb::makeSupportLine(in.feet_world[hm::legIndex(legs.front)], in.feet_world[hm::legIndex(legs.hind)]);
-        y_m_to_[hb::kMyaw] = levelChart(in, line, std::atan2(walk_R_(1, 0), walk_R_(0, 0)))[hb::kYm + hb::kMyaw];
-      }
+      if (p_.hold_heading) y_m_to_[hb::kMyaw] = walkHeadingYaw(in);
       planFootholds(in);
       break;
     case WalkMode::TouchDown:
@@ -531,11 +533,7 @@ const MotionOutput& LineWalk::step(const WalkInput& in) {
           y_m_to_[hb::kMs] += shift;
           // and the trunk's heading back to the walk's: the next lift-off
           // then starts with neither pair's hips turned away from the line
-          if (p_.hold_heading) {
-            const auto line = hb::makeSupportLine(in.feet_world[hm::legIndex(now.front)],
-                                                  in.feet_world[hm::legIndex(now.hind)]);
-            y_m_to_[hb::kMyaw] = levelChart(in, line, std::atan2(walk_R_(1, 0), walk_R_(0, 0)))[hb::kYm + hb::kMyaw];
-          }
+          if (p_.hold_heading) y_m_to_[hb::kMyaw] = walkHeadingYaw(in);
           aligning_ = true;
           align_start_ = in.t_s;
         } else {

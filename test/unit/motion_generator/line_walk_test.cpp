@@ -299,22 +299,37 @@ TEST(LineWalk, WaitsForBalanceAndCountsTheTimeout) {
   EXPECT_EQ(w2.counters().balanced_timeouts, 1u);
 }
 
+// Drives the ideal robot; from the first step in mode `from` on, the input
+// says "not balanced" (|L| = 5). Returns when the walk enters mode `until`
+// for the n-th time.
+struct UnbalancedRun {
+  double t_from = -1, t_until = -1;
+};
+UnbalancedRun runUnbalancedFrom(mg::LineWalk& w, mg::WalkMode from, mg::WalkMode until, int n, double max_t) {
+  IdealRobot robot;
+  UnbalancedRun r;
+  int entries = 0;
+  mg::WalkMode last = mg::WalkMode::FullStance;
+  for (double t = 0; t < max_t && r.t_until < 0; t += 0.004) {
+    mg::WalkInput in = robot.input(t);
+    if (r.t_from >= 0) in.L = 5.0;
+    robot.follow(w.step(in));
+    if (w.mode() == from && r.t_from < 0) r.t_from = t;
+    if (w.mode() == until && last != until && ++entries == n) r.t_until = t;
+    last = w.mode();
+  }
+  return r;
+}
+
 TEST(LineWalk, TheLineIntersectionCanWaitForBalance) {
   mg::LineWalkParams p = walkParams(0.2);
   p.balanced_timeout_s = 2.0;
   p.balanced_before_intersection = true;
   // unbalanced from the end of the lift-off's wait on: the MoveAlongLine
   // waits balanced_timeout_s after its trajectory, counted
-  IdealRobot robot;
   mg::LineWalk w(model(), p, {});
-  double t_move = -1, t_intersection = -1;
-  for (double t = 0; t < 12 && t_intersection < 0; t += 0.004) {
-    mg::WalkInput in = robot.input(t);
-    if (t_move >= 0) in.L = 5.0;
-    robot.follow(w.step(in));
-    if (w.mode() == mg::WalkMode::MoveAlongLine && t_move < 0) t_move = t;
-    if (w.mode() == mg::WalkMode::LineIntersection) t_intersection = t;
-  }
+  const UnbalancedRun u = runUnbalancedFrom(w, mg::WalkMode::MoveAlongLine, mg::WalkMode::LineIntersection, 1, 12.0);
+  const double t_move = u.t_from, t_intersection = u.t_until;
   ASSERT_GT(t_move, 0);
   ASSERT_GT(t_intersection, 0);
   EXPECT_NEAR(t_intersection - t_move, p.move_s + p.balanced_timeout_s, 0.02);
@@ -331,19 +346,9 @@ TEST(LineWalk, TheChangeOfPairCanWaitForBalance) {
   p.balanced_before_lift_off = true;
   // unbalanced once the first touch-down has its feet down: the second
   // lift-off waits balanced_timeout_s after the alignment, counted
-  IdealRobot robot;
   mg::LineWalk w(model(), p, {});
-  double t_td = -1, t_lift2 = -1;
-  int lift_offs = 0;
-  mg::WalkMode last = mg::WalkMode::FullStance;
-  for (double t = 0; t < 20 && t_lift2 < 0; t += 0.004) {
-    mg::WalkInput in = robot.input(t);
-    if (t_td >= 0) in.L = 5.0;
-    robot.follow(w.step(in));
-    if (w.mode() == mg::WalkMode::TouchDown && t_td < 0) t_td = t;
-    if (w.mode() == mg::WalkMode::LiftOff && last != mg::WalkMode::LiftOff && ++lift_offs == 2) t_lift2 = t;
-    last = w.mode();
-  }
+  const UnbalancedRun u = runUnbalancedFrom(w, mg::WalkMode::TouchDown, mg::WalkMode::LiftOff, 2, 20.0);
+  const double t_td = u.t_from, t_lift2 = u.t_until;
   ASSERT_GT(t_lift2, 0);
   // the descent (contact before its end), then the alignment and the wait
   EXPECT_GT(t_lift2 - t_td, p.align_s + p.balanced_timeout_s);

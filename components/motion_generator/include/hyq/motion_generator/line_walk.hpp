@@ -167,6 +167,8 @@ class LineWalk {
   void latch(const WalkInput& in, double lift_m, double spread_m, bool turn);
   /// Chart coordinates (about `line`, the current pair) of the trunk where it is, level, heading world_yaw.
   hb::VirtualVector levelChart(const WalkInput& in, const hb::SupportLine& line, double world_yaw) const;
+  /// Chart yaw (about the current pair's line) of the walk's own heading.
+  double walkHeadingYaw(const WalkInput& in) const;
   void planFootholds(const WalkInput& in);
   void swingReference(const WalkInput& in, double tau, double duration);
   bool spreadDone() const;  ///< the lift-off's spread is complete
