@@ -220,19 +220,22 @@ TEST(System, NonFiniteReferencesAreRejectedAndCounted) {
 
 // A backend swap (architecture note, "Swapping"): the estimator sees the new
 // session id, re-initialises and converges again on the new robot, while it
-// keeps running.
+// keeps running. The backends run in real time and until stopped, as a robot
+// does: a lockstep run of a fixed length paced by the impedance alone can end
+// before the estimator has discovered it (seen under load in CI: sim_2's 2 s
+// ran in 0.43 s of wall time, and the estimator matched it 0.06 s after).
 TEST(System, EstimatorReinitialisesWhenTheBackendIsSwapped) {
   System sys("estimator_swap");
   StatusWatch status(sys.dds());
   const auto est = sys.start("hyq_estimator", "estimator");
   sys.start("hyq_joint_impedance", "impedance");
-  const auto sim1 = sys.start("hyq_sim", "sim", {"--lockstep", "--set", "stop_after_s=2"});
+  const auto sim1 = sys.start("hyq_sim", "sim", {"--realtime"});
   ASSERT_TRUE(System::wait_until([&] { return status.counter("estimator", "converged") >= 1; }, 60s))
       << "the estimator never converged on the first backend";
   EXPECT_EQ(status.counter("estimator", "session_changes"), 0u);
   sys.group().signal(sim1, SIGTERM);
   ASSERT_TRUE(sys.group().wait(sim1, 10s).exited);
-  sys.start("hyq_sim", "sim_2", {"--lockstep", "--set", "stop_after_s=2", "--seed", "7"});
+  sys.start("hyq_sim", "sim_2", {"--realtime", "--seed", "7"});
   ASSERT_TRUE(System::wait_until([&] { return status.counter("estimator", "session_changes") >= 1; }, 60s))
       << "the estimator did not notice the new backend";
   EXPECT_TRUE(System::wait_until([&] { return status.counter("estimator", "converged") >= 2; }, 60s))
