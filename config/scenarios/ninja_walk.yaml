@@ -9,14 +9,19 @@ seed: 1
 
 # Four feet in line on the start platform (top at z = 0.6), front feet at the
 # bridge's start, legs adducted; the first stance pair's feet (RF, LH) 0.2 m
-# ahead of the others'. Computed with
-#   hyq_model ik --base -0.4735 0 1.19 0 0 0 --feet -0.23 0.015 0.62175 \
+# ahead of the others'. The trunk stands 3.2 mm left of the feet's centre
+# line, so that the CoM is over the first pair's line (which crosses the
+# CoM's x at y = +4.1 mm): balancing starts with the CoM on its line. With
+# the trunk centred the walk began 3.1 mm off it, the balancer's first hip
+# swing put a stance HAA at its stop, and seed 18 of ninja_walk_robust fell
+# 2.3 s in. Computed with
+#   hyq_model ik --base -0.4735 0.0032 1.19 0 0 0 --feet -0.23 0.015 0.62175 \
 #     -0.03 -0.015 0.62175 -0.717 0.015 0.62175 -0.917 -0.015 0.62175
 # and dropped from 0.5 mm above.
 initial_posture:
-  base_position: [-0.4735, 0.0, 1.1905]
+  base_position: [-0.4735, 0.0032, 1.1905]
   base_orientation: [1.0, 0.0, 0.0, 0.0]
-  q: &line_posture [0.3258, 0.9179, -1.3670, 0.3258, 0.5640, -1.4180, 0.3258, -0.9179, 1.3670, 0.3258, -0.5640, 1.4180]
+  q: &line_posture [0.3309, 0.9152, -1.3624, 0.3208, 0.5659, -1.4225, 0.3309, -0.9152, 1.3624, 0.3208, -0.5659, 1.4225]
 
 processes:
   - executable: hyq_recorder

@@ -26,8 +26,8 @@ struct IdealRobot {
 
   IdealRobot() {
     hm::JointVector j;
-    j << 0.3258, 0.9179, -1.3670, 0.3258, 0.5640, -1.4180, 0.3258, -0.9179, 1.3670, 0.3258, -0.5640, 1.4180;
-    q = hm::makeConfiguration(Eigen::Vector3d(-0.4735, 0, 1.19), Eigen::Quaterniond::Identity(), j);
+    j << 0.3309, 0.9152, -1.3624, 0.3208, 0.5659, -1.4225, 0.3309, -0.9152, 1.3624, 0.3208, -0.5659, 1.4225;
+    q = hm::makeConfiguration(Eigen::Vector3d(-0.4735, 0.0032, 1.19), Eigen::Quaterniond::Identity(), j);
     updateFeet();
   }
   void updateFeet() {
@@ -241,7 +241,7 @@ TEST(LineWalk, LiftOffRaisesTheFeetBeforeSpreadingThem) {
   p.spread_when_clear = true;
   IdealRobot robot;
   mg::LineWalk w(model(), p, {});
-  std::array<Eigen::Vector3d, 2> start{};
+  std::array<Eigen::Vector3d, 2> start{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   bool lifting = false, checked = false;
   double spread_end = 0;
   for (double t = 0; t < 5 && !checked; t += 0.004) {
@@ -254,7 +254,9 @@ TEST(LineWalk, LiftOffRaisesTheFeetBeforeSpreadingThem) {
     if (!lifting) continue;
     for (int j = 0; j < 2; ++j) {
       const Eigen::Vector3d d = robot.feet[hm::legIndex(legs.swing[j])] - start[j];
-      if (d.z() < 0.01) EXPECT_LT(std::abs(d.y()), 0.002) << "t " << t;  // not out before it is 1 cm up
+      if (d.z() < 0.01) {
+        EXPECT_LT(std::abs(d.y()), 0.002) << "t " << t;  // not out before it is 1 cm up
+      }
       spread_end = std::max(spread_end, std::abs(d.y()));
     }
     if (w.mode() != mg::WalkMode::LiftOff) checked = true;

@@ -1,0 +1,62 @@
+// The Ninja walk's start posture as config/scenarios/ninja_walk.yaml gives it:
+// four feet on the start platform's top, every joint within its limits, and
+// the CoM over the line of the walk's first stance pair, so that balancing
+// starts with L̇ = 0 (a CoM 3 mm off the line costs the hip a swing that put a
+// stance HAA at its stop).
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <string>
+
+#include "hyq/balancer/kinematic_mapping.hpp"
+#include "hyq/motion_generator/line_walk.hpp"
+#include "mg_test_util.hpp"
+
+namespace {
+
+constexpr double kTopZ = 0.6;  // the platforms' top (config/sim.yaml, world bridge)
+
+template <int N>
+Eigen::Matrix<double, N, 1> vectorOf(const YAML::Node& node) {
+  EXPECT_EQ(node.size(), static_cast<std::size_t>(N));
+  Eigen::Matrix<double, N, 1> v;
+  for (int i = 0; i < N; ++i) v[i] = node[i].as<double>();
+  return v;
+}
+
+TEST(NinjaWalkStart, FeetOnTheTopJointsWithinLimitsCoMOverTheFirstPairsLine) {
+  const YAML::Node scenario = YAML::LoadFile(HYQ_TEST_CONFIG_DIR "/scenarios/ninja_walk.yaml");
+  const YAML::Node walk = YAML::LoadFile(HYQ_TEST_CONFIG_DIR "/motion/ninja_walk.yaml")["walk"];
+  const YAML::Node posture = scenario["initial_posture"];
+  const Eigen::Vector3d base = vectorOf<3>(posture["base_position"]);
+  const Eigen::Vector4d wxyz = vectorOf<4>(posture["base_orientation"]);
+  const hm::JointVector joints = vectorOf<12>(posture["q"]);
+  const hm::ConfigVector q =
+      hm::makeConfiguration(base, Eigen::Quaterniond(wxyz[0], wxyz[1], wxyz[2], wxyz[3]), joints);
+
+  for (int i = 0; i < 12; ++i) {
+    EXPECT_GT(joints[i], model().lowerLimits()[i]) << "joint " << i;
+    EXPECT_LT(joints[i], model().upperLimits()[i]) << "joint " << i;
+  }
+  hm::Data d(model());
+  hm::forwardKinematics(model(), d, q);
+  hm::updateFramePlacements(model(), d);
+  hm::centerOfMassFromKinematics(model(), d, false);
+  // feet centres one foot radius (the URDF's foot sphere) above the top,
+  // dropped from at most 1 mm
+  const double foot_radius = 0.02175;
+  for (int f = 0; f < 4; ++f) {
+    EXPECT_GE(d.foot_pos_world[f].z(), kTopZ + foot_radius - 1e-4) << "foot " << f;
+    EXPECT_LE(d.foot_pos_world[f].z(), kTopZ + foot_radius + 1e-3) << "foot " << f;
+  }
+  const std::string first = walk["first_pair"].as<std::string>();
+  ASSERT_TRUE(first == "RF_LH" || first == "LF_RH") << first;
+  const hb::StanceLegs legs = hb::stanceLegs(first == "RF_LH" ? hb::StancePair::RF_LH : hb::StancePair::LF_RH);
+  const Eigen::Vector2d front = d.foot_pos_world[hm::legIndex(legs.front)].head<2>();
+  const Eigen::Vector2d hind = d.foot_pos_world[hm::legIndex(legs.hind)].head<2>();
+  const Eigen::Vector2d along = (front - hind).normalized();
+  const Eigen::Vector2d across(-along.y(), along.x());
+  EXPECT_NEAR(across.dot(d.com.head<2>() - hind), 0.0, 5e-4) << "the CoM's distance to the " << first << " line";
+}
+
+}  // namespace
