@@ -14,8 +14,6 @@
 
 namespace {
 
-constexpr double kTopZ = 0.6;  // the platforms' top (config/sim.yaml, world bridge)
-
 template <int N>
 Eigen::Matrix<double, N, 1> vectorOf(const YAML::Node& node) {
   EXPECT_EQ(node.size(), static_cast<std::size_t>(N));
@@ -27,6 +25,8 @@ Eigen::Matrix<double, N, 1> vectorOf(const YAML::Node& node) {
 TEST(NinjaWalkStart, FeetOnTheTopJointsWithinLimitsCoMOverTheFirstPairsLine) {
   const YAML::Node scenario = YAML::LoadFile(HYQ_TEST_CONFIG_DIR "/scenarios/ninja_walk.yaml");
   const YAML::Node walk = YAML::LoadFile(HYQ_TEST_CONFIG_DIR "/motion/ninja_walk.yaml")["walk"];
+  // the platforms' top, as the simulator builds the bridge world
+  const double top_z = YAML::LoadFile(HYQ_TEST_CONFIG_DIR "/sim.yaml")["world"]["bridge"]["height"].as<double>();
   const YAML::Node posture = scenario["initial_posture"];
   const Eigen::Vector3d base = vectorOf<3>(posture["base_position"]);
   const Eigen::Vector4d wxyz = vectorOf<4>(posture["base_orientation"]);
@@ -46,8 +46,8 @@ TEST(NinjaWalkStart, FeetOnTheTopJointsWithinLimitsCoMOverTheFirstPairsLine) {
   // dropped from at most 1 mm
   const double foot_radius = 0.02175;
   for (int f = 0; f < 4; ++f) {
-    EXPECT_GE(d.foot_pos_world[f].z(), kTopZ + foot_radius - 1e-4) << "foot " << f;
-    EXPECT_LE(d.foot_pos_world[f].z(), kTopZ + foot_radius + 1e-3) << "foot " << f;
+    EXPECT_GE(d.foot_pos_world[f].z(), top_z + foot_radius - 1e-4) << "foot " << f;
+    EXPECT_LE(d.foot_pos_world[f].z(), top_z + foot_radius + 1e-3) << "foot " << f;
   }
   const std::string first = walk["first_pair"].as<std::string>();
   ASSERT_TRUE(first == "RF_LH" || first == "LF_RH") << first;
