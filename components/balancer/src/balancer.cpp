@@ -193,7 +193,11 @@ BalancerVerdict Balancer::step(const BalancerInput& in, BalancerOutput& out) {
       }
     }
     observer_pair_ = in.stance;
-    observer_.update(vd.L, vd.L_dot, in.dt_s, params_.observer_bandwidth, params_.max_external_moment);
+    if (in.other_feet_loaded && in.dt_s > 0.0) {
+      observer_.restartKeepingMoment();  // held; L_hat restarts once they are off the ground
+    } else {
+      observer_.update(vd.L, vd.L_dot, in.dt_s, params_.observer_bandwidth, params_.max_external_moment);
+    }
     out.external_moment = observer_.M_hat;
   } else {
     out.external_moment = 0.0;

@@ -315,6 +315,11 @@ int run(Process& p) {
         in.q = q;
         in.qd = qd_filter_hz > 0 ? qd_f2 : qd;
         in.stance = cmd.stance_pair == hyq::msg::STANCE_LF_RH ? hb::StancePair::LF_RH : hb::StancePair::RF_LH;
+        {
+          const hm::StanceSet on_line = hb::stanceSet(in.stance);
+          in.other_feet_loaded = false;
+          for (int f = 0; f < 4; ++f) in.other_feet_loaded |= bs.contact()[f] && !on_line[static_cast<size_t>(f)];
+        }
         in.y_h_reference = cmd.preview;
         in.y_m_ref = cmd.y_m_ref;
         in.yd_m_ref = cmd.yd_m_ref;
@@ -385,6 +390,7 @@ int run(Process& p) {
       state.Y2(valid ? out.Y2 : 0.0);
       state.y_c(valid ? out.y_c : 0.0);
       state.com_line_distance(valid ? out.com_distance : 0.0);
+      state.external_moment(valid ? out.external_moment : 0.0);
       state_writer.write(state);
       published_balance = balance;
       st.increment(c_steps);

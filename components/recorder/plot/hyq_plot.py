@@ -128,7 +128,13 @@ def fig6(trace, out):
     ax[0].set_ylabel("mode")
     ax[1].plot(t_of(bal), [r["L"] for r in bal])
     ax[1].set_ylabel("L [N m s]")
-    ax[2].plot(t_of(bal), [r["Ld"] for r in bal], color="C1")
+    ax[2].plot(t_of(bal), [r["Ld"] for r in bal], color="C1", label="$\\dot L$")
+    # the balancer's momentum-observer estimate of a push (traces recorded
+    # before BalancerState had it, or with the observer off: not drawn)
+    if any(r.get("external_moment", 0.0) != 0.0 for r in bal):
+        ax[2].plot(t_of(bal), [r["external_moment"] for r in bal], color="C3", lw=0.8,
+                   label="external moment (estimate)")
+        ax[2].legend(loc="upper left", fontsize=8)
     ax[2].set_ylabel("$\\dot L$ [N m]")
     ax[3].plot(t_of(bal), [r["com_line_distance"] * 100 for r in bal], color="C2")
     ax[3].set_ylabel("CoM to line [cm]")

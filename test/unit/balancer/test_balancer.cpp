@@ -280,6 +280,40 @@ TEST(ExternalMomentObserver, RecoversAConstantMoment) {
   EXPECT_NEAR(clamped.M_hat, 3.0, 1e-12);
 }
 
+// With a foot other than the stance pair's on the ground, that foot's support
+// is no push: the observer holds its estimate through it, and follows L
+// again once the foot is off.
+TEST(Balancer, TheMomentEstimateIsHeldWhileOtherFeetAreLoaded) {
+  const hm::Model& m = hyqModel();
+  const hb::StancePair pair = hb::StancePair::RF_LH;
+  const hm::ConfigVector q = btest::stanceConfiguration(pair, 0.0, 0.0);
+  hb::BalancerParams params;
+  params.observer_bandwidth = 2.0;
+  hb::Balancer b(m, params);
+  hb::BalancerOutput out;
+  hb::BalancerInput in = holdInput(q, pair);
+  in.dt_s = 0.004;
+  ASSERT_EQ(b.step(in, out), hb::BalancerVerdict::Ok);
+  // L that gravity does not explain: an estimate builds up
+  hm::TangentVector v = hm::TangentVector::Zero();
+  v[3] = 0.2;
+  hb::BalancerInput pushed = btest::inputFrom(q, v, pair);
+  pushed.y_m_ref = in.y_m_ref;
+  pushed.dt_s = 0.004;
+  for (int k = 0; k < 5; ++k) ASSERT_EQ(b.step(pushed, out), hb::BalancerVerdict::Ok);
+  const double M = out.external_moment;
+  ASSERT_GT(std::abs(M), 1e-3);
+  // the other feet down: held however L goes
+  hb::BalancerInput loaded_moving = pushed, loaded_still = in;
+  loaded_moving.other_feet_loaded = loaded_still.other_feet_loaded = true;
+  for (int k = 0; k < 50; ++k)
+    ASSERT_EQ(b.step(k % 2 ? loaded_moving : loaded_still, out), hb::BalancerVerdict::Ok);
+  EXPECT_DOUBLE_EQ(out.external_moment, M);
+  // off again: the estimate moves (L_hat restarts from the measured L)
+  for (int k = 0; k < 5; ++k) ASSERT_EQ(b.step(pushed, out), hb::BalancerVerdict::Ok);
+  EXPECT_NE(out.external_moment, M);
+}
+
 // hip_share: the hip command carries the estimated moment, y_c + M/(m g G_v),
 // the hip offset whose CoM shift (G_v per rad at constant L) makes L_dot = 0;
 // keep_moment_across_pairs: the estimate survives a change of stance pair.

@@ -96,7 +96,7 @@ struct ExternalMomentObserver {
   double L_hat = 0.0, M_hat = 0.0;
   bool started = false;
   void reset() { L_hat = M_hat = 0.0, started = false; }
-  /// A new line: L_hat restarts from the next L, M_hat is kept.
+  /// A new line, or other feet loaded: L_hat restarts from the next L, M_hat is kept.
   void restartKeepingMoment() { started = false; }
   void update(double L, double gravity_moment, double dt, double bandwidth, double max_moment);
 };
@@ -112,6 +112,12 @@ struct BalancerInput {
   /// Time since the previous step [s]; <= 0 (or a new stance pair) restarts
   /// the external-moment observer.
   double dt_s = 0.0;
+  /// A foot other than the stance pair's is on the ground (the estimator's
+  /// contacts: the start's and end's FullStance, a touch-down, the alignment
+  /// on four feet). The ground then carries a moment about the line that is
+  /// no push, so the external-moment observer holds its estimate instead of
+  /// reading that support as one (a walk's final FullStance read ~4 N m).
+  bool other_feet_loaded = false;
   /// Motion coordinates (types.hpp): reference, its rate, feedforward acceleration.
   MotionVector y_m_ref = MotionVector::Zero(), yd_m_ref = MotionVector::Zero(), ydd_m_ff = MotionVector::Zero();
 };
