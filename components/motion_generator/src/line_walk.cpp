@@ -95,6 +95,7 @@ LineWalk::LineWalk(const hm::Model& model, const LineWalkParams& params, const M
   non_negative(p_.balanced_timeout_s, "balanced.timeout_s");
   positive(p_.settled_max_L, "settled.max_L");
   positive(p_.settled_max_Ld, "settled.max_L_dot");
+  non_negative(p_.settled_max_external_moment, "settled.max_external_moment");
   non_negative(p_.max_foothold_offset_m, "max_foothold_offset_m");
   if (p_.spread_when_clear && p_.spread_m > 0.0 && !(p_.lift_m > kLateClearance))
     throw std::invalid_argument("lift_off.lift_m must exceed 1 cm when the feet spread (the spread waits for that clearance)");
@@ -117,8 +118,10 @@ Eigen::Vector3d LineWalk::toWalkFrame(const Eigen::Vector3d& p_world) const {
 bool LineWalk::balanced(const WalkInput& in, double dt, bool settled) {
   const double max_L = settled ? p_.settled_max_L : p_.balanced_max_L;
   const double max_Ld = settled ? p_.settled_max_Ld : p_.balanced_max_Ld;
+  const bool unpushed = !settled || !(p_.settled_max_external_moment > 0.0) ||
+                        std::abs(in.external_moment) < p_.settled_max_external_moment;
   const bool now = in.balancing && std::abs(in.L) < max_L && std::abs(in.L_dot) < max_Ld &&
-                   std::abs(in.com_line_distance) < p_.balanced_max_d_m;
+                   std::abs(in.com_line_distance) < p_.balanced_max_d_m && unpushed;
   balanced_for_ = now ? balanced_for_ + dt : 0.0;
   return now && balanced_for_ >= p_.balanced_hold_s;
 }

@@ -104,6 +104,7 @@ mg::LineWalkParams read_walk(const Config& cfg) {
   w.balanced_before_lift_off = c.get<bool>("align.wait_balanced", w.balanced_before_lift_off);
   w.settled_max_L = c.get<double>("settled.max_L", w.settled_max_L);
   w.settled_max_Ld = c.get<double>("settled.max_L_dot", w.settled_max_Ld);
+  w.settled_max_external_moment = c.get<double>("settled.max_external_moment", w.settled_max_external_moment);
   w.intersection_s = c.get<double>("line_intersection.duration_s", w.intersection_s);
   w.clearance_m = c.get<double>("line_intersection.clearance_m", w.clearance_m);
   w.touch_down_s = c.get<double>("touch_down.duration_s", w.touch_down_s);
@@ -201,6 +202,7 @@ int run(Process& p) {
         in.L = bstate.L();
         in.L_dot = bstate.Ld();
         in.com_line_distance = bstate.com_line_distance();
+        in.external_moment = bstate.external_moment();
         out = &walk->step(in);
         const mg::WalkCounters& wc = walk->counters();
         st.set(c_walk_steps, wc.steps);

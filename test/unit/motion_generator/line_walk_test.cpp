@@ -302,19 +302,24 @@ TEST(LineWalk, WaitsForBalanceAndCountsTheTimeout) {
 }
 
 // Drives the ideal robot; from the first step in mode `from` on, the input
-// says "not balanced" (|L| = 5). Returns when the walk enters mode `until`
-// for the n-th time.
+// says "not balanced" (|L| = 5), or with `pushed_moment` != 0 says balanced
+// but pushed (the balancer's external-moment estimate at that value).
+// Returns when the walk enters mode `until` for the n-th time.
 struct UnbalancedRun {
   double t_from = -1, t_until = -1;
 };
-UnbalancedRun runUnbalancedFrom(mg::LineWalk& w, mg::WalkMode from, mg::WalkMode until, int n, double max_t) {
+UnbalancedRun runUnbalancedFrom(mg::LineWalk& w, mg::WalkMode from, mg::WalkMode until, int n, double max_t,
+                                double pushed_moment = 0.0) {
   IdealRobot robot;
   UnbalancedRun r;
   int entries = 0;
   mg::WalkMode last = mg::WalkMode::FullStance;
   for (double t = 0; t < max_t && r.t_until < 0; t += 0.004) {
     mg::WalkInput in = robot.input(t);
-    if (r.t_from >= 0) in.L = 5.0;
+    if (r.t_from >= 0) {
+      if (pushed_moment != 0.0) in.external_moment = pushed_moment;
+      else in.L = 5.0;
+    }
     robot.follow(w.step(in));
     if (w.mode() == from && r.t_from < 0) r.t_from = t;
     if (w.mode() == until && last != until && ++entries == n) r.t_until = t;
@@ -340,6 +345,35 @@ TEST(LineWalk, TheLineIntersectionCanWaitForBalance) {
   const WalkRun r = walk(p);
   EXPECT_EQ(r.counters.balanced_timeouts, 0u);
   EXPECT_EQ(r.final_mode, mg::WalkMode::Done);
+}
+
+// A push the hip carries leaves L, L_dot and d small: the wait before the
+// line intersection asks the balancer's external-moment estimate too, when
+// settled_max_external_moment is set, and only then.
+TEST(LineWalk, TheLineIntersectionCanWaitForAPushToEnd) {
+  mg::LineWalkParams p = walkParams(0.2);
+  p.balanced_timeout_s = 2.0;
+  p.balanced_before_intersection = true;
+  p.settled_max_external_moment = 1.5;
+  auto wait = [&](const mg::LineWalkParams& params, double moment, std::uint32_t& timeouts) {
+    mg::LineWalk w(model(), params, {});
+    const UnbalancedRun u =
+        runUnbalancedFrom(w, mg::WalkMode::MoveAlongLine, mg::WalkMode::LineIntersection, 1, 12.0, moment);
+    timeouts = w.counters().balanced_timeouts;
+    return u.t_from > 0 && u.t_until > 0 ? u.t_until - u.t_from : -1.0;
+  };
+  std::uint32_t timeouts = 0;
+  // pushed (3 N m, either way): the timeout, counted
+  EXPECT_NEAR(wait(p, 3.0, timeouts), p.move_s + p.balanced_timeout_s, 0.02);
+  EXPECT_EQ(timeouts, 1u);
+  EXPECT_NEAR(wait(p, -3.0, timeouts), p.move_s + p.balanced_timeout_s, 0.02);
+  // below the threshold, or not checked: right after the trajectory
+  EXPECT_NEAR(wait(p, 1.0, timeouts), p.move_s + p.balanced_hold_s, 0.02);
+  EXPECT_EQ(timeouts, 0u);
+  mg::LineWalkParams unchecked = p;
+  unchecked.settled_max_external_moment = 0.0;
+  EXPECT_NEAR(wait(unchecked, 3.0, timeouts), p.move_s + p.balanced_hold_s, 0.02);
+  EXPECT_EQ(timeouts, 0u);
 }
 
 TEST(LineWalk, TheChangeOfPairCanWaitForBalance) {
@@ -464,6 +498,7 @@ TEST(LineWalk, InconsistentParametersAreRejected) {
   bad([](mg::LineWalkParams& p) { p.step_m = 2.0; });
   bad([](mg::LineWalkParams& p) { p.align_s = -0.1; });
   bad([](mg::LineWalkParams& p) { p.balanced_max_L = std::nan(""); });
+  bad([](mg::LineWalkParams& p) { p.settled_max_external_moment = -1.0; });
   mg::MotionParams preview;
   preview.preview_samples = 0;
   EXPECT_THROW(mg::LineWalk(model(), walkParams(1.0), preview), std::invalid_argument);

@@ -104,6 +104,11 @@ struct LineWalkParams {
   // lift-off's (stricter ones, 0.3 / 3.0, made the walk fail more under pushes)
   double settled_max_L = 1.0;       ///< N m s
   double settled_max_Ld = 6.0;      ///< N m
+  /// and the balancer's estimate of the external moment about the line
+  /// below this (0 = not checked): a push carried by the hip (balancer
+  /// external_moment.hip_share) leaves |L|, |L_dot| and d small but holds
+  /// the hip towards one side's stops; the walk then waits for its end
+  double settled_max_external_moment = 0.0;  ///< N m
 };
 
 /// Inputs of one step: those of the scripted phases (robot time, the
@@ -116,6 +121,7 @@ struct WalkInput : MotionInput {
   Eigen::Vector3d com_world = Eigen::Vector3d::Zero();
   bool balancing = false;                        ///< the balancer balances (not refused) on the commanded pair
   double L = 0.0, L_dot = 0.0, com_line_distance = 0.0;
+  double external_moment = 0.0;  ///< the balancer's estimate about the line, N m
 };
 
 struct WalkCounters {
