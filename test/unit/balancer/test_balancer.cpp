@@ -11,6 +11,18 @@ hb::BalancerInput holdInput(const hm::ConfigVector& q, hb::StancePair pair) {
   return in;
 }
 
+// holdInput's posture with a roll rate of the trunk (0.2 rad/s) that makes
+// angular momentum the gravity moment does not explain: a push to the
+// external-moment observer. One 4 ms step after the previous one.
+hb::BalancerInput pushedInput(const hm::ConfigVector& q, hb::StancePair pair) {
+  hm::TangentVector v = hm::TangentVector::Zero();
+  v[3] = 0.2;
+  hb::BalancerInput in = btest::inputFrom(q, v, pair);
+  in.y_m_ref = holdInput(q, pair).y_m_ref;
+  in.dt_s = 0.004;
+  return in;
+}
+
 hm::ConfigVector rotateAboutLine(const hm::ConfigVector& q, const hb::SupportLine& line, double beta) {
   const Eigen::Matrix3d Q = Eigen::AngleAxisd(beta, line.a).toRotationMatrix();
   const Eigen::Matrix3d R = hm::baseQuaternion(q).normalized().toRotationMatrix();
@@ -295,11 +307,7 @@ TEST(Balancer, TheMomentEstimateIsHeldWhileOtherFeetAreLoaded) {
   in.dt_s = 0.004;
   ASSERT_EQ(b.step(in, out), hb::BalancerVerdict::Ok);
   // L that gravity does not explain: an estimate builds up
-  hm::TangentVector v = hm::TangentVector::Zero();
-  v[3] = 0.2;
-  hb::BalancerInput pushed = btest::inputFrom(q, v, pair);
-  pushed.y_m_ref = in.y_m_ref;
-  pushed.dt_s = 0.004;
+  const hb::BalancerInput pushed = pushedInput(q, pair);
   for (int k = 0; k < 5; ++k) ASSERT_EQ(b.step(pushed, out), hb::BalancerVerdict::Ok);
   const double M = out.external_moment;
   ASSERT_GT(std::abs(M), 1e-3);
@@ -334,11 +342,7 @@ TEST(Balancer, TheHipCarriesTheEstimatedMomentAndKeepsItAcrossPairs) {
   ASSERT_EQ(b_carry.step(in, o_carry), hb::BalancerVerdict::Ok);
   EXPECT_EQ(o_carry.external_moment, 0.0);
   // angular momentum that the gravity moment does not explain: a push
-  hm::TangentVector v = hm::TangentVector::Zero();
-  v[3] = 0.2;
-  hb::BalancerInput pushed = btest::inputFrom(q, v, pair);
-  pushed.y_m_ref = in.y_m_ref;
-  pushed.dt_s = 0.004;
+  const hb::BalancerInput pushed = pushedInput(q, pair);
   ASSERT_EQ(b_lean.step(pushed, o_lean), hb::BalancerVerdict::Ok);
   ASSERT_EQ(b_carry.step(pushed, o_carry), hb::BalancerVerdict::Ok);
   const double M = o_carry.external_moment;
