@@ -3,6 +3,7 @@
 # distance_m: from the start posture (front feet at the bridge's start, the
 # rearmost foot 0.92 m behind it) until every foot is on the far platform.
 urdf: robot/hyq.urdf
+lockstep_wait_s: 0.2          # with a lockstep backend: wait this long for the base and joint states of a step
 preview: {dt_s: 0.008, samples: 128}
 walk:
   distance_m: 2.5

@@ -2,6 +2,7 @@
 # 0.47 m, swing legs wide open, then a y_h reference of fast ramps, slow
 # ramps and a sine (phase time in s, y_h relative to its lift-off value, rad).
 urdf: robot/hyq.urdf
+lockstep_wait_s: 0.2          # with a lockstep backend: wait this long for the base and joint states of a step
 preview: {dt_s: 0.008, samples: 128}
 phases:
   - {kind: full_stance, duration_s: 1.0}

@@ -1,8 +1,10 @@
 // The stand scenario end to end through the runner: its trace holds every
 // topic the run's processes publish at the right rates, opens in an
 // independent MCAP reader, and two lockstep runs with one seed give the
-// same ground truth.
+// same ground truth (stand's chain and the whole balance chain's).
 #include <hyq/msgs/StatusPubSubTypes.h>
+
+#include <sys/wait.h>
 
 #include <cstdlib>
 #include <fstream>
@@ -22,13 +24,16 @@ fs::path out_dir(const std::string& name) {
   return fs::temp_directory_path() / ("hyq-scenario-" + name + "-" + std::to_string(getpid()));
 }
 
-int run_stand(const fs::path& out, double duration_s, int seed) {
-  const std::string cmd = bin("hyq_scenario") + " stand --lockstep --quiet --duration " + std::to_string(duration_s) +
-                          " --seed " + std::to_string(seed) + " --out " + out.string() + " > " +
-                          (out.string() + ".log") + " 2>&1";
+// The exit status of hyq_scenario (0: passed, 1: ran but failed its criteria).
+int run_scenario(const std::string& name, const fs::path& out, double duration_s, int seed) {
+  const std::string cmd = bin("hyq_scenario") + " " + name + " --lockstep --quiet --duration " +
+                          std::to_string(duration_s) + " --seed " + std::to_string(seed) + " --out " + out.string() +
+                          " > " + (out.string() + ".log") + " 2>&1";
   fs::create_directories(out);
-  return std::system(cmd.c_str());
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
+int run_stand(const fs::path& out, double duration_s, int seed) { return run_scenario("stand", out, duration_s, seed); }
 
 // Ground-truth payloads by stamp, without the session id (random per run).
 std::map<std::uint64_t, std::string> ground_truth(const fs::path& trace) {
@@ -104,12 +109,10 @@ TEST(Scenario, StandTraceHasEveryTopicAtItsRateAndOpensInAnIndependentReader) {
   EXPECT_NE(header.find("base_position[2]"), std::string::npos) << header;
 }
 
-TEST(Scenario, LockstepRunsWithOneSeedGiveIdenticalGroundTruth) {
-  const auto a = out_dir("det-a"), b = out_dir("det-b");
-  ASSERT_EQ(run_stand(a, 2.0, 7), 0) << "see " << a << ".log";
-  ASSERT_EQ(run_stand(b, 2.0, 7), 0) << "see " << b << ".log";
+// Two ground truths, message by message.
+void expect_identical(const fs::path& a, const fs::path& b, std::size_t min_messages) {
   const auto ga = ground_truth(a / "trace.mcap"), gb = ground_truth(b / "trace.mcap");
-  ASSERT_GE(ga.size(), 2000u);
+  ASSERT_GE(ga.size(), min_messages);
   ASSERT_EQ(ga.size(), gb.size());
   std::size_t differing = 0;
   for (const auto& [stamp, bytes] : ga) {
@@ -120,6 +123,31 @@ TEST(Scenario, LockstepRunsWithOneSeedGiveIdenticalGroundTruth) {
     }
   }
   EXPECT_EQ(differing, 0u) << "of " << ga.size() << " ground-truth messages";
+}
+
+TEST(Scenario, LockstepRunsWithOneSeedGiveIdenticalGroundTruth) {
+  const auto a = out_dir("det-a"), b = out_dir("det-b");
+  ASSERT_EQ(run_stand(a, 2.0, 7), 0) << "see " << a << ".log";
+  ASSERT_EQ(run_stand(b, 2.0, 7), 0) << "see " << b << ".log";
+  expect_identical(a, b, 2000);
+}
+
+// The whole balance chain (simulator with sensor noise, estimator, balancer,
+// motion generator, impedance) through the lift-off into balancing: every
+// consumer waits for the first input of each producer too, so the runs agree
+// from the first step (before, the first reference and the first motion
+// command raced their consumers, and the runs parted at t = 3 ms).
+TEST(Scenario, LockstepRunsOfTheBalanceChainGiveIdenticalGroundTruth) {
+  const auto a = out_dir("chain-a"), b = out_dir("chain-b");
+  // 3.2 s: balancing has begun, short of the scenario's criteria (exit 1)
+  for (const auto& d : {a, b}) {
+    const int rc = run_scenario("balance_noise", d, 3.2, 5);
+    ASSERT_TRUE(rc == 0 || rc == 1) << "see " << d << ".log";
+    std::ifstream m(d / "metrics.json");
+    const std::string metrics((std::istreambuf_iterator<char>(m)), std::istreambuf_iterator<char>());
+    EXPECT_NE(metrics.find("\"completed\": true"), std::string::npos) << d / "metrics.json";
+  }
+  expect_identical(a, b, 3000);
 }
 
 }  // namespace

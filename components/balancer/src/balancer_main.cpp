@@ -212,20 +212,14 @@ int run(Process& p) {
     return any;
   };
   // Lockstep: wait (bounded) until `ready` holds, taking with `take`.
+  const auto lockstep_wait = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(lockstep_wait_s));
   auto wait_for = [&](auto& reader, auto&& take, auto&& ready) {
     if (ready() || sync_lost) return;
     st.increment(c_waits);
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(lockstep_wait_s);
-    while (!ready()) {
-      const auto left = deadline - std::chrono::steady_clock::now();
-      if (left <= std::chrono::nanoseconds(0)) {
-        sync_lost = true;
-        st.increment(c_wait_timeouts);
-        log.warn("an input did not come within {:.3f} s; not waiting again until inputs return", lockstep_wait_s);
-        return;
-      }
-      reader.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(left));
-      take();
+    if (!reader.wait_until(take, ready, lockstep_wait)) {
+      sync_lost = true;
+      st.increment(c_wait_timeouts);
+      log.warn("an input did not come within {:.3f} s; not waiting again until inputs return", lockstep_wait_s);
     }
   };
 
@@ -264,6 +258,10 @@ int run(Process& p) {
         st.set_session(session);
         next_step = stamp;
         schedule.reset();
+        // Lockstep: the motion generator answers every balancer state from
+        // this first one on, so its first command is waited for too (a run
+        // is then the same whatever the delivery timing).
+        if (js.lockstep() && mc_reader.matched() > 0) schedule.expect(stamp);
         have_cmd = have_bs = false;
         mode = hyq::msg::BALANCER_IDLE;
         published_balance = false;

@@ -84,6 +84,7 @@ int run(Process& p) {
   if (ref_wait_s < 0) cfg.fail("reference_timing.lockstep_wait_s", "must not be negative");
   hyq::joint_impedance::ReferenceSchedule schedule(static_cast<std::uint64_t>(std::llround(ref_delay_s * 1e9)),
                                                    static_cast<std::uint64_t>(std::llround(ref_period_s * 1e9)));
+  const auto ref_wait = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(ref_wait_s));
   bool reference_sync_lost = false;  // a due reference timed out: no more waiting until one arrives
 
   hyq::runtime::Reader<hyq::msg::JointStatePubSubType> js_reader{
@@ -123,7 +124,13 @@ int run(Process& p) {
       }
       const std::uint64_t stamp = js.header().stamp_ns(), session = js.header().session_id();
       st.set_session(session);
-      if (session != last_session) schedule.reset();  // a swapped backend: its own timeline
+      if (session != last_session) {
+        schedule.reset();  // a swapped backend: its own timeline
+        // Lockstep: the reference's producer (the balancer, a posture
+        // player) steps on every state from this first one on, so its first
+        // reference is waited for too.
+        if (js.lockstep() && ref_reader.matched() > 0) schedule.expect(stamp);
+      }
       last_session = session;
       auto take_references = [&] {
         bool any = false;
@@ -146,18 +153,11 @@ int run(Process& p) {
       // that is due (bounded; after a timeout, not again until one arrives).
       if (js.lockstep() && !reference_sync_lost && schedule.awaiting(stamp)) {
         st.increment(c_waits);
-        const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(ref_wait_s);
-        while (schedule.awaiting(stamp)) {
-          const auto left = deadline - std::chrono::steady_clock::now();
-          if (left <= std::chrono::nanoseconds(0)) {
-            reference_sync_lost = true;
-            st.increment(c_wait_timeouts);
-            log.warn("t = {:.3f} s: the reference stamped {:.3f} s did not come within {:.3f} s", stamp * 1e-9,
-                     schedule.expected_stamp() * 1e-9, ref_wait_s);
-            break;
-          }
-          ref_reader.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(left));
-          take_references();
+        if (!ref_reader.wait_until(take_references, [&] { return !schedule.awaiting(stamp); }, ref_wait)) {
+          reference_sync_lost = true;
+          st.increment(c_wait_timeouts);
+          log.warn("t = {:.3f} s: the reference stamped {:.3f} s did not come within {:.3f} s", stamp * 1e-9,
+                   schedule.expected_stamp() * 1e-9, ref_wait_s);
         }
       }
       while (schedule.pop_due(stamp, due)) {

@@ -16,6 +16,7 @@
 #include "hyq/model/hyq_model.hpp"
 #include "hyq/motion_generator/line_walk.hpp"
 #include "hyq/motion_generator/motion_generator.hpp"
+#include "hyq/runtime/input_schedule.hpp"
 #include "hyq/runtime/process.hpp"
 #include "hyq/runtime/robot_model.hpp"
 
@@ -115,6 +116,13 @@ mg::LineWalkParams read_walk(const Config& cfg) {
   return w;
 }
 
+// A message as an InputSchedule keeps it.
+template <class Msg>
+struct Stamped {
+  std::uint64_t stamp_ns = 0;
+  Msg msg;
+};
+
 int run(Process& p) {
   const auto& cfg = p.config();
   auto& log = p.log();
@@ -148,6 +156,12 @@ int run(Process& p) {
   const auto c_walk_steps = st.add_counter("walk_steps");
   const auto c_walk_timeouts = st.add_counter("walk_event_timeouts");
   const auto c_walk_align_clamped = st.add_counter("walk_align_clamped");
+  const auto c_waits = st.add_counter("input_waits");
+  const auto c_wait_timeouts = st.add_counter("input_wait_timeouts");
+  const double lockstep_wait_s = cfg.get<double>("lockstep_wait_s", 0.2);
+  if (lockstep_wait_s < 0) cfg.fail("lockstep_wait_s", "must not be negative");
+  const auto lockstep_wait =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(lockstep_wait_s));
   st.set_state(ProcessState::waiting, "waiting for the balancer");
 
   hyq::msg::BalancerState bstate;
@@ -160,6 +174,47 @@ int run(Process& p) {
   mg::WalkInput in;  // a MotionInput with the walk's extra inputs
   std::optional<std::uint64_t> t0;
 
+  // Until the estimator has converged, every balancer state is answered with
+  // "no stance" (the balancer holds the posture): in lockstep the balancer
+  // then knows a command answers each of its states from the first one on.
+  auto write_idle = [&](std::uint64_t stamp) {
+    cmd = hyq::msg::MotionCommand{};
+    cmd.header().stamp_ns(stamp);
+    cmd.header().session_id(session);
+    cmd.mode(hyq::msg::MOTION_FULL_STANCE);
+    cmd.stance_pair(hyq::msg::STANCE_NONE);
+    writer.write(cmd);
+  };
+  // The base and joint states of the balancer state's stamp (the newest not
+  // after it); in lockstep they are waited for, so the walk sees the same
+  // inputs whatever the delivery timing.
+  // Samples newer than the step wait for their own: this process lags the
+  // balancer, so the states of the balancer's next step may already be here.
+  bool lockstep = false, sync_lost = false;
+  std::uint64_t step_stamp = 0;
+  hyq::runtime::InputSchedule<Stamped<hyq::msg::BaseState>, 16> bs_pending(0, 0);
+  hyq::runtime::InputSchedule<Stamped<hyq::msg::JointState>, 16> js_pending(0, 0);
+  Stamped<hyq::msg::BaseState> bs_due;
+  Stamped<hyq::msg::JointState> js_due;
+  auto take_inputs = [&] {
+    while (bs_reader.take(bs_in))
+      if (bs_in.header().session_id() == session) bs_pending.push({bs_in.header().stamp_ns(), bs_in});
+    while (js_reader.take(js_in)) {
+      lockstep = js_in.lockstep();
+      if (js_in.header().session_id() == session) js_pending.push({js_in.header().stamp_ns(), js_in});
+    }
+    while (bs_pending.pop_due(step_stamp, bs_due)) {
+      bs = bs_due.msg;
+      have_bs = true;
+    }
+    while (js_pending.pop_due(step_stamp, js_due)) {
+      js = js_due.msg;
+      have_js = true;
+    }
+  };
+  auto bs_of_step = [&] { return have_bs && bs.header().stamp_ns() == step_stamp; };
+  auto js_of_step = [&] { return have_js && js.header().stamp_ns() == step_stamp; };
+
   state_reader.on_data([&] {
     while (state_reader.take(bstate)) {
       const std::uint64_t stamp = bstate.header().stamp_ns();
@@ -167,18 +222,27 @@ int run(Process& p) {
         session = bstate.header().session_id();
         st.set_session(session);
         have_bs = have_js = false;
+        sync_lost = false;
+        bs_pending.reset();
+        js_pending.reset();
       }
-      while (bs_reader.take(bs_in))
-        if (bs_in.header().session_id() == session && bs_in.header().stamp_ns() <= stamp) {
-          bs = bs_in;
-          have_bs = true;
+      step_stamp = stamp;
+      take_inputs();
+      if (bs_of_step() && js_of_step()) sync_lost = false;
+      if (lockstep && !sync_lost && !(bs_of_step() && js_of_step())) {
+        st.increment(c_waits);
+        if (!bs_reader.wait_until(take_inputs, bs_of_step, lockstep_wait) ||
+            !js_reader.wait_until(take_inputs, js_of_step, lockstep_wait)) {
+          sync_lost = true;
+          st.increment(c_wait_timeouts);
+          log.warn("t = {:.3f} s: the base or joint state of this stamp did not come within {:.3f} s; not waiting "
+                   "again until inputs return", stamp * 1e-9, lockstep_wait_s);
         }
-      while (js_reader.take(js_in))
-        if (js_in.header().session_id() == session && js_in.header().stamp_ns() <= stamp) {
-          js = js_in;
-          have_js = true;
-        }
-      if (!have_bs || !have_js || !bs.converged()) continue;
+      }
+      if (!have_bs || !have_js || !bs.converged()) {
+        write_idle(stamp);
+        continue;
+      }
       if (bs.header().stamp_ns() != stamp || js.header().stamp_ns() != stamp) st.increment(c_mismatch);
       const std::uint64_t w0 = hyq::runtime::wall_ns();
       if (!t0) t0 = stamp;

@@ -451,6 +451,21 @@ TEST(ReferenceSchedule, TheNextReferenceIsDueOnePeriodLater) {
   EXPECT_EQ(s.pending(), 0u);
 }
 
+TEST(ReferenceSchedule, AnAnnouncedFirstReferenceIsAwaitedBeforeAnyHasArrived) {
+  hyq::joint_impedance::ReferenceSchedule s(1'000'000, 4'000'000);
+  s.expect(0);                           // the producer answers the state at t = 0
+  EXPECT_FALSE(s.awaiting(0));           // not due yet: the state at 0 goes on without it
+  EXPECT_TRUE(s.awaiting(1'000'000));    // due at 0 + 1 ms delay
+  EXPECT_EQ(s.expected_stamp(), 0u);
+  s.push(stamped(0));
+  EXPECT_FALSE(s.awaiting(4'000'000));
+  EXPECT_TRUE(s.awaiting(5'000'000));    // then one per period, as after any arrival
+  s.expect(0);                           // an announcement behind what arrived changes nothing
+  EXPECT_EQ(s.expected_stamp(), 4'000'000u);
+  s.reset();                             // a new session: nothing expected until announced again
+  EXPECT_FALSE(s.awaiting(50'000'000));
+}
+
 TEST(ReferenceSchedule, OrderIsKeptAndAFullQueueDropsTheOldest) {
   hyq::joint_impedance::ReferenceSchedule s(0, 1);
   for (std::uint64_t k = 1; k <= 10; ++k) EXPECT_EQ(s.push(stamped(k)), k <= 8);

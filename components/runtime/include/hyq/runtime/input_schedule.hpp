@@ -4,8 +4,11 @@
 // state stamped s + delay on. Knowing the producer's period, the consumer also
 // knows when the next one is due: `awaiting` says that an input should have
 // arrived before this state is answered (with a lockstep backend the consumer
-// then waits for it). Arrived inputs wait here until due. Header-only, no
-// allocation; T needs a `stamp_ns` member.
+// then waits for it). Arrived inputs wait here until due. A consumer that
+// knows the producer's phase before its first input (in lockstep, a producer
+// answers every state from the backend's first one) says so with `expect`, so
+// that the first input is waited for too. Header-only, no allocation; T needs
+// a `stamp_ns` member.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -27,9 +30,15 @@ class InputSchedule {
     }
     ring_[(head_ + size_) % Capacity] = x;
     ++size_;
-    if (!seen_ || x.stamp_ns > newest_) newest_ = x.stamp_ns;
-    seen_ = true;
+    if (!expecting_ || x.stamp_ns + period_ > next_) next_ = x.stamp_ns + period_;
+    expecting_ = true;
     return kept_all;
+  }
+  // An input stamped first_stamp is due (and, after it, one per period),
+  // before any has arrived; a later push moves the expectation on as usual.
+  void expect(std::uint64_t first_stamp) {
+    if (!expecting_ || first_stamp > next_) next_ = first_stamp;
+    expecting_ = true;
   }
   // The next due input for the state stamped now_ns, oldest first.
   bool pop_due(std::uint64_t now_ns, T& out) {
@@ -40,13 +49,13 @@ class InputSchedule {
     return true;
   }
   // An input is due before now_ns and has not arrived yet.
-  bool awaiting(std::uint64_t now_ns) const { return seen_ && newest_ + period_ + delay_ <= now_ns; }
+  bool awaiting(std::uint64_t now_ns) const { return expecting_ && next_ + delay_ <= now_ns; }
   // The stamp a due input is still missing for (valid when awaiting).
-  std::uint64_t expected_stamp() const { return newest_ + period_; }
+  std::uint64_t expected_stamp() const { return next_; }
   void reset() {
     head_ = size_ = 0;
-    seen_ = false;
-    newest_ = 0;
+    expecting_ = false;
+    next_ = 0;
   }
   std::size_t pending() const { return size_; }
 
@@ -54,8 +63,8 @@ class InputSchedule {
   std::uint64_t delay_, period_;
   std::array<T, Capacity> ring_{};
   std::size_t head_ = 0, size_ = 0;
-  bool seen_ = false;
-  std::uint64_t newest_ = 0;  // newest stamp pushed
+  bool expecting_ = false;  // an input has arrived or been announced
+  std::uint64_t next_ = 0;  // stamp of the next expected input
 };
 
 }  // namespace hyq::runtime

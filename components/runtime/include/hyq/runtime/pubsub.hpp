@@ -108,6 +108,19 @@ class Reader {
                                      static_cast<std::uint32_t>((timeout - secs).count()));
     return waitset_.wait(active, d) == ReturnCode_t::RETCODE_OK;
   }
+  // Lockstep: waits for data and takes it with `take` until `ready()` holds;
+  // false if `timeout` of wall time passes first.
+  template <class Take, class Ready>
+  bool wait_until(Take&& take, Ready&& ready, std::chrono::nanoseconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (!ready()) {
+      const auto left = deadline - std::chrono::steady_clock::now();
+      if (left <= std::chrono::nanoseconds(0)) return false;
+      wait(std::chrono::duration_cast<std::chrono::nanoseconds>(left));
+      take();
+    }
+    return true;
+  }
   // Runs f in the delivering DDS thread whenever data arrives (instead of
   // wait()); f must take the samples.
   void on_data(std::function<void()> f) {
