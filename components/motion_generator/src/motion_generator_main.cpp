@@ -187,9 +187,9 @@ int run(Process& p) {
   };
   // The base and joint states of the balancer state's stamp (the newest not
   // after it); in lockstep they are waited for, so the walk sees the same
-  // inputs whatever the delivery timing.
-  // Samples newer than the step wait for their own: this process lags the
-  // balancer, so the states of the balancer's next step may already be here.
+  // inputs whatever the delivery timing. Samples newer than the step are kept
+  // for their own: this process lags the balancer, so the states of the
+  // balancer's next step may already be here.
   bool lockstep = false, sync_lost = false;
   std::uint64_t step_stamp = 0;
   hyq::runtime::InputSchedule<Stamped<hyq::msg::BaseState>, 16> bs_pending(0, 0);
