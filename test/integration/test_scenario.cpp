@@ -140,12 +140,22 @@ TEST(Scenario, LockstepRunsWithOneSeedGiveIdenticalGroundTruth) {
 TEST(Scenario, LockstepRunsOfTheBalanceChainGiveIdenticalGroundTruth) {
   const auto a = out_dir("chain-a"), b = out_dir("chain-b");
   // 3.2 s: balancing has begun, short of the scenario's criteria (exit 1)
+  auto text = [](const fs::path& f) {
+    std::ifstream in(f);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
   for (const auto& d : {a, b}) {
     const int rc = run_scenario("balance_noise", d, 3.2, 5);
     ASSERT_TRUE(rc == 0 || rc == 1) << "see " << d << ".log";
-    std::ifstream m(d / "metrics.json");
-    const std::string metrics((std::istreambuf_iterator<char>(m)), std::istreambuf_iterator<char>());
+    const std::string metrics = text(d / "metrics.json");
     EXPECT_NE(metrics.find("\"completed\": true"), std::string::npos) << d / "metrics.json";
+    EXPECT_NE(metrics.find("\"processes_exited_cleanly\": true"), std::string::npos) << d / "metrics.json";
+    // the run reached balancing on two feet, and no lockstep wait timed out
+    // (a timeout lets a step go on without its input: the runs may then differ)
+    EXPECT_NE(text(d / "logs" / "hyq_balancer.log").find("balancing on"), std::string::npos) << d / "logs";
+    for (const char* p : {"hyq_joint_impedance", "hyq_balancer", "hyq_motion_generator"})
+      EXPECT_EQ(text(d / "logs" / (std::string(p) + ".log")).find("did not come within"), std::string::npos)
+          << p << " in " << d / "logs";
   }
   expect_identical(a, b, 3000);
 }

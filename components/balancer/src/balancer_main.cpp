@@ -180,7 +180,8 @@ int run(Process& p) {
   hb::BalancerOutput out;
   hm::GravityCompensation gc;
   std::uint64_t session = 0, next_step = 0;
-  bool started = false, sync_lost = false;
+  bool started = false;
+  bool bs_sync_lost = false, mc_sync_lost = false;  // a wait for it timed out: not again until one returns
   std::uint8_t mode = hyq::msg::BALANCER_IDLE;
   Vec12 q_hold = Vec12::Zero();
   std::optional<std::uint64_t> last_balance_stamp;
@@ -213,13 +214,15 @@ int run(Process& p) {
   };
   // Lockstep: wait (bounded) until `ready` holds, taking with `take`.
   const auto lockstep_wait = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(lockstep_wait_s));
-  auto wait_for = [&](auto& reader, auto&& take, auto&& ready) {
-    if (ready() || sync_lost) return;
+  auto wait_for = [&](bool& lost, const char* what, auto& reader, auto&& take, auto&& ready, auto deadline,
+                      std::uint64_t stamp) {
+    if (ready() || lost) return;
     st.increment(c_waits);
-    if (!reader.wait_until(take, ready, lockstep_wait)) {
-      sync_lost = true;
+    if (!reader.wait_until(take, ready, deadline)) {
+      lost = true;
       st.increment(c_wait_timeouts);
-      log.warn("an input did not come within {:.3f} s; not waiting again until inputs return", lockstep_wait_s);
+      log.warn("t = {:.3f} s: the {} of this step did not come within {:.3f} s; not waiting for it again until one "
+               "comes", stamp * 1e-9, what, lockstep_wait_s);
     }
   };
 
@@ -258,6 +261,7 @@ int run(Process& p) {
         st.set_session(session);
         next_step = stamp;
         schedule.reset();
+        bs_sync_lost = mc_sync_lost = false;
         // Lockstep: the motion generator answers every balancer state from
         // this first one on, so its first command is waited for too (a run
         // is then the same whatever the delivery timing).
@@ -273,10 +277,14 @@ int run(Process& p) {
       // inputs: the base state of this stamp, the motion command due now
       step_stamp = stamp;
       take_base_states();
-      if (take_commands()) sync_lost = false;
+      const auto bs_of_step = [&] { return have_bs && bs.header().stamp_ns() == stamp; };
+      if (bs_of_step()) bs_sync_lost = false;
+      if (take_commands()) mc_sync_lost = false;
       if (js.lockstep()) {
-        wait_for(bs_reader, take_base_states, [&] { return have_bs && bs.header().stamp_ns() == stamp; });
-        wait_for(mc_reader, take_commands, [&] { return !schedule.awaiting(stamp); });
+        const auto deadline = std::chrono::steady_clock::now() + lockstep_wait;
+        wait_for(bs_sync_lost, "base state", bs_reader, take_base_states, bs_of_step, deadline, stamp);
+        wait_for(mc_sync_lost, "motion command", mc_reader, take_commands, [&] { return !schedule.awaiting(stamp); },
+                 deadline, stamp);
       }
       while (schedule.pop_due(stamp, due)) {
         cmd = due;

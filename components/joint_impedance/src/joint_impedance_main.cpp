@@ -135,6 +135,11 @@ int run(Process& p) {
       auto take_references = [&] {
         bool any = false;
         while (ref_reader.take(ref_msg)) {
+          // another backend's timeline (a swap): never queued ahead of this one's
+          if (ref_msg.header().session_id() != session) {
+            st.increment(c_session);
+            continue;
+          }
           ref.stamp_ns = ref_msg.header().stamp_ns();
           ref.session_id = ref_msg.header().session_id();
           ref.q_des = from_array(ref_msg.q_des());
@@ -153,7 +158,8 @@ int run(Process& p) {
       // that is due (bounded; after a timeout, not again until one arrives).
       if (js.lockstep() && !reference_sync_lost && schedule.awaiting(stamp)) {
         st.increment(c_waits);
-        if (!ref_reader.wait_until(take_references, [&] { return !schedule.awaiting(stamp); }, ref_wait)) {
+        if (!ref_reader.wait_until(take_references, [&] { return !schedule.awaiting(stamp); },
+                                   std::chrono::steady_clock::now() + ref_wait)) {
           reference_sync_lost = true;
           st.increment(c_wait_timeouts);
           log.warn("t = {:.3f} s: the reference stamped {:.3f} s did not come within {:.3f} s", stamp * 1e-9,

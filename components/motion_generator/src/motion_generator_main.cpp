@@ -156,6 +156,8 @@ int run(Process& p) {
   const auto c_walk_steps = st.add_counter("walk_steps");
   const auto c_walk_timeouts = st.add_counter("walk_event_timeouts");
   const auto c_walk_align_clamped = st.add_counter("walk_align_clamped");
+  const auto c_repeated = st.add_counter("repeated_commands");
+  const auto c_early_dropped = st.add_counter("early_inputs_dropped");
   const auto c_waits = st.add_counter("input_waits");
   const auto c_wait_timeouts = st.add_counter("input_wait_timeouts");
   const double lockstep_wait_s = cfg.get<double>("lockstep_wait_s", 0.2);
@@ -174,9 +176,10 @@ int run(Process& p) {
   mg::WalkInput in;  // a MotionInput with the walk's extra inputs
   std::optional<std::uint64_t> t0;
 
-  // Until the estimator has converged, every balancer state is answered with
-  // "no stance" (the balancer holds the posture): in lockstep the balancer
-  // then knows a command answers each of its states from the first one on.
+  // Every balancer state is answered: until the estimator has first
+  // converged with "no stance" (the balancer holds the posture), so that in
+  // lockstep the balancer knows a command answers each of its states from
+  // the first one on.
   auto write_idle = [&](std::uint64_t stamp) {
     cmd = hyq::msg::MotionCommand{};
     cmd.header().stamp_ns(stamp);
@@ -196,20 +199,26 @@ int run(Process& p) {
   hyq::runtime::InputSchedule<Stamped<hyq::msg::JointState>, 16> js_pending(0, 0);
   Stamped<hyq::msg::BaseState> bs_due;
   Stamped<hyq::msg::JointState> js_due;
+  // The newest of `have`/`current` and `x` not after the step becomes current.
+  auto keep_newest = [&](bool& have, auto& current, const auto& x) {
+    if (!have || x.header().stamp_ns() >= current.header().stamp_ns()) {
+      current = x;
+      have = true;
+    }
+  };
   auto take_inputs = [&] {
-    while (bs_reader.take(bs_in))
-      if (bs_in.header().session_id() == session) bs_pending.push({bs_in.header().stamp_ns(), bs_in});
+    while (bs_pending.pop_due(step_stamp, bs_due)) keep_newest(have_bs, bs, bs_due.msg);
+    while (js_pending.pop_due(step_stamp, js_due)) keep_newest(have_js, js, js_due.msg);
+    while (bs_reader.take(bs_in)) {
+      if (bs_in.header().session_id() != session) continue;
+      if (bs_in.header().stamp_ns() <= step_stamp) keep_newest(have_bs, bs, bs_in);
+      else if (!bs_pending.push({bs_in.header().stamp_ns(), bs_in})) st.increment(c_early_dropped);
+    }
     while (js_reader.take(js_in)) {
       lockstep = js_in.lockstep();
-      if (js_in.header().session_id() == session) js_pending.push({js_in.header().stamp_ns(), js_in});
-    }
-    while (bs_pending.pop_due(step_stamp, bs_due)) {
-      bs = bs_due.msg;
-      have_bs = true;
-    }
-    while (js_pending.pop_due(step_stamp, js_due)) {
-      js = js_due.msg;
-      have_js = true;
+      if (js_in.header().session_id() != session) continue;
+      if (js_in.header().stamp_ns() <= step_stamp) keep_newest(have_js, js, js_in);
+      else if (!js_pending.push({js_in.header().stamp_ns(), js_in})) st.increment(c_early_dropped);
     }
   };
   auto bs_of_step = [&] { return have_bs && bs.header().stamp_ns() == step_stamp; };
@@ -231,8 +240,9 @@ int run(Process& p) {
       if (bs_of_step() && js_of_step()) sync_lost = false;
       if (lockstep && !sync_lost && !(bs_of_step() && js_of_step())) {
         st.increment(c_waits);
-        if (!bs_reader.wait_until(take_inputs, bs_of_step, lockstep_wait) ||
-            !js_reader.wait_until(take_inputs, js_of_step, lockstep_wait)) {
+        const auto deadline = std::chrono::steady_clock::now() + lockstep_wait;
+        if (!bs_reader.wait_until(take_inputs, bs_of_step, deadline) ||
+            !js_reader.wait_until(take_inputs, js_of_step, deadline)) {
           sync_lost = true;
           st.increment(c_wait_timeouts);
           log.warn("t = {:.3f} s: the base or joint state of this stamp did not come within {:.3f} s; not waiting "
@@ -240,7 +250,17 @@ int run(Process& p) {
         }
       }
       if (!have_bs || !have_js || !bs.converged()) {
-        write_idle(stamp);
+        if (!t0) {
+          write_idle(stamp);
+        } else {
+          // inputs lost mid-motion (an estimator re-initialising or swapped):
+          // the last command again, so the balancer repeats its last
+          // reference rather than drop to full stance with legs in the air
+          cmd.header().stamp_ns(stamp);
+          cmd.header().session_id(session);
+          writer.write(cmd);
+          st.increment(c_repeated);
+        }
         continue;
       }
       if (bs.header().stamp_ns() != stamp || js.header().stamp_ns() != stamp) st.increment(c_mismatch);

@@ -109,10 +109,10 @@ class Reader {
     return waitset_.wait(active, d) == ReturnCode_t::RETCODE_OK;
   }
   // Lockstep: waits for data and takes it with `take` until `ready()` holds;
-  // false if `timeout` of wall time passes first.
+  // false if the wall-clock `deadline` passes first (one deadline for all the
+  // inputs of a step, so a step never waits longer than its consumer does).
   template <class Take, class Ready>
-  bool wait_until(Take&& take, Ready&& ready, std::chrono::nanoseconds timeout) {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
+  bool wait_until(Take&& take, Ready&& ready, std::chrono::steady_clock::time_point deadline) {
     while (!ready()) {
       const auto left = deadline - std::chrono::steady_clock::now();
       if (left <= std::chrono::nanoseconds(0)) return false;
