@@ -5,7 +5,7 @@
 # issue's 5 N: in the in-line posture the stance HAA joints stand 0.06-0.12 rad
 # from their adduction stop and a 5 N push swings the hip ~0.13 rad (README,
 # "Where the robustness stands"); 3 N passed 10 of 10 seeds (at the stop).
-# The opt-in push handling (scenario ninja_walk_push) crosses 6-9 of ten at 5 N.
+# The opt-in push handling (scenario ninja_walk_push) passes 15 of seeds 1-20 at 5 N.
 # The rest is ninja_walk.yaml's.
 extends: ninja_walk.yaml
 name: ninja_walk_robust
