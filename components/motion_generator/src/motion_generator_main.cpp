@@ -206,20 +206,20 @@ int run(Process& p) {
       have = true;
     }
   };
+  // One stream: what was queued and is now due, then what has arrived (up to
+  // the step: current if newest; after it: queued).
+  auto take_stream = [&](auto& reader, auto& sample, auto& pending, auto& due, bool& have, auto& current) {
+    while (pending.pop_due(step_stamp, due)) keep_newest(have, current, due.msg);
+    while (reader.take(sample)) {
+      if (sample.header().session_id() != session) continue;
+      if (sample.header().stamp_ns() <= step_stamp) keep_newest(have, current, sample);
+      else if (!pending.push({sample.header().stamp_ns(), sample})) st.increment(c_early_dropped);
+    }
+  };
   auto take_inputs = [&] {
-    while (bs_pending.pop_due(step_stamp, bs_due)) keep_newest(have_bs, bs, bs_due.msg);
-    while (js_pending.pop_due(step_stamp, js_due)) keep_newest(have_js, js, js_due.msg);
-    while (bs_reader.take(bs_in)) {
-      if (bs_in.header().session_id() != session) continue;
-      if (bs_in.header().stamp_ns() <= step_stamp) keep_newest(have_bs, bs, bs_in);
-      else if (!bs_pending.push({bs_in.header().stamp_ns(), bs_in})) st.increment(c_early_dropped);
-    }
-    while (js_reader.take(js_in)) {
-      lockstep = js_in.lockstep();
-      if (js_in.header().session_id() != session) continue;
-      if (js_in.header().stamp_ns() <= step_stamp) keep_newest(have_js, js, js_in);
-      else if (!js_pending.push({js_in.header().stamp_ns(), js_in})) st.increment(c_early_dropped);
-    }
+    take_stream(bs_reader, bs_in, bs_pending, bs_due, have_bs, bs);
+    take_stream(js_reader, js_in, js_pending, js_due, have_js, js);
+    if (have_js) lockstep = js.lockstep();
   };
   auto bs_of_step = [&] { return have_bs && bs.header().stamp_ns() == step_stamp; };
   auto js_of_step = [&] { return have_js && js.header().stamp_ns() == step_stamp; };
