@@ -117,7 +117,9 @@ int run(Process& p, const CliExtras& extras) {
   sp.foot = read_contact(cfg, "contact.foot", {1.0, 1e6, 100});
   sp.leg = read_contact(cfg, "contact.lowerleg", {1.0, 1e6, 100});
   sp.body = read_contact(cfg, "contact.other", {1.5, 1e6, 100});
-  const std::string world_kind = extras.world.empty() ? cfg.get<std::string>("world.kind", "flat") : extras.world;
+  // (the file's value is read, and so checked, even when the command line's wins)
+  const std::string configured_world = cfg.get<std::string>("world.kind", "flat");
+  const std::string world_kind = extras.world.empty() ? configured_world : extras.world;
   if (world_kind == "bridge") {
     sp.world.kind = hyq::sim::WorldParams::Kind::bridge;
   } else if (world_kind != "flat") {
@@ -161,13 +163,15 @@ int run(Process& p, const CliExtras& extras) {
   const auto ab = cfg.get_vector("noise.accel_bias", 3, {0, 0, 0});
   np.gyro_bias = Eigen::Vector3d(gb[0], gb[1], gb[2]);
   np.accel_bias = Eigen::Vector3d(ab[0], ab[1], ab[2]);
-  const std::uint64_t seed = extras.seed ? *extras.seed : cfg.get<std::uint64_t>("seed", 1);
+  const std::uint64_t configured_seed = cfg.get<std::uint64_t>("seed", 1);
+  const std::uint64_t seed = extras.seed ? *extras.seed : configured_seed;
   hyq::sim::SensorNoise noise(np, seed);
   const bool imu_has_orientation = cfg.get<bool>("imu_has_orientation", true);
 
   const std::uint64_t session = random_session_id();
   p.status().set_session(session);
 
+  p.reject_unused_config();  // every key is read by now, before any endpoint exists
   // --- DDS
   auto js_writer = p.make_writer<hyq::msg::JointStatePubSubType>(topic::joint_state);
   auto imu_writer = p.make_writer<hyq::msg::ImuPubSubType>(topic::imu);

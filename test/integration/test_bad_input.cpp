@@ -105,3 +105,33 @@ TEST(BadInput, UnusableComponentConfigurationsNameTheFile) {
   const std::string est = write_file("estimator_bad.yaml", "contact: {force_on_n: 10.0, force_off_n: 40.0}\n");
   expect_one_line_error({"hyq_estimator", est, {"--config", est}});
 }
+
+// A key that a process does not read (misspelt, or meant for another section
+// or process) stops it at start, naming the file and the key, whether it is
+// in the file or given with --set; it is never ignored in silence.
+TEST(BadInput, AKeyTheProcessDoesNotReadStopsItNamingTheFileAndTheKey) {
+  for (const char* exe : kProcesses) {
+    System sys(std::string("bad-key-") + exe);
+    const auto i = sys.start(exe, "p", {"--set", "no_such_section.no_such_key=1"});
+    const auto info = sys.group().wait(i, 20s);
+    ASSERT_TRUE(info.exited) << exe << " kept running";
+    EXPECT_EQ(info.code, 2) << exe;
+    const auto lines = lines_of(sys.log_path("p"));
+    ASSERT_EQ(lines.size(), 1u) << exe;
+    EXPECT_NE(lines[0].find("unknown key 'no_such_section.no_such_key'"), std::string::npos) << lines[0];
+    EXPECT_NE(lines[0].find(".yaml"), std::string::npos) << lines[0];  // the file it was laid over
+  }
+  // in the file: the simulator's own file with one key misspelt
+  std::ifstream in(hyq::runtime::Process::config_path("sim.yaml"));
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string yaml = write_file("typo.yaml", text.str() + "\nphysics_substep: 4\n");
+  System sys("bad-key-file");
+  const auto i = sys.start("hyq_sim", "p", {"--config", yaml});
+  const auto info = sys.group().wait(i, 20s);
+  ASSERT_TRUE(info.exited);
+  EXPECT_EQ(info.code, 2);
+  const auto lines = lines_of(sys.log_path("p"));
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_NE(lines[0].find(yaml + ": unknown key 'physics_substep'"), std::string::npos) << lines[0];
+}

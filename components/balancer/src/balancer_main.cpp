@@ -145,6 +145,7 @@ int run(Process& p) {
     kd_full.segment<3>(3 * leg) = bp.kd_stance;
   }
 
+  p.reject_unused_config();  // every key is read by now, before any endpoint exists
   hyq::runtime::Reader<hyq::msg::JointStatePubSubType> js_reader{
       p.reader_for<hyq::msg::JointStatePubSubType>(topic::joint_state)};
   hyq::runtime::Reader<hyq::msg::BaseStatePubSubType> bs_reader{

@@ -71,6 +71,7 @@ int run(Process& p) {
   const std::optional<hyq::model::Model> model = hyq::runtime::load_robot_model(cfg);
   hyq::estimator::Estimator estimator(*model, read_params(cfg));
 
+  p.reject_unused_config();  // every key is read by now, before any endpoint exists
   hyq::runtime::Reader<hyq::msg::JointStatePubSubType> js_reader{
       p.reader_for<hyq::msg::JointStatePubSubType>(topic::joint_state, "stream.reader")};
   hyq::runtime::Reader<hyq::msg::ImuPubSubType> imu_reader{p.reader_for<hyq::msg::ImuPubSubType>(topic::imu, "stream.reader")};

@@ -87,6 +87,7 @@ int run(Process& p) {
   const auto ref_wait = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(ref_wait_s));
   bool reference_sync_lost = false;  // a due reference timed out: no more waiting until one arrives
 
+  p.reject_unused_config();  // every key is read by now, before any endpoint exists
   hyq::runtime::Reader<hyq::msg::JointStatePubSubType> js_reader{
       p.reader_for<hyq::msg::JointStatePubSubType>(topic::joint_state)};
   hyq::runtime::Reader<hyq::msg::ImpedanceReferencePubSubType> ref_reader{

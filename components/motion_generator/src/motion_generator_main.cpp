@@ -141,6 +141,9 @@ int run(Process& p) {
     throw hyq::runtime::StartupError(cfg.origin() + ": " + e.what());
   }
 
+  const double lockstep_wait_s = cfg.get<double>("lockstep_wait_s", 0.2);
+  if (lockstep_wait_s < 0) cfg.fail("lockstep_wait_s", "must not be negative");
+  p.reject_unused_config();  // every key is read by now, before any endpoint exists
   hyq::runtime::Reader<hyq::msg::BalancerStatePubSubType> state_reader{
       p.reader_for<hyq::msg::BalancerStatePubSubType>(topic::balancer_state)};
   hyq::runtime::Reader<hyq::msg::BaseStatePubSubType> bs_reader{
@@ -160,8 +163,6 @@ int run(Process& p) {
   const auto c_early_dropped = st.add_counter("early_inputs_dropped");
   const auto c_waits = st.add_counter("input_waits");
   const auto c_wait_timeouts = st.add_counter("input_wait_timeouts");
-  const double lockstep_wait_s = cfg.get<double>("lockstep_wait_s", 0.2);
-  if (lockstep_wait_s < 0) cfg.fail("lockstep_wait_s", "must not be negative");
   const auto lockstep_wait =
       std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(lockstep_wait_s));
   st.set_state(ProcessState::waiting, "waiting for the balancer");

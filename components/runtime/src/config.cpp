@@ -162,7 +162,44 @@ YAML::Node Config::find(const std::string& key) const {
   return lookup(root_, split_key(key), 0);
 }
 
+YAML::Node Config::use(const std::string& key) const {
+  used_->insert(prefixed(key));
+  return find(key);
+}
+
 bool Config::has(const std::string& key) const { return static_cast<bool>(find(key)); }
+
+namespace {
+// path or one of its ancestors ("a.b" for "a.b.c", "a" for "a[2].x") was read
+bool covered(const std::set<std::string>& used, std::string path) {
+  while (true) {
+    if (used.count(path)) return true;
+    const std::size_t cut = path.find_last_of(".[");
+    if (cut == std::string::npos) return false;
+    path.resize(cut);
+  }
+}
+void collect_unused(const YAML::Node& node, const std::string& path, const std::set<std::string>& used,
+                    std::vector<std::string>& out) {
+  if (!path.empty() && covered(used, path)) return;
+  if (node.IsMap()) {
+    for (const auto& kv : node)
+      collect_unused(kv.second, path.empty() ? kv.first.as<std::string>() : path + "." + kv.first.as<std::string>(),
+                     used, out);
+  } else if (node.IsSequence() && node.size() > 0) {
+    for (std::size_t i = 0; i < node.size(); ++i)
+      collect_unused(node[i], path + "[" + std::to_string(i) + "]", used, out);
+  } else if (!path.empty()) {
+    out.push_back(path);
+  }
+}
+}  // namespace
+
+std::vector<std::string> Config::unused_keys() const {
+  std::vector<std::string> out;
+  collect_unused(root_, prefix_, *used_, out);
+  return out;
+}
 
 std::string Config::prefixed(const std::string& key) const {
   return prefix_.empty() ? key : prefix_ + "." + key;
@@ -173,7 +210,7 @@ void Config::fail(const std::string& key, const std::string& problem) const {
 }
 
 std::vector<double> Config::get_vector(const std::string& key, std::size_t size) const {
-  YAML::Node node = find(key);
+  YAML::Node node = use(key);
   if (!node) fail(key, "missing");
   if (!node.IsSequence() || node.size() != size)
     fail(key, "must be a list of " + std::to_string(size) + " numbers");
@@ -200,6 +237,7 @@ Config Config::child(const std::string& key) const {
   Config c;
   c.origin_ = origin_;
   c.prefix_ = prefixed(key);
+  c.used_ = used_;
   if (!node) {
     c.root_ = YAML::Node(YAML::NodeType::Map);
   } else if (!node.IsMap()) {

@@ -267,6 +267,15 @@ void Process::status_loop() {
   }
 }
 
+void Process::reject_unused_config() const {
+  const std::vector<std::string> unused = config_.unused_keys();
+  if (unused.empty()) return;
+  std::string list;
+  for (const auto& key : unused) list += (list.empty() ? "'" : ", '") + key + "'";
+  throw ConfigError(config_.origin() + ": unknown key" + (unused.size() > 1 ? "s " : " ") + list + " (not read by " +
+                    kind_ + ")");
+}
+
 int run_process(const std::string& kind, int argc, char** argv,
                 const std::function<void(CLI::App&)>& add_options,
                 const std::function<int(Process&)>& body,

@@ -87,6 +87,7 @@ int run(Process& p) {
   } catch (const std::invalid_argument& e) {
     throw hyq::runtime::StartupError(cfg.origin() + ": " + e.what());
   }
+  p.reject_unused_config();  // every key is read by now, before any endpoint exists
   log.info("script of {:.1f} s, starting {:.1f} s after the first joint state", script->duration(), start_after_s);
 
   hyq::runtime::Reader<hyq::msg::JointStatePubSubType> js_reader{

@@ -358,3 +358,41 @@ TEST(ConfigExtends, ABadExtendsValueNamesTheFileAndTheKey) {
   EXPECT_THAT(msg, StartsWith(variant.path));
   EXPECT_THAT(msg, HasSubstr("extends"));
 }
+
+// ---- unused keys --------------------------------------------------------
+
+TEST(ConfigUnusedKeys, KeysNoGetHasReadAreListedWithTheirDottedPaths) {
+  const auto c = Config::from_string("a: 1\nwalk:\n  step_m: 0.2\n  setled: {max_L: 1}\nextra: [1, 2]\n", "m.yaml");
+  EXPECT_EQ(c.unused_keys(), (std::vector<std::string>{"a", "walk.step_m", "walk.setled.max_L", "extra[0]", "extra[1]"}));
+  c.get<int>("a");
+  const Config w = c.child("walk");  // a child reads nothing itself
+  EXPECT_EQ(w.get<double>("step_m"), 0.2);
+  c.get_vector("extra", 2);
+  // the misspelt key is what is left, read through the child or not
+  EXPECT_EQ(c.unused_keys(), (std::vector<std::string>{"walk.setled.max_L"}));
+  EXPECT_EQ(w.unused_keys(), (std::vector<std::string>{"walk.setled.max_L"}));
+}
+
+TEST(ConfigUnusedKeys, HasAndAFallbackGetOfAMissingKeyReadNothingThatIsThere) {
+  const auto c = Config::from_string("walk: {step_m: 0.2}\n", "m.yaml");
+  EXPECT_TRUE(c.has("walk"));
+  EXPECT_EQ(c.get<double>("distance_m", 1.0), 1.0);
+  EXPECT_EQ(c.unused_keys(), (std::vector<std::string>{"walk.step_m"}));
+}
+
+TEST(ConfigUnusedKeys, AValueReadWholeCoversEverythingUnderIt) {
+  const auto c = Config::from_string("phases:\n  - {kind: balance, y_h: [[0, 1], [2, 3]]}\n  - {kind: lift_off}\n"
+                                     "posture: {q: [1, 2]}\n",
+                                     "m.yaml");
+  c.get<std::string>("phases[0].kind");
+  c.get_vector("phases[0].y_h[0]", 2);
+  c.get<YAML::Node>("posture");
+  EXPECT_EQ(c.unused_keys(), (std::vector<std::string>{"phases[0].y_h[1][0]", "phases[0].y_h[1][1]", "phases[1].kind"}));
+}
+
+TEST(ConfigUnusedKeys, AnOverrideOfAKeyThatIsNeverReadIsListed) {
+  auto c = Config::from_string("walk: {step_m: 0.2}\n", "m.yaml");
+  c.apply_override("settled.max_external_moment=1.0");  // meant for walk.settled
+  c.get<double>("walk.step_m");
+  EXPECT_EQ(c.unused_keys(), (std::vector<std::string>{"settled.max_external_moment"}));
+}

@@ -2,6 +2,8 @@
 // YAML configuration with errors that name the file and the key.
 #include <yaml-cpp/yaml.h>
 
+#include <memory>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -48,21 +50,33 @@ class Config {
   // A sub-tree, keeping the file name for errors.
   Config child(const std::string& key) const;
 
+  // The keys of the file (and overrides) that no get()/get_vector() has read,
+  // as dotted paths ("walk.settled.max_L", "phases[1].kind"): a key read
+  // counts for everything under it; has() and child() read nothing. Copies
+  // and children share one record, so a process's parsers may take
+  // children. A process checks this once it has read its configuration
+  // (Process::reject_unused_config): a misspelt key, or one meant for
+  // another process, stops it at start instead of being silently ignored.
+  std::vector<std::string> unused_keys() const;
+
   const std::string& origin() const { return origin_; }
   const YAML::Node& root() const { return root_; }
   [[noreturn]] void fail(const std::string& key, const std::string& problem) const;
 
  private:
   YAML::Node find(const std::string& key) const;
+  // find() for a read value: records prefixed(key) as used
+  YAML::Node use(const std::string& key) const;
   std::string prefixed(const std::string& key) const;
   YAML::Node root_;
+  std::shared_ptr<std::set<std::string>> used_ = std::make_shared<std::set<std::string>>();
   std::string origin_ = "<none>";
   std::string prefix_;
 };
 
 template <class T>
 T Config::get(const std::string& key) const {
-  YAML::Node node = find(key);
+  YAML::Node node = use(key);
   if (!node) fail(key, "missing");
   try {
     return node.as<T>();
@@ -73,7 +87,7 @@ T Config::get(const std::string& key) const {
 
 template <class T>
 T Config::get(const std::string& key, const T& fallback) const {
-  YAML::Node node = find(key);
+  YAML::Node node = use(key);
   if (!node) return fallback;
   try {
     return node.as<T>();

@@ -88,6 +88,11 @@ class Process {
 
   bool stop_requested() const { return stop_.load(std::memory_order_relaxed); }
   void request_stop() { stop_.store(true); }
+  // Stops the process at start (ConfigError, one line naming the file) when
+  // its configuration holds a key that it has not read: a misspelt key, or
+  // one meant for another process. Called once the body has read its
+  // configuration, before it starts its loops.
+  void reject_unused_config() const;
   // Publishes the status now (also done at 2 Hz by the status thread).
   void publish_status();
   // Resolves a path relative to the configuration directory.
