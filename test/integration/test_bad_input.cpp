@@ -119,7 +119,17 @@ TEST(BadInput, AKeyTheProcessDoesNotReadStopsItNamingTheFileAndTheKey) {
     const auto lines = lines_of(sys.log_path("p"));
     ASSERT_EQ(lines.size(), 1u) << exe;
     EXPECT_NE(lines[0].find("unknown key 'no_such_section.no_such_key'"), std::string::npos) << lines[0];
-    EXPECT_NE(lines[0].find(".yaml"), std::string::npos) << lines[0];  // the file it was laid over
+    EXPECT_NE(lines[0].find("(given with --set)"), std::string::npos) << lines[0];
+  }
+  // the runtime's own keys count as read, also when the command line's value wins
+  {
+    System sys("good-dds-keys");
+    const auto i = sys.start("hyq_joint_impedance", "p",
+                             {"--set", "dds.domain=0", "--set", "dds.ownership_strength=3", "--set",
+                              "dds.qos_file=" + hyq::runtime::Process::config_path("dds/hyq_qos.xml")});
+    const auto info = sys.group().wait(i, 3s);
+    EXPECT_FALSE(info.exited) << "exited with " << info.code;
+    sys.group().stop(i);
   }
   // in the file: the simulator's own file with one key misspelt
   std::ifstream in(hyq::runtime::Process::config_path("sim.yaml"));

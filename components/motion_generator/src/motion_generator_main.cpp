@@ -32,7 +32,7 @@ namespace hm = hyq::model;
 
 std::vector<mg::Phase> read_phases(const Config& cfg) {
   std::vector<mg::Phase> out;
-  const YAML::Node list = cfg.root()["phases"];
+  const YAML::Node list = cfg.node("phases");
   if (!list || !list.IsSequence() || list.size() == 0) cfg.fail("phases", "must be a non-empty list");
   for (std::size_t i = 0; i < list.size(); ++i) {
     const Config c = cfg.child("phases[" + std::to_string(i) + "]");
@@ -52,7 +52,7 @@ std::vector<mg::Phase> read_phases(const Config& cfg) {
     ph.swing_spread_m = c.get<double>("swing_spread_m", ph.swing_spread_m);
     ph.trunk_l_offset_m = c.get<double>("trunk_l_offset_m", ph.trunk_l_offset_m);
     if (c.has("y_h")) {
-      const YAML::Node kps = c.root()["y_h"];
+      const YAML::Node kps = c.node("y_h");
       if (!kps.IsSequence()) c.fail("y_h", "must be a list of [t_s, value]");
       for (std::size_t k = 0; k < kps.size(); ++k) {
         const auto v = c.get_vector("y_h[" + std::to_string(k) + "]", 2);

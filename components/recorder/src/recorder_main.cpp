@@ -83,15 +83,15 @@ int run(Process& p, const std::string& output_arg) {
   auto& log = p.log();
   const std::string configured_output = p.config().get<std::string>("output", default_output());
   const std::string output = output_arg.empty() ? configured_output : output_arg;
-  if (const auto dir = std::filesystem::path(output).parent_path(); !dir.empty())
-    std::filesystem::create_directories(dir);
 
   hyq::mcap::WriterOptions wopt;
   wopt.chunk_size = p.config().get<std::size_t>("chunk_size_bytes", 1 << 20);
-  // (read here, before the file is opened: a bad key leaves no file behind)
+  // (read here, before the file is opened: a bad key leaves no file or directory behind)
   const auto hold = std::chrono::nanoseconds(static_cast<long>(p.config().get<double>("delivery_hold_s", 0.002) * 1e9));
   const std::int64_t fresh_ns = static_cast<std::int64_t>(p.config().get<double>("delivery_fresh_s", 0.0005) * 1e9);
   p.reject_unused_config();
+  if (const auto dir = std::filesystem::path(output).parent_path(); !dir.empty())
+    std::filesystem::create_directories(dir);
   hyq::mcap::Writer writer(wopt);
   try {
     writer.open(output, "", "hyq_recorder");

@@ -155,7 +155,28 @@ void Config::apply_override(const std::string& assignment) {
   } catch (const YAML::Exception& e) {
     throw ConfigError("--set " + assignment + ": invalid YAML value: " + e.msg);
   }
-  assign(root_, split_key(key), 0, value);
+  const std::vector<std::string> parts = split_key(key);
+  for (const auto& part : parts)
+    if (part.empty() || part.find_first_of("[]") != std::string::npos)
+      throw ConfigError("--set " + assignment + ": a key of names only (a list element cannot be set: give the whole list)");
+  assign(root_, parts, 0, value);
+  overrides_.push_back(prefixed(key));
+}
+
+bool Config::overridden(const std::string& key) const {
+  for (const auto& o : overrides_) {
+    const auto within = [](const std::string& a, const std::string& b) {  // a is b or below it
+      return a.size() >= b.size() && a.compare(0, b.size(), b) == 0 &&
+             (a.size() == b.size() || a[b.size()] == '.' || a[b.size()] == '[');
+    };
+    if (within(key, o) || within(o, key)) return true;
+  }
+  return false;
+}
+
+YAML::Node Config::node(const std::string& key) const {
+  known_->insert(prefixed(key));
+  return find(key);
 }
 
 YAML::Node Config::find(const std::string& key) const {
@@ -167,7 +188,10 @@ YAML::Node Config::use(const std::string& key) const {
   return find(key);
 }
 
-bool Config::has(const std::string& key) const { return static_cast<bool>(find(key)); }
+bool Config::has(const std::string& key) const {
+  known_->insert(prefixed(key));
+  return static_cast<bool>(find(key));
+}
 
 namespace {
 // path or one of its ancestors ("a.b" for "a.b.c", "a" for "a[2].x") was read
@@ -180,24 +204,25 @@ bool covered(const std::set<std::string>& used, std::string path) {
   }
 }
 void collect_unused(const YAML::Node& node, const std::string& path, const std::set<std::string>& used,
-                    std::vector<std::string>& out) {
+                    const std::set<std::string>& known, std::vector<std::string>& out) {
   if (!path.empty() && covered(used, path)) return;
-  if (node.IsMap()) {
-    for (const auto& kv : node)
-      collect_unused(kv.second, path.empty() ? kv.first.as<std::string>() : path + "." + kv.first.as<std::string>(),
-                     used, out);
+  if (node.IsMap() && node.size() > 0) {
+    for (const auto& kv : node) {
+      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : YAML::Dump(kv.first);
+      collect_unused(kv.second, path.empty() ? key : path + "." + key, used, known, out);
+    }
   } else if (node.IsSequence() && node.size() > 0) {
     for (std::size_t i = 0; i < node.size(); ++i)
-      collect_unused(node[i], path + "[" + std::to_string(i) + "]", used, out);
-  } else if (!path.empty()) {
-    out.push_back(path);
+      collect_unused(node[i], path + "[" + std::to_string(i) + "]", used, known, out);
+  } else if (!path.empty() && !((node.IsMap() || node.IsSequence()) && known.count(path))) {
+    out.push_back(path);  // a value, or an empty list or mapping nobody asked for
   }
 }
 }  // namespace
 
 std::vector<std::string> Config::unused_keys() const {
   std::vector<std::string> out;
-  collect_unused(root_, prefix_, *used_, out);
+  collect_unused(root_, prefix_, *used_, *known_, out);
   return out;
 }
 
@@ -238,6 +263,8 @@ Config Config::child(const std::string& key) const {
   c.origin_ = origin_;
   c.prefix_ = prefixed(key);
   c.used_ = used_;
+  c.known_ = known_;
+  c.overrides_ = overrides_;
   if (!node) {
     c.root_ = YAML::Node(YAML::NodeType::Map);
   } else if (!node.IsMap()) {

@@ -105,17 +105,24 @@ Process::Process(std::string kind, const CommandLine& cli) : kind_(std::move(kin
   }
   for (const auto& o : cli_.overrides) config_.apply_override(o);
 
+  // every dds.* key is read here, also when the command line's value wins,
+  // so that each is checked (reject_unused_config)
+  const int configured_domain = config_.get<int>("dds.domain", 0);
+  const std::string configured_qos_file = config_.get<std::string>("dds.qos_file", config_path("dds/hyq_qos.xml"));
+  if (!cli_.strength && config_.has("dds.ownership_strength"))
+    cli_.strength = config_.get<std::uint32_t>("dds.ownership_strength");
+  else if (config_.has("dds.ownership_strength"))
+    config_.get<std::uint32_t>("dds.ownership_strength");
   domain_ = cli_.domain;
   if (domain_ < 0) {
     const char* env = std::getenv("HYQ_DOMAIN");
-    domain_ = env ? std::atoi(env) : config_.get<int>("dds.domain", 0);
+    domain_ = env ? std::atoi(env) : configured_domain;
   }
   if (domain_ < 0 || domain_ > 232) throw StartupError("--domain " + std::to_string(domain_) + ": must be 0..232");
 
   // QoS: the XML profiles. Fast DDS reports XML problems on its own log in
   // several lines; keep it quiet here and give one line instead.
-  qos_file_ = cli_.qos_file.empty() ? config_.get<std::string>("dds.qos_file", config_path("dds/hyq_qos.xml"))
-                                    : cli_.qos_file;
+  qos_file_ = cli_.qos_file.empty() ? configured_qos_file : cli_.qos_file;
   dds::Log::ClearConsumers();
   dds::Log::SetVerbosity(dds::Log::Kind::Error);
   if (!std::filesystem::exists(qos_file_)) throw StartupError(qos_file_ + ": cannot open the file");
@@ -177,10 +184,8 @@ dds::DataWriter* Process::create_writer(const TopicInfo& topic, dds::TypeSupport
   if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
     throw StartupError(qos_file_ + ": no data_writer profile '" + profile + "' (topic " + std::string(topic.name) + ")");
   if (qos.ownership().kind == dds::EXCLUSIVE_OWNERSHIP_QOS) {
-    std::optional<std::uint32_t> strength = cli_.strength;
-    if (!strength && config_.has("dds.ownership_strength"))
-      strength = config_.get<std::uint32_t>("dds.ownership_strength");
-    if (strength) qos.ownership_strength().value = *strength;
+    // --strength, else dds.ownership_strength (read in the constructor)
+    if (cli_.strength) qos.ownership_strength().value = *cli_.strength;
     status_.set_ownership_strength(qos.ownership_strength().value);
   }
   dds::DataWriter* w = publisher_->create_datawriter(topic_for(topic, type), qos);
@@ -271,9 +276,15 @@ void Process::reject_unused_config() const {
   const std::vector<std::string> unused = config_.unused_keys();
   if (unused.empty()) return;
   std::string list;
-  for (const auto& key : unused) list += (list.empty() ? "'" : ", '") + key + "'";
-  throw ConfigError(config_.origin() + ": unknown key" + (unused.size() > 1 ? "s " : " ") + list + " (not read by " +
-                    kind_ + ")");
+  bool from_file = false;
+  for (const auto& key : unused) {
+    const bool overridden = config_.overridden(key);
+    from_file |= !overridden;
+    list += (list.empty() ? "'" : ", '") + key + (overridden ? "' (given with --set)" : "'");
+  }
+  // a key only given with --set is not the file's
+  const std::string where = from_file ? config_.origin() : "--set";
+  throw ConfigError(where + ": unknown key" + (unused.size() > 1 ? "s " : " ") + list + ", not read by " + kind_);
 }
 
 int run_process(const std::string& kind, int argc, char** argv,

@@ -30,7 +30,7 @@ Vec12 vec12(const Config& cfg, const std::string& key) {
 
 std::vector<hyq::scenario::PostureKeyframe> read_keyframes(const Config& cfg) {
   std::vector<hyq::scenario::PostureKeyframe> out;
-  const YAML::Node list = cfg.root()["keyframes"];
+  const YAML::Node list = cfg.node("keyframes");
   if (!list) return out;
   if (!list.IsSequence()) cfg.fail("keyframes", "must be a list");
   static const char* kFeet[4] = {"lf", "rf", "lh", "rh"};
@@ -55,7 +55,7 @@ std::vector<hyq::scenario::PostureKeyframe> read_keyframes(const Config& cfg) {
 
 std::vector<hyq::scenario::PostureSway> read_sways(const Config& cfg) {
   std::vector<hyq::scenario::PostureSway> out;
-  const YAML::Node list = cfg.root()["sways"];
+  const YAML::Node list = cfg.node("sways");
   if (!list) return out;
   if (!list.IsSequence()) cfg.fail("sways", "must be a list");
   for (std::size_t i = 0; i < list.size(); ++i) {

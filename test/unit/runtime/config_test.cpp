@@ -396,3 +396,30 @@ TEST(ConfigUnusedKeys, AnOverrideOfAKeyThatIsNeverReadIsListed) {
   c.get<double>("walk.step_m");
   EXPECT_EQ(c.unused_keys(), (std::vector<std::string>{"settled.max_external_moment"}));
 }
+
+TEST(ConfigUnusedKeys, AnEmptyListOrMappingIsUnusedUntilAskedFor) {
+  const auto c = Config::from_string("keyframes: []\nsways: []\nnotes: {}\n", "p.yaml");
+  EXPECT_EQ(c.unused_keys(), (std::vector<std::string>{"keyframes", "sways", "notes"}));
+  EXPECT_EQ(c.node("keyframes").size(), 0u);
+  EXPECT_FALSE(c.has("sways[0]"));  // asking for an element says nothing of the list
+  EXPECT_TRUE(c.has("notes"));
+  EXPECT_EQ(c.unused_keys(), (std::vector<std::string>{"sways"}));
+}
+
+TEST(ConfigUnusedKeys, CopiesAndChildrenOfChildrenShareTheRecord) {
+  const auto c = Config::from_string("a: {b: {x: 1, y: 2}}\n", "m.yaml");
+  const Config copy = c;  // NOLINT(performance-unnecessary-copy-initialization): the copy is the point
+  EXPECT_EQ(copy.child("a").child("b").get<int>("x"), 1);
+  EXPECT_EQ(c.unused_keys(), (std::vector<std::string>{"a.b.y"}));
+}
+
+TEST(ConfigOverride, AListElementCannotBeSetAndTheKeysOfOverridesAreKnown) {
+  auto c = Config::from_string("phases: [{duration_s: 1.0}]\nwalk: {step_m: 0.2}\n", "m.yaml");
+  // it would create a key "phases[0]" beside the list and change nothing
+  EXPECT_THAT(config_error([&] { c.apply_override("phases[0].duration_s=2"); }), HasSubstr("give the whole list"));
+  c.apply_override("walk.setled.max_L=1");
+  EXPECT_TRUE(c.overridden("walk.setled.max_L"));
+  EXPECT_TRUE(c.overridden("walk.setled"));
+  EXPECT_FALSE(c.overridden("walk.step_m"));
+  EXPECT_FALSE(c.overridden("walk.settled.max_L"));
+}

@@ -57,7 +57,15 @@ class Config {
   // children. A process checks this once it has read its configuration
   // (Process::reject_unused_config): a misspelt key, or one meant for
   // another process, stops it at start instead of being silently ignored.
+  // An empty list or mapping counts as read once has() or node() has asked
+  // for it. Not thread-safe: a process reads its configuration on one thread.
   std::vector<std::string> unused_keys() const;
+  // The node at a key, for a caller that walks it itself (the length of a
+  // list whose entries it then reads with child()): the key is known, its
+  // content is not read by this.
+  YAML::Node node(const std::string& key) const;
+  // key, or a key above or below it, was set by apply_override (--set).
+  bool overridden(const std::string& key) const;
 
   const std::string& origin() const { return origin_; }
   const YAML::Node& root() const { return root_; }
@@ -70,6 +78,8 @@ class Config {
   std::string prefixed(const std::string& key) const;
   YAML::Node root_;
   std::shared_ptr<std::set<std::string>> used_ = std::make_shared<std::set<std::string>>();
+  std::shared_ptr<std::set<std::string>> known_ = std::make_shared<std::set<std::string>>();  // has(), node()
+  std::vector<std::string> overrides_;  // the keys of apply_override
   std::string origin_ = "<none>";
   std::string prefix_;
 };
