@@ -1,11 +1,12 @@
 # Separate processes over real DDS on loopback, each test on a DDS domain of
 # its own (hyq::launcher::DomainLease), so ctest -j runs them side by side.
-add_executable(hyq_integration_tests test_system.cpp test_bad_input.cpp test_scenario.cpp test_sim_io.cpp test_launcher.cpp)
-target_link_libraries(hyq_integration_tests PRIVATE hyq_runtime hyq_launcher hyq_mcap GTest::gtest_main)
+add_executable(hyq_integration_tests test_system.cpp test_bad_input.cpp test_scenario.cpp test_sim_io.cpp test_launcher.cpp
+                                     test_deploy.cpp)
+target_link_libraries(hyq_integration_tests PRIVATE hyq_runtime hyq_launcher hyq_deploy hyq_mcap GTest::gtest_main GTest::gmock)
 target_compile_definitions(hyq_integration_tests PRIVATE HYQ_CONFIG_DIR="${HYQ_CONFIG_DIR}"
                            HYQ_SOURCE_DIR="${HYQ_SOURCE_DIR}")
 add_dependencies(hyq_integration_tests hyq_sim hyq_joint_impedance hyq_recorder hyq_scenario hyq_trace
-                 hyq_estimator_process hyq_balancer_process hyq_motion_generator hyq_posture_player)
+                 hyq_estimator_process hyq_balancer_process hyq_motion_generator hyq_posture_player hyq_launch)
 gtest_discover_tests(hyq_integration_tests TEST_PREFIX "integration." PROPERTIES LABELS integration
                      DISCOVERY_TIMEOUT 30)
 

@@ -212,6 +212,16 @@ void collect_unused(const YAML::Node& node, const std::string& path, const std::
       collect_unused(kv.second, path.empty() ? key : path + "." + key, used, known, out);
     }
   } else if (node.IsSequence() && node.size() > 0) {
+    // a list none of whose elements was read is named as a whole
+    const std::string element = path + "[";
+    const auto touched = [&](const std::set<std::string>& keys) {
+      const auto it = keys.lower_bound(element);
+      return it != keys.end() && it->compare(0, element.size(), element) == 0;
+    };
+    if (!touched(used) && !touched(known)) {
+      out.push_back(path);
+      return;
+    }
     for (std::size_t i = 0; i < node.size(); ++i)
       collect_unused(node[i], path + "[" + std::to_string(i) + "]", used, known, out);
   } else if (!path.empty() && !((node.IsMap() || node.IsSequence()) && known.count(path))) {

@@ -363,7 +363,8 @@ TEST(ConfigExtends, ABadExtendsValueNamesTheFileAndTheKey) {
 
 TEST(ConfigUnusedKeys, KeysNoGetHasReadAreListedWithTheirDottedPaths) {
   const auto c = Config::from_string("a: 1\nwalk:\n  step_m: 0.2\n  setled: {max_L: 1}\nextra: [1, 2]\n", "m.yaml");
-  EXPECT_EQ(c.unused_keys(), (std::vector<std::string>{"a", "walk.step_m", "walk.setled.max_L", "extra[0]", "extra[1]"}));
+  // (a list none of whose elements is read is named as a whole)
+  EXPECT_EQ(c.unused_keys(), (std::vector<std::string>{"a", "walk.step_m", "walk.setled.max_L", "extra"}));
   c.get<int>("a");
   const Config w = c.child("walk");  // a child reads nothing itself
   EXPECT_EQ(w.get<double>("step_m"), 0.2);
@@ -387,7 +388,7 @@ TEST(ConfigUnusedKeys, AValueReadWholeCoversEverythingUnderIt) {
   c.get<std::string>("phases[0].kind");
   c.get_vector("phases[0].y_h[0]", 2);
   c.get<YAML::Node>("posture");
-  EXPECT_EQ(c.unused_keys(), (std::vector<std::string>{"phases[0].y_h[1][0]", "phases[0].y_h[1][1]", "phases[1].kind"}));
+  EXPECT_EQ(c.unused_keys(), (std::vector<std::string>{"phases[0].y_h[1]", "phases[1].kind"}));
 }
 
 TEST(ConfigUnusedKeys, AnOverrideOfAKeyThatIsNeverReadIsListed) {

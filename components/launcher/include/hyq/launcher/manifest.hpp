@@ -1,0 +1,55 @@
+#pragma once
+// A deployment manifest (deploy/manifests/*.yaml): the hosts of a deployment,
+// the processes each one runs and the DDS participant profile they use
+// (architecture note, "Deployment"). Each host starts its share with
+// `hyq_launch MANIFEST --host NAME` (by hand, or from a service unit), and
+// DDS discovery joins the hosts.
+//
+//   domain: 0                       # unless --domain or $HYQ_DOMAIN
+//   hosts:
+//     onboard:
+//       profile: hyq.udp            # participant profile (config/dds/hyq_qos.xml)
+//       processes:
+//         - executable: hyq_sim     # in build/bin (or an absolute path)
+//           name: sim               # instance name (default: the executable)
+//           config: sim.yaml        # relative to config/ (default: the process's own)
+//           args: [--realtime]      # passed as they are
+//           set: {watchdog.timeout_s: 0.02}   # --set KEY=VALUE each
+//           nice: -10               # and rt_priority, cpus: as in scenario files
+#include <map>
+#include <string>
+#include <vector>
+
+#include "hyq/launcher/process_group.hpp"
+#include "hyq/runtime/config.hpp"
+
+namespace hyq::launcher {
+
+struct ManifestProcess {
+  std::string name, executable, config;
+  std::vector<std::string> args;  ///< the manifest's args, then --set KEY=VALUE for each `set`
+  int nice = 0, rt_priority = 0;
+  std::vector<int> cpus;
+};
+
+struct ManifestHost {
+  std::string profile = "hyq";
+  std::vector<ManifestProcess> processes;
+};
+
+struct Manifest {
+  int domain = 0;
+  std::map<std::string, ManifestHost> hosts;
+};
+
+/// Reads and checks a manifest: every host has at least one process, names are
+/// unique within a host, and no key is left unread. Throws
+/// hyq::runtime::ConfigError naming the file and the key.
+Manifest readManifest(const hyq::runtime::Config& cfg);
+
+/// The command line of one process of a host: the runtime's common options
+/// (--name, --domain, --profile, --config) and the manifest's own.
+ChildSpec childSpec(const ManifestProcess& p, const ManifestHost& host, int domain, const std::string& bin_dir,
+                    const std::string& config_dir, const std::string& log_dir);
+
+}  // namespace hyq::launcher

@@ -1,0 +1,205 @@
+// Deployment manifests and hyq_launch (components/launcher/include/hyq/launcher/manifest.hpp).
+// The onboard/offboard manifest runs across two "computers": two Linux
+// network namespaces joined by a veth pair (architecture note, "Deployment").
+#include <gmock/gmock.h>
+#include <unistd.h>
+
+#include <array>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include "harness.hpp"
+#include "hyq/launcher/manifest.hpp"
+#include "hyq/mcap/reader.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+std::string shipped(const std::string& name) {
+  return (fs::path(HYQ_SOURCE_DIR) / "deploy/manifests" / name).string();
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string write_file(const fs::path& path, const std::string& text) {
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+int sh(const std::string& cmd) { return std::system((cmd + " >/dev/null 2>&1").c_str()); }
+
+}  // namespace
+
+TEST(Manifest, TheShippedManifestsReadAndGiveEveryProcessTheCommonOptions) {
+  for (const char* name : {"local.yaml", "onboard_offboard.yaml"}) {
+    const auto m = hyq::launcher::readManifest(hyq::runtime::Config::load(shipped(name)));
+    ASSERT_FALSE(m.hosts.empty()) << name;
+    for (const auto& [host_name, host] : m.hosts)
+      for (const auto& p : host.processes) {
+        const auto spec = hyq::launcher::childSpec(p, host, 17, "/opt/hyq/bin", "/opt/hyq/config", "/var/log/hyq");
+        EXPECT_TRUE(fs::exists(hyq::test::bin(p.executable))) << name << ": " << p.executable;
+        EXPECT_EQ(spec.executable, "/opt/hyq/bin/" + p.executable);
+        const std::vector<std::string> common{"--name", p.name, "--domain", "17", "--profile", host.profile};
+        EXPECT_TRUE(std::equal(common.begin(), common.end(), spec.args.begin())) << name << ": " << p.name;
+        EXPECT_EQ(spec.log_path, "/var/log/hyq/" + p.name + ".log");
+      }
+  }
+  const auto m = hyq::launcher::readManifest(hyq::runtime::Config::load(shipped("onboard_offboard.yaml")));
+  EXPECT_EQ(m.hosts.at("onboard").profile, "hyq.udp");
+  EXPECT_EQ(m.hosts.at("offboard").profile, "hyq.udp");
+}
+
+TEST(Manifest, AManifestThatCannotWorkNamesTheFileAndTheKey) {
+  const auto error = [](const std::string& text) {
+    try {
+      hyq::launcher::readManifest(hyq::runtime::Config::from_string(text, "m.yaml"));
+    } catch (const hyq::runtime::ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(error("hosts: {}\n"), ::testing::HasSubstr("m.yaml: key 'hosts'"));
+  EXPECT_THAT(error("hosts: {a: {processes: []}}\n"), ::testing::HasSubstr("'hosts.a.processes'"));
+  EXPECT_THAT(error("hosts: {a: {processes: [{executable: hyq_sim}, {executable: hyq_sim}]}}\n"),
+              ::testing::HasSubstr("used twice"));
+  EXPECT_THAT(error("hosts: {a: {profile: hyq, processes: [{executable: hyq_sim, nice: 40}]}}\n"),
+              ::testing::HasSubstr("'hosts.a.processes[0].nice'"));
+  EXPECT_THAT(error("hosts: {a: {processes: [{executable: hyq_sim, arg: [--realtime]}]}}\n"),
+              ::testing::HasSubstr("m.yaml: unknown key 'hosts.a.processes[0].arg'"));
+  EXPECT_THAT(error("hosts: {a: {processes: [{executable: hyq_sim}]}}\nhost: {b: {}}\n"),
+              ::testing::HasSubstr("m.yaml: unknown key 'host.b'"));
+}
+
+TEST(Launch, AnUnknownHostStopsItNamingTheHosts) {
+  hyq::launcher::ProcessGroup group;
+  const fs::path log = fs::temp_directory_path() / ("hyq-launch-host-" + std::to_string(getpid()) + ".log");
+  hyq::launcher::ChildSpec spec{"launch", hyq::test::bin("hyq_launch"), {shipped("local.yaml"), "--host", "robot"}, {},
+                                log.string()};
+  const auto i = group.start(spec);
+  const auto info = group.wait(i, 20s);
+  ASSERT_TRUE(info.exited);
+  EXPECT_EQ(info.code, 2);
+  EXPECT_THAT(read_text(log.string()), ::testing::HasSubstr("no host 'robot' (hosts: local)"));
+  fs::remove(log);
+}
+
+// Two network namespaces stand in for the robot's computer and an offboard
+// one: each runs its share of onboard_offboard.yaml with hyq_launch, and the
+// offboard recorder, balancer and motion generator work on the onboard
+// robot's states while the onboard joint impedance follows the offboard
+// balancer. Needs root (network namespaces); skipped, saying so, without it.
+class TwoHosts : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (geteuid() != 0) GTEST_SKIP() << "needs root for network namespaces";
+    const std::string id = std::to_string(getpid() % 100000);
+    ns_ = {"hyq-on-" + id, "hyq-off-" + id};
+    const std::string a = "hqa" + id, b = "hqb" + id;
+    veth_ = {a, b};
+    const std::string net = "10.231." + std::to_string(getpid() % 250) + ".";
+    if (sh("ip netns add " + ns_[0]) != 0) GTEST_SKIP() << "ip netns add failed (no iproute2, or not permitted)";
+    made_ = true;
+    ASSERT_EQ(sh("ip netns add " + ns_[1]), 0);
+    ASSERT_EQ(sh("ip link add " + a + " netns " + ns_[0] + " type veth peer name " + b + " netns " + ns_[1]), 0);
+    const std::string ifs[2] = {a, b};
+    for (int k = 0; k < 2; ++k) {
+      const std::string n = "ip -n " + ns_[k] + " ";
+      ASSERT_EQ(sh(n + "addr add " + net + std::to_string(k + 1) + "/24 dev " + ifs[k]), 0);
+      ASSERT_EQ(sh(n + "link set " + ifs[k] + " up"), 0);
+      ASSERT_EQ(sh(n + "link set lo up"), 0);
+      ASSERT_EQ(sh(n + "route add 224.0.0.0/4 dev " + ifs[k]), 0);  // DDS discovery: multicast over the veth
+    }
+  }
+  void TearDown() override {
+    if (made_)
+      for (const auto& n : ns_) sh("ip netns del " + n);
+  }
+  std::array<std::string, 2> ns_, veth_;
+  bool made_ = false;
+};
+
+TEST_F(TwoHosts, TheOnboardOffboardManifestWalksAcrossTwoNetworkNamespaces) {
+  const fs::path dir = fs::temp_directory_path() / ("hyq-two-hosts-" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path trace = dir / "offboard.mcap";
+  // the shipped manifest with the trace in the test's directory
+  const std::string manifest = write_file(dir / "manifest.yaml",
+                                          "extends: " + shipped("onboard_offboard.yaml") +
+                                              "\nhosts:\n  offboard:\n    processes:\n      - executable: hyq_recorder\n"
+                                              "        args: [-o, " + trace.string() + "]\n");
+  hyq::launcher::DomainLease lease;
+  hyq::launcher::ProcessGroup group;
+  std::size_t host[2];
+  const char* names[2] = {"onboard", "offboard"};
+  for (int k = 0; k < 2; ++k) {
+    hyq::launcher::ChildSpec spec;
+    spec.name = names[k];
+    spec.executable = fs::exists("/usr/sbin/ip") ? "/usr/sbin/ip" : "/sbin/ip";
+    spec.args = {"netns", "exec", ns_[static_cast<size_t>(k)], hyq::test::bin("hyq_launch"), manifest, "--host", names[k],
+                 "--domain", std::to_string(lease.domain()), "--log-dir", (dir / names[k]).string()};
+    spec.log_path = (dir / (std::string(names[k]) + ".log")).string();
+    host[k] = group.start(spec);
+  }
+  // the walk begins: the offboard motion generator moves along the line,
+  // which needs the onboard estimator's states and the onboard impedance
+  // following the offboard balancer's references
+  const std::string mg_log = (dir / "offboard" / "hyq_motion_generator.log").string();
+  const bool walking = hyq::test::System::wait_until(
+      [&] { return read_text(mg_log).find("move_along_line") != std::string::npos; }, 60s);
+  std::this_thread::sleep_for(2s);
+  // bytes the offboard side received over the veth: the topics crossed the
+  // "network", not shared memory (both namespaces share /dev/shm)
+  const auto rx_bytes = [&] {
+    const std::string cmd = "ip netns exec " + ns_[1] + " cat /sys/class/net/" + veth_[1] + "/statistics/rx_bytes";
+    FILE* f = popen(cmd.c_str(), "r");
+    long long n = 0;
+    if (f && std::fscanf(f, "%lld", &n) != 1) n = 0;
+    if (f) pclose(f);
+    return n;
+  };
+  const long long received = rx_bytes();
+  for (const auto k : {1, 0}) group.stop(host[k]);
+  EXPECT_GT(received, 1000000) << "bytes over the veth";
+  std::cout << "offboard received " << received << " bytes over the veth" << std::endl;
+  EXPECT_TRUE(walking) << read_text(mg_log);
+  EXPECT_THAT(read_text((dir / "offboard" / "hyq_balancer.log").string()), ::testing::HasSubstr("balancing on RF_LH"));
+  for (int k = 0; k < 2; ++k) EXPECT_EQ(group.info(host[k]).code, 0) << names[k];
+
+  // the offboard trace holds the onboard topics
+  ASSERT_TRUE(fs::exists(trace));
+  hyq::mcap::Reader reader(trace.string());
+  std::map<std::string, std::size_t> count;
+  reader.read_messages([&](const hyq::mcap::MessageView& m) { ++count[m.channel->topic]; });
+  EXPECT_GT(count["hyq/robot/joint_state"], 2000u);    // onboard, 1 kHz
+  EXPECT_GT(count["hyq/robot/torque_command"], 2000u);  // onboard, 1 kHz
+  EXPECT_GT(count["hyq/estimator/base_state"], 2000u);  // onboard
+  EXPECT_GT(count["hyq/motion/command"], 500u);         // offboard, 250 Hz
+  fs::remove_all(dir);
+}
+
+// The service unit of deploy/systemd parses as systemd reads it (skipped
+// where systemd-analyze is not installed).
+TEST(ServiceUnit, TheHostUnitVerifies) {
+  if (sh("command -v systemd-analyze") != 0) GTEST_SKIP() << "systemd-analyze is not installed";
+  const fs::path dir = fs::temp_directory_path() / ("hyq-unit-" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  fs::copy_file(fs::path(HYQ_SOURCE_DIR) / "deploy/systemd/hyq-host@.service", dir / "hyq-host@.service",
+                fs::copy_options::overwrite_existing);
+  EXPECT_EQ(sh("systemd-analyze verify " + (dir / "hyq-host@onboard.service").string()), 0);
+  fs::remove_all(dir);
+}
