@@ -6,3 +6,7 @@ target_include_directories(hyq_sim_world PRIVATE ${urdfdom_INCLUDE_DIRS})
 
 add_executable(hyq_sim src/sim_main.cpp)
 target_link_libraries(hyq_sim PRIVATE hyq_sim_world hyq_runtime CLI11::CLI11)
+
+# hyq_sim_control: pause or resume the simulator (a deployment's start)
+add_executable(hyq_sim_control src/sim_control_main.cpp)
+target_link_libraries(hyq_sim_control PRIVATE hyq_runtime CLI11::CLI11)

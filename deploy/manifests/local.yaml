@@ -3,16 +3,16 @@
 # process on the default `hyq` profile (shared memory and data sharing
 # between them, UDP to anything else on the domain).
 #   build/bin/hyq_launch deploy/manifests/local.yaml --host local --log-dir /tmp/hyq-logs
-# The simulator steps once the joint impedance is matched; the walk starts
-# once the estimator has converged and the balancer answers.
-domain: 0
+# The simulator starts paused; hyq_sim_control resumes it once every process
+# has reported its status, and the walk starts once the estimator has
+# converged. Relative config paths are in config/.
+domain: 42                      # one of its own per robot on a shared network (0 is ROS 2's)
 hosts:
   local:
     profile: hyq
     processes:
       # the control path first when the cores are busy (as in the scenario files)
-      - executable: hyq_recorder
-        args: [-o, /tmp/hyq-local.mcap]
+      - executable: hyq_recorder     # trace-DATE.mcap in the working directory (or args: [-o, FILE])
         nice: 5
       - executable: hyq_joint_impedance
         nice: -10
@@ -33,7 +33,10 @@ hosts:
         rt_priority: 60
         args: [--realtime, --world, bridge]
         set:
+          start_paused: true          # until hyq_sim_control resumes it, everything being up
           initial_posture:
             base_position: [-0.4735, 0.0032, 1.1905]
             base_orientation: [1.0, 0.0, 0.0, 0.0]
             q: [0.3309, 0.9152, -1.3624, 0.3208, 0.5659, -1.4225, 0.3309, -0.9152, 1.3624, 0.3208, -0.5659, 1.4225]
+      - executable: hyq_sim_control  # ends once it has resumed the simulator
+        args: [resume, --wait-for, "hyq_recorder,hyq_joint_impedance,hyq_estimator,hyq_balancer,hyq_motion_generator,hyq_sim"]

@@ -6,10 +6,14 @@
 # and the recorder.
 #   robot$   build/bin/hyq_launch deploy/manifests/onboard_offboard.yaml --host onboard
 #   laptop$  build/bin/hyq_launch deploy/manifests/onboard_offboard.yaml --host offboard
-# (or each as a service: deploy/systemd/hyq-host@.service). The robot stands
-# on the joint impedance until the balancer answers; the walk starts once
-# the estimator has converged.
-domain: 0
+# (or each as a service: deploy/systemd/hyq-host@.service), in either order.
+# The simulator starts paused; the offboard hyq_sim_control resumes it once
+# every process of both hosts has reported its status (a real robot: on its
+# crane until then), and the walk starts once the estimator has converged.
+# Stop the offboard host first only with the robot safe: the joint impedance
+# then falls back to its standing posture. Relative config paths are in
+# config/; both computers need the same build.
+domain: 42                      # one of its own per robot on a shared network (0 is ROS 2's)
 hosts:
   onboard:
     profile: hyq.udp
@@ -24,6 +28,7 @@ hosts:
       - executable: hyq_sim
         args: [--realtime, --world, bridge]
         set:
+          start_paused: true          # until hyq_sim_control resumes it, everything being up
           initial_posture:
             base_position: [-0.4735, 0.0032, 1.1905]
             base_orientation: [1.0, 0.0, 0.0, 0.0]
@@ -33,8 +38,7 @@ hosts:
   offboard:
     profile: hyq.udp
     processes:
-      - executable: hyq_recorder
-        args: [-o, hyq-onboard-offboard.mcap]
+      - executable: hyq_recorder     # trace-DATE.mcap in the working directory (or args: [-o, FILE])
         nice: 5
       - executable: hyq_balancer
         nice: -5
@@ -43,3 +47,6 @@ hosts:
         config: motion/ninja_walk.yaml
         nice: -5
         rt_priority: 40
+      - executable: hyq_sim_control  # ends once it has resumed the simulator
+        args: [resume, --timeout, "600", --wait-for,
+               "hyq_joint_impedance,hyq_estimator,hyq_sim,hyq_recorder,hyq_balancer,hyq_motion_generator"]

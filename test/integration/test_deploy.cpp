@@ -82,6 +82,16 @@ TEST(Manifest, AManifestThatCannotWorkNamesTheFileAndTheKey) {
               ::testing::HasSubstr("m.yaml: unknown key 'hosts.a.processes[0].arg'"));
   EXPECT_THAT(error("hosts: {a: {processes: [{executable: hyq_sim}]}}\nhost: {b: {}}\n"),
               ::testing::HasSubstr("m.yaml: unknown key 'host.b'"));
+  EXPECT_THAT(error("hosts: {a: {processes: [{executable: hyq_sim, args: [--domain, '3']}]}}\n"),
+              ::testing::HasSubstr("must not give --domain"));
+  EXPECT_THAT(error("hosts: {a: {processes: [{executable: hyq_sim, name: ../x}]}}\n"),
+              ::testing::HasSubstr("'hosts.a.processes[0].name' must be letters"));
+  EXPECT_THAT(error("hosts: {a: {processes: [{executable: hyq_sim, cpus: [1, 1]}]}}\n"),
+              ::testing::HasSubstr("names CPU 1 twice"));
+  EXPECT_THAT(error("hosts: {a: {processes: [{executable: hyq_sim, set: {'phases[0].kind': x}}]}}\n"),
+              ::testing::HasSubstr("without '=', '[' or ']'"));
+  EXPECT_THAT(error("hosts: {a: {processes: [{executable: hyq_sim}]}, b: {processes: [{executable: hyq_sim}]}}\n"),
+              ::testing::HasSubstr("used on another host too"));
 }
 
 TEST(Launch, AnUnknownHostStopsItNamingTheHosts) {
@@ -97,6 +107,24 @@ TEST(Launch, AnUnknownHostStopsItNamingTheHosts) {
   fs::remove(log);
 }
 
+TEST(Launch, AMissingExecutableStopsItBeforeAnythingStarts) {
+  const fs::path dir = fs::temp_directory_path() / ("hyq-launch-exe-" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const std::string manifest = write_file(
+      dir / "m.yaml", "hosts:\n  a:\n    processes:\n      - {executable: hyq_recorder}\n      - {executable: hyq_no_such}\n");
+  hyq::launcher::ProcessGroup group;
+  hyq::launcher::ChildSpec spec{"launch", hyq::test::bin("hyq_launch"),
+                                {manifest, "--host", "a", "--log-dir", (dir / "logs").string()}, {},
+                                (dir / "launch.log").string()};
+  const auto i = group.start(spec);
+  const auto info = group.wait(i, 20s);
+  ASSERT_TRUE(info.exited);
+  EXPECT_EQ(info.code, 2);
+  EXPECT_THAT(read_text((dir / "launch.log").string()), ::testing::HasSubstr("hyq_no_such: no executable"));
+  EXPECT_FALSE(fs::exists(dir / "logs" / "hyq_recorder.log"));  // the recorder was not started
+  fs::remove_all(dir);
+}
+
 // Two network namespaces stand in for the robot's computer and an offboard
 // one: each runs its share of onboard_offboard.yaml with hyq_launch, and the
 // offboard recorder, balancer and motion generator work on the onboard
@@ -106,14 +134,16 @@ class TwoHosts : public ::testing::Test {
  protected:
   void SetUp() override {
     if (geteuid() != 0) GTEST_SKIP() << "needs root for network namespaces";
-    const std::string id = std::to_string(getpid() % 100000);
+    const std::string id = std::to_string(getpid());  // <= 7 digits: interface names stay within 15 characters
     ns_ = {"hyq-on-" + id, "hyq-off-" + id};
     const std::string a = "hqa" + id, b = "hqb" + id;
     veth_ = {a, b};
-    const std::string net = "10.231." + std::to_string(getpid() % 250) + ".";
+    const std::string net = "10.231.0.";  // each pair in namespaces of its own
+    for (const auto& n : ns_) sh("ip netns del " + n);  // a stale one of a killed run with this pid
     if (sh("ip netns add " + ns_[0]) != 0) GTEST_SKIP() << "ip netns add failed (no iproute2, or not permitted)";
-    made_ = true;
+    made_[0] = true;
     ASSERT_EQ(sh("ip netns add " + ns_[1]), 0);
+    made_[1] = true;
     ASSERT_EQ(sh("ip link add " + a + " netns " + ns_[0] + " type veth peer name " + b + " netns " + ns_[1]), 0);
     const std::string ifs[2] = {a, b};
     for (int k = 0; k < 2; ++k) {
@@ -125,11 +155,11 @@ class TwoHosts : public ::testing::Test {
     }
   }
   void TearDown() override {
-    if (made_)
-      for (const auto& n : ns_) sh("ip netns del " + n);
+    for (int k = 0; k < 2; ++k)
+      if (made_[k]) sh("ip netns del " + ns_[static_cast<size_t>(k)]);
   }
   std::array<std::string, 2> ns_, veth_;
-  bool made_ = false;
+  bool made_[2] = {false, false};
 };
 
 TEST_F(TwoHosts, TheOnboardOffboardManifestWalksAcrossTwoNetworkNamespaces) {
@@ -138,10 +168,18 @@ TEST_F(TwoHosts, TheOnboardOffboardManifestWalksAcrossTwoNetworkNamespaces) {
   fs::create_directories(dir);
   const fs::path trace = dir / "offboard.mcap";
   // the shipped manifest with the trace in the test's directory
-  const std::string manifest = write_file(dir / "manifest.yaml",
-                                          "extends: " + shipped("onboard_offboard.yaml") +
-                                              "\nhosts:\n  offboard:\n    processes:\n      - executable: hyq_recorder\n"
-                                              "        args: [-o, " + trace.string() + "]\n");
+  // the shipped manifest with the trace in the test's directory, and without
+  // the real-time priorities (the other tests share the machine)
+  std::string text = "extends: " + shipped("onboard_offboard.yaml") + "\nhosts:\n";
+  for (const auto& [host, exes] : std::map<std::string, std::vector<std::string>>{
+           {"onboard", {"hyq_joint_impedance", "hyq_estimator", "hyq_sim"}},
+           {"offboard", {"hyq_recorder", "hyq_balancer", "hyq_motion_generator"}}}) {
+    text += "  " + host + ":\n    processes:\n";
+    for (const auto& exe : exes)
+      text += "      - {executable: " + exe + ", nice: 0, rt_priority: 0" +
+              (exe == "hyq_recorder" ? ", args: [-o, " + trace.string() + "]" : std::string()) + "}\n";
+  }
+  const std::string manifest = write_file(dir / "manifest.yaml", text);
   hyq::launcher::DomainLease lease;
   hyq::launcher::ProcessGroup group;
   std::size_t host[2];
@@ -159,8 +197,11 @@ TEST_F(TwoHosts, TheOnboardOffboardManifestWalksAcrossTwoNetworkNamespaces) {
   // which needs the onboard estimator's states and the onboard impedance
   // following the offboard balancer's references
   const std::string mg_log = (dir / "offboard" / "hyq_motion_generator.log").string();
-  const bool walking = hyq::test::System::wait_until(
-      [&] { return read_text(mg_log).find("move_along_line") != std::string::npos; }, 60s);
+  bool walking = false;
+  for (const auto until = std::chrono::steady_clock::now() + 60s; !walking && std::chrono::steady_clock::now() < until;) {
+    std::this_thread::sleep_for(200ms);
+    walking = read_text(mg_log).find("move_along_line") != std::string::npos;
+  }
   std::this_thread::sleep_for(2s);
   // bytes the offboard side received over the veth: the topics crossed the
   // "network", not shared memory (both namespaces share /dev/shm)
@@ -178,6 +219,9 @@ TEST_F(TwoHosts, TheOnboardOffboardManifestWalksAcrossTwoNetworkNamespaces) {
   std::cout << "offboard received " << received << " bytes over the veth" << std::endl;
   EXPECT_TRUE(walking) << read_text(mg_log);
   EXPECT_THAT(read_text((dir / "offboard" / "hyq_balancer.log").string()), ::testing::HasSubstr("balancing on RF_LH"));
+  // the offboard hyq_sim_control resumed the onboard simulator once all were up
+  EXPECT_THAT(read_text((dir / "offboard" / "hyq_sim_control.log").string()), ::testing::HasSubstr("sent resume"));
+  // every process of both hosts ended cleanly (hyq_launch: 1 otherwise)
   for (int k = 0; k < 2; ++k) EXPECT_EQ(group.info(host[k]).code, 0) << names[k];
 
   // the offboard trace holds the onboard topics

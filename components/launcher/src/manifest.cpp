@@ -3,6 +3,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <sched.h>
+
+#include <cctype>
 #include <filesystem>
 #include <set>
 
@@ -17,21 +20,50 @@ std::string inlineYaml(const YAML::Node& n) {
   return e.c_str();
 }
 
+// a name that is also a file name (the process's log) and a status key
+bool plainName(const std::string& n) {
+  if (n.empty()) return false;
+  for (const char ch : n)
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_' && ch != '-') return false;
+  return true;
+}
+
 ManifestProcess readProcess(const hyq::runtime::Config& c) {
   ManifestProcess p;
   p.executable = c.get<std::string>("executable");
   if (p.executable.empty()) c.fail("executable", "must not be empty");
   p.name = c.get<std::string>("name", std::filesystem::path(p.executable).filename().string());
+  if (!plainName(p.name)) c.fail("name", "must be letters, digits, '_' and '-' ('" + p.name + "')");
   p.config = c.get<std::string>("config", "");
-  p.args = c.get<std::vector<std::string>>("args", {});
+  const YAML::Node args = c.get<YAML::Node>("args", YAML::Node(YAML::NodeType::Sequence));
+  if (!args.IsSequence()) c.fail("args", "must be a list of strings");
+  for (const auto& a : args) {
+    if (!a.IsScalar() || a.Tag() == "~" || a.Scalar() == "~" || a.Scalar().empty())
+      c.fail("args", "must be a list of non-empty strings");
+    for (const char* own : {"--name", "--domain", "--profile", "--config"})
+      if (a.Scalar() == own) c.fail("args", std::string("must not give ") + own + ": hyq_launch passes it (name, domain, profile, config)");
+    p.args.push_back(a.Scalar());
+  }
   const YAML::Node set = c.get<YAML::Node>("set", YAML::Node(YAML::NodeType::Map));
   if (!set.IsMap()) c.fail("set", "must be a mapping of KEY: VALUE");
-  for (const auto& kv : set) p.args.insert(p.args.end(), {"--set", kv.first.as<std::string>() + "=" + inlineYaml(kv.second)});
+  for (const auto& kv : set) {
+    const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "";
+    if (key.empty() || key.find_first_of("=[]") != std::string::npos)
+      c.fail("set", "keys must be dotted names without '=', '[' or ']' ('" + key + "')");
+    if (!kv.second || kv.second.IsNull()) c.fail("set." + key, "must have a value");
+    // a mapping replaces the process's whole subtree at that key (--set)
+    p.args.insert(p.args.end(), {"--set", key + "=" + inlineYaml(kv.second)});
+  }
   p.nice = c.get<int>("nice", 0);
   if (p.nice < -20 || p.nice > 19) c.fail("nice", "must be within -20..19");
   p.rt_priority = c.get<int>("rt_priority", 0);
   if (p.rt_priority < 0 || p.rt_priority > 99) c.fail("rt_priority", "must be within 0..99");
-  for (const double cpu : c.get<std::vector<double>>("cpus", {})) p.cpus.push_back(static_cast<int>(cpu));
+  std::set<int> cpus;
+  for (const int cpu : c.get<std::vector<int>>("cpus", {})) {
+    if (cpu < 0 || cpu >= CPU_SETSIZE) c.fail("cpus", "must be CPU numbers, 0.." + std::to_string(CPU_SETSIZE - 1));
+    if (!cpus.insert(cpu).second) c.fail("cpus", "names CPU " + std::to_string(cpu) + " twice");
+    p.cpus.push_back(cpu);
+  }
   return p;
 }
 
@@ -43,8 +75,10 @@ Manifest readManifest(const hyq::runtime::Config& cfg) {
   if (m.domain < 0 || m.domain > 232) cfg.fail("domain", "must be a DDS domain id, 0..232");
   const hyq::runtime::Config hosts = cfg.child("hosts");
   if (hosts.root().size() == 0) cfg.fail("hosts", "must name at least one host");
+  std::set<std::string> all_names;  // instance names are status keys on the one domain
   for (const auto& kv : hosts.root()) {
-    const std::string host_name = kv.first.as<std::string>();
+    const std::string host_name = kv.first.IsScalar() ? kv.first.Scalar() : "";
+    if (!plainName(host_name)) cfg.fail("hosts", "host names must be letters, digits, '_' and '-' ('" + host_name + "')");
     const hyq::runtime::Config h = hosts.child(host_name);
     ManifestHost host;
     host.profile = h.get<std::string>("profile", host.profile);
@@ -55,6 +89,8 @@ Manifest readManifest(const hyq::runtime::Config& cfg) {
       const std::string where = "processes[" + std::to_string(i) + "]";
       ManifestProcess p = readProcess(h.child(where));
       if (!names.insert(p.name).second) h.fail(where + ".name", "'" + p.name + "' is used twice on this host");
+      if (!all_names.insert(p.name).second)
+        h.fail(where + ".name", "'" + p.name + "' is used on another host too (names are status keys on the domain)");
       host.processes.push_back(std::move(p));
     }
     m.hosts.emplace(host_name, std::move(host));

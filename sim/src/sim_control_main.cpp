@@ -1,0 +1,70 @@
+// hyq_sim_control: pauses or resumes the simulator (hyq/sim/control), as the
+// scenario runner does, for a deployment started by hand or by hyq_launch:
+// the simulator of a manifest starts paused, and once every process of the
+// deployment has reported its status, this resumes it.
+//
+//   hyq_sim_control resume --wait-for hyq_joint_impedance,hyq_estimator,hyq_balancer,hyq_motion_generator
+//   hyq_sim_control pause
+#include <CLI/CLI.hpp>
+
+#include <hyq/msgs/SimControlPubSubTypes.h>
+#include <hyq/msgs/StatusPubSubTypes.h>
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "hyq/runtime/process.hpp"
+
+int main(int argc, char** argv) {
+  std::string command;
+  std::vector<std::string> wait_for;
+  double timeout_s = 60.0;
+  return hyq::runtime::run_process(
+      "hyq_sim_control", argc, argv,
+      [&](CLI::App& app) {
+        app.add_option("command", command, "resume or pause")->required()->check(CLI::IsMember({"resume", "pause"}));
+        app.add_option("--wait-for", wait_for, "Instance names that must have reported their status first")
+            ->delimiter(',');
+        app.add_option("--timeout", timeout_s, "Give up after this many seconds (exit 1)")->capture_default_str();
+      },
+      [&](hyq::runtime::Process& p) {
+        p.reject_unused_config();
+        auto& log = p.log();
+        hyq::runtime::Reader<hyq::msg::StatusPubSubType> status_reader{
+            p.reader_for<hyq::msg::StatusPubSubType>(hyq::runtime::topic::status)};
+        auto writer = p.make_writer<hyq::msg::SimControlPubSubType>(hyq::runtime::topic::sim_control);
+        const std::set<std::string> wanted(wait_for.begin(), wait_for.end());
+        std::set<std::string> seen;
+        const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+        hyq::msg::Status s;
+        // every process reported and the simulator's control reader matched
+        for (;;) {
+          while (status_reader.take(s)) seen.insert(s.name().to_string());
+          bool all = writer.matched() >= 1;
+          for (const auto& n : wanted) all = all && seen.count(n);
+          if (all) break;
+          if (p.stop_requested()) return 1;
+          if (std::chrono::steady_clock::now() > deadline) {
+            std::ostringstream missing;
+            if (writer.matched() < 1) missing << " the simulator";
+            for (const auto& n : wanted)
+              if (!seen.count(n)) missing << " " << n;
+            log.error("gave up after {} s waiting for:{}", timeout_s, missing.str());
+            return 1;
+          }
+          std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        }
+        // discovery among the others settles shortly after they are up
+        if (command == "resume" && !wanted.empty()) std::this_thread::sleep_for(std::chrono::seconds(1));
+        hyq::msg::SimControl ctl;
+        ctl.command(command == "resume" ? hyq::msg::SIM_RESUME : hyq::msg::SIM_PAUSE);
+        writer.write(ctl);
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));  // delivered before the writer goes
+        log.info("sent {}", command);
+        return 0;
+      });
+}
