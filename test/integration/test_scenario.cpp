@@ -161,3 +161,26 @@ TEST(Scenario, LockstepRunsOfTheBalanceChainGiveIdenticalGroundTruth) {
 }
 
 }  // namespace
+
+// A key the scenario runner does not read (a misspelt `mode`, `random_sign`,
+// ...) stops it before any process starts, naming the file and the key; it
+// would otherwise change the run in silence.
+TEST(Scenario, AKeyTheRunnerDoesNotReadStopsItBeforeAnyProcessStarts) {
+  const fs::path out = out_dir("badkey");
+  fs::create_directories(out);
+  const fs::path file = out / "typo.yaml";
+  std::ofstream(file) << "extends: " << hyq::runtime::Process::config_path("scenarios/ninja_walk_robust.yaml")
+                      << "\nmdoe: realtime\ntimeline:\n  - at_random_s: [1.0, 40.0]\n"
+                         "    disturbance: {body: trunk, force: [0.0, 2.0, 0.0], duration_s: 2.0, random_sing: true}\n";
+  const int rc = run_scenario(file.string(), out / "run", 1.0, 1);
+  EXPECT_EQ(rc, 2);
+  std::ifstream in(out.string() + "/run.log");
+  std::stringstream log;
+  log << in.rdbuf();
+  EXPECT_NE(log.str().find("typo.yaml"), std::string::npos) << log.str();
+  EXPECT_NE(log.str().find("unknown keys"), std::string::npos) << log.str();
+  EXPECT_NE(log.str().find("'mdoe'"), std::string::npos) << log.str();
+  EXPECT_NE(log.str().find("'timeline[0].disturbance.random_sing'"), std::string::npos) << log.str();
+  EXPECT_FALSE(fs::exists(out / "run" / "logs" / "hyq_sim.log")) << "a process was started";
+  fs::remove_all(out);
+}

@@ -23,6 +23,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <set>
 #include <thread>
 #include <cstring>
@@ -98,12 +99,15 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
   fs::remove(out_dir / "trace.mcap");
   fs::remove(out_dir / "metrics.json");
 
-  const double duration = opt.duration ? *opt.duration : sc.get<double>("duration_s");
+  // (the file's values are read, and so checked, also when the command line's win)
+  const double file_duration = sc.get<double>("duration_s");
+  const double duration = opt.duration ? *opt.duration : file_duration;
   if (!(duration > 0)) sc.fail("duration_s", "must be positive");
   std::string mode = sc.get<std::string>("mode", "lockstep");
   if (opt.lockstep) mode = "lockstep";
   if (opt.realtime) mode = "realtime";
-  const std::uint64_t seed = opt.seed ? *opt.seed : sc.get<std::uint64_t>("seed", 1);
+  const std::uint64_t file_seed = sc.get<std::uint64_t>("seed", 1);
+  const std::uint64_t seed = opt.seed ? *opt.seed : file_seed;
   const std::string world = sc.get<std::string>("world", "flat");
   // metrics to compute (checked before anything runs)
   std::set<std::string> kinds{"stand"};
@@ -117,41 +121,141 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
     }
   }
   if (kinds.count("walk") && world != "bridge") sc.fail("metrics.kinds", "walk needs world: bridge");
+  // what is used after the run, read (and so checked) before it
+  const double settle_s = sc.get<double>("metrics.settle_s", 2.0);
+  const double fall_height_m = sc.get<double>("metrics.fall_height_m", 0.3);
+  const double steady_s = sc.get<double>("metrics.steady_s", 3.0);
+  const double fast_ramp_max_s = sc.get<double>("metrics.fast_ramp_max_s", 1.0);
+  const double lean_window_s = sc.get<double>("metrics.lean_window_s", 0.5);
+  const double balance_settle_s = sc.get<double>("metrics.balance_settle_s", 3.0);
+  std::optional<double> target_trunk_height_m;
+  if (sc.has("metrics.target_trunk_height_m")) target_trunk_height_m = sc.get<double>("metrics.target_trunk_height_m");
+  const std::vector<std::string> plots = sc.get<std::vector<std::string>>("plots", {});
+  const int discovery_settle_ms = sc.get<int>("discovery_settle_ms", 1000);
+  // pass criteria: `pass`, with `pass_lockstep` / `pass_realtime` overriding
+  // keys for that mode (a null value drops a criterion)
+  std::map<std::string, YAML::Node> pass;
+  for (const std::string& section : {std::string("pass"), std::string("pass_lockstep"), std::string("pass_realtime")}) {
+    if (!sc.has(section)) continue;
+    const YAML::Node n = sc.get<YAML::Node>(section);
+    if (!n.IsMap()) sc.fail(section, "must be a mapping of metric: criterion");
+    if (section != "pass" && section != "pass_" + mode) continue;
+    for (const auto& kv : n) pass[kv.first.as<std::string>()] = kv.second;
+  }
 
   // --- the processes
   std::vector<ProcessEntry> entries;
-  const YAML::Node procs = sc.root()["processes"];
+  const YAML::Node procs = sc.node("processes");
   if (!procs || !procs.IsSequence() || procs.size() == 0) sc.fail("processes", "must be a list of processes");
   for (std::size_t i = 0; i < procs.size(); ++i) {
-    const YAML::Node n = procs[i];
+    const hyq::runtime::Config n = sc.child("processes[" + std::to_string(i) + "]");
     ProcessEntry e;
-    if (!n["executable"]) sc.fail("processes[" + std::to_string(i) + "].executable", "missing");
-    e.executable = n["executable"].as<std::string>();
-    e.key = n["name"] ? n["name"].as<std::string>() : e.executable;
-    if (n["config"]) e.config = Process::config_path(n["config"].as<std::string>());
-    if (n["nice"]) e.nice = n["nice"].as<int>();
-    if (n["rt_priority"]) {
-      e.rt_priority = n["rt_priority"].as<int>();
-      if (e.rt_priority < 1 || e.rt_priority > 99)
-        sc.fail("processes[" + std::to_string(i) + "].rt_priority", "must be a SCHED_FIFO priority in 1..99");
+    e.executable = n.get<std::string>("executable");
+    e.key = n.get<std::string>("name", e.executable);
+    if (n.has("config")) e.config = Process::config_path(n.get<std::string>("config"));
+    e.nice = n.get<int>("nice", 0);
+    if (n.has("rt_priority")) {
+      e.rt_priority = n.get<int>("rt_priority");
+      if (e.rt_priority < 1 || e.rt_priority > 99) n.fail("rt_priority", "must be a SCHED_FIFO priority in 1..99");
     }
-    if (n["cpus"]) {
-      const std::string key = "processes[" + std::to_string(i) + "].cpus";
-      if (!n["cpus"].IsSequence()) sc.fail(key, "must be a list of CPU numbers");
-      for (const auto& c : n["cpus"]) {
-        const int cpu = c.as<int>();
-        if (cpu < 0 || cpu >= CPU_SETSIZE) sc.fail(key, "CPU " + std::to_string(cpu) + " out of range");
-        e.cpus.push_back(cpu);
-      }
+    for (const int cpu : n.get<std::vector<int>>("cpus", {})) {
+      if (cpu < 0 || cpu >= CPU_SETSIZE) n.fail("cpus", "CPU " + std::to_string(cpu) + " out of range");
+      e.cpus.push_back(cpu);
     }
-    if (n["set"]) {
-      if (!n["set"].IsMap()) sc.fail("processes[" + std::to_string(i) + "].set", "must be a mapping");
-      for (const auto& kv : n["set"]) e.sets.push_back(kv.first.as<std::string>() + "=" + yaml_inline(kv.second));
+    if (n.has("set")) {
+      const YAML::Node set = n.get<YAML::Node>("set");
+      if (!set.IsMap()) n.fail("set", "must be a mapping");
+      for (const auto& kv : set) e.sets.push_back(kv.first.as<std::string>() + "=" + yaml_inline(kv.second));
     }
     entries.push_back(e);
   }
 
-  const YAML::Node posture = sc.root()["initial_posture"];
+  const YAML::Node posture =
+      sc.has("initial_posture") ? sc.get<YAML::Node>("initial_posture") : YAML::Node(YAML::NodeType::Undefined);
+  // --- the timeline: disturbances are sent ahead with their robot start
+  // time, so a lockstep run applies them at the same step every time.
+  // An event's time may be drawn from the run's seed (`at_random_s: [from,
+  // to]`), and a disturbance's sign too (`random_sign: true`): the same seed,
+  // the same run. Drawn with a 64-bit LCG (MMIX constants) and the top 53
+  // bits, so no library's distribution decides the numbers.
+  std::uint64_t draw_state = seed * 0x9E3779B97F4A7C15ull + 0x2545F4914F6CDD1Dull;
+  auto draw_uniform = [&draw_state]() {
+    draw_state = draw_state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(draw_state >> 11) * 0x1.0p-53;
+  };
+  std::map<std::string, double> drawn;
+  std::vector<hyq::scenario::ForceLevel> force_levels;
+  std::vector<hyq::msg::Disturbance> timeline_msgs;  // sent once the simulator hears us
+  const YAML::Node timeline = sc.node("timeline");
+  if (timeline && timeline.IsSequence()) {
+    for (std::size_t i = 0; i < timeline.size(); ++i) {
+      const std::string where = "timeline[" + std::to_string(i) + "]";
+      const hyq::runtime::Config ev = sc.child(where);
+      if (ev.has("disturbance")) {
+        const hyq::runtime::Config d = ev.child("disturbance");
+        hyq::msg::Disturbance msg;
+        msg.body(d.get<std::string>("body", "trunk"));
+        const auto f = d.get_vector("force", 3, {0, 0, 0});
+        const auto t = d.get_vector("torque", 3, {0, 0, 0});
+        for (int k = 0; k < 3; ++k) {
+          msg.force()[k] = f[k];
+          msg.torque()[k] = t[k];
+        }
+        double at = ev.get<double>("at_s", 0.0);
+        if (ev.has("at_random_s")) {
+          const auto range = sc.get_vector(where + ".at_random_s", 2);
+          if (!(range[1] >= range[0])) sc.fail(where + ".at_random_s", "needs [from, to] with from <= to");
+          at = range[0] + (range[1] - range[0]) * draw_uniform();
+          drawn["timeline_" + std::to_string(i) + "_at_s"] = at;
+        }
+        if (d.get<bool>("random_sign", false)) {
+          const double sign = draw_uniform() < 0.5 ? -1.0 : 1.0;
+          for (int k = 0; k < 3; ++k) {
+            msg.force()[k] *= sign;
+            msg.torque()[k] *= sign;
+          }
+          drawn["timeline_" + std::to_string(i) + "_sign"] = sign;
+        }
+        msg.start_ns(static_cast<std::uint64_t>(std::llround(std::max(at, 1e-9) * 1e9)));
+        const double duration_s = d.get<double>("duration_s");
+        msg.duration_ns(static_cast<std::uint64_t>(std::llround(duration_s * 1e9)));
+        timeline_msgs.push_back(msg);
+        log.info("timeline: ({}, {}, {}) N on the {} from t = {:.3f} s for {:.3f} s", msg.force()[0], msg.force()[1],
+                 msg.force()[2], msg.body(), at, duration_s);
+      } else if (ev.has("force_ramp")) {
+        // a constant push rising level by level (the paper's Fig. 4): one
+        // disturbance per level, back to back
+        const hyq::runtime::Config r = sc.child(where + ".force_ramp");
+        const auto dir = r.get_vector("direction", 3);
+        Eigen::Vector3d u(dir[0], dir[1], dir[2]);
+        if (!(u.norm() > 0)) r.fail("direction", "must not be zero");
+        u.normalize();
+        const double at = ev.get<double>("at_s", 0.0);
+        const double step = r.get<double>("step_n"), first = r.get<double>("first_n", step);
+        const double level_s = r.get<double>("level_s");
+        const int levels = r.get<int>("levels");
+        if (!(level_s > 0) || levels < 1 || levels > 60) r.fail("levels", "needs level_s > 0 and 1..60 levels");
+        for (int k = 0; k < levels; ++k) {
+          hyq::msg::Disturbance msg;
+          msg.body(r.get<std::string>("body", "trunk"));
+          const double f = first + step * k;
+          for (int c = 0; c < 3; ++c) {
+            msg.force()[c] = f * u[c];
+            msg.torque()[c] = 0.0;
+          }
+          const double start = at + k * level_s;
+          msg.start_ns(static_cast<std::uint64_t>(std::llround(std::max(start, 1e-9) * 1e9)));
+          msg.duration_ns(static_cast<std::uint64_t>(std::llround(level_s * 1e9)));
+          timeline_msgs.push_back(msg);
+          force_levels.push_back({f, msg.start_ns(), msg.start_ns() + msg.duration_ns()});
+        }
+      } else {
+        sc.fail(where, "unknown event (known: disturbance, force_ramp)");
+      }
+    }
+  }
+
+  p.reject_unused_config();  // the scenario file: every key is read by now, before any process starts
   const int domain = p.domain();
   const std::string bin = hyq::launcher::bin_dir();
   hyq::launcher::ProcessGroup group;
@@ -243,7 +347,7 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
     for (const auto& e : entries)
       if (e.executable == "hyq_recorder") recorder_name = e.key;
     const auto settle_start = std::chrono::steady_clock::now();
-    const auto min_settle = std::chrono::milliseconds(sc.get<int>("discovery_settle_ms", 1000));
+    const auto min_settle = std::chrono::milliseconds(discovery_settle_ms);
     auto matched = [&]() -> std::int64_t {
       if (recorder_name.empty() || !last_status.count(recorder_name)) return -1;
       for (const auto& c : last_status[recorder_name].counters())
@@ -267,88 +371,7 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
     if (last >= 0) log.info("recorder matched {} writers", last);
   }
 
-  // --- the timeline: disturbances are sent ahead with their robot start
-  // time, so a lockstep run applies them at the same step every time.
-  // An event's time may be drawn from the run's seed (`at_random_s: [from,
-  // to]`), and a disturbance's sign too (`random_sign: true`): the same seed,
-  // the same run. Drawn with a 64-bit LCG (MMIX constants) and the top 53
-  // bits, so no library's distribution decides the numbers.
-  std::uint64_t draw_state = seed * 0x9E3779B97F4A7C15ull + 0x2545F4914F6CDD1Dull;
-  auto draw_uniform = [&draw_state]() {
-    draw_state = draw_state * 6364136223846793005ull + 1442695040888963407ull;
-    return static_cast<double>(draw_state >> 11) * 0x1.0p-53;
-  };
-  std::map<std::string, double> drawn;
-  std::vector<hyq::scenario::ForceLevel> force_levels;
-  const YAML::Node timeline = sc.root()["timeline"];
-  if (timeline && timeline.IsSequence()) {
-    for (std::size_t i = 0; i < timeline.size(); ++i) {
-      const YAML::Node ev = timeline[i];
-      const std::string where = "timeline[" + std::to_string(i) + "]";
-      if (ev["disturbance"]) {
-        const YAML::Node d = ev["disturbance"];
-        hyq::msg::Disturbance msg;
-        msg.body(d["body"] ? d["body"].as<std::string>() : std::string("trunk"));
-        const auto f = d["force"] ? d["force"].as<std::vector<double>>() : std::vector<double>{0, 0, 0};
-        const auto t = d["torque"] ? d["torque"].as<std::vector<double>>() : std::vector<double>{0, 0, 0};
-        if (f.size() != 3 || t.size() != 3) sc.fail(where, "force and torque need 3 numbers");
-        for (int k = 0; k < 3; ++k) {
-          msg.force()[k] = f[k];
-          msg.torque()[k] = t[k];
-        }
-        double at = ev["at_s"] ? ev["at_s"].as<double>() : 0.0;
-        if (ev["at_random_s"]) {
-          const auto range = sc.get_vector(where + ".at_random_s", 2);
-          if (!(range[1] >= range[0])) sc.fail(where + ".at_random_s", "needs [from, to] with from <= to");
-          at = range[0] + (range[1] - range[0]) * draw_uniform();
-          drawn["timeline_" + std::to_string(i) + "_at_s"] = at;
-        }
-        if (d["random_sign"] && d["random_sign"].as<bool>()) {
-          const double sign = draw_uniform() < 0.5 ? -1.0 : 1.0;
-          for (int k = 0; k < 3; ++k) {
-            msg.force()[k] *= sign;
-            msg.torque()[k] *= sign;
-          }
-          drawn["timeline_" + std::to_string(i) + "_sign"] = sign;
-        }
-        msg.start_ns(static_cast<std::uint64_t>(std::llround(std::max(at, 1e-9) * 1e9)));
-        msg.duration_ns(static_cast<std::uint64_t>(std::llround(d["duration_s"].as<double>() * 1e9)));
-        dist_writer.write(msg);
-        log.info("timeline: ({}, {}, {}) N on the {} from t = {:.3f} s for {:.3f} s", msg.force()[0], msg.force()[1],
-                 msg.force()[2], msg.body(), at,
-                 d["duration_s"].as<double>());
-      } else if (ev["force_ramp"]) {
-        // a constant push rising level by level (the paper's Fig. 4): one
-        // disturbance per level, back to back
-        const hyq::runtime::Config r = sc.child(where + ".force_ramp");
-        const auto dir = r.get_vector("direction", 3);
-        Eigen::Vector3d u(dir[0], dir[1], dir[2]);
-        if (!(u.norm() > 0)) r.fail("direction", "must not be zero");
-        u.normalize();
-        const double at = ev["at_s"] ? ev["at_s"].as<double>() : 0.0;
-        const double step = r.get<double>("step_n"), first = r.get<double>("first_n", step);
-        const double level_s = r.get<double>("level_s");
-        const int levels = r.get<int>("levels");
-        if (!(level_s > 0) || levels < 1 || levels > 60) r.fail("levels", "needs level_s > 0 and 1..60 levels");
-        for (int k = 0; k < levels; ++k) {
-          hyq::msg::Disturbance msg;
-          msg.body(r.get<std::string>("body", "trunk"));
-          const double f = first + step * k;
-          for (int c = 0; c < 3; ++c) {
-            msg.force()[c] = f * u[c];
-            msg.torque()[c] = 0.0;
-          }
-          const double start = at + k * level_s;
-          msg.start_ns(static_cast<std::uint64_t>(std::llround(std::max(start, 1e-9) * 1e9)));
-          msg.duration_ns(static_cast<std::uint64_t>(std::llround(level_s * 1e9)));
-          dist_writer.write(msg);
-          force_levels.push_back({f, msg.start_ns(), msg.start_ns() + msg.duration_ns()});
-        }
-      } else {
-        sc.fail(where, "unknown event (known: disturbance, force_ramp)");
-      }
-    }
-  }
+  for (auto& msg : timeline_msgs) dist_writer.write(msg);
 
   hyq::msg::SimControl resume;
   resume.command(hyq::msg::SIM_RESUME);
@@ -398,15 +421,11 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
   }
 
   // --- metrics, from the ground truth (and the estimates) in the trace
-  hyq::scenario::StandMetrics stand(sc.get<double>("metrics.settle_s", 2.0),
-                                    sc.get<double>("metrics.fall_height_m", 0.3));
-  hyq::scenario::EstimatorMetrics estimator_metrics(sc.get<double>("metrics.settle_s", 2.0));
-  hyq::scenario::DisturbanceMetrics disturbance_metrics(force_levels, sc.get<double>("metrics.fall_height_m", 0.3),
-                                                        sc.get<double>("metrics.steady_s", 3.0));
-  hyq::scenario::TrackingMetrics tracking_metrics(sc.get<double>("metrics.fast_ramp_max_s", 1.0),
-                                                  sc.get<double>("metrics.lean_window_s", 0.5));
-  hyq::scenario::BalanceMetrics balance_metrics(sc.get<double>("metrics.balance_settle_s", 3.0),
-                                                sc.get<double>("metrics.fall_height_m", 0.3));
+  hyq::scenario::StandMetrics stand(settle_s, fall_height_m);
+  hyq::scenario::EstimatorMetrics estimator_metrics(settle_s);
+  hyq::scenario::DisturbanceMetrics disturbance_metrics(force_levels, fall_height_m, steady_s);
+  hyq::scenario::TrackingMetrics tracking_metrics(fast_ramp_max_s, lean_window_s);
+  hyq::scenario::BalanceMetrics balance_metrics(balance_settle_s, fall_height_m);
   // the walk's bridge: the simulator's own world settings
   hyq::scenario::BridgeGeometry bridge;
   if (kinds.count("walk")) {
@@ -420,7 +439,7 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
       bridge.height = sim_cfg.get<double>("world.bridge.height");
     }
   }
-  hyq::scenario::WalkMetrics walk_metrics(bridge, sc.get<double>("metrics.fall_height_m", 0.3));
+  hyq::scenario::WalkMetrics walk_metrics(bridge, fall_height_m);
   const fs::path trace = out_dir / "trace.mcap";
   if (!fs::exists(trace)) {
     failure = "no trace was written (the scenario needs hyq_recorder)";
@@ -571,8 +590,8 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
     for (const auto& c : s.counters())
       if (c.name().to_string().rfind("rejected", 0) == 0) rejected += c.value();
   m["rejected_inputs"] = static_cast<double>(rejected);
-  if (sc.has("metrics.target_trunk_height_m")) {
-    m["target_trunk_height_m"] = sc.get<double>("metrics.target_trunk_height_m");
+  if (target_trunk_height_m) {
+    m["target_trunk_height_m"] = *target_trunk_height_m;
   } else if (posture && posture["q"]) {
     m["target_trunk_height_m"] = standing_height(Process::config_path("robot/hyq.urdf"), posture["q"].as<std::vector<double>>());
   }
@@ -582,8 +601,8 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
 
   // --- plots from the trace (hyq_plot, Debian's python3-matplotlib)
   std::vector<std::string> plots_written, plot_problems;
-  if (sc.has("plots") && fs::exists(trace)) {
-    for (const auto& fig : sc.get<std::vector<std::string>>("plots")) {
+  if (!plots.empty() && fs::exists(trace)) {
+    for (const auto& fig : plots) {
       const fs::path png = out_dir / (fig + ".png");
       const std::string cmd = "/usr/bin/python3 '" + (fs::path(bin) / "hyq_plot").string() + "' '" + fig + "' '" +
                               trace.string() + "' '" + png.string() + "' > '" +
@@ -594,16 +613,7 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
     m["plots_written"] = static_cast<double>(plots_written.size());
   }
 
-  // pass criteria: `pass`, with `pass_lockstep` / `pass_realtime` overriding
-  // keys for that mode (a null value drops a criterion)
   std::vector<hyq::scenario::Criterion> criteria;
-  std::map<std::string, YAML::Node> pass;
-  for (const std::string& section : {std::string("pass"), "pass_" + mode}) {
-    const YAML::Node n = sc.root()[section];
-    if (!n) continue;
-    if (!n.IsMap()) sc.fail(section, "must be a mapping of metric: criterion");
-    for (const auto& kv : n) pass[kv.first.as<std::string>()] = kv.second;
-  }
   m["torque_commands_missed_fraction"] =
       std::get<double>(m["sim_steps"]) > 0 ? std::get<double>(m["torque_commands_missed"]) / std::get<double>(m["sim_steps"]) : 0.0;
   {
