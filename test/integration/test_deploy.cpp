@@ -125,6 +125,33 @@ TEST(Launch, AMissingExecutableStopsItBeforeAnythingStarts) {
   fs::remove_all(dir);
 }
 
+TEST(Launch, ListGivesCommandLinesAShellReadsBackWordForWord) {
+  const fs::path dir = fs::temp_directory_path() / ("hyq-launch-list-" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const std::string manifest = write_file(
+      dir / "m.yaml",
+      "hosts:\n  a:\n    processes:\n      - {executable: hyq_recorder, args: [-o, \"it's a trace.mcap\"],"
+      " set: {note: {a: [1, 2]}}}\n");
+  const std::string out = (dir / "list.txt").string();
+  ASSERT_EQ(std::system((hyq::test::bin("hyq_launch") + " " + manifest + " --list --domain 7 > " + out).c_str()), 0);
+  std::ifstream in(out);
+  std::string host_line, command;
+  std::getline(in, host_line);
+  std::getline(in, command);
+  EXPECT_EQ(host_line, "a (profile hyq):");
+  // the shell's words, one per line
+  const std::string words = (dir / "words.txt").string();
+  std::ofstream(dir / "cmd.sh") << "printf '%s\\n' " << command << " > '" << words << "'\n";
+  ASSERT_EQ(std::system(("sh " + (dir / "cmd.sh").string()).c_str()), 0);
+  std::ifstream w(words);
+  std::vector<std::string> got;
+  for (std::string l; std::getline(w, l);) got.push_back(l);
+  const std::vector<std::string> want{hyq::test::bin("hyq_recorder"), "--name", "hyq_recorder", "--domain", "7",
+                                      "--profile", "hyq", "-o", "it's a trace.mcap", "--set", "note={a: [1, 2]}"};
+  EXPECT_EQ(got, want);
+  fs::remove_all(dir);
+}
+
 // Two network namespaces stand in for the robot's computer and an offboard
 // one: each runs its share of onboard_offboard.yaml with hyq_launch, and the
 // offboard recorder, balancer and motion generator work on the onboard

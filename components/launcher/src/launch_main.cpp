@@ -28,9 +28,20 @@ namespace {
 std::atomic<int> g_signals{0};
 void on_signal(int) { g_signals.fetch_add(1); }
 
+// a word as a POSIX shell reads it: as it is when plain, else in single quotes
+std::string shellWord(const std::string& w) {
+  if (!w.empty() && w.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=,@%+") ==
+                        std::string::npos)
+    return w;
+  std::string out = "'";
+  for (const char c : w) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+// the command line, to paste into a shell
 std::string quoted(const hyq::launcher::ChildSpec& s) {
-  std::string line = s.executable;
-  for (const auto& a : s.args) line += " " + (a.find_first_of(" {}[],:") == std::string::npos ? a : "'" + a + "'");
+  std::string line = shellWord(s.executable);
+  for (const auto& a : s.args) line += " " + shellWord(a);
   return line;
 }
 
