@@ -152,6 +152,35 @@ TEST(Launch, ListGivesCommandLinesAShellReadsBackWordForWord) {
   fs::remove_all(dir);
 }
 
+// A process that ends is reported and the others go on (one can be swapped
+// by hand); hyq_launch then says, by its exit status, that not all ended
+// cleanly.
+TEST(Launch, AProcessThatEndsIsReportedAndTheOthersGoOn) {
+  const fs::path dir = fs::temp_directory_path() / ("hyq-launch-ends-" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  hyq::launcher::DomainLease lease;
+  const std::string manifest = write_file(dir / "m.yaml",
+                                          "hosts:\n  a:\n    processes:\n"
+                                          "      - {executable: hyq_joint_impedance}\n"
+                                          "      - {executable: hyq_sim, set: {no_such_key: 1}}\n");
+  hyq::launcher::ProcessGroup group;
+  hyq::launcher::ChildSpec spec{"launch", hyq::test::bin("hyq_launch"),
+                                {manifest, "--host", "a", "--domain", std::to_string(lease.domain()), "--log-dir",
+                                 (dir / "logs").string()},
+                                {}, (dir / "launch.log").string()};
+  const auto i = group.start(spec);
+  const bool reported = hyq::test::System::wait_until(
+      [&] { return read_text((dir / "launch.log").string()).find("hyq_sim ended with status 2") != std::string::npos; },
+      20s);
+  EXPECT_TRUE(reported) << read_text((dir / "launch.log").string());
+  std::this_thread::sleep_for(500ms);
+  EXPECT_TRUE(group.running(i)) << "hyq_launch ended with the joint impedance still to run";
+  const auto info = group.stop(i);
+  EXPECT_EQ(info.code, 1);  // not every process ended cleanly
+  EXPECT_THAT(read_text((dir / "launch.log").string()), ::testing::HasSubstr("not every process ended cleanly"));
+  fs::remove_all(dir);
+}
+
 // Two network namespaces stand in for the robot's computer and an offboard
 // one: each runs its share of onboard_offboard.yaml with hyq_launch, and the
 // offboard recorder, balancer and motion generator work on the onboard
