@@ -29,13 +29,25 @@ struct Case {
   std::vector<std::string> args;
 };
 
+// Starts exe with args and waits for it to end; its exit and its log's lines.
+struct Ended {
+  hyq::launcher::ExitInfo info;
+  std::vector<std::string> lines;
+};
+Ended run_to_exit(const std::string& test, const std::string& exe, const std::vector<std::string>& args) {
+  System sys(test);
+  const auto i = sys.start(exe, "p", args);
+  Ended e{sys.group().wait(i, 20s), {}};
+  e.lines = lines_of(sys.log_path("p"));
+  return e;
+}
+
 void expect_one_line_error(const Case& c) {
-  System sys("bad-" + c.exe);
-  const auto i = sys.start(c.exe, "p", c.args);
-  const auto info = sys.group().wait(i, 20s);
+  const Ended e = run_to_exit("bad-" + c.exe, c.exe, c.args);
+  const auto& info = e.info;
+  const auto& lines = e.lines;
   ASSERT_TRUE(info.exited) << c.exe << " kept running";
   EXPECT_NE(info.code, 0);
-  const auto lines = lines_of(sys.log_path("p"));
   ASSERT_EQ(lines.size(), 1u) << c.exe << " printed:\n" << [&] {
     std::string all;
     for (const auto& l : lines) all += l + "\n";
@@ -55,12 +67,9 @@ TEST(BadInput, MalformedYamlStopsEveryProcess) {
 
 TEST(BadInput, WrongTypeInYamlNamesTheKey) {
   const std::string yaml = write_file("wrongtype.yaml", "physics_substeps: many\n");
-  System sys("bad-type");
-  const auto i = sys.start("hyq_sim", "p", {"--config", yaml});
-  const auto info = sys.group().wait(i, 20s);
+  const auto [info, lines] = run_to_exit("bad-type", "hyq_sim", {"--config", yaml});
   ASSERT_TRUE(info.exited);
   EXPECT_NE(info.code, 0);
-  const auto lines = lines_of(sys.log_path("p"));
   ASSERT_EQ(lines.size(), 1u);
   EXPECT_NE(lines[0].find(yaml), std::string::npos) << lines[0];
   EXPECT_NE(lines[0].find("physics_substeps"), std::string::npos) << lines[0];
@@ -111,12 +120,9 @@ TEST(BadInput, UnusableComponentConfigurationsNameTheFile) {
 // in the file or given with --set; it is never ignored in silence.
 TEST(BadInput, AKeyTheProcessDoesNotReadStopsItNamingTheFileAndTheKey) {
   for (const char* exe : kProcesses) {
-    System sys(std::string("bad-key-") + exe);
-    const auto i = sys.start(exe, "p", {"--set", "no_such_section.no_such_key=1"});
-    const auto info = sys.group().wait(i, 20s);
+    const auto [info, lines] = run_to_exit(std::string("bad-key-") + exe, exe, {"--set", "no_such_section.no_such_key=1"});
     ASSERT_TRUE(info.exited) << exe << " kept running";
     EXPECT_EQ(info.code, 2) << exe;
-    const auto lines = lines_of(sys.log_path("p"));
     ASSERT_EQ(lines.size(), 1u) << exe;
     EXPECT_NE(lines[0].find("unknown key 'no_such_section.no_such_key'"), std::string::npos) << lines[0];
     EXPECT_NE(lines[0].find("(given with --set)"), std::string::npos) << lines[0];
@@ -136,12 +142,9 @@ TEST(BadInput, AKeyTheProcessDoesNotReadStopsItNamingTheFileAndTheKey) {
   std::stringstream text;
   text << in.rdbuf();
   const std::string yaml = write_file("typo.yaml", text.str() + "\nphysics_substep: 4\n");
-  System sys("bad-key-file");
-  const auto i = sys.start("hyq_sim", "p", {"--config", yaml});
-  const auto info = sys.group().wait(i, 20s);
+  const auto [info, lines] = run_to_exit("bad-key-file", "hyq_sim", {"--config", yaml});
   ASSERT_TRUE(info.exited);
   EXPECT_EQ(info.code, 2);
-  const auto lines = lines_of(sys.log_path("p"));
   ASSERT_EQ(lines.size(), 1u);
   EXPECT_NE(lines[0].find(yaml + ": unknown key 'physics_substep'"), std::string::npos) << lines[0];
 }

@@ -42,6 +42,16 @@ std::string write_file(const fs::path& path, const std::string& text) {
 
 int sh(const std::string& cmd) { return std::system((cmd + " >/dev/null 2>&1").c_str()); }
 
+// hyq_launch with these arguments, its output to log
+hyq::launcher::ChildSpec launch(std::vector<std::string> args, const fs::path& log) {
+  hyq::launcher::ChildSpec spec;
+  spec.name = "launch";
+  spec.executable = hyq::test::bin("hyq_launch");
+  spec.args = std::move(args);
+  spec.log_path = log.string();
+  return spec;
+}
+
 }  // namespace
 
 TEST(Manifest, TheShippedManifestsReadAndGiveEveryProcessTheCommonOptions) {
@@ -97,9 +107,7 @@ TEST(Manifest, AManifestThatCannotWorkNamesTheFileAndTheKey) {
 TEST(Launch, AnUnknownHostStopsItNamingTheHosts) {
   hyq::launcher::ProcessGroup group;
   const fs::path log = fs::temp_directory_path() / ("hyq-launch-host-" + std::to_string(getpid()) + ".log");
-  hyq::launcher::ChildSpec spec{"launch", hyq::test::bin("hyq_launch"), {shipped("local.yaml"), "--host", "robot"}, {},
-                                log.string()};
-  const auto i = group.start(spec);
+  const auto i = group.start(launch({shipped("local.yaml"), "--host", "robot"}, log));
   const auto info = group.wait(i, 20s);
   ASSERT_TRUE(info.exited);
   EXPECT_EQ(info.code, 2);
@@ -113,10 +121,7 @@ TEST(Launch, AMissingExecutableStopsItBeforeAnythingStarts) {
   const std::string manifest = write_file(
       dir / "m.yaml", "hosts:\n  a:\n    processes:\n      - {executable: hyq_recorder}\n      - {executable: hyq_no_such}\n");
   hyq::launcher::ProcessGroup group;
-  hyq::launcher::ChildSpec spec{"launch", hyq::test::bin("hyq_launch"),
-                                {manifest, "--host", "a", "--log-dir", (dir / "logs").string()}, {},
-                                (dir / "launch.log").string()};
-  const auto i = group.start(spec);
+  const auto i = group.start(launch({manifest, "--host", "a", "--log-dir", (dir / "logs").string()}, dir / "launch.log"));
   const auto info = group.wait(i, 20s);
   ASSERT_TRUE(info.exited);
   EXPECT_EQ(info.code, 2);
@@ -164,11 +169,9 @@ TEST(Launch, AProcessThatEndsIsReportedAndTheOthersGoOn) {
                                           "      - {executable: hyq_joint_impedance}\n"
                                           "      - {executable: hyq_sim, set: {no_such_key: 1}}\n");
   hyq::launcher::ProcessGroup group;
-  hyq::launcher::ChildSpec spec{"launch", hyq::test::bin("hyq_launch"),
-                                {manifest, "--host", "a", "--domain", std::to_string(lease.domain()), "--log-dir",
-                                 (dir / "logs").string()},
-                                {}, (dir / "launch.log").string()};
-  const auto i = group.start(spec);
+  const auto i = group.start(launch(
+      {manifest, "--host", "a", "--domain", std::to_string(lease.domain()), "--log-dir", (dir / "logs").string()},
+      dir / "launch.log"));
   const bool reported = hyq::test::System::wait_until(
       [&] { return read_text((dir / "launch.log").string()).find("hyq_sim ended with status 2") != std::string::npos; },
       20s);

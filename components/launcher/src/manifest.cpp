@@ -12,14 +12,6 @@
 namespace hyq::launcher {
 namespace {
 
-std::string inlineYaml(const YAML::Node& n) {
-  YAML::Emitter e;
-  e.SetMapFormat(YAML::Flow);
-  e.SetSeqFormat(YAML::Flow);
-  e << n;
-  return e.c_str();
-}
-
 // a name that is also a file name (the process's log) and a status key
 bool plainName(const std::string& n) {
   if (n.empty()) return false;
@@ -52,7 +44,7 @@ ManifestProcess readProcess(const hyq::runtime::Config& c) {
       c.fail("set", "keys must be dotted names without '=', '[' or ']' ('" + key + "')");
     if (!kv.second || kv.second.IsNull()) c.fail("set." + key, "must have a value");
     // a mapping replaces the process's whole subtree at that key (--set)
-    p.args.insert(p.args.end(), {"--set", key + "=" + inlineYaml(kv.second)});
+    p.args.insert(p.args.end(), {"--set", key + "=" + hyq::runtime::to_flow_yaml(kv.second)});
   }
   p.nice = c.get<int>("nice", 0);
   if (p.nice < -20 || p.nice > 19) c.fail("nice", "must be within -20..19");

@@ -121,6 +121,14 @@ Config load_extending(const std::string& path, int depth) {
 }
 }  // namespace
 
+std::string to_flow_yaml(const YAML::Node& node) {
+  YAML::Emitter e;
+  e.SetMapFormat(YAML::Flow);
+  e.SetSeqFormat(YAML::Flow);
+  e << node;
+  return e.c_str();
+}
+
 Config Config::load(const std::string& path) { return load_extending(path, 0); }
 
 Config Config::from_node(const YAML::Node& root, const std::string& origin) {

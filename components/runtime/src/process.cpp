@@ -109,10 +109,10 @@ Process::Process(std::string kind, const CommandLine& cli) : kind_(std::move(kin
   // so that each is checked (reject_unused_config)
   const int configured_domain = config_.get<int>("dds.domain", 0);
   const std::string configured_qos_file = config_.get<std::string>("dds.qos_file", config_path("dds/hyq_qos.xml"));
-  if (!cli_.strength && config_.has("dds.ownership_strength"))
-    cli_.strength = config_.get<std::uint32_t>("dds.ownership_strength");
-  else if (config_.has("dds.ownership_strength"))
-    config_.get<std::uint32_t>("dds.ownership_strength");
+  if (config_.has("dds.ownership_strength")) {
+    const auto configured_strength = config_.get<std::uint32_t>("dds.ownership_strength");
+    if (!cli_.strength) cli_.strength = configured_strength;
+  }
   domain_ = cli_.domain;
   if (domain_ < 0) {
     const char* env = std::getenv("HYQ_DOMAIN");

@@ -62,14 +62,6 @@ struct ProcessEntry {
   std::vector<int> cpus;
 };
 
-std::string yaml_inline(const YAML::Node& n) {
-  YAML::Emitter e;
-  e.SetMapFormat(YAML::Flow);
-  e.SetSeqFormat(YAML::Flow);
-  e << n;
-  return e.c_str();
-}
-
 // Trunk height over flat ground in a posture: the lowest foot's depth below
 // the base plus the foot radius (the model's kinematics; the radius from the
 // URDF's foot spheres, as the simulator reads them).
@@ -165,7 +157,7 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
     if (n.has("set")) {
       const YAML::Node set = n.get<YAML::Node>("set");
       if (!set.IsMap()) n.fail("set", "must be a mapping");
-      for (const auto& kv : set) e.sets.push_back(kv.first.as<std::string>() + "=" + yaml_inline(kv.second));
+      for (const auto& kv : set) e.sets.push_back(kv.first.as<std::string>() + "=" + hyq::runtime::to_flow_yaml(kv.second));
     }
     entries.push_back(e);
   }
@@ -294,7 +286,7 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
       spec.args.insert(spec.args.end(), {"--seed", std::to_string(seed), "--world", world});
       spec.args.insert(spec.args.end(), {"--set", "start_paused=true", "--set",
                                          "stop_after_s=" + std::to_string(duration)});
-      if (posture) spec.args.insert(spec.args.end(), {"--set", "initial_posture=" + yaml_inline(posture)});
+      if (posture) spec.args.insert(spec.args.end(), {"--set", "initial_posture=" + hyq::runtime::to_flow_yaml(posture)});
     }
     if (e.executable == "hyq_recorder")
       spec.args.insert(spec.args.end(), {"--output", (out_dir / "trace.mcap").string()});

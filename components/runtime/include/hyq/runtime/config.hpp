@@ -23,6 +23,9 @@ class ConfigError : public std::runtime_error {
 // replaced by `over`'s.
 YAML::Node merge_yaml(const YAML::Node& base, const YAML::Node& over);
 
+// A node as one line of flow YAML ("{a: [1, 2]}"), as a --set value carries it.
+std::string to_flow_yaml(const YAML::Node& node);
+
 class Config {
  public:
   Config() = default;
