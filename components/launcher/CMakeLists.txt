@@ -9,3 +9,7 @@ target_include_directories(hyq_deploy PUBLIC include)
 target_link_libraries(hyq_deploy PUBLIC hyq_launcher hyq_runtime)
 add_executable(hyq_launch src/launch_main.cpp)
 target_link_libraries(hyq_launch PRIVATE hyq_deploy CLI11::CLI11)
+
+# A Fast DDS discovery server, for deployments without multicast.
+add_executable(hyq_discovery_server src/discovery_server_main.cpp)
+target_link_libraries(hyq_discovery_server PRIVATE hyq_runtime CLI11::CLI11)

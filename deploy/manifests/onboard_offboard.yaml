@@ -14,6 +14,10 @@
 # then falls back to its standing posture. Relative config paths are in
 # config/; both computers need the same build.
 domain: 42                      # one of its own per robot on a shared network (0 is ROS 2's)
+# Discovery by multicast; on a network that drops it (Wi-Fi, a router between
+# the hosts), one of (README, "Discovery"):
+# discovery: {peers: [10.0.0.1, 10.0.0.2]}
+# discovery: {server: {host: onboard, address: 10.0.0.1, port: 11811}}
 hosts:
   onboard:
     profile: hyq.udp

@@ -1,7 +1,8 @@
 // hyq_sim_control: pauses or resumes the simulator (hyq/sim/control), as the
 // scenario runner does, for a deployment started by hand or by hyq_launch:
 // the simulator of a manifest starts paused, and once every process of the
-// deployment has reported its status, this resumes it.
+// deployment has reported its status, this resumes it, and it ends once the
+// simulator's status confirms it.
 //
 //   hyq_sim_control resume --wait-for hyq_joint_impedance,hyq_estimator,hyq_balancer,hyq_motion_generator
 //   hyq_sim_control pause
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
   std::string command;
   std::vector<std::string> wait_for;
   double timeout_s = 60.0;
+  std::string sim_name = "hyq_sim";
   return hyq::runtime::run_process(
       "hyq_sim_control", argc, argv,
       [&](CLI::App& app) {
@@ -30,6 +32,8 @@ int main(int argc, char** argv) {
         app.add_option("--wait-for", wait_for, "Instance names that must have reported their status first")
             ->delimiter(',');
         app.add_option("--timeout", timeout_s, "Give up after this many seconds (exit 1)")->capture_default_str();
+        app.add_option("--sim", sim_name, "Instance name of the simulator, whose status confirms the command")
+            ->capture_default_str();
       },
       [&](hyq::runtime::Process& p) {
         p.reject_unused_config();
@@ -58,13 +62,32 @@ int main(int argc, char** argv) {
           }
           std::this_thread::sleep_for(std::chrono::milliseconds(50));
         }
-        // discovery among the others settles shortly after they are up
-        if (command == "resume" && !wanted.empty()) std::this_thread::sleep_for(std::chrono::seconds(1));
+        // Sent until the simulator's status says it was obeyed: the control
+        // reader that matched may be another's (the recorder's), and the
+        // simulator's may match later, as through a discovery server.
         hyq::msg::SimControl ctl;
         ctl.command(command == "resume" ? hyq::msg::SIM_RESUME : hyq::msg::SIM_PAUSE);
-        writer.write(ctl);
-        std::this_thread::sleep_for(std::chrono::milliseconds(200));  // delivered before the writer goes
-        log.info("sent {}", command);
+        const bool want_paused = command == "pause";
+        for (int sent = 1;; ++sent) {
+          writer.write(ctl);
+          const auto resend = std::chrono::steady_clock::now() + std::chrono::milliseconds(1500);
+          while (std::chrono::steady_clock::now() < resend) {
+            while (status_reader.take(s))
+              if (s.name().to_string() == sim_name && (s.detail().to_string() == "paused") == want_paused &&
+                  s.state() != hyq::msg::PROCESS_STARTING) {
+                log.info("sent {}{}: {} is {}", command, sent > 1 ? " (" + std::to_string(sent) + " times)" : "",
+                         sim_name, want_paused ? "paused" : "running");
+                return 0;
+              }
+            if (p.stop_requested()) return 1;
+            std::this_thread::sleep_for(std::chrono::milliseconds(20));
+          }
+          if (std::chrono::steady_clock::now() > deadline) {
+            log.error("gave up after {} s: {} did not report that it {}", timeout_s, sim_name,
+                      want_paused ? "paused" : "resumed");
+            return 1;
+          }
+        }
         return 0;
       });
 }

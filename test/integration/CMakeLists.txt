@@ -6,7 +6,7 @@ target_link_libraries(hyq_integration_tests PRIVATE hyq_runtime hyq_launcher hyq
 target_compile_definitions(hyq_integration_tests PRIVATE HYQ_CONFIG_DIR="${HYQ_CONFIG_DIR}"
                            HYQ_SOURCE_DIR="${HYQ_SOURCE_DIR}")
 add_dependencies(hyq_integration_tests hyq_sim hyq_joint_impedance hyq_recorder hyq_scenario hyq_trace
-                 hyq_estimator_process hyq_balancer_process hyq_motion_generator hyq_posture_player hyq_launch hyq_sim_control)
+                 hyq_estimator_process hyq_balancer_process hyq_motion_generator hyq_posture_player hyq_launch hyq_sim_control hyq_discovery_server)
 gtest_discover_tests(hyq_integration_tests TEST_PREFIX "integration." PROPERTIES LABELS integration
                      DISCOVERY_TIMEOUT 30)
 

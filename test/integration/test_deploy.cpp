@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 
 #include <chrono>
@@ -102,6 +103,66 @@ TEST(Manifest, AManifestThatCannotWorkNamesTheFileAndTheKey) {
               ::testing::HasSubstr("without '=', '[' or ']'"));
   EXPECT_THAT(error("hosts: {a: {processes: [{executable: hyq_sim}]}, b: {processes: [{executable: hyq_sim}]}}\n"),
               ::testing::HasSubstr("used on another host too"));
+  const std::string one = "hosts: {a: {processes: [{executable: hyq_sim}]}}\n";
+  EXPECT_THAT(error(one + "discovery: {server: {host: b, address: 10.0.0.1}}\n"),
+              ::testing::HasSubstr("'discovery.server.host' 'b' is not one of the hosts"));
+  EXPECT_THAT(error(one + "discovery: {server: {host: a, address: robot.local}}\n"),
+              ::testing::HasSubstr("'discovery.server.address' must be an IPv4 address"));
+  EXPECT_THAT(error(one + "discovery: {server: {host: a, address: 10.0.0.1, port: 70000}}\n"),
+              ::testing::HasSubstr("'discovery.server.port'"));
+  EXPECT_THAT(error(one + "discovery: {servers: {host: a}}\n"), ::testing::HasSubstr("discovery.server"));
+  EXPECT_THAT(error(one + "discovery: {peers: [10.0.0.1, robot.local]}\n"),
+              ::testing::HasSubstr("'discovery.peers' must be IPv4 addresses ('robot.local')"));
+  EXPECT_THAT(error(one + "discovery: {peers: [10.0.0.1], server: {host: a, address: 10.0.0.1}}\n"),
+              ::testing::HasSubstr("gives both peers and server"));
+  EXPECT_THAT(error("hosts: {a: {processes: [{executable: hyq_sim, args: [--discovery-server, '1.2.3.4:5']}]}}\n"),
+              ::testing::HasSubstr("must not give --discovery-server"));
+}
+
+// A discovery setting that cannot work stops a process at start, in one line.
+TEST(Discovery, ABadPeerOrServerAddressStopsAProcessAtStart) {
+  const fs::path dir = fs::temp_directory_path() / ("hyq-discovery-bad-" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--peers", "10.0.0.1,robot.local"}, "'robot.local' is not an IPv4 address"},
+      {{"--discovery-server", "robot.local"}, "not a list of IPv4 ADDRESS:PORT"},
+      {{"--peers", "10.0.0.1", "--discovery-server", "10.0.0.1:11811"}, "give one of them"}};
+  for (const auto& [args, message] : cases) {
+    hyq::launcher::ProcessGroup group;
+    hyq::launcher::ChildSpec spec;
+    spec.name = "control";
+    spec.executable = hyq::test::bin("hyq_sim_control");
+    spec.args = {"pause", "--timeout", "1"};
+    spec.args.insert(spec.args.end(), args.begin(), args.end());
+    spec.log_path = (dir / "control.log").string();
+    const auto ended = group.wait(group.start(spec), 20s);
+    EXPECT_EQ(ended.code, 2) << message;
+    const std::string log = read_text(spec.log_path);
+    EXPECT_THAT(log, ::testing::HasSubstr("hyq_sim_control: error: --"));
+    EXPECT_THAT(log, ::testing::HasSubstr(message));
+  }
+  fs::remove_all(dir);
+}
+
+// With `discovery: server:`, the server's host starts hyq_discovery_server
+// first, and every process of every host is its client.
+TEST(Manifest, ADiscoveryServerComesFirstOnItsHostAndEveryProcessIsItsClient) {
+  const fs::path file = fs::temp_directory_path() / ("hyq-discovery-" + std::to_string(getpid()) + ".yaml");
+  write_file(file, "extends: " + shipped("onboard_offboard.yaml") +
+                       "\ndiscovery: {server: {host: onboard, address: 10.1.2.3}}\n");
+  const auto m = hyq::launcher::readManifest(hyq::runtime::Config::load(file.string()));
+  fs::remove(file);
+  const auto& onboard = m.hosts.at("onboard").processes;
+  ASSERT_FALSE(onboard.empty());
+  EXPECT_EQ(onboard.front().executable, "hyq_discovery_server");
+  EXPECT_THAT(onboard.front().args, ::testing::ElementsAre("--listen", "10.1.2.3:11811"));
+  for (const auto& [name, host] : m.hosts)
+    for (const auto& p : host.processes) {
+      const auto spec = hyq::launcher::childSpec(p, host, m.domain, "/bin", "/config", "");
+      const bool client = std::find(spec.args.begin(), spec.args.end(), "--discovery-server") != spec.args.end();
+      EXPECT_EQ(client, !p.is_discovery_server) << name << " " << p.name;
+    }
+  for (const auto& p : m.hosts.at("offboard").processes) EXPECT_NE(p.executable, "hyq_discovery_server");
 }
 
 TEST(Launch, AnUnknownHostStopsItNamingTheHosts) {
@@ -185,51 +246,96 @@ TEST(Launch, AProcessThatEndsIsReportedAndTheOthersGoOn) {
 }
 
 // Two network namespaces stand in for the robot's computer and an offboard
-// one: each runs its share of onboard_offboard.yaml with hyq_launch, and the
-// offboard recorder, balancer and motion generator work on the onboard
-// robot's states while the onboard joint impedance follows the offboard
-// balancer. Needs root (network namespaces); skipped, saying so, without it.
+// one: joined by a veth pair, with multicast over it (DDS's simple
+// discovery); or on two subnets behind a router (a third namespace), which
+// forwards unicast but not multicast, as most do, so that only a discovery
+// server joins the hosts. Needs root (network namespaces); skipped, saying
+// so, without it.
 class TwoHosts : public ::testing::Test {
  protected:
+  explicit TwoHosts(bool routed = false) : routed_(routed) {}
   void SetUp() override {
     if (geteuid() != 0) GTEST_SKIP() << "needs root for network namespaces";
     const std::string id = std::to_string(getpid());  // <= 7 digits: interface names stay within 15 characters
     ns_ = {"hyq-on-" + id, "hyq-off-" + id};
-    const std::string a = "hqa" + id, b = "hqb" + id;
-    veth_ = {a, b};
-    const std::string net = "10.231.0.";  // each pair in namespaces of its own
-    for (const auto& n : ns_) sh("ip netns del " + n);  // a stale one of a killed run with this pid
+    router_ = "hyq-rt-" + id;
+    veth_ = {"hqa" + id, "hqb" + id};
+    for (const auto& n : {ns_[0], ns_[1], router_}) sh("ip netns del " + n);  // a stale one of a killed run with this pid
     if (sh("ip netns add " + ns_[0]) != 0) GTEST_SKIP() << "ip netns add failed (no iproute2, or not permitted)";
-    made_[0] = true;
-    ASSERT_EQ(sh("ip netns add " + ns_[1]), 0);
-    made_[1] = true;
-    ASSERT_EQ(sh("ip link add " + a + " netns " + ns_[0] + " type veth peer name " + b + " netns " + ns_[1]), 0);
-    const std::string ifs[2] = {a, b};
+    made_.push_back(ns_[0]);
+    for (const auto& n : routed_ ? std::vector<std::string>{ns_[1], router_} : std::vector<std::string>{ns_[1]}) {
+      ASSERT_EQ(sh("ip netns add " + n), 0);
+      made_.push_back(n);
+    }
     for (int k = 0; k < 2; ++k) {
       const std::string n = "ip -n " + ns_[k] + " ";
-      ASSERT_EQ(sh(n + "addr add " + net + std::to_string(k + 1) + "/24 dev " + ifs[k]), 0);
-      ASSERT_EQ(sh(n + "link set " + ifs[k] + " up"), 0);
+      if (routed_) {
+        // host k on subnet k + 1, the router at .1 of each
+        const std::string r = "hqr" + std::to_string(k) + id;
+        ASSERT_EQ(sh("ip link add " + veth_[k] + " netns " + ns_[k] + " type veth peer name " + r + " netns " + router_), 0);
+        ASSERT_EQ(sh("ip -n " + router_ + " addr add " + subnet(k) + "1/24 dev " + r), 0);
+        ASSERT_EQ(sh("ip -n " + router_ + " link set " + r + " up"), 0);
+      } else if (k == 0) {
+        ASSERT_EQ(sh("ip link add " + veth_[0] + " netns " + ns_[0] + " type veth peer name " + veth_[1] + " netns " + ns_[1]), 0);
+      }
+      ASSERT_EQ(sh(n + "addr add " + address(k) + "/24 dev " + veth_[k]), 0);
+      ASSERT_EQ(sh(n + "link set " + veth_[k] + " up"), 0);
       ASSERT_EQ(sh(n + "link set lo up"), 0);
-      ASSERT_EQ(sh(n + "route add 224.0.0.0/4 dev " + ifs[k]), 0);  // DDS discovery: multicast over the veth
+      if (routed_)
+        ASSERT_EQ(sh(n + "route add default via " + subnet(k) + "1"), 0);
+      else
+        ASSERT_EQ(sh(n + "route add 224.0.0.0/4 dev " + veth_[k]), 0);  // DDS discovery: multicast over the veth
+    }
+    if (routed_) {
+      ASSERT_EQ(sh("ip -n " + router_ + " link set lo up"), 0);
+      ASSERT_EQ(sh("ip netns exec " + router_ + " sysctl -qw net.ipv4.ip_forward=1"), 0);
+      // Participants started at once found no peer across a router made
+      // the moment before, and did not in the 60 s of the test either
+      // (started by hand seconds later, they did): a moment for the new
+      // links first.
+      std::this_thread::sleep_for(3s);
     }
   }
   void TearDown() override {
-    for (int k = 0; k < 2; ++k)
-      if (made_[k]) sh("ip netns del " + ns_[static_cast<size_t>(k)]);
+    for (const auto& n : made_) sh("ip netns del " + n);
   }
-  std::array<std::string, 2> ns_, veth_;
-  bool made_[2] = {false, false};
+  std::string subnet(int k) const { return routed_ ? "10.232." + std::to_string(k + 1) + "." : "10.231.0."; }
+  std::string address(int k) const { return subnet(k) + (routed_ ? "2" : std::to_string(k + 1)); }
+  hyq::launcher::ChildSpec in_namespace(int k, const std::string& name, std::vector<std::string> command,
+                                        const fs::path& log) const {
+    hyq::launcher::ChildSpec spec;
+    spec.name = name;
+    spec.executable = fs::exists("/usr/sbin/ip") ? "/usr/sbin/ip" : "/sbin/ip";
+    spec.args = {"netns", "exec", ns_[static_cast<size_t>(k)]};
+    spec.args.insert(spec.args.end(), command.begin(), command.end());
+    spec.log_path = log.string();
+    return spec;
+  }
+  // Runs onboard_offboard.yaml, plus `extra` manifest text, on the two
+  // namespaces until the walk begins: the offboard recorder, balancer and
+  // motion generator work on the onboard robot's states while the onboard
+  // joint impedance follows the offboard balancer.
+  void walk_across(const std::string& extra);
+
+  bool routed_;
+  std::array<std::string, 2> ns_, veth_;  // veth_[k]: host k's interface
+  std::string router_;
+  std::vector<std::string> made_;
 };
 
-TEST_F(TwoHosts, TheOnboardOffboardManifestWalksAcrossTwoNetworkNamespaces) {
+class TwoHostsBehindARouter : public TwoHosts {
+ protected:
+  TwoHostsBehindARouter() : TwoHosts(true) {}
+};
+
+void TwoHosts::walk_across(const std::string& extra) {
   const fs::path dir = fs::temp_directory_path() / ("hyq-two-hosts-" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path trace = dir / "offboard.mcap";
-  // the shipped manifest with the trace in the test's directory
   // the shipped manifest with the trace in the test's directory, and without
   // the real-time priorities (the other tests share the machine)
-  std::string text = "extends: " + shipped("onboard_offboard.yaml") + "\nhosts:\n";
+  std::string text = "extends: " + shipped("onboard_offboard.yaml") + "\n" + extra + "hosts:\n";
   for (const auto& [host, exes] : std::map<std::string, std::vector<std::string>>{
            {"onboard", {"hyq_joint_impedance", "hyq_estimator", "hyq_sim"}},
            {"offboard", {"hyq_recorder", "hyq_balancer", "hyq_motion_generator"}}}) {
@@ -243,15 +349,11 @@ TEST_F(TwoHosts, TheOnboardOffboardManifestWalksAcrossTwoNetworkNamespaces) {
   hyq::launcher::ProcessGroup group;
   std::size_t host[2];
   const char* names[2] = {"onboard", "offboard"};
-  for (int k = 0; k < 2; ++k) {
-    hyq::launcher::ChildSpec spec;
-    spec.name = names[k];
-    spec.executable = fs::exists("/usr/sbin/ip") ? "/usr/sbin/ip" : "/sbin/ip";
-    spec.args = {"netns", "exec", ns_[static_cast<size_t>(k)], hyq::test::bin("hyq_launch"), manifest, "--host", names[k],
-                 "--domain", std::to_string(lease.domain()), "--log-dir", (dir / names[k]).string()};
-    spec.log_path = (dir / (std::string(names[k]) + ".log")).string();
-    host[k] = group.start(spec);
-  }
+  for (int k = 0; k < 2; ++k)
+    host[k] = group.start(in_namespace(k, names[k],
+                                       {hyq::test::bin("hyq_launch"), manifest, "--host", names[k], "--domain",
+                                        std::to_string(lease.domain()), "--log-dir", (dir / names[k]).string()},
+                                       dir / (std::string(names[k]) + ".log")));
   // the walk begins: the offboard motion generator moves along the line,
   // which needs the onboard estimator's states and the onboard impedance
   // following the offboard balancer's references
@@ -281,7 +383,7 @@ TEST_F(TwoHosts, TheOnboardOffboardManifestWalksAcrossTwoNetworkNamespaces) {
   // the offboard hyq_sim_control resumed the onboard simulator once all were up
   EXPECT_THAT(read_text((dir / "offboard" / "hyq_sim_control.log").string()), ::testing::HasSubstr("sent resume"));
   // every process of both hosts ended cleanly (hyq_launch: 1 otherwise)
-  for (int k = 0; k < 2; ++k) EXPECT_EQ(group.info(host[k]).code, 0) << names[k];
+  for (int k = 0; k < 2; ++k) EXPECT_EQ(group.info(host[k]).code, 0) << names[k] << ": " << read_text((dir / (std::string(names[k]) + ".log")).string());
 
   // the offboard trace holds the onboard topics
   ASSERT_TRUE(fs::exists(trace));
@@ -292,7 +394,59 @@ TEST_F(TwoHosts, TheOnboardOffboardManifestWalksAcrossTwoNetworkNamespaces) {
   EXPECT_GT(count["hyq/robot/torque_command"], 2000u);  // onboard, 1 kHz
   EXPECT_GT(count["hyq/estimator/base_state"], 2000u);  // onboard
   EXPECT_GT(count["hyq/motion/command"], 500u);         // offboard, 250 Hz
+  if (!HasFailure()) fs::remove_all(dir);
+}
+
+TEST_F(TwoHosts, TheOnboardOffboardManifestWalksAcrossTwoNetworkNamespaces) { walk_across(""); }
+
+// Behind a router, simple discovery by multicast does not join the hosts:
+// the offboard hyq_sim_control never sees the onboard simulator. By unicast
+// to the hosts' addresses it does, and through a discovery server on the
+// onboard host too.
+TEST_F(TwoHostsBehindARouter, UnicastPeersOrADiscoveryServerJoinThem) {
+  const fs::path dir = fs::temp_directory_path() / ("hyq-no-multicast-" + std::to_string(getpid()));
   fs::remove_all(dir);
+  fs::create_directories(dir);
+  hyq::launcher::DomainLease lease;
+  const std::string domain = std::to_string(lease.domain()), server = address(0) + ":11811";
+  // UDP only: the default profile's shared memory crosses network namespaces
+  const std::vector<std::string> common = {"--domain", domain, "--profile", "hyq.udp"};
+  for (const std::string tag : {"multicast", "peers", "server"}) {
+    const bool with_server = tag == "server", joined = tag != "multicast";
+    hyq::launcher::ProcessGroup group;
+    std::vector<std::string> client;
+    if (tag == "peers") client = {"--peers", address(0) + "," + address(1)};
+    if (with_server) {
+      group.start(in_namespace(0, "server",
+                               {hyq::test::bin("hyq_discovery_server"), "--listen", server, "--profile", "hyq.udp"},
+                               dir / (tag + "-discovery.log")));
+      client = {"--discovery-server", server};
+    }
+    std::vector<std::string> sim = {hyq::test::bin("hyq_sim"), "--realtime", "--set", "start_paused=true"};
+    const auto with_common = [&](std::vector<std::string> cmd) {
+      for (const auto& extra : {common, client}) cmd.insert(cmd.end(), extra.begin(), extra.end());
+      return cmd;
+    };
+    sim = with_common(sim);
+    group.start(in_namespace(0, "sim", sim, dir / (tag + "-sim.log")));
+    std::vector<std::string> control = {hyq::test::bin("hyq_sim_control"), "resume", "--wait-for", "hyq_sim",
+                                        "--timeout", joined ? "30" : "5"};
+    control = with_common(control);
+    const std::size_t c = group.start(in_namespace(1, "control", control, dir / (tag + "-control.log")));
+    const auto ended = group.wait(c, 40s);
+    EXPECT_TRUE(ended.exited) << tag;
+    EXPECT_EQ(ended.code, joined ? 0 : 1) << tag << ": " << read_text((dir / (tag + "-control.log")).string());
+  }
+  if (!HasFailure()) fs::remove_all(dir);
+}
+
+TEST_F(TwoHostsBehindARouter, TheManifestWalksWithUnicastDiscovery) {
+  walk_across("discovery: {peers: [" + address(0) + ", " + address(1) + "]}\n");
+}
+
+// The whole walk across the router, through the manifest's discovery server.
+TEST_F(TwoHostsBehindARouter, TheManifestWalksThroughItsDiscoveryServer) {
+  walk_across("discovery: {server: {host: onboard, address: " + address(0) + "}}\n");
 }
 
 // The service unit of deploy/systemd parses as systemd reads it (skipped

@@ -3,6 +3,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <arpa/inet.h>
 #include <sched.h>
 
 #include <cctype>
@@ -34,6 +35,8 @@ ManifestProcess readProcess(const hyq::runtime::Config& c) {
       c.fail("args", "must be a list of non-empty strings");
     for (const char* own : {"--name", "--domain", "--profile", "--config"})
       if (a.Scalar() == own) c.fail("args", std::string("must not give ") + own + ": hyq_launch passes it (name, domain, profile, config)");
+    if (a.Scalar() == "--discovery-server")
+      c.fail("args", "must not give --discovery-server: hyq_launch passes the manifest's discovery.server");
     p.args.push_back(a.Scalar());
   }
   const YAML::Node set = c.get<YAML::Node>("set", YAML::Node(YAML::NodeType::Map));
@@ -87,6 +90,39 @@ Manifest readManifest(const hyq::runtime::Config& cfg) {
     }
     m.hosts.emplace(host_name, std::move(host));
   }
+  if (cfg.has("discovery.peers") && cfg.has("discovery.server"))
+    cfg.fail("discovery", "gives both peers and server: one way of discovery, please");
+  if (cfg.has("discovery.peers")) {
+    std::string peers;
+    for (const auto& address : cfg.get<std::vector<std::string>>("discovery.peers")) {
+      in_addr parsed{};
+      if (inet_pton(AF_INET, address.c_str(), &parsed) != 1)
+        cfg.fail("discovery.peers", "must be IPv4 addresses ('" + address + "')");
+      peers += (peers.empty() ? "" : ",") + address;
+    }
+    for (auto& [name, host] : m.hosts) host.peers = peers;
+  }
+  if (cfg.has("discovery.server")) {
+    const hyq::runtime::Config server = cfg.child("discovery").child("server");
+    const std::string host_name = server.get<std::string>("host");
+    if (!m.hosts.count(host_name)) server.fail("host", "'" + host_name + "' is not one of the hosts");
+    const std::string address = server.get<std::string>("address");
+    in_addr parsed{};
+    if (inet_pton(AF_INET, address.c_str(), &parsed) != 1)
+      server.fail("address", "must be an IPv4 address, as the other hosts reach the server ('" + address + "')");
+    const int port = server.get<int>("port", 11811);
+    if (port < 1 || port > 65535) server.fail("port", "must be a UDP port, 1..65535");
+    const std::string locator = address + ":" + std::to_string(port);
+    ManifestProcess p;
+    p.name = p.executable = "hyq_discovery_server";
+    p.args = {"--listen", locator};
+    p.is_discovery_server = true;
+    if (!all_names.insert(p.name).second)
+      server.fail("host", "a process is already named '" + p.name + "', the name of the discovery server");
+    auto& procs = m.hosts.at(host_name).processes;
+    procs.insert(procs.begin(), std::move(p));  // up first, stopped last
+    for (auto& [name, host] : m.hosts) host.discovery_server = locator;
+  }
   const auto unused = cfg.unused_keys();
   if (!unused.empty()) throw hyq::runtime::ConfigError(cfg.origin() + ": unknown key '" + unused.front() + "'");
   return m;
@@ -104,6 +140,9 @@ ChildSpec childSpec(const ManifestProcess& p, const ManifestHost& host, int doma
     spec.args.insert(spec.args.end(),
                      {"--config", c.is_absolute() ? c.string() : (std::filesystem::path(config_dir) / c).string()});
   }
+  if (!host.peers.empty()) spec.args.insert(spec.args.end(), {"--peers", host.peers});
+  if (!host.discovery_server.empty() && !p.is_discovery_server)
+    spec.args.insert(spec.args.end(), {"--discovery-server", host.discovery_server});
   spec.args.insert(spec.args.end(), p.args.begin(), p.args.end());
   if (!log_dir.empty()) spec.log_path = (std::filesystem::path(log_dir) / (p.name + ".log")).string();
   spec.nice = p.nice;

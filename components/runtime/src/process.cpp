@@ -6,6 +6,8 @@
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <hyq/msgs/StatusPubSubTypes.h>
 #include <pthread.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -18,6 +20,7 @@
 #include <ctime>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 
 #ifndef HYQ_CONFIG_DIR
 #error "HYQ_CONFIG_DIR must be defined by the build"
@@ -113,6 +116,10 @@ Process::Process(std::string kind, const CommandLine& cli) : kind_(std::move(kin
     const auto configured_strength = config_.get<std::uint32_t>("dds.ownership_strength");
     if (!cli_.strength) cli_.strength = configured_strength;
   }
+  const std::string configured_servers = config_.get<std::string>("dds.discovery_server", "");
+  if (cli_.discovery_servers.empty()) cli_.discovery_servers = configured_servers;
+  const std::string configured_peers = config_.get<std::string>("dds.peers", "");
+  if (cli_.peers.empty()) cli_.peers = configured_peers;
   domain_ = cli_.domain;
   if (domain_ < 0) {
     const char* env = std::getenv("HYQ_DOMAIN");
@@ -136,6 +143,7 @@ Process::Process(std::string kind, const CommandLine& cli) : kind_(std::move(kin
   if (factory->get_participant_qos_from_profile(cli_.profile, pqos) != ReturnCode_t::RETCODE_OK)
     throw StartupError(qos_file_ + ": no participant profile '" + cli_.profile + "'");
   pqos.name(cli_.name);
+  apply_discovery(pqos);
   participant_ = factory->create_participant(static_cast<dds::DomainId_t>(domain_), pqos);
   if (!participant_) throw StartupError(qos_file_ + ": participant profile '" + cli_.profile + "' cannot be created");
   publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
@@ -287,6 +295,59 @@ void Process::reject_unused_config() const {
   throw ConfigError(where + ": unknown key" + (unused.size() > 1 ? "s " : " ") + list + ", not read by " + kind_);
 }
 
+// Discovery: by multicast (the profile's SIMPLE); on networks without
+// multicast (Wi-Fi, routed links, some switches) by unicast to the peers'
+// addresses, or through Fast DDS discovery servers. The servers' list has the
+// format of Fast DDS's ROS_DISCOVERY_SERVER, whose default server GUID
+// prefixes (by position) hyq_discovery_server uses too.
+void Process::apply_discovery(dds::DomainParticipantQos& pqos) {
+  namespace rtps = eprosima::fastdds::rtps;
+  auto& discovery = pqos.wire_protocol().builtin.discovery_config;
+  if (!cli_.peers.empty() && !cli_.discovery_servers.empty())
+    throw StartupError("--peers and --discovery-server (or dds.peers and dds.discovery_server): give one of them");
+  if (!cli_.discovery_listen.empty()) {
+    rtps::RemoteServerList_t listen;
+    if (!rtps::load_environment_server_info(cli_.discovery_listen, listen) || listen.size() != 1)
+      throw StartupError("--listen " + cli_.discovery_listen + ": not an IPv4 ADDRESS:PORT");
+    if (!rtps::get_server_client_default_guidPrefix(cli_.discovery_server_id, pqos.wire_protocol().prefix))
+      throw StartupError("--id " + std::to_string(cli_.discovery_server_id) + ": must be 0..255");
+    discovery.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::SERVER;
+    pqos.wire_protocol().builtin.metatrafficUnicastLocatorList = listen.front().metatrafficUnicastLocatorList;
+    log_->info("discovery server {} at {}", cli_.discovery_server_id, cli_.discovery_listen);
+  } else if (!cli_.discovery_servers.empty()) {
+    rtps::RemoteServerList_t servers;
+    if (!rtps::load_environment_server_info(cli_.discovery_servers, servers))
+      throw StartupError("--discovery-server " + cli_.discovery_servers +
+                         ": not a list of IPv4 ADDRESS:PORT separated by ';'");
+    discovery.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
+    discovery.m_DiscoveryServers = servers;
+    log_->debug("discovery through the server(s) {}", cli_.discovery_servers);
+  } else if (!cli_.peers.empty()) {
+    // the well-known metatraffic unicast ports (RTPS 9.6.1.1, the profile's
+    // port parameters) of the first participants of each host
+    constexpr std::uint32_t kParticipantsPerHost = 32;
+    const auto& port = pqos.wire_protocol().port;
+    auto& peers = pqos.wire_protocol().builtin.initialPeersList;
+    std::stringstream list(cli_.peers);
+    for (std::string address; std::getline(list, address, ',');) {
+      eprosima::fastrtps::rtps::Locator_t locator;
+      if (!eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, address) ||
+          !eprosima::fastrtps::rtps::IPLocator::isIPv4(address))
+        throw StartupError("--peers " + cli_.peers + ": '" + address + "' is not an IPv4 address");
+      for (std::uint32_t id = 0; id < kParticipantsPerHost; ++id) {
+        locator.port = port.portBase + port.domainIDGain * static_cast<std::uint32_t>(domain_) + port.offsetd1 +
+                       port.participantIDGain * id;
+        peers.push_back(locator);
+      }
+    }
+    log_->debug("discovery by unicast to {}", cli_.peers);
+  } else if (!rtps::ros_discovery_server_env().empty()) {
+    // Fast DDS then makes a SIMPLE participant a client of those servers
+    log_->warn("ROS_DISCOVERY_SERVER={} is set: Fast DDS discovers through those servers, not by multicast",
+               rtps::ros_discovery_server_env());
+  }
+}
+
 int run_process(const std::string& kind, int argc, char** argv,
                 const std::function<void(CLI::App&)>& add_options,
                 const std::function<int(Process&)>& body,
@@ -303,6 +364,10 @@ int run_process(const std::string& kind, int argc, char** argv,
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
   app.add_option("--name", cli.name, "Instance name in status and logs (default: the process kind)");
   app.add_option("--strength", cli.strength, "Ownership strength of this instance's writers");
+  app.add_option("--peers", cli.peers, "Discover by unicast to these hosts, ADDR,ADDR... (default: dds.peers; none: multicast)");
+  app.add_option("--discovery-server", cli.discovery_servers,
+                 "Discover through Fast DDS discovery servers, ADDR:PORT[;ADDR:PORT...] (default: "
+                 "dds.discovery_server; none: multicast)");
   if (add_options) add_options(app);
   try {
     app.parse(argc, argv);

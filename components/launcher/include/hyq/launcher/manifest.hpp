@@ -16,6 +16,13 @@
 //           args: [--realtime]      # passed as they are
 //           set: {watchdog.timeout_s: 0.02}   # --set KEY=VALUE each
 //           nice: -10               # and rt_priority, cpus: as in scenario files
+//   discovery:                      # optional; without it DDS discovers by multicast
+//     server: {host: onboard, address: 10.0.0.1, port: 11811}
+//
+// With `discovery: server:`, that host runs hyq_discovery_server first (and
+// stops it last), listening at address:port, and every process of every host
+// is started with --discovery-server address:port: for networks without
+// multicast. The address is the server host's, as the other hosts reach it.
 #include <map>
 #include <string>
 #include <vector>
@@ -30,10 +37,13 @@ struct ManifestProcess {
   std::vector<std::string> args;  ///< the manifest's args, then --set KEY=VALUE for each `set`
   int nice = 0, rt_priority = 0;
   std::vector<int> cpus;
+  bool is_discovery_server = false;  ///< the manifest's discovery server (not its client)
 };
 
 struct ManifestHost {
   std::string profile = "hyq";
+  std::string discovery_server;  ///< ADDRESS:PORT of the discovery server; empty: multicast
+  std::string peers;             ///< ADDRESS,ADDRESS...: unicast discovery to these hosts; empty: multicast
   std::vector<ManifestProcess> processes;
 };
 

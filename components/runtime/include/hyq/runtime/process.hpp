@@ -52,6 +52,17 @@ struct CommandLine {
   std::string qos_file;                // --qos-file (default: config/dds/hyq_qos.xml)
   std::string log_level = "info";      // --log-level
   std::optional<std::uint32_t> strength;  // --strength: ownership strength of this instance's writers
+  // --discovery-server ADDR:PORT[;ADDR:PORT...]: discover the other participants
+  // through these Fast DDS discovery servers (a CLIENT of each; the position
+  // in the list is the server's id) instead of by multicast (default: dds.discovery_server)
+  std::string discovery_servers;
+  // --peers ADDR,ADDR...: simple discovery by unicast to these hosts instead of
+  // multicast (default: dds.peers)
+  std::string peers;
+  // Set by hyq_discovery_server only: this participant is discovery server
+  // discovery_server_id, listening for its clients at ADDR:PORT.
+  std::string discovery_listen;
+  int discovery_server_id = 0;
 };
 
 class Process {
@@ -102,6 +113,7 @@ class Process {
   eprosima::fastdds::dds::Topic* topic_for(const TopicInfo& topic,
                                            eprosima::fastdds::dds::TypeSupport& type);
   void status_loop();
+  void apply_discovery(eprosima::fastdds::dds::DomainParticipantQos& pqos);
   // Logs a warning when an endpoint meets a remote one of incompatible QoS
   // (e.g. processes started with different QoS files): DDS then silently
   // does not connect them.
