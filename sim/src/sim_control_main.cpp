@@ -32,7 +32,9 @@ int main(int argc, char** argv) {
         app.add_option("--wait-for", wait_for, "Instance names that must have reported their status first")
             ->delimiter(',');
         app.add_option("--timeout", timeout_s, "Give up after this many seconds (exit 1)")->capture_default_str();
-        app.add_option("--sim", sim_name, "Instance name of the simulator, whose status confirms the command")
+        app.add_option("--sim", sim_name,
+                       "Instance name of the simulator, whose status confirms the command (\"\": send once, "
+                       "unconfirmed)")
             ->capture_default_str();
       },
       [&](hyq::runtime::Process& p) {
@@ -68,13 +70,24 @@ int main(int argc, char** argv) {
         hyq::msg::SimControl ctl;
         ctl.command(command == "resume" ? hyq::msg::SIM_RESUME : hyq::msg::SIM_PAUSE);
         const bool want_paused = command == "pause";
+        if (sim_name.empty()) {  // a backend without that status (a robot's driver): sent once
+          writer.write(ctl);
+          std::this_thread::sleep_for(std::chrono::milliseconds(200));  // delivered before the writer goes
+          log.info("sent {}", command);
+          return 0;
+        }
+        // obeyed: paused, or stepping (running, or degraded: e.g. no torque
+        // commands yet, in damping); not the lockstep wait for a controller
+        const auto obeyed = [&](const hyq::msg::Status& st) {
+          if (want_paused) return st.detail().to_string() == "paused";
+          return st.state() == hyq::msg::PROCESS_RUNNING || st.state() == hyq::msg::PROCESS_DEGRADED;
+        };
         for (int sent = 1;; ++sent) {
           writer.write(ctl);
           const auto resend = std::chrono::steady_clock::now() + std::chrono::milliseconds(1500);
           while (std::chrono::steady_clock::now() < resend) {
             while (status_reader.take(s))
-              if (s.name().to_string() == sim_name && (s.detail().to_string() == "paused") == want_paused &&
-                  s.state() != hyq::msg::PROCESS_STARTING) {
+              if (s.name().to_string() == sim_name && obeyed(s)) {
                 log.info("sent {}{}: {} is {}", command, sent > 1 ? " (" + std::to_string(sent) + " times)" : "",
                          sim_name, want_paused ? "paused" : "running");
                 return 0;
@@ -88,6 +101,5 @@ int main(int argc, char** argv) {
             return 1;
           }
         }
-        return 0;
       });
 }

@@ -110,9 +110,12 @@ TEST(Manifest, AManifestThatCannotWorkNamesTheFileAndTheKey) {
               ::testing::HasSubstr("'discovery.server.address' must be an IPv4 address"));
   EXPECT_THAT(error(one + "discovery: {server: {host: a, address: 10.0.0.1, port: 70000}}\n"),
               ::testing::HasSubstr("'discovery.server.port'"));
-  EXPECT_THAT(error(one + "discovery: {servers: {host: a}}\n"), ::testing::HasSubstr("discovery.server"));
+  EXPECT_THAT(error(one + "discovery: {servers: {host: a}}\n"), ::testing::HasSubstr("unknown key 'discovery.servers"));
   EXPECT_THAT(error(one + "discovery: {peers: [10.0.0.1, robot.local]}\n"),
               ::testing::HasSubstr("'discovery.peers' must be IPv4 addresses ('robot.local')"));
+  EXPECT_THAT(error(one + "discovery: {peers: []}\n"), ::testing::HasSubstr("'discovery.peers' must name the hosts"));
+  EXPECT_THAT(error("hosts: {a: {processes: [{executable: hyq_sim, args: [--peers, 10.0.0.1]}]}}\n"),
+              ::testing::HasSubstr("must not give --peers"));
   EXPECT_THAT(error(one + "discovery: {peers: [10.0.0.1], server: {host: a, address: 10.0.0.1}}\n"),
               ::testing::HasSubstr("gives both peers and server"));
   EXPECT_THAT(error("hosts: {a: {processes: [{executable: hyq_sim, args: [--discovery-server, '1.2.3.4:5']}]}}\n"),
@@ -126,19 +129,27 @@ TEST(Discovery, ABadPeerOrServerAddressStopsAProcessAtStart) {
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
       {{"--peers", "10.0.0.1,robot.local"}, "'robot.local' is not an IPv4 address"},
       {{"--discovery-server", "robot.local"}, "not a list of IPv4 ADDRESS:PORT"},
+      {{"--discovery-server", "10.0.0.1:99999"}, "not a list of IPv4 ADDRESS:PORT"},
+      {{"--discovery-server", ";"}, "not a list of IPv4 ADDRESS:PORT"},
       {{"--peers", "10.0.0.1", "--discovery-server", "10.0.0.1:11811"}, "give one of them"}};
-  for (const auto& [args, message] : cases) {
+  for (std::size_t k = 0; k <= cases.size(); ++k) {
+    // the last: Fast DDS's own variable would override --peers
+    const bool env = k == cases.size();
+    const auto& [args, message] =
+        env ? std::pair<std::vector<std::string>, std::string>{{"--peers", "10.0.0.1"}, "ROS_DISCOVERY_SERVER=10.9.9.9:11811 is set"}
+            : cases[k];
     hyq::launcher::ProcessGroup group;
     hyq::launcher::ChildSpec spec;
     spec.name = "control";
     spec.executable = hyq::test::bin("hyq_sim_control");
+    if (env) spec.env["ROS_DISCOVERY_SERVER"] = "10.9.9.9:11811";
     spec.args = {"pause", "--timeout", "1"};
     spec.args.insert(spec.args.end(), args.begin(), args.end());
     spec.log_path = (dir / "control.log").string();
     const auto ended = group.wait(group.start(spec), 20s);
     EXPECT_EQ(ended.code, 2) << message;
     const std::string log = read_text(spec.log_path);
-    EXPECT_THAT(log, ::testing::HasSubstr("hyq_sim_control: error: --"));
+    EXPECT_THAT(log, ::testing::HasSubstr("hyq_sim_control: error: "));
     EXPECT_THAT(log, ::testing::HasSubstr(message));
   }
   fs::remove_all(dir);
@@ -428,7 +439,7 @@ TEST_F(TwoHostsBehindARouter, UnicastPeersOrADiscoveryServerJoinThem) {
       return cmd;
     };
     sim = with_common(sim);
-    group.start(in_namespace(0, "sim", sim, dir / (tag + "-sim.log")));
+    const std::size_t sim_index = group.start(in_namespace(0, "sim", sim, dir / (tag + "-sim.log")));
     std::vector<std::string> control = {hyq::test::bin("hyq_sim_control"), "resume", "--wait-for", "hyq_sim",
                                         "--timeout", joined ? "30" : "5"};
     control = with_common(control);
@@ -436,6 +447,13 @@ TEST_F(TwoHostsBehindARouter, UnicastPeersOrADiscoveryServerJoinThem) {
     const auto ended = group.wait(c, 40s);
     EXPECT_TRUE(ended.exited) << tag;
     EXPECT_EQ(ended.code, joined ? 0 : 1) << tag << ": " << read_text((dir / (tag + "-control.log")).string());
+    // not found, not gone: the simulator ran (paused) all along
+    EXPECT_TRUE(group.running(sim_index)) << tag << ": " << read_text((dir / (tag + "-sim.log")).string());
+    const std::string sim_log = read_text((dir / (tag + "-sim.log")).string());
+    EXPECT_EQ(sim_log.find("resumed") != std::string::npos, joined) << tag << ": " << sim_log;
+    // stopped as hyq_launch stops them: SIGINT first (a SIGKILL can leave
+    // shared-memory locks behind), the server last
+    for (std::size_t i = group.size(); i-- > 0;) EXPECT_FALSE(group.stop(i).killed) << tag;
   }
   if (!HasFailure()) fs::remove_all(dir);
 }

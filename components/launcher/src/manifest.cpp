@@ -35,8 +35,8 @@ ManifestProcess readProcess(const hyq::runtime::Config& c) {
       c.fail("args", "must be a list of non-empty strings");
     for (const char* own : {"--name", "--domain", "--profile", "--config"})
       if (a.Scalar() == own) c.fail("args", std::string("must not give ") + own + ": hyq_launch passes it (name, domain, profile, config)");
-    if (a.Scalar() == "--discovery-server")
-      c.fail("args", "must not give --discovery-server: hyq_launch passes the manifest's discovery.server");
+    if (a.Scalar() == "--discovery-server" || a.Scalar() == "--peers")
+      c.fail("args", "must not give " + a.Scalar() + ": hyq_launch passes the manifest's discovery");
     p.args.push_back(a.Scalar());
   }
   const YAML::Node set = c.get<YAML::Node>("set", YAML::Node(YAML::NodeType::Map));
@@ -100,6 +100,7 @@ Manifest readManifest(const hyq::runtime::Config& cfg) {
         cfg.fail("discovery.peers", "must be IPv4 addresses ('" + address + "')");
       peers += (peers.empty() ? "" : ",") + address;
     }
+    if (peers.empty()) cfg.fail("discovery.peers", "must name the hosts' addresses (without it: multicast)");
     for (auto& [name, host] : m.hosts) host.peers = peers;
   }
   if (cfg.has("discovery.server")) {

@@ -9,6 +9,7 @@
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <hyq/msgs/StatusPubSubTypes.h>
+#include <arpa/inet.h>
 #include <pthread.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -300,14 +301,44 @@ void Process::reject_unused_config() const {
 // addresses, or through Fast DDS discovery servers. The servers' list has the
 // format of Fast DDS's ROS_DISCOVERY_SERVER, whose default server GUID
 // prefixes (by position) hyq_discovery_server uses too.
+namespace {
+
+bool ipv4(const std::string& address) {
+  in_addr parsed{};
+  return inet_pton(AF_INET, address.c_str(), &parsed) == 1;
+}
+
+// "ADDRESS:PORT;ADDRESS:PORT...": every entry an IPv4 address and a UDP port
+bool serverList(const std::string& list) {
+  std::stringstream in(list);
+  int entries = 0;
+  for (std::string entry; std::getline(in, entry, ';'); ++entries) {
+    const auto colon = entry.rfind(':');
+    if (colon == std::string::npos || !ipv4(entry.substr(0, colon))) return false;
+    const std::string port = entry.substr(colon + 1);
+    if (port.empty() || port.size() > 5 || port.find_first_not_of("0123456789") != std::string::npos) return false;
+    if (const int n = std::stoi(port); n < 1 || n > 65535) return false;
+  }
+  return entries > 0;
+}
+
+}  // namespace
+
 void Process::apply_discovery(dds::DomainParticipantQos& pqos) {
   namespace rtps = eprosima::fastdds::rtps;
   auto& discovery = pqos.wire_protocol().builtin.discovery_config;
   if (!cli_.peers.empty() && !cli_.discovery_servers.empty())
     throw StartupError("--peers and --discovery-server (or dds.peers and dds.discovery_server): give one of them");
+  // Fast DDS lets that variable turn a SIMPLE participant into a client and
+  // add servers to a server's list, whatever else it was given
+  const std::string& env_servers = rtps::ros_discovery_server_env();
+  if (!env_servers.empty() && (!cli_.peers.empty() || !cli_.discovery_listen.empty()))
+    throw StartupError("ROS_DISCOVERY_SERVER=" + env_servers +
+                       " is set: Fast DDS would mix those servers into this participant's discovery; unset it");
   if (!cli_.discovery_listen.empty()) {
     rtps::RemoteServerList_t listen;
-    if (!rtps::load_environment_server_info(cli_.discovery_listen, listen) || listen.size() != 1)
+    if (cli_.discovery_listen.find(';') != std::string::npos || !serverList(cli_.discovery_listen) ||
+        !rtps::load_environment_server_info(cli_.discovery_listen, listen) || listen.size() != 1)
       throw StartupError("--listen " + cli_.discovery_listen + ": not an IPv4 ADDRESS:PORT");
     if (!rtps::get_server_client_default_guidPrefix(cli_.discovery_server_id, pqos.wire_protocol().prefix))
       throw StartupError("--id " + std::to_string(cli_.discovery_server_id) + ": must be 0..255");
@@ -316,23 +347,24 @@ void Process::apply_discovery(dds::DomainParticipantQos& pqos) {
     log_->info("discovery server {} at {}", cli_.discovery_server_id, cli_.discovery_listen);
   } else if (!cli_.discovery_servers.empty()) {
     rtps::RemoteServerList_t servers;
-    if (!rtps::load_environment_server_info(cli_.discovery_servers, servers))
+    if (!serverList(cli_.discovery_servers) || !rtps::load_environment_server_info(cli_.discovery_servers, servers))
       throw StartupError("--discovery-server " + cli_.discovery_servers +
                          ": not a list of IPv4 ADDRESS:PORT separated by ';'");
     discovery.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
     discovery.m_DiscoveryServers = servers;
     log_->debug("discovery through the server(s) {}", cli_.discovery_servers);
   } else if (!cli_.peers.empty()) {
-    // the well-known metatraffic unicast ports (RTPS 9.6.1.1, the profile's
-    // port parameters) of the first participants of each host
+    // The well-known metatraffic unicast ports (RTPS 9.6.1.1, the profile's
+    // port parameters) of the first participants of each host; and of this
+    // host's own over loopback, so that its processes find each other also
+    // when its network address is gone or not in the list.
     constexpr std::uint32_t kParticipantsPerHost = 32;
     const auto& port = pqos.wire_protocol().port;
     auto& peers = pqos.wire_protocol().builtin.initialPeersList;
-    std::stringstream list(cli_.peers);
+    std::stringstream list(cli_.peers + ",127.0.0.1");
     for (std::string address; std::getline(list, address, ',');) {
       eprosima::fastrtps::rtps::Locator_t locator;
-      if (!eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, address) ||
-          !eprosima::fastrtps::rtps::IPLocator::isIPv4(address))
+      if (!ipv4(address) || !eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, address))
         throw StartupError("--peers " + cli_.peers + ": '" + address + "' is not an IPv4 address");
       for (std::uint32_t id = 0; id < kParticipantsPerHost; ++id) {
         locator.port = port.portBase + port.domainIDGain * static_cast<std::uint32_t>(domain_) + port.offsetd1 +
@@ -340,11 +372,10 @@ void Process::apply_discovery(dds::DomainParticipantQos& pqos) {
         peers.push_back(locator);
       }
     }
-    log_->debug("discovery by unicast to {}", cli_.peers);
-  } else if (!rtps::ros_discovery_server_env().empty()) {
-    // Fast DDS then makes a SIMPLE participant a client of those servers
+    log_->debug("discovery by unicast to {} and this host", cli_.peers);
+  } else if (!env_servers.empty()) {
     log_->warn("ROS_DISCOVERY_SERVER={} is set: Fast DDS discovers through those servers, not by multicast",
-               rtps::ros_discovery_server_env());
+               env_servers);
   }
 }
 

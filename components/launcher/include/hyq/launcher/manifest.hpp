@@ -17,12 +17,15 @@
 //           set: {watchdog.timeout_s: 0.02}   # --set KEY=VALUE each
 //           nice: -10               # and rt_priority, cpus: as in scenario files
 //   discovery:                      # optional; without it DDS discovers by multicast
+//     peers: [10.0.0.1, 10.0.0.2]   # or:
 //     server: {host: onboard, address: 10.0.0.1, port: 11811}
 //
-// With `discovery: server:`, that host runs hyq_discovery_server first (and
-// stops it last), listening at address:port, and every process of every host
-// is started with --discovery-server address:port: for networks without
-// multicast. The address is the server host's, as the other hosts reach it.
+// For networks without multicast. With `peers`, every process of every host
+// is started with --peers (simple discovery by unicast to those addresses).
+// With `server`, that host runs hyq_discovery_server first, listening at
+// address:port, and every process of every host is started with
+// --discovery-server address:port. The addresses are the hosts' as the other
+// hosts reach them.
 #include <map>
 #include <string>
 #include <vector>
