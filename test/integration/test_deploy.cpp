@@ -300,15 +300,33 @@ class TwoHosts : public ::testing::Test {
     if (routed_) {
       ASSERT_EQ(sh("ip -n " + router_ + " link set lo up"), 0);
       ASSERT_EQ(sh("ip netns exec " + router_ + " sysctl -qw net.ipv4.ip_forward=1"), 0);
-      // Participants started at once found no peer across a router made
-      // the moment before, and did not in the 60 s of the test either
-      // (started by hand seconds later, they did): a moment for the new
-      // links first.
-      std::this_thread::sleep_for(3s);
+    }
+    // A link set up is "up" only some 0.9 s later (the kernel's link watch),
+    // and a participant started before that never uses the interface (Fast
+    // DDS 2.9 reads the interfaces once): in the routed walk none found the
+    // other host in 60 s. Wait for every link.
+    for (int k = 0; k < 2; ++k) {
+      ASSERT_TRUE(link_up(ns_[static_cast<size_t>(k)], veth_[static_cast<size_t>(k)])) << veth_[static_cast<size_t>(k)];
+      if (routed_) {
+        const std::string r = "hqr" + std::to_string(k) + id;
+        ASSERT_TRUE(link_up(router_, r)) << r;
+      }
     }
   }
   void TearDown() override {
     for (const auto& n : made_) sh("ip netns del " + n);
+  }
+  static bool link_up(const std::string& ns, const std::string& ifname) {
+    for (const auto until = std::chrono::steady_clock::now() + 5s; std::chrono::steady_clock::now() < until;) {
+      const std::string cmd = "ip netns exec " + ns + " cat /sys/class/net/" + ifname + "/operstate";
+      FILE* f = popen(cmd.c_str(), "r");
+      char state[32] = {0};
+      if (f && std::fscanf(f, "%31s", state) != 1) state[0] = 0;
+      if (f) pclose(f);
+      if (std::string(state) == "up") return true;
+      std::this_thread::sleep_for(50ms);
+    }
+    return false;
   }
   std::string subnet(int k) const { return routed_ ? "10.232." + std::to_string(k + 1) + "." : "10.231.0."; }
   std::string address(int k) const { return subnet(k) + (routed_ ? "2" : std::to_string(k + 1)); }
