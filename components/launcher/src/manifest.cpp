@@ -122,9 +122,7 @@ Manifest readManifest(const hyq::runtime::Config& cfg) {
       server.fail("host", "a process is already named '" + p.name + "', the name of the discovery server");
     auto& procs = m.hosts.at(host_name).processes;
     procs.insert(procs.begin(), std::move(p));  // up first, stopped last
-    // the server's own host reaches it over loopback (it listens there too)
-    for (auto& [name, host] : m.hosts)
-      host.discovery_server = name == host_name ? "127.0.0.1:" + std::to_string(port) : locator;
+    for (auto& [name, host] : m.hosts) host.discovery_server = locator;
   }
   const auto unused = cfg.unused_keys();
   if (!unused.empty()) throw hyq::runtime::ConfigError(cfg.origin() + ": unknown key '" + unused.front() + "'");

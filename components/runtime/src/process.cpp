@@ -343,16 +343,8 @@ void Process::apply_discovery(dds::DomainParticipantQos& pqos) {
     if (!rtps::get_server_client_default_guidPrefix(cli_.discovery_server_id, pqos.wire_protocol().prefix))
       throw StartupError("--id " + std::to_string(cli_.discovery_server_id) + ": must be 0..255");
     discovery.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::SERVER;
-    auto& locators = pqos.wire_protocol().builtin.metatrafficUnicastLocatorList;
-    locators = listen.front().metatrafficUnicastLocatorList;
-    // and on loopback, for the clients of its own host: they keep finding it
-    // when the network address goes (a Wi-Fi link drops, DHCP renews)
-    const std::string port = cli_.discovery_listen.substr(cli_.discovery_listen.rfind(':') + 1);
-    rtps::RemoteServerList_t loopback;
-    if (cli_.discovery_listen.rfind("127.", 0) != 0 &&
-        rtps::load_environment_server_info("127.0.0.1:" + port, loopback) && loopback.size() == 1)
-      for (const auto& l : loopback.front().metatrafficUnicastLocatorList) locators.push_back(l);
-    log_->info("discovery server {} at {} and 127.0.0.1:{}", cli_.discovery_server_id, cli_.discovery_listen, port);
+    pqos.wire_protocol().builtin.metatrafficUnicastLocatorList = listen.front().metatrafficUnicastLocatorList;
+    log_->info("discovery server {} at {}", cli_.discovery_server_id, cli_.discovery_listen);
   } else if (!cli_.discovery_servers.empty()) {
     rtps::RemoteServerList_t servers;
     if (!serverList(cli_.discovery_servers) || !rtps::load_environment_server_info(cli_.discovery_servers, servers))

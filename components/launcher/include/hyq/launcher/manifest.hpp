@@ -24,8 +24,8 @@
 // is started with --peers (simple discovery by unicast to those addresses).
 // With `server`, that host runs hyq_discovery_server first, listening at
 // address:port, and every process of every host is started with
-// --discovery-server address:port (its own host's: 127.0.0.1:port, where
-// it listens too). The addresses are the hosts' as the other hosts reach them.
+// --discovery-server address:port. The addresses are the hosts' as the other
+// hosts reach them.
 #include <map>
 #include <string>
 #include <vector>
