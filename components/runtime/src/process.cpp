@@ -357,7 +357,9 @@ void Process::apply_discovery(dds::DomainParticipantQos& pqos) {
     // The well-known metatraffic unicast ports (RTPS 9.6.1.1, the profile's
     // port parameters) of the first participants of each host; and of this
     // host's own over loopback, so that its processes find each other also
-    // when its network address is gone or not in the list.
+    // when its address is not in the list. (A host whose address changes
+    // must restart its processes: they announce the address they started
+    // with.)
     constexpr std::uint32_t kParticipantsPerHost = 32;
     const auto& port = pqos.wire_protocol().port;
     auto& peers = pqos.wire_protocol().builtin.initialPeersList;
