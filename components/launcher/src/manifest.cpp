@@ -1,9 +1,9 @@
 // Deployment manifests (see manifest.hpp).
 #include "hyq/launcher/manifest.hpp"
+#include "hyq/runtime/process.hpp"
 
 #include <yaml-cpp/yaml.h>
 
-#include <arpa/inet.h>
 #include <sched.h>
 
 #include <cctype>
@@ -95,8 +95,7 @@ Manifest readManifest(const hyq::runtime::Config& cfg) {
   if (cfg.has("discovery.peers")) {
     std::string peers;
     for (const auto& address : cfg.get<std::vector<std::string>>("discovery.peers")) {
-      in_addr parsed{};
-      if (inet_pton(AF_INET, address.c_str(), &parsed) != 1)
+      if (!hyq::runtime::is_ipv4_address(address))
         cfg.fail("discovery.peers", "must be IPv4 addresses ('" + address + "')");
       peers += (peers.empty() ? "" : ",") + address;
     }
@@ -108,8 +107,7 @@ Manifest readManifest(const hyq::runtime::Config& cfg) {
     const std::string host_name = server.get<std::string>("host");
     if (!m.hosts.count(host_name)) server.fail("host", "'" + host_name + "' is not one of the hosts");
     const std::string address = server.get<std::string>("address");
-    in_addr parsed{};
-    if (inet_pton(AF_INET, address.c_str(), &parsed) != 1)
+    if (!hyq::runtime::is_ipv4_address(address))
       server.fail("address", "must be an IPv4 address, as the other hosts reach the server ('" + address + "')");
     const int port = server.get<int>("port", 11811);
     if (port < 1 || port > 65535) server.fail("port", "must be a UDP port, 1..65535");
@@ -121,7 +119,7 @@ Manifest readManifest(const hyq::runtime::Config& cfg) {
     if (!all_names.insert(p.name).second)
       server.fail("host", "a process is already named '" + p.name + "', the name of the discovery server");
     auto& procs = m.hosts.at(host_name).processes;
-    procs.insert(procs.begin(), std::move(p));  // up first, stopped last
+    procs.insert(procs.begin(), std::move(p));  // up before its clients
     for (auto& [name, host] : m.hosts) host.discovery_server = locator;
   }
   const auto unused = cfg.unused_keys();

@@ -301,12 +301,12 @@ void Process::reject_unused_config() const {
 // addresses, or through Fast DDS discovery servers. The servers' list has the
 // format of Fast DDS's ROS_DISCOVERY_SERVER, whose default server GUID
 // prefixes (by position) hyq_discovery_server uses too.
-namespace {
-
-bool ipv4(const std::string& address) {
+bool is_ipv4_address(const std::string& address) {
   in_addr parsed{};
   return inet_pton(AF_INET, address.c_str(), &parsed) == 1;
 }
+
+namespace {
 
 // "ADDRESS:PORT;ADDRESS:PORT...": every entry an IPv4 address and a UDP port
 bool serverList(const std::string& list) {
@@ -314,7 +314,7 @@ bool serverList(const std::string& list) {
   int entries = 0;
   for (std::string entry; std::getline(in, entry, ';'); ++entries) {
     const auto colon = entry.rfind(':');
-    if (colon == std::string::npos || !ipv4(entry.substr(0, colon))) return false;
+    if (colon == std::string::npos || !is_ipv4_address(entry.substr(0, colon))) return false;
     const std::string port = entry.substr(colon + 1);
     if (port.empty() || port.size() > 5 || port.find_first_not_of("0123456789") != std::string::npos) return false;
     if (const int n = std::stoi(port); n < 1 || n > 65535) return false;
@@ -337,8 +337,7 @@ void Process::apply_discovery(dds::DomainParticipantQos& pqos) {
                        " is set: Fast DDS would mix those servers into this participant's discovery; unset it");
   if (!cli_.discovery_listen.empty()) {
     rtps::RemoteServerList_t listen;
-    if (cli_.discovery_listen.find(';') != std::string::npos || !serverList(cli_.discovery_listen) ||
-        !rtps::load_environment_server_info(cli_.discovery_listen, listen) || listen.size() != 1)
+    if (!serverList(cli_.discovery_listen) || !rtps::load_environment_server_info(cli_.discovery_listen, listen) || listen.size() != 1)
       throw StartupError("--listen " + cli_.discovery_listen + ": not an IPv4 ADDRESS:PORT");
     if (!rtps::get_server_client_default_guidPrefix(cli_.discovery_server_id, pqos.wire_protocol().prefix))
       throw StartupError("--id " + std::to_string(cli_.discovery_server_id) + ": must be 0..255");
@@ -366,7 +365,7 @@ void Process::apply_discovery(dds::DomainParticipantQos& pqos) {
     std::stringstream list(cli_.peers + ",127.0.0.1");
     for (std::string address; std::getline(list, address, ',');) {
       eprosima::fastrtps::rtps::Locator_t locator;
-      if (!ipv4(address) || !eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, address))
+      if (!is_ipv4_address(address) || !eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, address))
         throw StartupError("--peers " + cli_.peers + ": '" + address + "' is not an IPv4 address");
       for (std::uint32_t id = 0; id < kParticipantsPerHost; ++id) {
         locator.port = port.portBase + port.domainIDGain * static_cast<std::uint32_t>(domain_) + port.offsetd1 +

@@ -157,6 +157,9 @@ int run_process(const std::string& kind, int argc, char** argv,
                 const std::function<int(Process&)>& body,
                 const std::function<void(CommandLine&)>& adjust = {});
 
+// True for a dotted-quad IPv4 address (the discovery settings' addresses).
+bool is_ipv4_address(const std::string& address);
+
 // Nanoseconds of the monotonic wall clock (for pacing and exec-time
 // statistics only; control never steps on it).
 std::uint64_t wall_ns();
