@@ -41,6 +41,11 @@ contact:
   foot:     {mu: 1.0, kp: 1.0e6, kd: 100.0}
   lowerleg: {mu: 1.0, kp: 1.0e6, kd: 100.0}
   other:    {mu: 1.5, kp: 1.0e6, kd: 100.0}
+  # The robot's own bodies collide too (two legs; a lower leg and the trunk),
+  # with the settings above: a walk that brushes one leg past another falls
+  # over it on the real robot. hyq/sim/ground_truth reports them
+  # (self_contact_links) and the scenarios count them (self_contacts).
+  self_collision: true
 
 initial_posture:                # home posture, standing slightly above flat ground
   base_position: [0.0, 0.0, 0.62]

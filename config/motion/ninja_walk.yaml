@@ -12,10 +12,19 @@ walk:
   foot_x_base: {front: 0.3435, hind: -0.3435}   # middle of each foot's stroke, base frame
   lateral_offset_m: 0.015     # left feet +, right feet - from the line: on the 6 cm top
   max_lateral_correction_m: 0.01
+  # a swing foot lands at least this far ahead of the other foot of its end:
+  # side by side, 3 cm apart, the two feet (4.35 cm spheres) would overlap,
+  # and the walk's last, shorter step put them so
+  min_stagger_m: 0.06
   full_stance: {duration_s: 0.5, hold_depth_m: 0.01}   # balanced on first_pair, the others held down
-  lift_off: {duration_s: 0.6, lift_m: 0.06, spread_m: 0.04}
+  # spread: the swing feet ride the trunk's roll during the MoveAlongLine
+  # (up to ~5 cm at the foot); with 4 cm a hind swing leg brushed the
+  # other hind leg as it passed (ninja_walk_robust seed 1: 0.5 s, 14 mm deep)
+  lift_off: {duration_s: 0.6, lift_m: 0.06, spread_m: 0.07}
   balanced: {max_L: 1.0, max_L_dot: 6.0, max_com_line_distance_m: 0.006, hold_s: 0.1, timeout_s: 4.0}
   move_along_line: {duration_s: 1.5, tolerance_m: 0.01, timeout_s: 1.0}
-  line_intersection: {duration_s: 0.8, clearance_m: 0.02}
+  # pass_wide: in across the walk over the path's last part, once past the
+  # other foot of its end
+  line_intersection: {duration_s: 0.8, clearance_m: 0.02, pass_wide: true}
   touch_down: {duration_s: 0.5, depth_m: 0.03, timeout_s: 1.0}
   align: {duration_s: 0.4, max_shift_m: 0.05}   # then along the stance line to where the next pair's line crosses it

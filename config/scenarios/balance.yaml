@@ -58,6 +58,7 @@ pass:
   balanced_s: {min: 119}
   max_com_line_distance_m: {max: 0.01}
   non_foot_contacts: {max: 0}
+  self_contact_samples: {max: 0}   # no leg touches another
   swing_foot_contacts: {max: 0}
   torque_commands_missed: {max: 0}
 

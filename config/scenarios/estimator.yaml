@@ -52,6 +52,7 @@ metrics:
 
 pass:
   fell: false
+  self_contact_samples: {max: 0}   # no leg touches another
   orientation_rms_deg: {max: 0.5}
   base_velocity_rms_mps: {max: 0.02}
   com_xy_error_max_m: {max: 0.01}

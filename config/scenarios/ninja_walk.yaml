@@ -68,6 +68,7 @@ pass:
   fell: false
   foot_off_bridge: {max: 0}
   non_foot_contacts: {max: 0}
+  self_contacts: {max: 0}     # no leg brushes another (the simulator's self-collision)
   time_s: {max: 60}
   torque_commands_missed: {max: 0}
 

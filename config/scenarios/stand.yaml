@@ -38,6 +38,7 @@ metrics:
 
 pass:
   fell: false
+  self_contact_samples: {max: 0}   # no leg touches another
   trunk_height_error_m: {max: 0.03}
   torque_commands_missed: {max: 0}
 

@@ -61,6 +61,7 @@ metrics:
 pass:
   fell: false
   non_foot_contacts: {max: 0}
+  self_contact_samples: {max: 0}   # no leg touches another
   swing_foot_contacts: {max: 0}
   overshoot_fast_pct: {max: 3}
   overshoot_slow_pct: {max: 1}

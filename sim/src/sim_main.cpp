@@ -117,6 +117,7 @@ int run(Process& p, const CliExtras& extras) {
   sp.foot = read_contact(cfg, "contact.foot", {1.0, 1e6, 100});
   sp.leg = read_contact(cfg, "contact.lowerleg", {1.0, 1e6, 100});
   sp.body = read_contact(cfg, "contact.other", {1.5, 1e6, 100});
+  sp.self_collision = cfg.get<bool>("contact.self_collision", true);
   // (the file's value is read, and so checked, even when the command line's wins)
   const std::string configured_world = cfg.get<std::string>("world.kind", "flat");
   const std::string world_kind = extras.world.empty() ? configured_world : extras.world;
@@ -281,6 +282,7 @@ int run(Process& p, const CliExtras& extras) {
     }
     gt.non_foot_contact(s.non_foot_contact);
     gt.non_foot_contact_links(s.non_foot_contact_bodies);
+    gt.self_contact_links(s.self_contact_bodies);
     write_state();
     p.status().set_stamp(stamp);
   };

@@ -62,6 +62,17 @@ struct SimWorld::Impl {
   double h = 0.001;
   std::uint32_t non_foot_bodies = 0;
   std::array<bool, 4> foot_touch{};
+  bool self_collision = true;
+  std::vector<int> limb;    // per body: the trunk's child it hangs from (-1: the trunk)
+  std::vector<int> depth;   // per body: joints between it and the trunk
+  std::uint32_t self_bodies = 0;
+
+  bool may_touch(int b1, int b2) const {
+    if (limb[b1] == limb[b2]) return false;
+    if (limb[b1] < 0) return depth[b2] >= 3;
+    if (limb[b2] < 0) return depth[b1] >= 3;
+    return true;
+  }
 
   static void near_callback(void* data, dGeomID o1, dGeomID o2) {
     static_cast<Impl*>(data)->collide(o1, o2);
@@ -70,7 +81,11 @@ struct SimWorld::Impl {
   void collide(dGeomID o1, dGeomID o2) {
     const auto* t1 = static_cast<const GeomTag*>(dGeomGetData(o1));
     const auto* t2 = static_cast<const GeomTag*>(dGeomGetData(o2));
-    if (t1->robot == t2->robot) return;  // no self-collision; the world is static
+    if (t1->robot && t2->robot) {
+      if (self_collision && may_touch(t1->body, t2->body)) collide_self(o1, o2, *t1, *t2);
+      return;
+    }
+    if (!t1->robot && !t2->robot) return;  // the world is static
     dContact c[kMaxContactsPerPair];
     const int n = dCollide(o1, o2, kMaxContactsPerPair, &c[0].geom, sizeof(dContact));
     if (n <= 0) return;
@@ -102,6 +117,23 @@ struct SimWorld::Impl {
         non_foot_bodies |= 1u << robot->body;
       }
     }
+  }
+
+  void collide_self(dGeomID o1, dGeomID o2, const GeomTag& t1, const GeomTag& t2) {
+    dContact c[kMaxContactsPerPair];
+    const int n = dCollide(o1, o2, kMaxContactsPerPair, &c[0].geom, sizeof(dContact));
+    if (n <= 0) return;
+    // the softer of the two surfaces' settings (they are equal in sim.yaml)
+    const ContactParams& p = t1.contact->kp <= t2.contact->kp ? *t1.contact : *t2.contact;
+    for (int i = 0; i < n; ++i) {
+      c[i].surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1;
+      c[i].surface.mu = std::min(t1.contact->mu, t2.contact->mu);
+      c[i].surface.soft_erp = h * p.kp / (h * p.kp + p.kd);
+      c[i].surface.soft_cfm = 1.0 / (h * p.kp + p.kd);
+      dJointID j = dJointCreateContact(world, contacts, &c[i]);
+      dJointAttach(j, dGeomGetBody(o1), dGeomGetBody(o2));
+    }
+    self_bodies |= (1u << t1.body) | (1u << t2.body);
   }
 };
 
@@ -144,6 +176,7 @@ SimWorld::SimWorld(RobotDescription robot, const SimParams& params)
 
   // The robot, built at q = 0 so that ODE's hinge angles start at zero.
   const std::size_t nb = robot_.bodies.size();
+  if (nb > 32) throw std::invalid_argument("the simulator's contact masks hold at most 32 bodies");
   std::vector<Eigen::Isometry3d> poses;
   robot_.forward_kinematics(Eigen::Isometry3d::Identity(), Eigen::VectorXd::Zero(num_joints()), poses);
   w.tags.resize(64);
@@ -203,6 +236,21 @@ SimWorld::SimWorld(RobotDescription robot, const SimParams& params)
     dJointSetHingeParam(h, dParamHiStop, j.upper);
     w.joints.push_back(h);
   }
+  w.self_collision = params_.self_collision;
+  w.limb.assign(nb, -1);
+  w.depth.assign(nb, 0);
+  for (std::size_t i = 0; i < nb; ++i) {
+    int b = static_cast<int>(i);
+    for (;;) {
+      int parent = -1;
+      for (const Joint& j : robot_.joints)
+        if (j.child_body == b) parent = j.parent_body;
+      if (parent < 0) break;
+      w.limb[i] = b;
+      b = parent;
+      ++w.depth[i];
+    }
+  }
   state_.q = Eigen::VectorXd::Zero(num_joints());
   state_.qd = Eigen::VectorXd::Zero(num_joints());
   for (auto& f : state_.foot_force) f.setZero();
@@ -247,6 +295,7 @@ void SimWorld::reset(const Posture& posture) {
   state_.foot_contact = {};
   state_.non_foot_contact = false;
   state_.non_foot_contact_bodies = 0;
+  state_.self_contact_bodies = 0;
 }
 
 void SimWorld::add_wrench(int body, const Eigen::Vector3d& force, const Eigen::Vector3d& torque) {
@@ -265,6 +314,7 @@ void SimWorld::step(const Eigen::VectorXd& tau) {
   std::array<Eigen::Vector3d, 4> force_sum{};
   for (auto& f : force_sum) f.setZero();
   w.non_foot_bodies = 0;
+  w.self_bodies = 0;
   w.foot_touch = {};
   for (int s = 0; s < params_.substeps; ++s) {
     for (std::size_t i = 0; i < w.joints.size(); ++i) {
@@ -300,6 +350,7 @@ void SimWorld::step(const Eigen::VectorXd& tau) {
   }
   state_.non_foot_contact_bodies = w.non_foot_bodies;
   state_.non_foot_contact = w.non_foot_bodies != 0;
+  state_.self_contact_bodies = w.self_bodies;
 }
 
 void SimWorld::read_state() {

@@ -97,6 +97,7 @@ LineWalk::LineWalk(const hm::Model& model, const LineWalkParams& params, const M
   positive(p_.settled_max_Ld, "settled.max_L_dot");
   non_negative(p_.settled_max_external_moment, "settled.max_external_moment");
   non_negative(p_.max_foothold_offset_m, "max_foothold_offset_m");
+  non_negative(p_.min_stagger_m, "min_stagger_m");
   if (p_.spread_when_clear && p_.spread_m > 0.0 && !(p_.lift_m > kLateClearance))
     throw std::invalid_argument("lift_off.lift_m must exceed 1 cm when the feet spread (the spread waits for that clearance)");
   positive(p_.position_tolerance_m, "position_tolerance_m");
@@ -198,6 +199,7 @@ void LineWalk::latch(const WalkInput& in, double lift_m, double spread_m, bool t
                                           : Eigen::Vector3d::Zero();
     swing_[j].late_g = 0.0;
     swing_[j].late_t0 = -1.0;
+    swing_[j].across.setZero();
     swing_[j].free_steps = 0;
     swing_[j].start_z = in.feet_world[hm::legIndex(leg)].z();
     swing_[j].p1 = swing_[j].p0 + lift_m * up_base + (isLeft(leg) ? 1.0 : -1.0) * spread_m * lateral_base;
@@ -241,6 +243,9 @@ void LineWalk::planFootholds(const WalkInput& in) {
     p.x() = p_.foot_x_base[isFront(leg) ? 0 : 1] + 0.5 * p_.step_m;
     w[j] = toWalkFrame(R * p + base);
     w[j].y() = (isLeft(leg) ? 1.0 : -1.0) * p_.lateral_offset_m;
+    // ahead of the stance foot of its end (front: the other front foot)
+    const hm::Leg beside = isFront(leg) ? legs.front : legs.hind;
+    w[j].x() = std::max(w[j].x(), toWalkFrame(in.feet_world[hm::legIndex(beside)]).x() + p_.min_stagger_m);
   }
   // across: shift both so that the line through them passes under the CoM
   // as it will be once the swing legs are there. The swing legs' own step
@@ -280,6 +285,11 @@ void LineWalk::planFootholds(const WalkInput& in) {
     // (the paper's kinematic adjustment)
     swing_[j].p0 = R * hm::legForwardKinematics(model_, legs.swing[j], swing_q_[j]) + base;
     swing_[j].p1 = world + Eigen::Vector3d(0, 0, p_.clearance_m);
+    // in across the walk late, once past the other foot of its end (their
+    // lower legs, 4 cm thick, pass 3-5 cm apart on a straight path)
+    const Eigen::Vector3d lateral = walk_R_.col(1);
+    swing_[j].across = p_.pass_wide ? Eigen::Vector3d(lateral * lateral.dot(swing_[j].p1 - swing_[j].p0))
+                                    : Eigen::Vector3d::Zero();
     swing_[j].late.setZero();
     swing_[j].late_g = 1.0;
     swing_[j].world = true;
@@ -295,7 +305,8 @@ bool LineWalk::spreadDone() const {
 }
 
 Eigen::Vector3d LineWalk::pathPoint(const SwingPath& path, const WalkInput& in, double s) const {
-  const Eigen::Vector3d p = path.p0 + (path.p1 - path.p0 - path.late) * s + path.late * path.late_g;
+  const Eigen::Vector3d p =
+      path.p0 + (path.p1 - path.p0 - path.late - path.across) * s + path.late * path.late_g + path.across * (s * s * s);
   if (!path.world) return p;
   const Eigen::Matrix3d& R = R_;
   return R.transpose() * (p - in.q.head<3>());
@@ -368,6 +379,7 @@ void LineWalk::enter(WalkMode m, const WalkInput& in) {
         swing_[j].p0 = foothold_[j] + Eigen::Vector3d(0, 0, p_.clearance_m);
         swing_[j].p1 = foothold_[j] - Eigen::Vector3d(0, 0, p_.touch_down_depth_m);
         swing_[j].late.setZero();
+        swing_[j].across.setZero();
         swing_[j].late_g = 1.0;
         swing_[j].world = true;
         swing_[j].frozen = false;
@@ -416,9 +428,11 @@ void LineWalk::swingReference(const WalkInput& in, double tau, double duration) 
     if (!path.frozen) {
       const Eigen::Vector3d d_all = path.world ? Eigen::Vector3d(R.transpose() * (path.p1 - path.p0)) : path.p1 - path.p0;
       const Eigen::Vector3d d_late = path.world ? Eigen::Vector3d(R.transpose() * path.late) : path.late;
-      // p = p0 + (d - late) s(tau) + late g(t)
-      pd = (d_all - d_late) * (ds / duration) + d_late * late_gd;
-      pdd = (d_all - d_late) * (dds / (duration * duration)) + d_late * late_gdd;
+      const Eigen::Vector3d d_across = path.world ? Eigen::Vector3d(R.transpose() * path.across) : path.across;
+      // p = p0 + (d - late - across) s(tau) + late g(t) + across s(tau)^3
+      const double sd = ds / duration, sdd = dds / (duration * duration);
+      pd = (d_all - d_late - d_across) * sd + d_late * late_gd + d_across * (3.0 * s * s * sd);
+      pdd = (d_all - d_late - d_across) * sdd + d_late * late_gdd + d_across * (6.0 * s * sd * sd + 3.0 * s * s * sdd);
     }
     if (path.world && !path.frozen) pd -= R.transpose() * in.base_linear_velocity + in.base_angular_velocity.cross(p);
     Eigen::Vector3d qd = Eigen::Vector3d::Zero(), qdd = Eigen::Vector3d::Zero();

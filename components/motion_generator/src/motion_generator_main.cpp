@@ -85,6 +85,7 @@ mg::LineWalkParams read_walk(const Config& cfg) {
   w.max_lateral_correction_m = c.get<double>("max_lateral_correction_m", w.max_lateral_correction_m);
   w.max_foothold_offset_m = c.get<double>("max_foothold_offset_m", w.max_foothold_offset_m);
   if (!(w.max_foothold_offset_m >= w.lateral_offset_m)) c.fail("max_foothold_offset_m", "must be at least lateral_offset_m");
+  w.min_stagger_m = c.get<double>("min_stagger_m", w.min_stagger_m);
   w.full_stance_s = c.get<double>("full_stance.duration_s", w.full_stance_s);
   w.hold_depth_m = c.get<double>("full_stance.hold_depth_m", w.hold_depth_m);
   w.lift_off_s = c.get<double>("lift_off.duration_s", w.lift_off_s);
@@ -108,6 +109,7 @@ mg::LineWalkParams read_walk(const Config& cfg) {
   w.settled_max_external_moment = c.get<double>("settled.max_external_moment", w.settled_max_external_moment);
   w.intersection_s = c.get<double>("line_intersection.duration_s", w.intersection_s);
   w.clearance_m = c.get<double>("line_intersection.clearance_m", w.clearance_m);
+  w.pass_wide = c.get<bool>("line_intersection.pass_wide", w.pass_wide);
   w.touch_down_s = c.get<double>("touch_down.duration_s", w.touch_down_s);
   w.touch_down_depth_m = c.get<double>("touch_down.depth_m", w.touch_down_depth_m);
   w.touch_down_timeout_s = c.get<double>("touch_down.timeout_s", w.touch_down_timeout_s);

@@ -14,6 +14,7 @@ void StandMetrics::add(const TruthSample& s) {
   last_stamp_ = s.stamp_ns;
   const double h = s.base_position.z();
   if (s.non_foot_contact) ++non_foot_samples_;
+  if (s.self_contact) ++self_contact_samples_;
   if (h < fall_height_ || s.non_foot_contact) fell_ = true;
   if (static_cast<double>(s.stamp_ns) < settle_ns_) return;
   ++n_;
@@ -27,6 +28,7 @@ void StandMetrics::add(const TruthSample& s) {
 void StandMetrics::write(Metrics& m) const {
   m["fell"] = fell_;
   m["non_foot_contact_samples"] = static_cast<double>(non_foot_samples_);
+  m["self_contact_samples"] = static_cast<double>(self_contact_samples_);
   m["trunk_height_mean_m"] = mean_;
   m["trunk_height_std_m"] = n_ > 1 ? std::sqrt(m2_ / static_cast<double>(n_ - 1)) : 0.0;
   m["trunk_height_min_m"] = n_ ? min_ : 0.0;
@@ -427,12 +429,13 @@ void WalkMetrics::write(Metrics& m) const {
   // contacts: off the bridge's top while over the pit; non-foot; the end
   const double x0 = bridge_.start_x, x1 = bridge_.start_x + bridge_.length, half = bridge_.width / 2;
   const double top_z = bridge_.height + bridge_.foot_radius;
-  std::uint64_t off = 0, non_foot = 0;
+  std::uint64_t off = 0, non_foot = 0, self = 0;
   double margin = 1e9;
   std::array<bool, 4> was_off{};
   bool fell = false;
   for (const TruthSample& t : truth) {
     if (t.non_foot_contact) ++non_foot;
+    if (t.self_contact) ++self;
     if (t.base_position.z() < fall_height_) fell = true;
     for (int f = 0; f < 4; ++f) {
       bool is_off = false;
@@ -459,6 +462,7 @@ void WalkMetrics::write(Metrics& m) const {
   m["foot_off_bridge"] = static_cast<double>(off);
   m["foot_edge_margin_min_m"] = margin < 1e9 ? margin : 0.0;
   m["non_foot_contacts"] = static_cast<double>(non_foot);
+  m["self_contacts"] = static_cast<double>(self);  // samples with two legs (or a leg and the trunk) touching
   m["walk_fell"] = fell;
 }
 

@@ -496,6 +496,7 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
                 s.feet_position[f] = v3(gt.feet_position(), 3 * f);
               }
               s.non_foot_contact = gt.non_foot_contact();
+              s.self_contact = gt.self_contact_links() != 0;
               stand.add(s);
               if (kinds.count("estimator")) estimator_metrics.add_truth(s);
               if (kinds.count("balance")) balance_metrics.add_truth(s);

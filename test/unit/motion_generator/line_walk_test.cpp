@@ -90,6 +90,11 @@ struct WalkRun {
   std::vector<std::pair<hb::StancePair, double>> headings;
   std::vector<double> headings_touch_down;  // at the start of each TouchDown
   double max_stance_haa_at_intersection = -1e9;  // stance HAA at the start of each LineIntersection
+  // a swing foot within 8 cm (along x) of the stance foot of its end: their
+  // smallest lateral distance, while it is less than 6 cm above it
+  double min_pass_gap = 1e9;
+  // the smallest x distance of the two feet of one end, all four down
+  double min_stagger_down = 1e9;
 };
 
 WalkRun walk(const mg::LineWalkParams& params, double max_t = 80.0, bool balanced = true, bool contacts = true) {
@@ -128,6 +133,18 @@ WalkRun walk(const mg::LineWalkParams& params, double max_t = 80.0, bool balance
       for (const hm::Leg leg : legs.swing)
         r.min_swing_height_above_surface =
             std::min(r.min_swing_height_above_surface, robot.feet[hm::legIndex(leg)].z() - surface);
+    }
+    if (w.mode() == mg::WalkMode::LineIntersection || w.mode() == mg::WalkMode::MoveAlongLine) {
+      const hb::StanceLegs legs = hb::stanceLegs(w.pair());
+      for (const hm::Leg leg : legs.swing) {
+        const bool front = leg == hm::Leg::LF || leg == hm::Leg::RF;
+        const Eigen::Vector3d d = robot.feet[hm::legIndex(leg)] - robot.feet[hm::legIndex(front ? legs.front : legs.hind)];
+        if (std::abs(d.x()) < 0.08 && d.z() < 0.06) r.min_pass_gap = std::min(r.min_pass_gap, std::abs(d.y()));
+      }
+    }
+    if (robot.contact[0] && robot.contact[1] && robot.contact[2] && robot.contact[3] && t > 0.5) {
+      r.min_stagger_down = std::min(r.min_stagger_down, std::abs(robot.feet[0].x() - robot.feet[1].x()));
+      r.min_stagger_down = std::min(r.min_stagger_down, std::abs(robot.feet[2].x() - robot.feet[3].x()));
     }
     r.t_end = t;
     if (w.mode() == mg::WalkMode::Done && t > 1.0) break;
@@ -264,6 +281,42 @@ TEST(LineWalk, LiftOffRaisesTheFeetBeforeSpreadingThem) {
   ASSERT_TRUE(checked);
   EXPECT_NEAR(spread_end, p.spread_m, 0.005);
   }
+}
+
+// The two feet of one end, 3 cm apart across the line, must not land side by
+// side (their 4.35 cm spheres would overlap): the walk's last, shorter step
+// put them so.
+TEST(LineWalk, TheFeetOfOneEndNeverStandSideBySide) {
+  double least_without = 1e9;
+  // a last step of a quarter step or a little more: 4-5 cm apart without
+  for (const double distance : {0.44, 0.645, 0.85}) {
+    SCOPED_TRACE(distance);
+    mg::LineWalkParams p = walkParams(distance);
+    const WalkRun r0 = walk(p);
+    least_without = std::min(least_without, r0.min_stagger_down);
+    p.min_stagger_m = 0.08;
+    const WalkRun r = walk(p);
+    ASSERT_EQ(r.final_mode, mg::WalkMode::Done);
+    EXPECT_GE(r.min_stagger_down, p.min_stagger_m - 0.005);
+    EXPECT_EQ(r.ik_failures, 0);
+  }
+  EXPECT_LT(least_without, 0.05);  // the case exists
+}
+
+// pass_wide: a swing foot comes in across the line over the end of its path,
+// so it passes the stance foot of its end further out; it lands where it
+// would have.
+TEST(LineWalk, PassWideKeepsASwingFootOutWhilePassingTheOtherFootOfItsEnd) {
+  mg::LineWalkParams p = walkParams(0.6);
+  const WalkRun straight = walk(p);
+  p.pass_wide = true;
+  const WalkRun wide = walk(p);
+  ASSERT_EQ(wide.final_mode, mg::WalkMode::Done);
+  EXPECT_GT(wide.min_pass_gap, straight.min_pass_gap + 0.01);
+  ASSERT_EQ(wide.footholds.size(), straight.footholds.size());
+  for (int f = 0; f < 4; ++f) EXPECT_LT((wide.feet_end[f] - straight.feet_end[f]).norm(), 2e-3) << "foot " << f;
+  EXPECT_GE(wide.min_swing_height_above_surface, p.clearance_m - 1e-3);
+  EXPECT_EQ(wide.ik_failures, 0);
 }
 
 TEST(LineWalk, SwingFeetStayAboveTheSurfaceUntilTouchDown) {
@@ -499,6 +552,7 @@ TEST(LineWalk, InconsistentParametersAreRejected) {
   bad([](mg::LineWalkParams& p) { p.align_s = -0.1; });
   bad([](mg::LineWalkParams& p) { p.balanced_max_L = std::nan(""); });
   bad([](mg::LineWalkParams& p) { p.settled_max_external_moment = -1.0; });
+  bad([](mg::LineWalkParams& p) { p.min_stagger_m = -0.01; });
   mg::MotionParams preview;
   preview.preview_samples = 0;
   EXPECT_THROW(mg::LineWalk(model(), walkParams(1.0), preview), std::invalid_argument);

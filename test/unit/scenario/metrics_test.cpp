@@ -232,6 +232,19 @@ TEST(StandMetrics, NonFootContactIsAFallAndCounted) {
   EXPECT_EQ(num(m, "non_foot_contact_samples"), 2.0);
 }
 
+TEST(StandMetrics, SelfContactIsCountedButIsNoFall) {
+  sc::StandMetrics s(1.0, 0.3);
+  sc::TruthSample a = sample(1.1, 0.55);
+  a.self_contact = true;
+  s.add(a);
+  s.add(sample(1.2, 0.55));
+  EXPECT_FALSE(s.fell());
+  sc::Metrics m;
+  s.write(m);
+  EXPECT_EQ(num(m, "self_contact_samples"), 1.0);
+  EXPECT_EQ(num(m, "non_foot_contact_samples"), 0.0);
+}
+
 // ---- evaluate ---------------------------------------------------------------------
 
 TEST(Evaluate, PassingCriteria) {

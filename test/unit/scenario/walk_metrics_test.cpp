@@ -77,6 +77,19 @@ TEST(WalkMetrics, AFootBeyondTheTopsEdgeOverThePitCountsOnceAndSetsTheMargin) {
   EXPECT_FALSE(std::get<bool>(m.at("crossed")));  // ended over the pit
 }
 
+TEST(WalkMetrics, SamplesWithTwoLegsTouchingAreCounted) {
+  sc::WalkMetrics w = shortWalk();
+  for (int k = 0; k < 5; ++k) {
+    sc::TruthSample s = feetAt(2.0 + 0.001 * k, 0.5);
+    s.self_contact = k == 1 || k == 2;
+    w.add_truth(s);
+  }
+  sc::Metrics m;
+  w.write(m);
+  EXPECT_EQ(num(m, "self_contacts"), 2.0);
+  EXPECT_EQ(num(m, "non_foot_contacts"), 0.0);  // the world's, not the robot's own
+}
+
 TEST(WalkMetrics, LDotPeaksAreKeptPerMotionMode) {
   sc::WalkMetrics w = shortWalk();
   auto bal = [](double t, double L_dot) {

@@ -294,3 +294,68 @@ TEST(SimWorldBridge, FlatWorldHasNoPlatform) {
   for (int k = 0; k < 1500; ++k) w.step(simtest::pd(w.state(), home_q()));
   EXPECT_LT(w.state().base_position.z(), 0.6);  // fell to the ground plane
 }
+
+// ---- self-collision ------------------------------------------------------------------
+
+namespace {
+// The Ninja walk's in-line posture (config/scenarios/ninja_walk.yaml), with
+// the right hind leg set to the left one's angles: the two hind feet side by
+// side at the same x, 2.4 cm apart (their spheres are 4.35 cm wide).
+Eigen::VectorXd hind_feet_side_by_side() {
+  Eigen::VectorXd q(12);
+  q << 0.3309, 0.9152, -1.3624, 0.3208, 0.5659, -1.4225, 0.3309, -0.9152, 1.3624, 0.3309, -0.9152, 1.3624;
+  return q;
+}
+std::uint32_t bit(const char* link) { return 1u << robot().body_of_link(link); }
+
+double hind_feet_apart_after(bool self_collision, int steps, std::uint32_t* touched) {
+  SimParams p = params();
+  p.self_collision = self_collision;
+  SimWorld w(robot(), p);
+  w.reset(posture(kInTheAir, hind_feet_side_by_side()));
+  const Eigen::VectorXd q0 = hind_feet_side_by_side();
+  *touched = 0;
+  for (int k = 0; k < steps; ++k) {
+    w.step(simtest::pd(w.state(), q0));
+    *touched |= w.state().self_contact_bodies;
+  }
+  return (w.state().feet[2] - w.state().feet[3]).norm();
+}
+}  // namespace
+
+TEST(SimWorldSelfCollision, TwoLegsThatMeetAreReportedAndPushedApart) {
+  std::uint32_t touched = 0;
+  const double apart = hind_feet_apart_after(true, 100, &touched);
+  EXPECT_EQ(touched, bit("lh_lowerleg") | bit("rh_lowerleg"));
+  // the feet's spheres no longer overlap (the PD holds the legs against them)
+  EXPECT_GT(apart, 0.04) << apart;
+}
+
+TEST(SimWorldSelfCollision, OffTheLegsPassThroughEachOther) {
+  std::uint32_t touched = 0;
+  const double apart = hind_feet_apart_after(false, 100, &touched);
+  EXPECT_EQ(touched, 0u);
+  EXPECT_LT(apart, 0.035) << apart;
+}
+
+TEST(SimWorldSelfCollision, NoneStandingInTheHomePostureOrAtAnyJointsOfOneLeg) {
+  // a leg's own bodies, and the trunk with its hip assemblies and upper legs,
+  // meet at their joints by construction: they are not tested
+  SimWorld w(robot(), params());
+  std::mt19937 rng(21);
+  for (int trial = 0; trial < 50; ++trial) {
+    Eigen::VectorXd q = home_q();
+    q.segment<3>(0) = simtest::random_q(rng, 0.0).segment<3>(0);  // the LF leg anywhere
+    w.reset(posture(kInTheAir, q));
+    w.step(simtest::pd(w.state(), q));
+    EXPECT_EQ(w.state().self_contact_bodies & ~(bit("lf_lowerleg") | bit("trunk")), 0u) << "trial " << trial;
+    EXPECT_EQ(w.state().self_contact_bodies & (bit("lf_hipassembly") | bit("lf_upperleg")), 0u) << "trial " << trial;
+  }
+  w.reset(posture(Eigen::Vector3d(0, 0, 0.62), home_q()));
+  std::uint32_t touched = 0;
+  for (int k = 0; k < 1000; ++k) {
+    w.step(simtest::pd(w.state(), home_q()));
+    touched |= w.state().self_contact_bodies;
+  }
+  EXPECT_EQ(touched, 0u);
+}

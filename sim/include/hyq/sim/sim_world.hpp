@@ -38,6 +38,11 @@ struct SimParams {
   bool quickstep = false;    // ODE's iterative solver instead of the exact LCP
   int quickstep_iterations = 50;
   ContactParams foot, leg, body;   // feet; lower legs; other links
+  // Contacts between the robot's own bodies: those of different legs, and a
+  // leg's lower leg (with its foot) and the trunk. The bodies of one leg, and
+  // the trunk with a hip assembly or upper leg, are not tested: they meet at
+  // their joints by construction, and the joint limits keep them apart.
+  bool self_collision = true;
   WorldParams world;
   std::string lower_leg_suffix = "_lowerleg";
 };
@@ -62,6 +67,7 @@ struct WorldState {
   std::array<bool, 4> foot_contact{};
   bool non_foot_contact = false;
   std::uint32_t non_foot_contact_bodies = 0;     // bit i: body i
+  std::uint32_t self_contact_bodies = 0;         // bit i: body i touches another body of the robot
 };
 
 class SimWorld {

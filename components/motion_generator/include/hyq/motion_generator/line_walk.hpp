@@ -63,6 +63,10 @@ struct LineWalkParams {
   double lateral_offset_m = 0.015;  ///< left feet at +, right feet at - this from the line
   double max_lateral_correction_m = 0.01;  ///< limit of the hind foothold's shift that puts the swing line under the CoM
   double max_foothold_offset_m = 1.0;      ///< and of its distance from the walk's line (the bridge's half width less the landing error)
+  /// A swing foot lands at least this far (along the walk) ahead of the other
+  /// foot of its end: the two feet of one end, 2 lateral_offset_m apart,
+  /// would overlap side by side (the walk's last, shorter step put them so).
+  double min_stagger_m = 0.0;
   double full_stance_s = 1.0;       ///< the initial full stance
   double lift_off_s = 0.6;
   double lift_m = 0.06;             ///< swing feet rise (above their foothold)
@@ -79,6 +83,10 @@ struct LineWalkParams {
   double move_s = 1.5;              ///< MoveAlongLine, for a full step (shorter steps: proportionally, at least half)
   double intersection_s = 0.8;
   double clearance_m = 0.02;        ///< LineIntersection ends this far above the foothold
+  /// LineIntersection: the swing feet come in across the walk over the path's
+  /// last part (s^3), not along a straight line (the foot passes the other
+  /// foot of its end further out)
+  bool pass_wide = false;
   double touch_down_s = 0.5;        ///< descent to depth_m below the foothold
   double touch_down_depth_m = 0.03;
   double touch_down_timeout_s = 1.0;  ///< after the descent: go on without contact (counted)
@@ -160,6 +168,10 @@ class LineWalk {
     /// the part of p1 - p0 that waits until the foot is off the ground (the lift-off's spread)
     Eigen::Vector3d late = Eigen::Vector3d::Zero();
     double late_g = 1.0;     ///< its progress in [0, 1]
+    /// the part of p1 - p0 across the walk that follows s^3 instead of s (the
+    /// line intersection's move in: the foot stays out while it passes the
+    /// other foot of its end)
+    Eigen::Vector3d across = Eigen::Vector3d::Zero();
     double late_t0 = -1.0;   ///< when it started (robot time); < 0: not yet
     int free_steps = 0;      ///< samples in a row without contact
     double start_z = 0.0;    ///< world height of the foot when the path began (estimated)

@@ -27,6 +27,7 @@ struct TruthSample {
   std::array<bool, 4> foot_contact{};
   std::array<Eigen::Vector3d, 4> feet_position{};  ///< world
   bool non_foot_contact = false;
+  bool self_contact = false;  ///< two of the robot's own bodies touch
 };
 
 // One balancer state (hyq/balancer/state), as the metrics need it.
@@ -99,7 +100,7 @@ class StandMetrics {
  private:
   double settle_ns_, fall_height_;
   bool fell_ = false;
-  std::uint64_t non_foot_samples_ = 0;
+  std::uint64_t non_foot_samples_ = 0, self_contact_samples_ = 0;
   std::uint64_t n_ = 0, n_total_ = 0, last_stamp_ = 0;
   double mean_ = 0, m2_ = 0, min_ = 1e9, max_ = -1e9;
 };
