@@ -16,6 +16,21 @@ void init_ode_once() {
   std::call_once(once, [] { dInitODE2(0); });
 }
 
+// Whether this ODE collides two cylinders (it does only when built with
+// libccd, and its configuration string does not say): two crossed ones.
+bool ode_collides_cylinders() {
+  dGeomID a = dCreateCylinder(nullptr, 0.02, 0.3);
+  dGeomID b = dCreateCylinder(nullptr, 0.02, 0.3);
+  dMatrix3 R;
+  dRFromAxisAndAngle(R, 1, 0, 0, 1.5707963267948966);
+  dGeomSetRotation(b, R);
+  dContactGeom c[4];
+  const int n = dCollide(a, b, 4, c, sizeof(dContactGeom));
+  dGeomDestroy(a);
+  dGeomDestroy(b);
+  return n > 0;
+}
+
 void to_ode(const Eigen::Matrix3d& R, dMatrix3 out) {
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) out[4 * i + j] = R(i, j);
@@ -37,6 +52,7 @@ struct GeomTag {
   bool robot = false;
   int body = -1;
   int foot = -1;
+  bool lower_leg = false;  ///< a lower leg's or a foot's shape
   const ContactParams* contact = nullptr;
 };
 
@@ -64,13 +80,12 @@ struct SimWorld::Impl {
   std::array<bool, 4> foot_touch{};
   bool self_collision = true;
   std::vector<int> limb;    // per body: the trunk's child it hangs from (-1: the trunk)
-  std::vector<int> depth;   // per body: joints between it and the trunk
   std::uint32_t self_bodies = 0;
 
-  bool may_touch(int b1, int b2) const {
-    if (limb[b1] == limb[b2]) return false;
-    if (limb[b1] < 0) return depth[b2] >= 3;
-    if (limb[b2] < 0) return depth[b1] >= 3;
+  bool may_touch(const GeomTag& t1, const GeomTag& t2) const {
+    if (limb[t1.body] == limb[t2.body]) return false;
+    if (limb[t1.body] < 0) return t2.lower_leg;  // the trunk: only with a lower leg or foot
+    if (limb[t2.body] < 0) return t1.lower_leg;
     return true;
   }
 
@@ -82,7 +97,7 @@ struct SimWorld::Impl {
     const auto* t1 = static_cast<const GeomTag*>(dGeomGetData(o1));
     const auto* t2 = static_cast<const GeomTag*>(dGeomGetData(o2));
     if (t1->robot && t2->robot) {
-      if (self_collision && may_touch(t1->body, t2->body)) collide_self(o1, o2, *t1, *t2);
+      if (self_collision && may_touch(*t1, *t2)) collide_self(o1, o2, *t1, *t2);
       return;
     }
     if (!t1->robot && !t2->robot) return;  // the world is static
@@ -142,6 +157,8 @@ SimWorld::SimWorld(RobotDescription robot, const SimParams& params)
   init_ode_once();
   if (robot_.feet.size() != 4) throw std::invalid_argument("the simulator needs four feet");
   if (params_.substeps < 1) throw std::invalid_argument("substeps must be at least 1");
+  if (params_.self_collision && !ode_collides_cylinders())
+    throw std::invalid_argument("self_collision needs ODE built with libccd (leg against leg is cylinder against cylinder)");
   Impl& w = *impl_;
   w.h = params_.dt / params_.substeps;
   w.world = dWorldCreate();
@@ -218,6 +235,7 @@ SimWorld::SimWorld(RobotDescription robot, const SimParams& params)
                              s.link.compare(s.link.size() - params_.lower_leg_suffix.size(),
                                             params_.lower_leg_suffix.size(), params_.lower_leg_suffix) == 0;
       tag.contact = s.foot >= 0 ? &params_.foot : lower_leg ? &params_.leg : &params_.body;
+      tag.lower_leg = s.foot >= 0 || lower_leg;
       dGeomSetData(g, &tag);
       w.geoms.push_back(g);
     }
@@ -238,7 +256,6 @@ SimWorld::SimWorld(RobotDescription robot, const SimParams& params)
   }
   w.self_collision = params_.self_collision;
   w.limb.assign(nb, -1);
-  w.depth.assign(nb, 0);
   for (std::size_t i = 0; i < nb; ++i) {
     int b = static_cast<int>(i);
     for (;;) {
@@ -248,7 +265,6 @@ SimWorld::SimWorld(RobotDescription robot, const SimParams& params)
       if (parent < 0) break;
       w.limb[i] = b;
       b = parent;
-      ++w.depth[i];
     }
   }
   state_.q = Eigen::VectorXd::Zero(num_joints());

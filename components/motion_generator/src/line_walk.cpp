@@ -286,10 +286,11 @@ void LineWalk::planFootholds(const WalkInput& in) {
     swing_[j].p0 = R * hm::legForwardKinematics(model_, legs.swing[j], swing_q_[j]) + base;
     swing_[j].p1 = world + Eigen::Vector3d(0, 0, p_.clearance_m);
     // in across the walk late, once past the other foot of its end (their
-    // lower legs, 4 cm thick, pass 3-5 cm apart on a straight path)
-    const Eigen::Vector3d lateral = walk_R_.col(1);
-    swing_[j].across = p_.pass_wide ? Eigen::Vector3d(lateral * lateral.dot(swing_[j].p1 - swing_[j].p0))
-                                    : Eigen::Vector3d::Zero();
+    // lower legs, 4 cm thick, pass 3-5 cm apart on a straight path); a foot
+    // that has to move out goes straight
+    const Eigen::Vector3d outward = (isLeft(legs.swing[j]) ? 1.0 : -1.0) * walk_R_.col(1);
+    const double out = outward.dot(swing_[j].p1 - swing_[j].p0);
+    swing_[j].across = p_.pass_wide && out < 0.0 ? Eigen::Vector3d(out * outward) : Eigen::Vector3d::Zero();
     swing_[j].late.setZero();
     swing_[j].late_g = 1.0;
     swing_[j].world = true;

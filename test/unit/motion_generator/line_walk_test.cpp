@@ -90,8 +90,9 @@ struct WalkRun {
   std::vector<std::pair<hb::StancePair, double>> headings;
   std::vector<double> headings_touch_down;  // at the start of each TouchDown
   double max_stance_haa_at_intersection = -1e9;  // stance HAA at the start of each LineIntersection
-  // a swing foot within 8 cm (along x) of the stance foot of its end: their
-  // smallest lateral distance, while it is less than 6 cm above it
+  // during a LineIntersection, a swing foot within 8 cm (along x) of the
+  // stance foot of its end and less than 8 cm above it: their smallest
+  // lateral distance
   double min_pass_gap = 1e9;
   // the smallest x distance of the two feet of one end, all four down
   double min_stagger_down = 1e9;
@@ -134,12 +135,12 @@ WalkRun walk(const mg::LineWalkParams& params, double max_t = 80.0, bool balance
         r.min_swing_height_above_surface =
             std::min(r.min_swing_height_above_surface, robot.feet[hm::legIndex(leg)].z() - surface);
     }
-    if (w.mode() == mg::WalkMode::LineIntersection || w.mode() == mg::WalkMode::MoveAlongLine) {
+    if (w.mode() == mg::WalkMode::LineIntersection) {
       const hb::StanceLegs legs = hb::stanceLegs(w.pair());
       for (const hm::Leg leg : legs.swing) {
         const bool front = leg == hm::Leg::LF || leg == hm::Leg::RF;
         const Eigen::Vector3d d = robot.feet[hm::legIndex(leg)] - robot.feet[hm::legIndex(front ? legs.front : legs.hind)];
-        if (std::abs(d.x()) < 0.08 && d.z() < 0.06) r.min_pass_gap = std::min(r.min_pass_gap, std::abs(d.y()));
+        if (std::abs(d.x()) < 0.08 && d.z() < 0.08) r.min_pass_gap = std::min(r.min_pass_gap, std::abs(d.y()));
       }
     }
     if (robot.contact[0] && robot.contact[1] && robot.contact[2] && robot.contact[3] && t > 0.5) {

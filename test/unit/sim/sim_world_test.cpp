@@ -331,6 +331,19 @@ TEST(SimWorldSelfCollision, TwoLegsThatMeetAreReportedAndPushedApart) {
   EXPECT_GT(apart, 0.04) << apart;
 }
 
+TEST(SimWorldSelfCollision, CrossedLowerLegsTouchWithTheirFeetApart) {
+  // both hind HAA at the adduction stop: the lower legs cross in an X some
+  // 10 cm above the feet, which end ~9 cm apart (cylinder against cylinder,
+  // which ODE collides only when built with libccd)
+  Eigen::VectorXd q = hind_feet_side_by_side();
+  q[6] = q[9] = robot().joints[6].upper;
+  SimWorld w(robot(), params());
+  w.reset(posture(kInTheAir, q));
+  ASSERT_GT((w.state().feet[2] - w.state().feet[3]).norm(), 0.06);
+  w.step(simtest::pd(w.state(), q));
+  EXPECT_EQ(w.state().self_contact_bodies, bit("lh_lowerleg") | bit("rh_lowerleg"));
+}
+
 TEST(SimWorldSelfCollision, OffTheLegsPassThroughEachOther) {
   std::uint32_t touched = 0;
   const double apart = hind_feet_apart_after(false, 100, &touched);

@@ -39,9 +39,13 @@ struct SimParams {
   int quickstep_iterations = 50;
   ContactParams foot, leg, body;   // feet; lower legs; other links
   // Contacts between the robot's own bodies: those of different legs, and a
-  // leg's lower leg (with its foot) and the trunk. The bodies of one leg, and
-  // the trunk with a hip assembly or upper leg, are not tested: they meet at
-  // their joints by construction, and the joint limits keep them apart.
+  // lower leg (with its foot) and the trunk. Not tested: the bodies of one
+  // leg (their joint limits keep them apart), and the trunk with a hip
+  // assembly or an upper leg (the URDF's simple hip cylinder overlaps the
+  // trunk's box in ordinary postures: by 12 mm in the walk's in-line one; an
+  // upper leg reaches the box only at its stops). Cylinder-cylinder contacts
+  // (leg against leg) need ODE built with libccd: without it the simulator
+  // refuses to start with self_collision on.
   bool self_collision = true;
   WorldParams world;
   std::string lower_leg_suffix = "_lowerleg";
