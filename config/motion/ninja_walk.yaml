@@ -18,9 +18,11 @@ walk:
   min_stagger_m: 0.06
   full_stance: {duration_s: 0.5, hold_depth_m: 0.01}   # balanced on first_pair, the others held down
   # spread: the swing feet ride the trunk's roll during the MoveAlongLine
-  # (up to ~5 cm at the foot); with 4 cm a hind swing leg brushed the
-  # other hind leg as it passed (ninja_walk_robust seed 1: 0.5 s, 14 mm deep)
-  lift_off: {duration_s: 0.6, lift_m: 0.06, spread_m: 0.07}
+  # (0.17 rad after a noisy first lift-off: ~8 cm at the foot). With 4 cm a
+  # hind swing leg brushed the other hind leg as it passed
+  # (ninja_walk_robust seed 1: 0.5 s, 14 mm deep); with 7 cm seeds 13 and
+  # 14 of 1-20 still did; with 10 cm none of them
+  lift_off: {duration_s: 0.6, lift_m: 0.06, spread_m: 0.10}
   balanced: {max_L: 1.0, max_L_dot: 6.0, max_com_line_distance_m: 0.006, hold_s: 0.1, timeout_s: 4.0}
   move_along_line: {duration_s: 1.5, tolerance_m: 0.01, timeout_s: 1.0}
   # pass_wide: in across the walk over the path's last part, once past the

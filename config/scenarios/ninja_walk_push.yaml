@@ -1,7 +1,8 @@
 # ninja_walk_push (issue 6): ninja_walk_robust's noise and a 5 N lateral push
 # for 2 s (the issue's), with the walk's push handling: the balancer of
 # balancer_walk.yaml and the walk of motion/ninja_walk_push.yaml. Not in the
-# test suite: 15 of seeds 1-20 pass, 6 of 1-10 (lockstep, deterministic per seed;
+# test suite: 11 of seeds 1-20 pass, 6 of 1-10 (lockstep, deterministic per seed;
+# session 12, the legs' self-collision on and counted;
 # README, "Where the robustness stands").
 extends: ninja_walk_robust.yaml
 name: ninja_walk_push

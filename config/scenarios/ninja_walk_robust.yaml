@@ -4,8 +4,10 @@
 # the test suite (scenario.ninja_walk_robust.seedN). The push is 2 N, not the
 # issue's 5 N: in the in-line posture the stance HAA joints stand 0.06-0.12 rad
 # from their adduction stop and a 5 N push swings the hip ~0.13 rad (README,
-# "Where the robustness stands"); 3 N passes seeds 1-10 (at the stop), 18 of seeds 1-20.
-# The opt-in push handling (scenario ninja_walk_push) passes 15 of seeds 1-20 at 5 N.
+# "Where the robustness stands"). With the legs' self-collision on (session
+# 12): 2 N passes all of seeds 1-20, 3 N 19 of them (a stance HAA at its stop
+# in half of the runs); the opt-in push handling (scenario ninja_walk_push)
+# passes 11 of seeds 1-20 at 5 N.
 # The rest is ninja_walk.yaml's.
 extends: ninja_walk.yaml
 name: ninja_walk_robust
