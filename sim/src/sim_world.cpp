@@ -89,6 +89,14 @@ struct SimWorld::Impl {
     return true;
   }
 
+  // spring-damper contact: ERP = h kp / (h kp + kd), CFM = 1 / (h kp + kd)
+  void set_surface(dContact& c, const ContactParams& p, double mu) const {
+    c.surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1;
+    c.surface.mu = mu;
+    c.surface.soft_erp = h * p.kp / (h * p.kp + p.kd);
+    c.surface.soft_cfm = 1.0 / (h * p.kp + p.kd);
+  }
+
   static void near_callback(void* data, dGeomID o1, dGeomID o2) {
     static_cast<Impl*>(data)->collide(o1, o2);
   }
@@ -114,11 +122,7 @@ struct SimWorld::Impl {
         std::swap(c[i].geom.g1, c[i].geom.g2);
         for (int k = 0; k < 3; ++k) c[i].geom.normal[k] = -c[i].geom.normal[k];
       }
-      c[i].surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1;
-      c[i].surface.mu = p.mu;
-      // spring-damper contact: ERP = h kp / (h kp + kd), CFM = 1 / (h kp + kd)
-      c[i].surface.soft_erp = h * p.kp / (h * p.kp + p.kd);
-      c[i].surface.soft_cfm = 1.0 / (h * p.kp + p.kd);
+      set_surface(c[i], p, p.mu);
       dJointID j = dJointCreateContact(world, contacts, &c[i]);
       dJointAttach(j, robot_body, nullptr);
       if (robot->foot >= 0) {
@@ -141,10 +145,7 @@ struct SimWorld::Impl {
     // the softer of the two surfaces' settings (they are equal in sim.yaml)
     const ContactParams& p = t1.contact->kp <= t2.contact->kp ? *t1.contact : *t2.contact;
     for (int i = 0; i < n; ++i) {
-      c[i].surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1;
-      c[i].surface.mu = std::min(t1.contact->mu, t2.contact->mu);
-      c[i].surface.soft_erp = h * p.kp / (h * p.kp + p.kd);
-      c[i].surface.soft_cfm = 1.0 / (h * p.kp + p.kd);
+      set_surface(c[i], p, std::min(t1.contact->mu, t2.contact->mu));
       dJointID j = dJointCreateContact(world, contacts, &c[i]);
       dJointAttach(j, dGeomGetBody(o1), dGeomGetBody(o2));
     }
@@ -256,17 +257,10 @@ SimWorld::SimWorld(RobotDescription robot, const SimParams& params)
   }
   w.self_collision = params_.self_collision;
   w.limb.assign(nb, -1);
-  for (std::size_t i = 0; i < nb; ++i) {
-    int b = static_cast<int>(i);
-    for (;;) {
-      int parent = -1;
-      for (const Joint& j : robot_.joints)
-        if (j.child_body == b) parent = j.parent_body;
-      if (parent < 0) break;
+  for (std::size_t i = 0; i < nb; ++i)
+    for (int b = static_cast<int>(i); robot_.bodies[b].parent_joint >= 0;
+         b = robot_.joints[robot_.bodies[b].parent_joint].parent_body)
       w.limb[i] = b;
-      b = parent;
-    }
-  }
   state_.q = Eigen::VectorXd::Zero(num_joints());
   state_.qd = Eigen::VectorXd::Zero(num_joints());
   for (auto& f : state_.foot_force) f.setZero();
