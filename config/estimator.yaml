@@ -19,6 +19,9 @@ orientation:
   foothold_yaw_ki: 1.0
   foothold_settle_time_s: 0.05
   max_gyro_bias: 0.2            # rad/s
+  # The first 0.5 s (the robot standing, the balancer not yet running): every
+  # correction 5x faster (kp x 5, ki x 25), to learn the gyro bias first.
+  alignment: {duration_s: 0.5, gain_factor: 5.0}
 
 kalman:                         # Bloesch et al. 2013 without the orientation in the state
   accel_noise: 0.01             # m/s^2/sqrt(Hz) (the simulator's sensor alone: 0.0016)

@@ -51,6 +51,9 @@ const char* validateParams(const EstimatorParams& p) {
   if (!positive(p.leg_jacobian_damping)) return "leg_jacobian_damping must be > 0";
   if (!nonNegative(p.foot_radius)) return "foot_radius must be >= 0";
   if (!p.initial_position_xy.allFinite()) return "initial_position_xy must be finite";
+  if (!nonNegative(p.alignment_s)) return "alignment_s must be >= 0";
+  if (!(p.alignment_gain_factor >= 1.0) || !std::isfinite(p.alignment_gain_factor))
+    return "alignment_gain_factor must be >= 1";
   if (!nonNegative(p.converge_time_s)) return "converge_time_s must be >= 0";
   if (!positive(p.converge_position_var)) return "converge_position_var must be > 0";
   if (!positive(p.converge_velocity_var)) return "converge_velocity_var must be > 0";
@@ -344,7 +347,7 @@ void Estimator::fillOutput(const EstimatorInput& in, const Eigen::Vector3d& omeg
 
   out_.gyro_bias = orientation_.gyroBias();
   out_.accel_bias = position_.accelBias();
-  out_.converged = stance_time_s_ >= params_.converge_time_s &&
+  out_.converged = stance_time_s_ >= params_.converge_time_s && orientation_.aligned() &&
                    position_.velocityVarianceTrace() < params_.converge_velocity_var &&
                    position_.relativePositionVarianceTrace(contact) < params_.converge_position_var;
 }

@@ -46,6 +46,8 @@ hyq::estimator::EstimatorParams read_params(const Config& cfg) {
   p.foothold_yaw_kp = cfg.get<double>("orientation.foothold_yaw_kp", p.foothold_yaw_kp);
   p.foothold_yaw_ki = cfg.get<double>("orientation.foothold_yaw_ki", p.foothold_yaw_ki);
   p.foothold_settle_time_s = cfg.get<double>("orientation.foothold_settle_time_s", p.foothold_settle_time_s);
+  p.alignment_s = cfg.get<double>("orientation.alignment.duration_s", p.alignment_s);
+  p.alignment_gain_factor = cfg.get<double>("orientation.alignment.gain_factor", p.alignment_gain_factor);
   p.max_gyro_bias = cfg.get<double>("orientation.max_gyro_bias", p.max_gyro_bias);
   p.accel_noise = cfg.get<double>("kalman.accel_noise", p.accel_noise);
   p.accel_bias_noise = cfg.get<double>("kalman.accel_bias_noise", p.accel_bias_noise);

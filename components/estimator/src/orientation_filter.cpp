@@ -35,6 +35,7 @@ void OrientationFilter::initialise(const Eigen::Quaterniond& orientation, const 
                                    const Eigen::Vector3d& specific_force_body) {
   orientation_ = orientation.normalized();
   bias_ = gyro_bias;
+  elapsed_s_ = 0.0;
   clampBias();
   force_lpf1_ = force_lpf2_ = orientation_ * specific_force_body;
   accel_lpf1_.setZero();
@@ -51,10 +52,18 @@ void OrientationFilter::initialise(const Eigen::Quaterniond& orientation, const 
 
 void OrientationFilter::predict(const Eigen::Vector3d& gyro, double dt) {
   estimate_rate_ = gyro - bias_;
+  elapsed_s_ += dt;
   orientation_ = (orientation_ * quaternionFromRotationVector(estimate_rate_ * dt)).normalized();
 }
 
 void OrientationFilter::applyCorrection(const Eigen::Vector3d& error_body, double kp, double ki, double dt) {
+  if (!aligned()) {
+    // Alignment: the loop's characteristic polynomial s^2 + kp s + ki with
+    // its roots scaled by f (kp f, ki f^2): the same damping, f times faster.
+    const double f = params_->alignment_gain_factor;
+    kp *= f;
+    ki *= f * f;
+  }
   // Mahony 2008 eq. 32: the correction kp * w_mes adds to the angular
   // velocity (body frame), the bias integrates -ki * w_mes.
   orientation_ = (orientation_ * quaternionFromRotationVector(kp * dt * error_body)).normalized();

@@ -112,6 +112,37 @@ TEST(OrientationFilter, GyroBiasAgainstAMeasuredOrientation) {
   EXPECT_LT((f.angularVelocity(omega + bias) - omega).norm(), 1e-5);
 }
 
+// A standing base with a 0.01 rad/s gyro bias (the simulator's roll bias):
+// after 0.5 s the nominal gains (double pole at 2/s) have learnt only a
+// quarter of it, the alignment (the poles 5x faster for those 0.5 s) all but
+// 4 %; afterwards the nominal gains hold it.
+TEST(OrientationFilter, AlignmentLearnsTheGyroBiasBeforeTheNominalGainsTakeOver) {
+  const Eigen::Vector3d g = hyqModel().gravity(), bias(0.01, -0.008, 0.006);
+  const Eigen::Quaterniond truth = Eigen::Quaterniond::Identity();
+  const double dt = 0.001;
+  auto unlearnt_after = [&](const he::EstimatorParams& p, double t_s, bool* aligned_at_0_499) {
+    he::OrientationFilter f(p, g);
+    f.initialise(truth, Eigen::Vector3d::Zero(), -g);
+    const int n = static_cast<int>(std::lround(t_s / dt));
+    for (int k = 0; k < n; ++k) {
+      f.predict(bias, dt);
+      f.correctWithOrientation(truth, dt);
+      if (aligned_at_0_499 && k == 498) *aligned_at_0_499 = f.aligned();
+    }
+    EXPECT_TRUE(f.aligned());
+    return (f.gyroBias() - bias).norm() / bias.norm();
+  };
+  he::EstimatorParams nominal;  // alignment_s = 0: aligned from the start
+  he::EstimatorParams aligning;
+  aligning.alignment_s = 0.5;
+  aligning.alignment_gain_factor = 5.0;
+  EXPECT_GT(unlearnt_after(nominal, 0.5, nullptr), 0.7);  // (1 + 2 t) e^(-2 t) = 0.74
+  bool aligned_early = true;
+  EXPECT_LT(unlearnt_after(aligning, 0.5, &aligned_early), 0.05);  // (1 + 10 t) e^(-10 t) = 0.04
+  EXPECT_FALSE(aligned_early);
+  EXPECT_LT(unlearnt_after(aligning, 2.0, nullptr), 0.01);
+}
+
 TEST(OrientationFilter, GravityLevelsAStandingBaseAndLearnsTheTiltRateBias) {
   he::EstimatorParams p;
   const Eigen::Vector3d g = hyqModel().gravity();

@@ -397,6 +397,23 @@ TEST(Initialisation, AllFeetGiveTheHeightWhenNoneIsInContact) {
 
 // ---------------------------------------------------------------- convergence, reset
 
+TEST(Converged, NotBeforeTheOrientationAlignmentIsOver) {
+  he::EstimatorParams p;
+  p.converge_time_s = 0.2;
+  p.alignment_s = 0.6;
+  const auto samples = generate(swayConfig(true), 1.0);
+  he::Estimator est(hyqModel(), p);
+  for (const synth::Sample& smp : samples) {
+    ASSERT_EQ(est.step(smp.input), he::StepVerdict::Ok);
+    if (smp.truth.t < 0.599) {
+      EXPECT_FALSE(est.output().converged) << smp.truth.t;
+    }
+    if (smp.truth.t > 0.601) {
+      EXPECT_TRUE(est.output().converged) << smp.truth.t;
+    }
+  }
+}
+
 TEST(Converged, AfterTheConvergeTimeOnTwoOrMoreFeet) {
   he::EstimatorParams p;
   p.converge_time_s = 1.0;
@@ -562,6 +579,12 @@ TEST(Params, InvalidParamsAreRefused) {
   EXPECT_THROW(he::Estimator(hyqModel(), p), std::invalid_argument);
   p = he::EstimatorParams{};
   p.max_dt_s = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(he::Estimator(hyqModel(), p), std::invalid_argument);
+  p = he::EstimatorParams{};
+  p.alignment_s = -0.1;
+  EXPECT_THROW(he::Estimator(hyqModel(), p), std::invalid_argument);
+  p = he::EstimatorParams{};
+  p.alignment_gain_factor = 0.5;
   EXPECT_THROW(he::Estimator(hyqModel(), p), std::invalid_argument);
   const hm::Model weightless = hyqModel().withGravity(Eigen::Vector3d::Zero());
   EXPECT_THROW(he::Estimator(weightless, he::EstimatorParams{}), std::invalid_argument);

@@ -79,6 +79,8 @@ class OrientationFilter {
   const Eigen::Quaterniond& orientation() const { return orientation_; }
   Eigen::Matrix3d rotation() const { return orientation_.toRotationMatrix(); }
   const Eigen::Vector3d& gyroBias() const { return bias_; }
+  /// Whether the alignment (params alignment_s after initialise) is over.
+  bool aligned() const { return elapsed_s_ >= params_->alignment_s; }
   /// Bias-corrected angular velocity for a gyro sample (base frame).
   Eigen::Vector3d angularVelocity(const Eigen::Vector3d& gyro) const { return gyro - bias_; }
 
@@ -95,6 +97,7 @@ class OrientationFilter {
   Eigen::Vector3d gravity_;
   Eigen::Quaterniond orientation_ = Eigen::Quaterniond::Identity();
   Eigen::Vector3d bias_ = Eigen::Vector3d::Zero();
+  double elapsed_s_ = 0.0;  // filter time since initialise (sum of predict's dt)
   // Gravity reference: two first-order low-pass stages of the world-frame
   // specific force R f and of the odometry acceleration dv/dt.
   Eigen::Vector3d force_lpf1_ = Eigen::Vector3d::Zero(), force_lpf2_ = Eigen::Vector3d::Zero();

@@ -56,6 +56,18 @@ struct EstimatorParams {
   /// A new foothold is averaged over this time after touch-down before it
   /// serves as a yaw reference [s].
   double foothold_settle_time_s = 0.05;
+  /// Alignment: for this long after (re)initialisation every correction's kp
+  /// is multiplied by alignment_gain_factor and its ki by the factor squared
+  /// (all its poles that many times faster), so that the gyro bias is learnt
+  /// before the estimate is used [s]; 0: off. With the nominal IMU gains
+  /// (double pole at 2/s) three quarters of a 0.01 rad/s bias are still
+  /// unlearnt after 0.5 s and the roll estimate lags by ~2 mrad: 1 mm of the
+  /// CoM's distance to a two-foot support line, which a balancer reads as a
+  /// push.
+  /// converged stays false until the alignment is over.
+  double alignment_s = 0.0;
+  /// >= 1.
+  double alignment_gain_factor = 5.0;
   /// Gyro bias at (re)initialisation [rad/s], base frame.
   Eigen::Vector3d initial_gyro_bias = Eigen::Vector3d::Zero();
   /// Each component of the gyro-bias estimate is clamped to +- this [rad/s].
