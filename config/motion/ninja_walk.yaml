@@ -16,7 +16,13 @@ walk:
   # side by side, 3 cm apart, the two feet (4.35 cm spheres) would overlap,
   # and the walk's last, shorter step put them so
   min_stagger_m: 0.06
-  full_stance: {duration_s: 0.5, hold_depth_m: 0.01}   # balanced on first_pair, the others held down
+  # balanced on first_pair, the others held down. Short: the balancer starts
+  # only once the estimator has converged (0.5 s of a four-foot hold), and
+  # every moment more that the held feet share the load with the balanced
+  # pair the law reads their support as a push and the hip drifts (0.5 s:
+  # the largest roll of the first 4 s with noise, seeds 1-10, 0.072 rad on
+  # average; 0.05 s: 0.057, the level of every later step)
+  full_stance: {duration_s: 0.05, hold_depth_m: 0.01}
   # spread: the swing feet ride the trunk's roll during the MoveAlongLine
   # (0.17 rad after a noisy first lift-off: ~8 cm at the foot). With 4 cm a
   # hind swing leg brushed the other hind leg as it passed
