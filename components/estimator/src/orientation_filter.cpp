@@ -58,8 +58,8 @@ void OrientationFilter::predict(const Eigen::Vector3d& gyro, double dt) {
 
 void OrientationFilter::applyCorrection(const Eigen::Vector3d& error_body, double kp, double ki, double dt) {
   if (!aligned()) {
-    // Alignment: the loop's characteristic polynomial s^2 + kp s + ki with
-    // its roots scaled by f (kp f, ki f^2): the same damping, f times faster.
+    // Alignment: s^2 + kp s + ki with its roots scaled by f (kp f, ki f^2):
+    // f times faster, the same damping (the gravity loop's low-pass aside).
     const double f = params_->alignment_gain_factor;
     kp *= f;
     ki *= f * f;

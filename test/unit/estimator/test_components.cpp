@@ -141,6 +141,43 @@ TEST(OrientationFilter, AlignmentLearnsTheGyroBiasBeforeTheNominalGainsTakeOver)
   EXPECT_LT(unlearnt_after(aligning, 0.5, &aligned_early), 0.05);  // (1 + 10 t) e^(-10 t) = 0.04
   EXPECT_FALSE(aligned_early);
   EXPECT_LT(unlearnt_after(aligning, 2.0, nullptr), 0.01);
+  // a re-initialised filter aligns again
+  he::OrientationFilter f(aligning, g);
+  f.initialise(truth, Eigen::Vector3d::Zero(), -g);
+  for (int k = 0; k < 600; ++k) f.predict(bias, dt);
+  ASSERT_TRUE(f.aligned());
+  f.initialise(truth, Eigen::Vector3d::Zero(), -g);
+  EXPECT_FALSE(f.aligned());
+}
+
+// The gravity correction aligns too (its low-pass stages unscaled): at 5x it
+// still settles, and learns the tilt-rate bias within the first second.
+TEST(OrientationFilter, GravityCorrectionAlignsAndSettles) {
+  he::EstimatorParams p;
+  p.alignment_s = 0.5;
+  p.alignment_gain_factor = 5.0;
+  he::EstimatorParams nominal;
+  const Eigen::Vector3d g = hyqModel().gravity();
+  const Eigen::Quaterniond truth(Eigen::AngleAxisd(0.05, Eigen::Vector3d(1, -1, 0).normalized()));
+  const Eigen::Vector3d accel = truth.conjugate() * (-g), bias(0.01, -0.02, 0.0), still = Eigen::Vector3d::Zero();
+  auto run = [&](const he::EstimatorParams& params, int steps, double* tilt) {
+    he::OrientationFilter f(params, g);
+    f.initialise(Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero(), accel);
+    for (int k = 0; k < steps; ++k) {
+      f.predict(bias, 0.001);
+      f.correctWithGravity(accel, &still, 0.001, true);
+    }
+    double yaw;
+    tiltYawError(f.orientation(), truth, *tilt, yaw);
+    return (f.gyroBias().head<2>() - bias.head<2>()).norm();
+  };
+  double tilt_aligned, tilt_nominal;
+  const double b_aligned = run(p, 1000, &tilt_aligned), b_nominal = run(nominal, 1000, &tilt_nominal);
+  EXPECT_LT(b_aligned, 0.3 * b_nominal);
+  EXPECT_LT(tilt_aligned, tilt_nominal);
+  double tilt_end;
+  EXPECT_LT(run(p, 20000, &tilt_end), 1e-4);
+  EXPECT_LT(tilt_end, 1e-4);
 }
 
 TEST(OrientationFilter, GravityLevelsAStandingBaseAndLearnsTheTiltRateBias) {

@@ -401,17 +401,23 @@ TEST(Converged, NotBeforeTheOrientationAlignmentIsOver) {
   he::EstimatorParams p;
   p.converge_time_s = 0.2;
   p.alignment_s = 0.6;
+  he::EstimatorParams without = p;
+  without.alignment_s = 0.0;
   const auto samples = generate(swayConfig(true), 1.0);
-  he::Estimator est(hyqModel(), p);
+  he::Estimator est(hyqModel(), p), control(hyqModel(), without);
+  bool control_converged_early = false;
   for (const synth::Sample& smp : samples) {
     ASSERT_EQ(est.step(smp.input), he::StepVerdict::Ok);
+    ASSERT_EQ(control.step(smp.input), he::StepVerdict::Ok);
     if (smp.truth.t < 0.599) {
       EXPECT_FALSE(est.output().converged) << smp.truth.t;
+      control_converged_early |= control.output().converged;
     }
     if (smp.truth.t > 0.601) {
       EXPECT_TRUE(est.output().converged) << smp.truth.t;
     }
   }
+  EXPECT_TRUE(control_converged_early);  // the alignment is what held it back
 }
 
 TEST(Converged, AfterTheConvergeTimeOnTwoOrMoreFeet) {
@@ -465,12 +471,14 @@ TEST(Reset, ReinitialisesLikeAFreshEstimator) {
   robot.setStampOffset(1000000000000);  // a new backend session: another time line
   const auto second = robot.generate(2000);
 
-  he::Estimator used(hyqModel(), he::EstimatorParams{});
+  he::EstimatorParams p;
+  p.alignment_s = 0.3;  // aligns again after the reset
+  he::Estimator used(hyqModel(), p);
   for (const synth::Sample& s : first) used.step(s.input);
   ASSERT_TRUE(used.output().converged);
   used.reset();
   EXPECT_FALSE(used.initialised());
-  he::Estimator fresh(hyqModel(), he::EstimatorParams{});
+  he::Estimator fresh(hyqModel(), p);
   for (const synth::Sample& s : second) {
     ASSERT_EQ(used.step(s.input), he::StepVerdict::Ok);
     ASSERT_EQ(fresh.step(s.input), he::StepVerdict::Ok);

@@ -80,7 +80,7 @@ class OrientationFilter {
   Eigen::Matrix3d rotation() const { return orientation_.toRotationMatrix(); }
   const Eigen::Vector3d& gyroBias() const { return bias_; }
   /// Whether the alignment (params alignment_s after initialise) is over.
-  bool aligned() const { return elapsed_s_ >= params_->alignment_s; }
+  bool aligned() const { return elapsed_s_ >= params_->alignment_s - 1e-9; }  // 1e-9: a sum of dt
   /// Bias-corrected angular velocity for a gyro sample (base frame).
   Eigen::Vector3d angularVelocity(const Eigen::Vector3d& gyro) const { return gyro - bias_; }
 

@@ -58,8 +58,11 @@ struct EstimatorParams {
   double foothold_settle_time_s = 0.05;
   /// Alignment: for this long after (re)initialisation every correction's kp
   /// is multiplied by alignment_gain_factor and its ki by the factor squared
-  /// (all its poles that many times faster), so that the gyro bias is learnt
-  /// before the estimate is used [s]; 0: off. With the nominal IMU gains
+  /// (the IMU-orientation and foothold loops' poles that many times faster;
+  /// the gravity loop's low-pass is not scaled, so it is less damped while
+  /// aligning), so that the gyro bias is learnt before the estimate is used
+  /// [s]; 0: off. The time counts from initialise, whether or not a
+  /// correction applies (standing, the IMU orientation always does). With the nominal IMU gains
   /// (double pole at 2/s) three quarters of a 0.01 rad/s bias are still
   /// unlearnt after 0.5 s and the roll estimate lags by ~2 mrad: 1 mm of the
   /// CoM's distance to a two-foot support line, which a balancer reads as a
