@@ -34,5 +34,11 @@ walk:
   # pass_wide: in across the walk over the path's last part, once past the
   # other foot of its end
   line_intersection: {duration_s: 0.8, clearance_m: 0.02, pass_wide: true}
-  touch_down: {duration_s: 0.5, depth_m: 0.03, timeout_s: 1.0}
+  # hold_depth_m: a landed foot is held 5 mm below where it touched; held at
+  # its descent's path point (as before) it pressed ~2 cm, since the
+  # estimator sees a contact at 80 N, and during the alignment on four feet
+  # the balanced pair's law read that support as a push: the hip swung 0.062
+  # rad in each touch-down of the noise-free walk, 0.024 now (1 cm: 0.041;
+  # 2 cm: the walk fell at its end), the stance margin 0.056 -> 0.088 rad
+  touch_down: {duration_s: 0.5, depth_m: 0.03, timeout_s: 1.0, hold_depth_m: 0.005}
   align: {duration_s: 0.4, max_shift_m: 0.05}   # then along the stance line to where the next pair's line crosses it

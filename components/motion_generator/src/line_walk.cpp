@@ -517,8 +517,17 @@ const MotionOutput& LineWalk::step(const WalkInput& in) {
       quintic(t / p_.touch_down_s, s, ds, dds);
       for (int j = 0; j < 2; ++j) {
         contact_steps_[j] = in.contact[hm::legIndex(legs.swing[j])] ? contact_steps_[j] + 1 : 0;
-        // a foot stops where its contact is made (three samples in a row)
-        if (!swing_[j].frozen && contact_steps_[j] >= 3) hold(j, in, pathPoint(swing_[j], in, s));
+        // a foot stops where its contact is made (three samples in a row):
+        // pressed by a set depth below where it stands, or at its path point
+        if (!swing_[j].frozen && contact_steps_[j] >= 3) {
+          const hm::Leg leg = legs.swing[j];
+          const Eigen::Vector3d q_leg = hm::jointPositions(in.q).segment<3>(3 * hm::legIndex(leg));
+          hold(j, in,
+               p_.touch_down_hold_depth_m >= 0.0
+                   ? Eigen::Vector3d(hm::legForwardKinematics(model_, leg, q_leg) -
+                                     R_.transpose() * Eigen::Vector3d(0, 0, p_.touch_down_hold_depth_m))
+                   : pathPoint(swing_[j], in, s));
+        }
       }
       const bool landed = swing_[0].frozen && swing_[1].frozen;
       const bool timeout = t >= p_.touch_down_s + p_.touch_down_timeout_s;

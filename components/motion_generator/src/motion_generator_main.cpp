@@ -113,6 +113,7 @@ mg::LineWalkParams read_walk(const Config& cfg) {
   w.touch_down_s = c.get<double>("touch_down.duration_s", w.touch_down_s);
   w.touch_down_depth_m = c.get<double>("touch_down.depth_m", w.touch_down_depth_m);
   w.touch_down_timeout_s = c.get<double>("touch_down.timeout_s", w.touch_down_timeout_s);
+  w.touch_down_hold_depth_m = c.get<double>("touch_down.hold_depth_m", w.touch_down_hold_depth_m);
   w.align_s = c.get<double>("align.duration_s", w.align_s);
   w.align_max_shift_m = c.get<double>("align.max_shift_m", w.align_max_shift_m);
   return w;

@@ -198,6 +198,24 @@ TEST(LineWalk, TheTrunkTravelsTheDistanceAlongTheLine) {
   EXPECT_NEAR(mean, 1.0, 0.01);
 }
 
+// A landed foot is held touch_down_hold_depth_m below where it stood when
+// its contact was seen (the ideal robot tracks that exactly, having no
+// ground), not at its descent's path point, which lies deeper the later the
+// contact is seen.
+TEST(LineWalk, ALandedFootIsHeldItsHoldDepthBelowWhereItTouched) {
+  mg::LineWalkParams shallow = walkParams(0.4), deeper = shallow, at_path = shallow;
+  shallow.touch_down_hold_depth_m = 0.0;
+  deeper.touch_down_hold_depth_m = 0.004;
+  at_path.touch_down_hold_depth_m = -1.0;
+  const WalkRun a = walk(shallow), b = walk(deeper), c = walk(at_path);
+  ASSERT_EQ(a.final_mode, mg::WalkMode::Done);
+  for (int f = 0; f < 4; ++f) {
+    EXPECT_NEAR(a.feet_end[f].z() - b.feet_end[f].z(), 0.004, 5e-4) << "foot " << f;
+    // at the path point: deeper than at zero depth (the descent went on until the contact was seen)
+    EXPECT_LT(c.feet_end[f].z(), a.feet_end[f].z() - 2e-4) << "foot " << f;
+  }
+}
+
 TEST(LineWalk, FootholdsLieOnTheLineAndUnderTheCom) {
   const mg::LineWalkParams p = walkParams(1.0);
   const WalkRun r = walk(p);
@@ -205,7 +223,9 @@ TEST(LineWalk, FootholdsLieOnTheLineAndUnderTheCom) {
   for (const auto& pair : r.footholds) {
     for (const auto& f : pair) {
       EXPECT_LE(std::abs(f.y()), p.lateral_offset_m + p.max_lateral_correction_m + 1e-9);
-      EXPECT_NEAR(f.z(), kSurface, 3e-3);  // the ideal robot's feet sink a little at each contact
+      // the ideal robot has no ground: its feet sink a little at each
+      // contact, and then by the hold depth
+      EXPECT_NEAR(f.z(), kSurface, p.touch_down_hold_depth_m + 3e-3);
     }
     // a left and a right foot: opposite sides of the line, front one ahead
     EXPECT_LT(pair[0].y() * pair[1].y(), 0.0);

@@ -90,6 +90,12 @@ struct LineWalkParams {
   double touch_down_s = 0.5;        ///< descent to depth_m below the foothold
   double touch_down_depth_m = 0.03;
   double touch_down_timeout_s = 1.0;  ///< after the descent: go on without contact (counted)
+  /// A foot that has made contact is held this far below where it stands,
+  /// so that it keeps some load (< 0: at its descent's path point when the
+  /// contact was seen, which lies as far below the ground as the press had
+  /// grown by then: ~2 cm with the estimator's 80 N contact threshold, and
+  /// the balanced pair's law reads the landed feet's support as a push)
+  double touch_down_hold_depth_m = 0.005;
   double hold_depth_m = 0.01;       ///< FullStance: the unbalanced pair's feet pressed this far down
   // after a touch-down, before the next lift-off: the trunk moves along the
   // stance line to where it crosses the new one, so that the next pair takes
