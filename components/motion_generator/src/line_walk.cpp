@@ -84,6 +84,7 @@ LineWalk::LineWalk(const hm::Model& model, const LineWalkParams& params, const M
   non_negative(p_.spread_m, "spread_m");
   non_negative(p_.clearance_m, "clearance_m");
   non_negative(p_.touch_down_depth_m, "touch_down_depth_m");
+  if (!std::isfinite(p_.touch_down_hold_depth_m)) throw std::invalid_argument("touch_down.hold_depth_m must be finite");
   non_negative(p_.lateral_offset_m, "lateral_offset_m");
   non_negative(p_.max_lateral_correction_m, "max_lateral_correction_m");
   non_negative(p_.align_s, "align.duration_s");

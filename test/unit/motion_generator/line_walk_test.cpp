@@ -7,6 +7,7 @@
 // bad parameters.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <vector>
 
 #include "hyq/balancer/kinematic_mapping.hpp"
@@ -574,6 +575,7 @@ TEST(LineWalk, InconsistentParametersAreRejected) {
   bad([](mg::LineWalkParams& p) { p.balanced_max_L = std::nan(""); });
   bad([](mg::LineWalkParams& p) { p.settled_max_external_moment = -1.0; });
   bad([](mg::LineWalkParams& p) { p.min_stagger_m = -0.01; });
+  bad([](mg::LineWalkParams& p) { p.touch_down_hold_depth_m = std::numeric_limits<double>::quiet_NaN(); });
   mg::MotionParams preview;
   preview.preview_samples = 0;
   EXPECT_THROW(mg::LineWalk(model(), walkParams(1.0), preview), std::invalid_argument);
