@@ -4,9 +4,9 @@
 # test suite: 11 of seeds 1-20 pass, 6 of 1-10 (lockstep, deterministic per seed;
 # session 12, the legs' self-collision on and counted); with the estimator's
 # orientation alignment and the 0.05 s FullStance 10 of seeds 1-20 (6 of
-# 1-10), and with the touch-down's 5 mm hold too 5 of seeds 1-10 (session
-# 13): the same within the run-to-run spread (README, "Where the robustness
-# stands").
+# 1-10), and with the touch-down's 5 mm hold too 11 of seeds 1-20 (5 of
+# 1-10; session 13): the same within the run-to-run spread (README, "Where
+# the robustness stands").
 extends: ninja_walk_robust.yaml
 name: ninja_walk_push
 processes:
