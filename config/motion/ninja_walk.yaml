@@ -36,7 +36,7 @@ walk:
   line_intersection: {duration_s: 0.8, clearance_m: 0.02, pass_wide: true}
   # hold_depth_m: a landed foot is held 5 mm below where it touched; held at
   # its descent's path point (as before) it pressed ~2 cm, since the
-  # estimator sees a contact at 80 N, and during the alignment on four feet
+  # estimator sees a contact at 80 N, and during the wait on four feet (align)
   # the balanced pair's law read that support as a push: the hip swung 0.062
   # rad in each touch-down of the noise-free walk, 0.024 now (1 cm: 0.041;
   # 2 cm: the walk fell at its end), the stance margin 0.056 -> 0.088 rad

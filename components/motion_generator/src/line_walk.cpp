@@ -314,9 +314,9 @@ Eigen::Vector3d LineWalk::pathPoint(const SwingPath& path, const WalkInput& in, 
   return R.transpose() * (p - in.q.head<3>());
 }
 
-void LineWalk::hold(int j, const WalkInput& in, const Eigen::Vector3d& p_base) {
+void LineWalk::hold(int j, const WalkInput& in, const Eigen::Vector3d& p_base, double depth_m) {
   const Eigen::Matrix3d& R = R_;
-  swing_[j].p_world = R * p_base + in.q.head<3>();
+  swing_[j].p_world = R * p_base + in.q.head<3>() - Eigen::Vector3d(0, 0, depth_m);
   swing_[j].frozen = true;
 }
 
@@ -331,8 +331,7 @@ void LineWalk::enter(WalkMode m, const WalkInput& in) {
       // pair from the start, the other two feet held where they stand
       // (pressed down by hold_depth_m, so that they keep some load)
       latch(in, 0.0, 0.0, false);
-      const Eigen::Matrix3d& R = R_;
-      for (int j = 0; j < 2; ++j) hold(j, in, swing_[j].p0 - R.transpose() * Eigen::Vector3d(0, 0, p_.hold_depth_m));
+      for (int j = 0; j < 2; ++j) hold(j, in, swing_[j].p0, p_.hold_depth_m);
       break;
     }
     case WalkMode::Done:
@@ -521,13 +520,13 @@ const MotionOutput& LineWalk::step(const WalkInput& in) {
         // a foot stops where its contact is made (three samples in a row):
         // pressed by a set depth below where it stands, or at its path point
         if (!swing_[j].frozen && contact_steps_[j] >= 3) {
-          const hm::Leg leg = legs.swing[j];
-          const Eigen::Vector3d q_leg = hm::jointPositions(in.q).segment<3>(3 * hm::legIndex(leg));
-          hold(j, in,
-               p_.touch_down_hold_depth_m >= 0.0
-                   ? Eigen::Vector3d(hm::legForwardKinematics(model_, leg, q_leg) -
-                                     R_.transpose() * Eigen::Vector3d(0, 0, p_.touch_down_hold_depth_m))
-                   : pathPoint(swing_[j], in, s));
+          if (p_.touch_down_hold_depth_m >= 0.0) {
+            const hm::Leg leg = legs.swing[j];
+            const Eigen::Vector3d q_leg = hm::jointPositions(in.q).segment<3>(3 * hm::legIndex(leg));
+            hold(j, in, hm::legForwardKinematics(model_, leg, q_leg), p_.touch_down_hold_depth_m);
+          } else {
+            hold(j, in, pathPoint(swing_[j], in, s));
+          }
         }
       }
       const bool landed = swing_[0].frozen && swing_[1].frozen;

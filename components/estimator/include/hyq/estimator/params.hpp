@@ -61,13 +61,12 @@ struct EstimatorParams {
   /// (the IMU-orientation and foothold loops' poles that many times faster;
   /// the gravity loop's low-pass is not scaled, so it is less damped while
   /// aligning), so that the gyro bias is learnt before the estimate is used
-  /// [s]; 0: off. The time counts from initialise, whether or not a
-  /// correction applies (standing, the IMU orientation always does). With the nominal IMU gains
-  /// (double pole at 2/s) three quarters of a 0.01 rad/s bias are still
-  /// unlearnt after 0.5 s and the roll estimate lags by ~2 mrad: 1 mm of the
-  /// CoM's distance to a two-foot support line, which a balancer reads as a
-  /// push.
-  /// converged stays false until the alignment is over.
+  /// [s]; 0: off. converged stays false until it is over. The time counts
+  /// from initialise, whether or not a correction applies (standing, the IMU
+  /// orientation always does). With the nominal IMU gains (double pole at
+  /// 2/s) three quarters of a 0.01 rad/s bias are still unlearnt after 0.5 s
+  /// and the roll estimate lags by ~2 mrad: 1 mm of the CoM's distance to a
+  /// two-foot support line, which a balancer reads as a push.
   double alignment_s = 0.0;
   /// >= 1.
   double alignment_gain_factor = 5.0;

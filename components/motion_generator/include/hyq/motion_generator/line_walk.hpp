@@ -196,7 +196,8 @@ class LineWalk {
   void planFootholds(const WalkInput& in);
   void swingReference(const WalkInput& in, double tau, double duration);
   bool spreadDone() const;  ///< the lift-off's spread is complete
-  void hold(int j, const WalkInput& in, const Eigen::Vector3d& p_base);
+  /// Swing foot j held in the world at p_base (the measured pose), pressed depth_m below it.
+  void hold(int j, const WalkInput& in, const Eigen::Vector3d& p_base, double depth_m = 0.0);
   /// Base-frame point at s in [0, 1] of a path (world paths through the measured pose).
   Eigen::Vector3d pathPoint(const SwingPath& path, const WalkInput& in, double s) const;
   /// "balanced" (settled: with the stricter settled_max_* thresholds), held for balanced_hold_s
