@@ -1,12 +1,10 @@
 # ninja_walk_push (issue 6): ninja_walk_robust's noise and a 5 N lateral push
 # for 2 s (the issue's), with the walk's push handling: the balancer of
 # balancer_walk.yaml and the walk of motion/ninja_walk_push.yaml. Not in the
-# test suite: 11 of seeds 1-20 pass, 6 of 1-10 (lockstep, deterministic per seed;
-# session 12, the legs' self-collision on and counted); with the estimator's
-# orientation alignment and the 0.05 s FullStance 10 of seeds 1-20 (6 of
-# 1-10), and with the touch-down's 5 mm hold too 11 of seeds 1-20 (5 of
-# 1-10; session 13): the same within the run-to-run spread (README, "Where
-# the robustness stands").
+# test suite: 11 of seeds 1-20 pass (lockstep, deterministic per seed;
+# sessions 12-14, the legs' self-collision on and counted), 0 of them with
+# ninja_walk_robust's walk: a 5 N push needs more of the stance HAA's range
+# than the posture leaves (README, "The room a push finds").
 extends: ninja_walk_robust.yaml
 name: ninja_walk_push
 processes:

@@ -2,12 +2,12 @@
 # simulator's sensor noise and bias on (config/sim.yaml) and a lateral push
 # for 2 s at a moment drawn from the seed, either way; run for ten seeds by
 # the test suite (scenario.ninja_walk_robust.seedN). The push is 2 N, not the
-# issue's 5 N: in the in-line posture the stance HAA joints stand 0.06-0.12 rad
-# from their adduction stop and a 5 N push swings the hip ~0.13 rad (README,
-# "Where the robustness stands"). With the legs' self-collision on (session
-# 12): 2 N passes all of seeds 1-20, 3 N 19 of them (a stance HAA at its stop
-# in half of the runs); the opt-in push handling (scenario ninja_walk_push)
-# passes 11 of seeds 1-20 at 5 N.
+# issue's 5 N: in the in-line posture the loaded stance HAA stands 0.056-0.096
+# rad (5th-95th percentile over a push's 2 s) from its adduction stop, and a
+# 5 N push asks the four-term law's hip for ~0.13 rad, even a perfect hip
+# for 0.061 (README, "The room a push finds"). At session 14's HEAD, seeds
+# 1-20: 2 N passes all 20, 3 N 18, 4 N 10, 5 N none; the opt-in push handling
+# (scenario ninja_walk_push) passes 11 of them at 5 N.
 # The rest is ninja_walk.yaml's.
 extends: ninja_walk.yaml
 name: ninja_walk_robust
