@@ -22,6 +22,12 @@ lockstep:
   timeout_s: 0.5
   # After a miss, wait only this long per step until commands return.
   degraded_timeout_s: 0.001
+  # Readers off the control loop that report their progress (estimator,
+  # recorder): the step waits while one is more than this much robot time
+  # behind (within the writers' 1000-state history), ...
+  follower_lag_s: 0.5
+  # ... but not for one silent this long (wall time): it is gone.
+  follower_timeout_s: 5.0
 
 watchdog:
   timeout_s: 0.010              # no torque command for 10 ms of robot time -> damping only

@@ -4,7 +4,7 @@ find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 set(HYQ_IDL_FILES Header.idl JointState.idl Imu.idl TorqueCommand.idl BaseState.idl
     ImpedanceReference.idl BalancerState.idl MotionCommand.idl GroundTruth.idl
-    Disturbance.idl SimControl.idl Status.idl)
+    Disturbance.idl SimControl.idl Status.idl LockstepProgress.idl)
 set(gen_dir ${CMAKE_BINARY_DIR}/idl_gen/hyq/msgs)
 set(gen_sources "")
 set(idl_paths "")

@@ -299,9 +299,11 @@
     </data_reader>
 
     <!-- ===== status: one instance per process, last value kept for late joiners ===== -->
+    <!-- 100 deep: a reader that stalls (the recorder) loses none of the last
+         50 s; a late joiner gets them, and its own depth keeps the newest -->
     <data_writer profile_name="status.writer">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -311,6 +313,17 @@
     <data_reader profile_name="status.reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+    <!-- the recorder: every status of a process (2 Hz) over a stall of the
+         recorder of up to 50 s, where a monitor needs only the latest -->
+    <data_reader profile_name="status.record.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>

@@ -8,6 +8,7 @@
 #include <hyq/msgs/GroundTruthPubSubTypes.h>
 #include <hyq/msgs/ImuPubSubTypes.h>
 #include <hyq/msgs/JointStatePubSubTypes.h>
+#include <hyq/msgs/LockstepProgressPubSubTypes.h>
 #include <hyq/msgs/SimControlPubSubTypes.h>
 #include <hyq/msgs/TorqueCommandPubSubTypes.h>
 #include <spdlog/spdlog.h>
@@ -23,6 +24,7 @@
 #include <random>
 
 #include "hyq/runtime/latency_histogram.hpp"
+#include "hyq/runtime/lockstep_followers.hpp"
 #include "hyq/runtime/process.hpp"
 #include "hyq/runtime/validate.hpp"
 #include "hyq/sim/sim_world.hpp"
@@ -147,6 +149,10 @@ int run(Process& p, const CliExtras& extras) {
   if (command_delay < 0 || command_delay > hyq::sim::CommandDelayLine::kMaxDelaySteps)
     cfg.fail("lockstep.command_delay_steps", "must be 0.." + std::to_string(hyq::sim::CommandDelayLine::kMaxDelaySteps));
   const double degraded_timeout_s = cfg.get<double>("lockstep.degraded_timeout_s", 0.001);
+  const double follower_lag_s = cfg.get<double>("lockstep.follower_lag_s", 0.5);
+  const double follower_timeout_s = cfg.get<double>("lockstep.follower_timeout_s", 5.0);
+  if (!(follower_lag_s > 0.0)) cfg.fail("lockstep.follower_lag_s", "must be > 0");
+  if (!(follower_timeout_s > 0.0)) cfg.fail("lockstep.follower_timeout_s", "must be > 0");
   const auto watchdog_ns = static_cast<std::uint64_t>(std::llround(cfg.get<double>("watchdog.timeout_s", 0.010) * 1e9));
   const double watchdog_damping = cfg.get<double>("watchdog.damping", 40.0);
   const double stop_after_s = cfg.get<double>("stop_after_s", 0.0);
@@ -245,6 +251,8 @@ int run(Process& p, const CliExtras& extras) {
       p.reader_for<hyq::msg::DisturbancePubSubType>(topic::disturbance)};
   hyq::runtime::Reader<hyq::msg::SimControlPubSubType> ctl_reader{
       p.reader_for<hyq::msg::SimControlPubSubType>(topic::sim_control)};
+  hyq::runtime::Reader<hyq::msg::LockstepProgressPubSubType> progress_reader{
+      p.reader_for<hyq::msg::LockstepProgressPubSubType>(topic::lockstep_progress)};
 
   auto& st = p.status();
   const auto c_steps = st.add_counter("sim_steps");
@@ -258,6 +266,8 @@ int run(Process& p, const CliExtras& extras) {
   const auto c_resync = st.add_counter("startup_resends");
   const auto c_rt_median = st.add_counter("round_trip_median_ns");
   const auto c_rt_p99 = st.add_counter("round_trip_p99_ns");
+  const auto c_follower_holds = st.add_counter("follower_holds");
+  const auto c_follower_timeouts = st.add_counter("follower_timeouts");
   // longest robot time a step was driven by a command older than the
   // previous state's (0 when every step had its fresh command)
   const auto c_gap = st.add_counter("longest_command_gap_ns");
@@ -575,6 +585,29 @@ int run(Process& p, const CliExtras& extras) {
   bool answered_while_paused = false;
   std::uint64_t deadline = 0;     // wall time the answer is due by
 
+  // Readers off the control loop that must see every state (the estimator
+  // under a posture script, the recorder) report how far they have read; the
+  // next step waits while one of them is more than follower_lag_s behind, so
+  // that the writers' history (1000 states) always holds what it has not
+  // read yet. A follower silent for follower_timeout_s of wall time (killed)
+  // is not waited for again until it reports.
+  hyq::runtime::LockstepFollowers followers;
+  hyq::msg::LockstepProgress progress;
+  eprosima::fastdds::dds::SampleInfo progress_info;
+  const auto follower_lag_ns = static_cast<std::uint64_t>(std::llround(follower_lag_s * 1e9));
+  bool held = false;              // answered, but a follower is behind
+  bool hold_logged = false;
+  std::uint64_t held_since = 0;   // wall time
+  auto follower_behind = [&]() -> const hyq::runtime::LockstepFollowers::Follower* {
+    while (progress_reader.take(progress, progress_info)) {
+      hyq::runtime::LockstepFollowers::Key key{};
+      const auto& handle = progress_info.publication_handle.value;
+      for (std::size_t i = 0; i < key.size(); ++i) key[i] = handle[i];
+      followers.report(key, progress.name().to_string(), progress.header().session_id(), progress.header().stamp_ns());
+    }
+    return followers.behind(t_ns, session, follower_lag_ns);
+  };
+
   auto arm_deadline = [&] {
     const double wait_s = degraded ? degraded_timeout_s : lockstep_timeout_s;
     deadline = hyq::runtime::wall_ns() + static_cast<std::uint64_t>(wait_s * 1e9);
@@ -601,6 +634,7 @@ int run(Process& p, const CliExtras& extras) {
   };
   // (Re)starts the cycle from the current world state.
   auto start_cycle = [&] {
+    held = false;
     publish();
     awaiting = t_ns;
     if (wall_first_step == 0) wall_first_step = hyq::runtime::wall_ns();
@@ -620,7 +654,7 @@ int run(Process& p, const CliExtras& extras) {
       received_utc = static_cast<std::uint64_t>(info.reception_timestamp.to_ns());
       for (int i = 0; i < 12; ++i) tau_received[i] = cmd.tau()[i];
     }
-    if (!answered || !cycling || finished) return;
+    if (!answered || !cycling || finished || held) return;
     commands.push(awaiting, tau_received);
     // from the state's write to the command's arrival in this process
     round_trip->add(received_utc > published_at_utc ? (received_utc - published_at_utc) * 1e-3 : 0.0);
@@ -628,6 +662,13 @@ int run(Process& p, const CliExtras& extras) {
     degraded = false;
     if (paused) {
       answered_while_paused = true;
+      return;
+    }
+    if (follower_behind()) {
+      held = true;
+      hold_logged = false;
+      held_since = hyq::runtime::wall_ns();
+      st.increment(c_follower_holds);
       return;
     }
     advance();
@@ -662,6 +703,25 @@ int run(Process& p, const CliExtras& extras) {
           if (answered_while_paused) advance();
           else arm_deadline();
           answered_while_paused = false;
+        } else if (held) {
+          const auto* late = follower_behind();
+          if (late && !hold_logged && hyq::runtime::wall_ns() - held_since > 1'000'000'000) {
+            log.info("t = {:.3f} s: waiting for {}, which has read up to t = {:.3f} s", t_ns * 1e-9, late->name,
+                     late->stamp_ns * 1e-9);
+            hold_logged = true;
+          }
+          if (late && hyq::runtime::wall_ns() - held_since > static_cast<std::uint64_t>(follower_timeout_s * 1e9)) {
+            st.increment(c_follower_timeouts);
+            log.warn("{} has read nothing past t = {:.3f} s for {:.1f} s of wall time: going on without it", late->name,
+                     late->stamp_ns * 1e-9, follower_timeout_s);
+            followers.forget(late->key);
+            late = follower_behind();
+            held_since = hyq::runtime::wall_ns();
+          }
+          if (!late) {
+            held = false;
+            advance();
+          }
         } else if (hyq::runtime::wall_ns() >= deadline) {
           if (!last_cmd_stamp) {
             // Nothing answered since start: the controller may still be

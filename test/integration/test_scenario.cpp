@@ -4,13 +4,16 @@
 // same ground truth (stand's chain and the whole balance chain's).
 #include <hyq/msgs/StatusPubSubTypes.h>
 
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "harness.hpp"
 #include "hyq/mcap/reader.hpp"
@@ -35,10 +38,10 @@ int run_scenario(const std::string& name, const fs::path& out, double duration_s
 }
 int run_stand(const fs::path& out, double duration_s, int seed) { return run_scenario("stand", out, duration_s, seed); }
 
-// Ground-truth payloads by stamp, without the session id (random per run).
-std::map<std::uint64_t, std::string> ground_truth(const fs::path& trace) {
+// A topic's payloads by stamp, without the session id (random per run).
+std::map<std::uint64_t, std::string> payloads(const fs::path& trace, const std::string& topic) {
   hyq::mcap::Reader reader(trace.string());
-  const auto* ch = reader.find_channel("hyq/sim/ground_truth");
+  const auto* ch = reader.find_channel(topic);
   EXPECT_NE(ch, nullptr);
   std::map<std::uint64_t, std::string> out;
   if (!ch) return out;
@@ -51,6 +54,31 @@ std::map<std::uint64_t, std::string> ground_truth(const fs::path& trace) {
       },
       &ids);
   return out;
+}
+// A counter of a process's last status in a trace.
+std::uint64_t last_counter(const fs::path& trace, const std::string& process, const std::string& counter) {
+  hyq::mcap::Reader reader(trace.string());
+  const auto* ch = reader.find_channel("hyq/system/status");
+  EXPECT_NE(ch, nullptr);
+  std::uint64_t value = 0;
+  if (!ch) return value;
+  std::set<std::uint16_t> ids{ch->id};
+  hyq::msg::StatusPubSubType type;
+  reader.read_messages(
+      [&](const hyq::mcap::MessageView& m) {
+        eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(m.size));
+        std::memcpy(payload.data, m.data, m.size);
+        payload.length = static_cast<std::uint32_t>(m.size);
+        hyq::msg::Status s;
+        if (!type.deserialize(&payload, &s) || s.name().to_string() != process) return;
+        for (const auto& c : s.counters())
+          if (c.name().to_string() == counter) value = c.value();
+      },
+      &ids);
+  return value;
+}
+std::map<std::uint64_t, std::string> ground_truth(const fs::path& trace) {
+  return payloads(trace, "hyq/sim/ground_truth");
 }
 
 TEST(Scenario, StandTraceHasEveryTopicAtItsRateAndOpensInAnIndependentReader) {
@@ -158,6 +186,90 @@ TEST(Scenario, LockstepRunsOfTheBalanceChainGiveIdenticalGroundTruth) {
           << p << " in " << d / "logs";
   }
   expect_identical(a, b, 3000);
+}
+
+// Deliverable 7 of issue 21: a process off the control loop (the estimator
+// under a posture script, the recorder) that is starved of CPU loses nothing
+// in lockstep: the simulator waits for its reported progress. Each is
+// stopped (SIGSTOP) for 2 s, longer than the writers' history lasts at this
+// speed, and the estimates must equal an undisturbed run's, message by
+// message, in a complete trace.
+TEST(Scenario, AStoppedEstimatorOrRecorderLosesNothingInLockstep) {
+  const auto a = out_dir("follow-a"), b = out_dir("follow-b");
+  const double duration = 8.0;
+  auto text = [](const fs::path& f) {
+    std::ifstream in(f);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  ASSERT_LE(run_scenario("estimator", a, duration, 3), 1) << "see " << a << ".log";
+
+  fs::create_directories(b);
+  const pid_t runner = fork();
+  ASSERT_GE(runner, 0);
+  if (runner == 0) {
+    const std::string log = b.string() + ".log";
+    std::freopen(log.c_str(), "w", stdout);
+    std::freopen(log.c_str(), "a", stderr);
+    const std::string exe = bin("hyq_scenario"), d = std::to_string(duration);
+    execl(exe.c_str(), exe.c_str(), "estimator", "--lockstep", "--quiet", "--duration", d.c_str(), "--seed", "3",
+          "--out", b.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  auto child = [&](const char* name) {
+    const std::string cmd = "pgrep -P " + std::to_string(runner) + " -x " + name;
+    for (int i = 0; i < 200; ++i) {
+      if (FILE* f = popen(cmd.c_str(), "r")) {
+        int pid = 0;
+        const bool got = std::fscanf(f, "%d", &pid) == 1;
+        pclose(f);
+        if (got && pid > 0) return static_cast<pid_t>(pid);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    return static_cast<pid_t>(0);
+  };
+  const pid_t estimator = child("hyq_estimator"), recorder = child("hyq_recorder");
+  ASSERT_GT(estimator, 0);
+  ASSERT_GT(recorder, 0);
+  // a follower is waited for from its first report: stop them once the
+  // estimate has converged (t = 0.5 s)
+  for (int i = 0; i < 600 && text(b / "logs" / "hyq_estimator.log").find("converged") == std::string::npos; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  for (pid_t victim : {estimator, recorder}) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    kill(victim, SIGSTOP);
+    std::this_thread::sleep_for(std::chrono::seconds(2));
+    kill(victim, SIGCONT);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(runner, &status, 0), runner);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) <= 1) << "see " << b << ".log";
+
+  for (const auto& d : {a, b}) {
+    const std::string metrics = text(d / "metrics.json");
+    EXPECT_NE(metrics.find("\"completed\": true"), std::string::npos) << d / "metrics.json";
+    EXPECT_NE(metrics.find("\"trace_complete\": true"), std::string::npos) << d / "metrics.json";
+    EXPECT_EQ(text(d / "logs" / "hyq_estimator.log").find("a gap in the joint states"), std::string::npos)
+        << d / "logs";
+  }
+  // the stops did hold the simulator, once each (else they came too early
+  // or too late to test anything), and it never gave up on either
+  const std::string sim_log = text(b / "logs" / "hyq_sim.log");
+  EXPECT_EQ(sim_log.find("going on without it"), std::string::npos) << sim_log;
+  EXPECT_NE(sim_log.find("waiting for hyq_estimator"), std::string::npos) << sim_log;
+  EXPECT_NE(sim_log.find("waiting for hyq_recorder"), std::string::npos) << sim_log;
+  EXPECT_EQ(last_counter(a / "trace.mcap", "hyq_sim", "follower_holds"), 0u);
+  const auto ea = payloads(a / "trace.mcap", "hyq/estimator/base_state");
+  const auto eb = payloads(b / "trace.mcap", "hyq/estimator/base_state");
+  ASSERT_GE(ea.size(), static_cast<std::size_t>(990 * duration));
+  ASSERT_EQ(ea.size(), eb.size());
+  std::size_t differing = 0;
+  for (const auto& [stamp, bytes] : ea) {
+    const auto it = eb.find(stamp);
+    if (it == eb.end() || it->second != bytes) ++differing;
+  }
+  EXPECT_EQ(differing, 0u) << "of " << ea.size() << " estimates";
+  expect_identical(a, b, static_cast<std::size_t>(990 * duration));
 }
 
 }  // namespace

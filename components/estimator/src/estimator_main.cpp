@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <array>
+#include <vector>
 #include <mutex>
 #include <optional>
 
@@ -119,6 +120,7 @@ int run(Process& p) {
       converged = false;
       have_stepped = false;
     }
+    p.report_progress(stamp, session);  // both topics are taken up to here
     // a backend sends its first state again until a controller answers: a
     // repeat of a stamp already stepped is not new input
     if (have_stepped && stamp <= last_stepped) {
@@ -192,9 +194,13 @@ int run(Process& p) {
   // partner (the two topics come in their own delivery threads and may
   // interleave); when a pair is stepped, the unmatched older ones are dropped
   // and counted. Pairs are stepped in stamp order.
-  constexpr std::size_t kPending = 128;  // one topic's delivery thread may run ahead of the other's
-  std::array<hyq::msg::JointState, kPending> js_pending;
-  std::array<hyq::msg::Imu, kPending> imu_pending;
+  // One topic's delivery thread may run ahead of the other's by up to the
+  // writers' history (1000 samples in config/dds/hyq_qos*.xml): in lockstep a
+  // reliable writer waits for this reader, so nothing is lost if a whole
+  // history's worth can wait for its partner.
+  constexpr std::size_t kPending = 1024;
+  std::vector<hyq::msg::JointState> js_pending(kPending);
+  std::vector<hyq::msg::Imu> imu_pending(kPending);
   std::size_t n_js = 0, n_imu = 0;
   // Removes the entries up to `stamp`: the one of `stamp` was just paired,
   // the older ones never found their partner (counted).

@@ -12,6 +12,7 @@
 #include <hyq/msgs/GroundTruthPubSubTypes.h>
 #include <hyq/msgs/ImpedanceReferencePubSubTypes.h>
 #include <hyq/msgs/ImuPubSubTypes.h>
+#include <hyq/msgs/LockstepProgressPubSubTypes.h>
 #include <hyq/msgs/JointStatePubSubTypes.h>
 #include <hyq/msgs/MotionCommandPubSubTypes.h>
 #include <hyq/msgs/SimControlPubSubTypes.h>
@@ -21,6 +22,7 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <filesystem>
@@ -52,6 +54,7 @@ std::unique_ptr<dds::TopicDataType> make_type(std::string_view type_name) {
   if (type_name == "hyq::msg::Disturbance") return std::make_unique<DisturbancePubSubType>();
   if (type_name == "hyq::msg::SimControl") return std::make_unique<SimControlPubSubType>();
   if (type_name == "hyq::msg::Status") return std::make_unique<StatusPubSubType>();
+  if (type_name == "hyq::msg::LockstepProgress") return std::make_unique<LockstepProgressPubSubType>();
   return nullptr;
 }
 
@@ -71,6 +74,10 @@ struct Channel {
   void* real_sample = nullptr;
   std::uint16_t channel_id = 0;
   std::uint64_t count = 0;
+  // The robot backend's own streams: how far they are recorded is this
+  // process's lockstep progress.
+  bool from_backend = false;
+  std::uint64_t newest_stamp_ns = 0, newest_session = 0;
   // Each channel is drained in the DDS thread(s) delivering to its reader
   // (one at a time: file_mutex), into buffers of its own.
   hyq::recorder::RawSample sample;
@@ -111,7 +118,9 @@ int run(Process& p, const std::string& output_arg) {
     auto real = make_type(topic.type_name);
     const char* idl = hyq::msgs::idl_schema(std::string(topic.type_name).c_str());
     if (!real || !idl) throw hyq::runtime::StartupError("no type support for " + std::string(topic.type_name));
-    const bool own_topic = topic.name == hyq::runtime::topic::status.name;
+    // topics this process also writes: their type is the real one here
+    const bool own_topic = topic.name == hyq::runtime::topic::status.name ||
+                           topic.name == hyq::runtime::topic::lockstep_progress.name;
     Channel ch;
     ch.sample.bytes.resize(1 << 16);
     if (own_topic) {
@@ -121,10 +130,13 @@ int run(Process& p, const std::string& output_arg) {
     }
     dds::TypeSupport type(own_topic ? static_cast<dds::TopicDataType*>(real.release())
                                     : new hyq::recorder::RawType(std::move(real)));
-    const std::string suffix = topic.family == "event" || topic.family == "status" || topic.family == "truth"
+    const std::string suffix = topic.family == "event" || topic.family == "truth"
                                    ? "reader"
                                    : "record.reader";
     ch.topic = &topic;
+    ch.from_backend = topic.name == hyq::runtime::topic::joint_state.name ||
+                      topic.name == hyq::runtime::topic::imu.name ||
+                      topic.name == hyq::runtime::topic::ground_truth.name;
     ch.reader = p.create_reader(topic, type, suffix);
     const auto schema = writer.add_schema(topic.type_name, "omgidl", idl);
     ch.channel_id = writer.add_channel(topic.name, "cdr", schema, {{"qos_profile", std::string(topic.family) + "." + suffix}});
@@ -154,10 +166,16 @@ int run(Process& p, const std::string& output_arg) {
   // A failure to write (a full disk) happens in a DDS thread: it is kept
   // here and ends the process from the main thread, with its one line.
   std::string write_error;
-  auto drain = [&](Channel& ch) {
-    std::lock_guard<std::mutex> lock(file_mutex);
+  struct Drained {
     std::int64_t newest_source_ns = 0;
-    if (!write_error.empty()) return newest_source_ns;
+    bool progress = false;  // the backend's streams are recorded up to `upto`
+    std::uint64_t upto = 0, session = 0;
+  };
+  auto drain_locked = [&](Channel& ch) {
+    std::lock_guard<std::mutex> lock(file_mutex);
+    Drained d;
+    std::int64_t& newest_source_ns = d.newest_source_ns;
+    if (!write_error.empty()) return d;
     while (take(ch)) {
       if (!ch.info.valid_data) continue;
       // every topic starts with its header: stamp_ns, seq after the 4-byte encapsulation
@@ -165,9 +183,10 @@ int run(Process& p, const std::string& output_arg) {
         st.increment(c_bad);
         continue;
       }
-      std::uint64_t stamp = 0, seq = 0;
+      std::uint64_t stamp = 0, seq = 0, session = 0;
       std::memcpy(&stamp, ch.sample.bytes.data() + 4, 8);
       std::memcpy(&seq, ch.sample.bytes.data() + 12, 8);
+      std::memcpy(&session, ch.sample.bytes.data() + 20, 8);
       const std::uint64_t log_time = static_cast<std::uint64_t>(ch.info.reception_timestamp.to_ns());
       try {
         writer.write(ch.channel_id, static_cast<std::uint32_t>(seq), log_time, stamp, ch.sample.bytes.data(),
@@ -175,13 +194,35 @@ int run(Process& p, const std::string& output_arg) {
       } catch (const std::exception& e) {
         write_error = e.what();
         p.request_stop();
-        return newest_source_ns;
+        return d;
       }
       ++ch.count;
       st.increment(c_messages);
       newest_source_ns = ch.info.source_timestamp.to_ns();
+      ch.newest_stamp_ns = stamp;
+      ch.newest_session = session;
     }
-    return newest_source_ns;
+    if (ch.from_backend && ch.count > 0) {
+      // recorded up to the oldest of the backend's newest states (same session)
+      std::uint64_t upto = ch.newest_stamp_ns;
+      bool one_session = true;
+      for (const Channel& other : channels)
+        if (other.from_backend && other.count > 0) {
+          one_session = one_session && other.newest_session == ch.newest_session;
+          upto = std::min(upto, other.newest_stamp_ns);
+        }
+      d.progress = one_session;
+      d.upto = upto;
+      d.session = ch.newest_session;
+    }
+    return d;
+  };
+  // Reports outside file_mutex: the progress writer delivers to this
+  // process's own reader of it in the writing thread.
+  auto drain = [&](Channel& ch) {
+    const Drained d = drain_locked(ch);
+    if (d.progress) p.report_progress(d.upto, d.session);
+    return d.newest_source_ns;
   };
   // Once a reader of a periodic stream has caught up with its writers (the
   // sample it just wrote is fresh), its delivery thread waits out
@@ -229,6 +270,11 @@ int run(Process& p, const std::string& output_arg) {
     ch.callback->stop();
   }
   for (Channel& ch : channels) drain(ch);
+  for (const Channel& ch : channels) {
+    dds::SampleLostStatus ls;
+    ch.reader->get_sample_lost_status(ls);
+    if (ls.total_count > 0) log.warn("{}: {} samples lost", ch.topic->name, ls.total_count);
+  }
   if (!write_error.empty()) throw hyq::runtime::StartupError(write_error);
   writer.close();
   for (Channel& ch : channels)

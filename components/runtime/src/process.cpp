@@ -1,5 +1,7 @@
 #include "hyq/runtime/process.hpp"
 
+#include "hyq/runtime/lockstep_followers.hpp"
+
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/log/Log.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -8,6 +10,7 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <hyq/msgs/LockstepProgressPubSubTypes.h>
 #include <hyq/msgs/StatusPubSubTypes.h>
 #include <arpa/inet.h>
 #include <pthread.h>
@@ -153,6 +156,10 @@ Process::Process(std::string kind, const CommandLine& cli) : kind_(std::move(kin
   host_ = hostname();
   status_msg_ = std::make_unique<hyq::msg::Status>();
   status_writer_ = create_writer(topic::status, dds::TypeSupport(new hyq::msg::StatusPubSubType()));
+  progress_msg_ = std::make_unique<hyq::msg::LockstepProgress>();
+  progress_msg_->name(cli_.name);
+  progress_writer_ =
+      create_writer(topic::lockstep_progress, dds::TypeSupport(new hyq::msg::LockstepProgressPubSubType()));
   g_signal_target.store(this);
   log_->debug("up: domain {}, participant profile '{}', qos {}", domain_, cli_.profile, qos_file_);
   status_thread_ = std::thread([this] { status_loop(); });
@@ -163,6 +170,16 @@ Process::~Process() {
   status_thread_stop_.store(true);
   if (status_thread_.joinable()) status_thread_.join();
   publish_status();
+  {
+    // a follower that leaves says so, and a lockstep backend stops waiting for it
+    std::lock_guard<std::mutex> lock(progress_mutex_);
+    if (progress_writer_ && progress_msg_->header().seq() != 0) {
+      progress_msg_->header().stamp_ns(LockstepFollowers::kLeft);
+      progress_msg_->header().seq(progress_msg_->header().seq() + 1);
+      progress_writer_->write(progress_msg_.get());
+      progress_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 200'000'000));
+    }
+  }
   g_signal_target.store(nullptr);
   if (participant_) {
     participant_->delete_contained_entities();
@@ -229,6 +246,19 @@ void Process::publish_status() {
   m.wall_time_ns(static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull + static_cast<std::uint64_t>(ts.tv_nsec));
   m.header().seq(m.header().seq() + 1);
   status_writer_->write(&m);
+}
+
+void Process::report_progress(std::uint64_t stamp_ns, std::uint64_t session_id) {
+  std::lock_guard<std::mutex> lock(progress_mutex_);
+  hyq::msg::LockstepProgress& m = *progress_msg_;
+  const auto& h = m.header();
+  if (h.seq() != 0 && session_id == h.session_id() && stamp_ns >= h.stamp_ns() &&
+      stamp_ns < h.stamp_ns() + kProgressPeriodNs)
+    return;
+  m.header().stamp_ns(stamp_ns);
+  m.header().session_id(session_id);
+  m.header().seq(h.seq() + 1);
+  progress_writer_->write(&m);
 }
 
 namespace {

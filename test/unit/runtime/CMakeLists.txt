@@ -4,6 +4,7 @@ add_executable(hyq_runtime_tests
   config_test.cpp
   loop_stats_test.cpp
   latency_histogram_test.cpp
+  lockstep_followers_test.cpp
   qos_files_test.cpp
   status_test.cpp
   validate_test.cpp)

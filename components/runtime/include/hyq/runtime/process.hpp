@@ -106,6 +106,14 @@ class Process {
   void reject_unused_config() const;
   // Publishes the status now (also done at 2 Hz by the status thread).
   void publish_status();
+  // For a process that must see every state of the robot backend but is not
+  // on the control loop (the estimator under a posture script, the
+  // recorder): the stamp and session of the newest state it has taken. Sent
+  // on hyq/system/lockstep_progress every kProgressPeriodNs of robot time, so
+  // that a lockstep backend waits for it instead of overrunning the history
+  // of its readers. Thread-safe; cheap when nothing is due.
+  void report_progress(std::uint64_t stamp_ns, std::uint64_t session_id);
+  static constexpr std::uint64_t kProgressPeriodNs = 50'000'000;
   // Resolves a path relative to the configuration directory.
   static std::string config_path(const std::string& relative);
 
@@ -140,6 +148,9 @@ class Process {
   StatusBoard status_;
   eprosima::fastdds::dds::DataWriter* status_writer_ = nullptr;
   std::unique_ptr<hyq::msg::Status> status_msg_;
+  std::mutex progress_mutex_;
+  eprosima::fastdds::dds::DataWriter* progress_writer_ = nullptr;
+  std::unique_ptr<hyq::msg::LockstepProgress> progress_msg_;
   std::string host_;
   std::atomic<bool> stop_{false};
   std::atomic<bool> status_thread_stop_{false};

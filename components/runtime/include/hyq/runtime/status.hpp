@@ -14,6 +14,7 @@
 
 namespace hyq::msg {
 class Status;
+class LockstepProgress;
 }
 
 namespace hyq::runtime {

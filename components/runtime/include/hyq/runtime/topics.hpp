@@ -25,11 +25,13 @@ inline constexpr TopicInfo ground_truth{"hyq/sim/ground_truth", "hyq::msg::Groun
 inline constexpr TopicInfo disturbance{"hyq/sim/disturbance", "hyq::msg::Disturbance", "event"};
 inline constexpr TopicInfo sim_control{"hyq/sim/control", "hyq::msg::SimControl", "event"};
 inline constexpr TopicInfo status{"hyq/system/status", "hyq::msg::Status", "status"};
+inline constexpr TopicInfo lockstep_progress{"hyq/system/lockstep_progress", "hyq::msg::LockstepProgress", "event"};
 }  // namespace topic
 
-inline constexpr std::array<TopicInfo, 11> kAllTopics{
+inline constexpr std::array<TopicInfo, 12> kAllTopics{
     topic::joint_state,  topic::imu,          topic::torque_command, topic::base_state,
     topic::impedance_reference, topic::balancer_state, topic::motion_command,
-    topic::ground_truth, topic::disturbance,  topic::sim_control,    topic::status};
+    topic::ground_truth, topic::disturbance,  topic::sim_control,    topic::status,
+    topic::lockstep_progress};
 
 }  // namespace hyq::runtime
