@@ -1,5 +1,7 @@
 #include "hyq/scenario/metrics.hpp"
 
+#include "hyq/balancer/virtual_states.hpp"
+
 #include <algorithm>
 #include <limits>
 #include <cmath>
@@ -197,11 +199,58 @@ void DisturbanceMetrics::write(Metrics& m) const {
   }
 }
 
+namespace {
+
+// y_h and y_p of a stance pair from the ground truth (eqs. 1-5 through the
+// balancer's own computeVirtualStates, on the true feet and trunk).
+bool trueVirtualStates(const TruthSample& t, int stance_pair, double& y_h, double& y_p) {
+  if (stance_pair != 1 && stance_pair != 2) return false;
+  const int front = stance_pair == 1 ? 0 : 1, hind = stance_pair == 1 ? 3 : 2;  // LF-RH, RF-LH
+  const Eigen::Matrix3d Rt = t.base_orientation.normalized().toRotationMatrix().transpose();
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  const auto s = balancer::computeVirtualStates(Rt * (t.feet_position[front] - t.base_position),
+                                                Rt * (t.feet_position[hind] - t.base_position), zero, zero,
+                                                Rt * Eigen::Vector3d::UnitZ(), zero);
+  if (!s.valid) return false;
+  y_h = s.y_h;
+  y_p = s.y_p;
+  return true;
+}
+
+}  // namespace
+
 void TrackingMetrics::write(Metrics& m) const {
-  std::vector<ReferenceSample> ref = ref_;
-  std::sort(ref.begin(), ref.end(), [](const ReferenceSample& a, const ReferenceSample& b) { return a.stamp_ns < b.stamp_ns; });
   std::vector<BalancerSample> bal = balancer_;
   std::sort(bal.begin(), bal.end(), [](const BalancerSample& a, const BalancerSample& b) { return a.stamp_ns < b.stamp_ns; });
+  if (truth_.empty()) {
+    writeSeries(bal, "", m);
+    return;
+  }
+  writeSeries(bal, "_estimated", m);
+  // the same samples with the true y_h and y_p (a sample without a truth at its stamp is left out)
+  std::vector<TruthSample> truth = truth_;
+  std::sort(truth.begin(), truth.end(), [](const TruthSample& a, const TruthSample& b) { return a.stamp_ns < b.stamp_ns; });
+  std::vector<BalancerSample> real;
+  real.reserve(bal.size());
+  double y_h_error = 0;
+  std::size_t j = 0;
+  for (const BalancerSample& b : bal) {
+    while (j < truth.size() && truth[j].stamp_ns < b.stamp_ns) ++j;
+    if (j == truth.size() || truth[j].stamp_ns != b.stamp_ns) continue;
+    BalancerSample r = b;
+    if (b.mode == BalanceMetrics::kModeBalance && !trueVirtualStates(truth[j], b.stance_pair, r.y_h, r.y_p)) continue;
+    if (b.mode == BalanceMetrics::kModeBalance) y_h_error = std::max(y_h_error, std::fabs(r.y_h - b.y_h));
+    real.push_back(r);
+  }
+  writeSeries(real, "", m);
+  m["y_h_estimate_error_max_rad"] = y_h_error;
+  m["tracking_truth_samples"] = static_cast<double>(real.size());
+}
+
+void TrackingMetrics::writeSeries(const std::vector<BalancerSample>& bal, const std::string& suffix,
+                                  Metrics& m) const {
+  std::vector<ReferenceSample> ref = ref_;
+  std::sort(ref.begin(), ref.end(), [](const ReferenceSample& a, const ReferenceSample& b) { return a.stamp_ns < b.stamp_ns; });
   // y_d at each balancer stamp: the newest reference not after it
   std::vector<double> y_d(bal.size(), 0.0);
   std::vector<bool> active(bal.size(), false);
@@ -271,13 +320,13 @@ void TrackingMetrics::write(Metrics& m) const {
     leans += leans_ahead;
     lean_ok = lean_ok && leans_ahead;
   }
-  m["tracking_rms_rad"] = n ? std::sqrt(sq / static_cast<double>(n)) : 0.0;
-  m["overshoot_fast_pct"] = over_fast;
-  m["overshoot_slow_pct"] = over_slow;
-  m["ramps_fast"] = static_cast<double>(n_fast);
-  m["ramps_slow"] = static_cast<double>(n_slow);
-  m["ramps_leaning_ahead"] = static_cast<double>(leans);
-  m["lean_before_ramp"] = lean_ok;
+  m["tracking_rms_rad" + suffix] = n ? std::sqrt(sq / static_cast<double>(n)) : 0.0;
+  m["overshoot_fast_pct" + suffix] = over_fast;
+  m["overshoot_slow_pct" + suffix] = over_slow;
+  m["ramps_fast" + suffix] = static_cast<double>(n_fast);
+  m["ramps_slow" + suffix] = static_cast<double>(n_slow);
+  m["ramps_leaning_ahead" + suffix] = static_cast<double>(leans);
+  m["lean_before_ramp" + suffix] = lean_ok;
 }
 
 std::string to_string(const Value& v) {

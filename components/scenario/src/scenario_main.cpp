@@ -502,6 +502,7 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
               if (kinds.count("balance")) balance_metrics.add_truth(s);
               if (kinds.count("disturbance")) disturbance_metrics.add_truth(s);
               if (kinds.count("walk")) walk_metrics.add_truth(s);
+              if (kinds.count("tracking")) tracking_metrics.add_truth(s);
             } else if (ch_bal && msg.channel->id == ch_bal->id) {
               if (!bal_type.deserialize(&payload, &bal)) return;
               hyq::scenario::BalancerSample b;

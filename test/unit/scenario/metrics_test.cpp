@@ -442,6 +442,41 @@ TEST(TrackingMetrics, FindsRampsAndMeasuresOvershootAndLean) {
   EXPECT_LT(std::get<double>(m["tracking_rms_rad"]), 0.003);
 }
 
+// With the ground truth the figures are the true ones: here the balancer
+// believes it tracks y_d exactly, while the true y_h (from the feet and the
+// trunk, eqs. 1-5) overshoots the fast ramp by 6 %.
+TEST(TrackingMetrics, WithTheTruthTheOvershootIsTheTrueOne) {
+  sc::TrackingMetrics tm(1.0, 0.5);
+  const double dt = 0.004;
+  auto y_d_at = [](double t) { return t < 2.0 ? 0.0 : t < 2.5 ? 0.1 * (t - 2.0) / 0.5 : 0.1; };
+  for (int k = 0; k < 1500; ++k) {
+    const double t = k * dt;
+    const auto stamp = static_cast<std::uint64_t>(std::llround(t * 1e9));
+    tm.add_reference({stamp, y_d_at(t), true});
+    sc::BalancerSample b;
+    b.stamp_ns = stamp;
+    b.mode = sc::BalanceMetrics::kModeBalance;
+    b.stance_pair = 2;  // RF-LH
+    b.y_h = y_d_at(t);
+    tm.add_balancer(b);
+    // the trunk level at the origin, the feet 0.6 m below it along x: the
+    // pivot's angle about the line is the true y_h (eq. 4)
+    const double y_h = y_d_at(t) + (t > 2.6 && t < 3.0 ? 0.006 : 0.0), r = 0.6;
+    sc::TruthSample g;
+    g.stamp_ns = stamp;
+    g.feet_position[1] = Eigen::Vector3d(0.4, -r * std::sin(y_h), -r * std::cos(y_h));
+    g.feet_position[2] = Eigen::Vector3d(-0.4, -r * std::sin(y_h), -r * std::cos(y_h));
+    tm.add_truth(g);
+  }
+  sc::Metrics m;
+  tm.write(m);
+  EXPECT_EQ(std::get<double>(m["ramps_fast"]), 1.0);
+  EXPECT_NEAR(std::get<double>(m["overshoot_fast_pct"]), 6.0, 1e-6);
+  EXPECT_NEAR(std::get<double>(m["overshoot_fast_pct_estimated"]), 0.0, 1e-9);
+  EXPECT_NEAR(std::get<double>(m["y_h_estimate_error_max_rad"]), 0.006, 1e-9);
+  EXPECT_EQ(std::get<double>(m["tracking_truth_samples"]), 1500.0);
+}
+
 TEST(TrackingMetrics, NoLeanIsReported) {
   sc::TrackingMetrics tm(1.0, 0.5);
   for (int k = 0; k < 1500; ++k) {

@@ -25,7 +25,8 @@ struct TruthSample {
   Eigen::Vector3d base_linear_velocity = Eigen::Vector3d::Zero();  ///< world
   Eigen::Vector3d com_position = Eigen::Vector3d::Zero();
   std::array<bool, 4> foot_contact{};
-  std::array<Eigen::Vector3d, 4> feet_position{};  ///< world
+  std::array<Eigen::Vector3d, 4> feet_position{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                               Eigen::Vector3d::Zero()};  ///< world
   bool non_foot_contact = false;
   bool self_contact = false;  ///< two of the robot's own bodies touch
 };
@@ -150,12 +151,18 @@ class TrackingMetrics {
       : fast_max_ns_(fast_ramp_max_s * 1e9), lean_ns_(lean_window_s * 1e9) {}
   void add_reference(const ReferenceSample& r) { ref_.push_back(r); }
   void add_balancer(const BalancerSample& s) { balancer_.push_back(s); }
+  /// With the ground truth, y_h and y_p are the true ones (eqs. 1-5 on the
+  /// true feet and trunk, at each balancer sample's stamp and stance pair);
+  /// the balancer's own figures are then reported as *_estimated.
+  void add_truth(const TruthSample& t) { truth_.push_back(t); }
   void write(Metrics& m) const;
 
  private:
+  void writeSeries(const std::vector<BalancerSample>& sorted, const std::string& suffix, Metrics& m) const;
   double fast_max_ns_, lean_ns_;
   std::vector<ReferenceSample> ref_;
   std::vector<BalancerSample> balancer_;
+  std::vector<TruthSample> truth_;
 };
 
 // The Ninja walk (issue 6) on the bridge world: whether all four feet end
