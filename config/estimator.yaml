@@ -43,3 +43,11 @@ convergence:
   time_s: 0.5
   position_var: 1.0e-4          # m^2, base relative to the stance footholds
   velocity_var: 1.0e-3          # m^2/s^2
+# The CoM's offset from the model's, from the centre of pressure while
+# converged and standing still on three feet or more (a payload, a model error).
+com_offset:
+  time_constant_s: 2.0
+  max_speed_mps: 0.05           # still: base speed and rotation rate below these
+  max_rate_rps: 0.2
+  min_load_fraction: 0.8        # ... and the feet carry this much of the weight
+  max_offset_m: 0.05

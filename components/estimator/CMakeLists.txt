@@ -5,6 +5,7 @@ add_library(hyq_estimator
   src/contact_detector.cpp
   src/orientation_filter.cpp
   src/leg_odometry_filter.cpp
+  src/com_offset_estimator.cpp
   src/estimator.cpp)
 add_library(hyq::estimator ALIAS hyq_estimator)
 target_include_directories(hyq_estimator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -58,6 +58,7 @@ const char* validateParams(const EstimatorParams& p) {
   if (!nonNegative(p.converge_time_s)) return "converge_time_s must be >= 0";
   if (!positive(p.converge_position_var)) return "converge_position_var must be > 0";
   if (!positive(p.converge_velocity_var)) return "converge_velocity_var must be > 0";
+  if (const char* problem = validateComOffsetParams(p.com_offset); *problem) return problem;
   return "";
 }
 
@@ -88,7 +89,8 @@ Estimator::Estimator(const model::Model& model, const EstimatorParams& params)
       data_(model),
       orientation_(params_, model.gravity()),
       position_(params_, model.gravity()),
-      contacts_(params_.contact_force_on_n, params_.contact_force_off_n) {
+      contacts_(params_.contact_force_on_n, params_.contact_force_off_n),
+      com_offset_(params_.com_offset) {
   q_fk_.setZero();
   v_fk_.setZero();
   zero_accel_.setZero();
@@ -112,6 +114,7 @@ void Estimator::reset() {
   since_contact_change_s_ = 0.0;
   last_reject_ = RejectReason::None;
   contacts_.reset();
+  com_offset_.reset();
   out_ = EstimatorOutput{};
   for (int i = 0; i < model::kNumLegs; ++i) {
     out_.feet_position_world[i].setZero();
@@ -243,7 +246,7 @@ void Estimator::initialise(const EstimatorInput& in) {
   since_contact_change_s_ = 0.0;
   last_stamp_ns_ = in.stamp_ns;
   initialised_ = true;
-  fillOutput(in, omega);
+  fillOutput(in, omega, 0.0);
 }
 
 StepVerdict Estimator::step(const EstimatorInput& in) {
@@ -320,11 +323,11 @@ StepVerdict Estimator::step(const EstimatorInput& in) {
 
   if (n_stance >= 2) stance_time_s_ += dt;
   last_stamp_ns_ = in.stamp_ns;
-  fillOutput(in, omega);
+  fillOutput(in, omega, dt);
   return StepVerdict::Ok;
 }
 
-void Estimator::fillOutput(const EstimatorInput& in, const Eigen::Vector3d& omega) {
+void Estimator::fillOutput(const EstimatorInput& in, const Eigen::Vector3d& omega, double dt) {
   const bool copy_imu = imuOrientationUsed(in) && params_.copy_imu_orientation;
   const Eigen::Quaterniond orientation =
       copy_imu ? imu_.orientation : orientation_.orientation();
@@ -375,6 +378,11 @@ void Estimator::fillOutput(const EstimatorInput& in, const Eigen::Vector3d& omeg
   out_.converged = stance_time_s_ >= params_.converge_time_s && orientation_.aligned() &&
                    position_.velocityVarianceTrace() < params_.converge_velocity_var &&
                    position_.relativePositionVarianceTrace(contact) < params_.converge_position_var;
+  if (out_.converged)
+    com_offset_.update(out_.feet_position_world, out_.foot_force_world, contact, out_.com_position, R, v.norm(),
+                       omega.norm(), model_.totalMass() * model_.gravity().norm(), dt);
+  out_.com_offset_base = com_offset_.offsetBase();
+  out_.com_offset_valid = com_offset_.valid();
 }
 
 }  // namespace hyq::estimator

@@ -65,6 +65,12 @@ hyq::estimator::EstimatorParams read_params(const Config& cfg) {
   p.converge_time_s = cfg.get<double>("convergence.time_s", p.converge_time_s);
   p.converge_position_var = cfg.get<double>("convergence.position_var", p.converge_position_var);
   p.converge_velocity_var = cfg.get<double>("convergence.velocity_var", p.converge_velocity_var);
+  auto& co = p.com_offset;
+  co.time_constant_s = cfg.get<double>("com_offset.time_constant_s", co.time_constant_s);
+  co.max_speed_mps = cfg.get<double>("com_offset.max_speed_mps", co.max_speed_mps);
+  co.max_rate_rps = cfg.get<double>("com_offset.max_rate_rps", co.max_rate_rps);
+  co.min_load_fraction = cfg.get<double>("com_offset.min_load_fraction", co.min_load_fraction);
+  co.max_offset_m = cfg.get<double>("com_offset.max_offset_m", co.max_offset_m);
   if (const char* problem = hyq::estimator::validateParams(p); problem && *problem)
     throw hyq::runtime::StartupError(cfg.origin() + ": " + problem);
   return p;
@@ -176,6 +182,8 @@ int run(Process& p) {
       out.contact()[f] = e.contact[f];
     }
     out.support_line_valid(e.support_line_valid);
+    for (int k = 0; k < 3; ++k) out.com_offset()[k] = e.com_offset_base[k];
+    out.com_offset_valid(e.com_offset_valid);
     for (int k = 0; k < 3; ++k) {
       out.support_line()[k] = e.support_line[0][k];
       out.support_line()[3 + k] = e.support_line[1][k];

@@ -48,8 +48,8 @@ void EstimatorMetrics::write(Metrics& m) const {
   std::unordered_map<std::uint64_t, std::size_t> by_stamp;
   by_stamp.reserve(truth_.size());
   for (std::size_t i = 0; i < truth_.size(); ++i) by_stamp[truth_[i].stamp_ns] = i;
-  double ori2 = 0, vel2 = 0, com_max = 0, ori_max = 0;
-  std::uint64_t n = 0, unconverged = 0, unpaired = 0, contact_ok = 0, contact_total = 0;
+  double ori2 = 0, vel2 = 0, com_max = 0, ori_max = 0, corrected_max = 0, corrected_last = 0, raw_last = 0;
+  std::uint64_t n = 0, unconverged = 0, unpaired = 0, contact_ok = 0, contact_total = 0, offset_valid = 0;
   for (const auto& e : estimates_) {
     if (static_cast<double>(e.stamp_ns) < settle_ns_) continue;
     const auto it = by_stamp.find(e.stamp_ns);
@@ -64,7 +64,16 @@ void EstimatorMetrics::write(Metrics& m) const {
     ori2 += a * a;
     ori_max = std::max(ori_max, a);
     vel2 += (e.linear_velocity - t.base_linear_velocity).squaredNorm();
-    com_max = std::max(com_max, (e.com_position - t.com_position).head<2>().norm());
+    const double com_error = (e.com_position - t.com_position).head<2>().norm();
+    com_max = std::max(com_max, com_error);
+    if (e.com_offset_valid) {
+      // the CoM with the estimated offset of the true one from the model's
+      const Eigen::Vector3d corrected = e.com_position + e.orientation.normalized() * e.com_offset_base;
+      corrected_last = (corrected - t.com_position).head<2>().norm();
+      corrected_max = std::max(corrected_max, corrected_last);
+      raw_last = com_error;
+      ++offset_valid;
+    }
     for (int f = 0; f < 4; ++f) contact_ok += e.contact[f] == t.foot_contact[f];
     contact_total += 4;
     ++n;
@@ -74,6 +83,11 @@ void EstimatorMetrics::write(Metrics& m) const {
   m["orientation_max_deg"] = ori_max * 180.0 / M_PI;
   m["base_velocity_rms_mps"] = std::sqrt(vel2 / dn);
   m["com_xy_error_max_m"] = com_max;
+  // with the estimated CoM offset, once valid: the largest and the final error
+  m["com_offset_valid_samples"] = static_cast<double>(offset_valid);
+  m["com_corrected_xy_error_max_m"] = corrected_max;
+  m["com_corrected_xy_error_final_m"] = corrected_last;
+  m["com_xy_error_final_m"] = raw_last;
   m["contact_accuracy"] = contact_total ? static_cast<double>(contact_ok) / static_cast<double>(contact_total) : 0.0;
   m["estimator_samples"] = static_cast<double>(n);
   m["estimator_unconverged_samples"] = static_cast<double>(unconverged);

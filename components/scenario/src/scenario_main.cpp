@@ -541,6 +541,8 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
               e.linear_velocity = v3(est.linear_velocity());
               e.com_position = v3(est.com_position());
               for (int f = 0; f < 4; ++f) e.contact[f] = est.contact()[f];
+              e.com_offset_base = v3(est.com_offset());
+              e.com_offset_valid = est.com_offset_valid();
               estimator_metrics.add_estimate(e);
             }
           },

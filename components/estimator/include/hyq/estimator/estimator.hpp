@@ -93,6 +93,11 @@ struct EstimatorOutput {
   Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();   ///< estimated, base frame [rad/s]
   Eigen::Vector3d accel_bias = Eigen::Vector3d::Zero();  ///< estimated, base frame [m/s^2]
   int stance_count = 0;                                  ///< feet in contact
+  /// The true CoM minus the model's, base frame (z = 0), from the centre of
+  /// pressure while converged and standing still on three feet or more;
+  /// valid after one time constant of that (ComOffsetEstimator).
+  Eigen::Vector3d com_offset_base = Eigen::Vector3d::Zero();
+  bool com_offset_valid = false;
 };
 
 enum class StepVerdict { Ok, Rejected /* NaN/Inf/bad dt/bad quaternion */ };
@@ -150,7 +155,7 @@ class Estimator {
   void initialise(const EstimatorInput& in);
   BaseImu imu_;  ///< this step's IMU sample at the base (imuAtBase)
   Eigen::Vector3d previous_gyro_base_ = Eigen::Vector3d::Zero();  ///< the last accepted sample's imu_.gyro
-  void fillOutput(const EstimatorInput& in, const Eigen::Vector3d& angular_velocity_body);
+  void fillOutput(const EstimatorInput& in, const Eigen::Vector3d& angular_velocity_body, double dt);
 
   const model::Model& model_;
   const EstimatorParams params_;
@@ -158,6 +163,7 @@ class Estimator {
   OrientationFilter orientation_;
   LegOdometryFilter position_;
   ContactDetector contacts_;
+  ComOffsetEstimator com_offset_;
   EstimatorOutput out_;
 
   bool initialised_ = false;

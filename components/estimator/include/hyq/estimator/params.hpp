@@ -1,4 +1,5 @@
 #pragma once
+#include "hyq/estimator/com_offset_estimator.hpp"
 // Every tunable of the state estimator, with its unit and default.
 //
 // Noise figures follow one rule: process noises are continuous-time
@@ -149,6 +150,9 @@ struct EstimatorParams {
   double converge_position_var = 1e-4;
   /// Max trace of the base velocity covariance [m^2/s^2].
   double converge_velocity_var = 1e-3;
+
+  // --- CoM offset (com_offset_estimator.hpp) ------------------------------
+  ComOffsetParams com_offset;
 };
 
 /// Empty when the parameters are usable, else a static description of the

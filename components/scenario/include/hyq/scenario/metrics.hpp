@@ -67,6 +67,8 @@ struct EstimateSample {
   Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();  ///< world
   Eigen::Vector3d com_position = Eigen::Vector3d::Zero();
   std::array<bool, 4> contact{};
+  Eigen::Vector3d com_offset_base = Eigen::Vector3d::Zero();  ///< estimated true-minus-model CoM
+  bool com_offset_valid = false;
 };
 
 // State-estimator accuracy against the ground truth of the same stamp
