@@ -298,6 +298,38 @@
       </qos>
     </data_reader>
 
+    <!-- ===== progress: how far each follower of a lockstep backend has read
+         (docs/lockstep.md), one instance per process, 20 Hz of robot time.
+         KEEP_LAST: a write never blocks on a slow reader; the simulator keeps
+         each follower's newest, the recorder 100 (5 s of robot time). ===== -->
+    <data_writer profile_name="progress.writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="progress.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="progress.record.reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+
     <!-- ===== status: one instance per process, last value kept for late joiners ===== -->
     <!-- 100 deep: a reader that stalls (the recorder) loses none of the last
          50 s; a late joiner gets them, and its own depth keeps the newest -->

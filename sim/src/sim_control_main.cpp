@@ -14,6 +14,8 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <algorithm>
+#include <map>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -45,14 +47,32 @@ int main(int argc, char** argv) {
         auto writer = p.make_writer<hyq::msg::SimControlPubSubType>(hyq::runtime::topic::sim_control);
         const std::set<std::string> wanted(wait_for.begin(), wait_for.end());
         std::set<std::string> seen;
+        // the newest status seen of each process: a late joiner is sent the
+        // writers' kept history, and only a status after the command answers it
+        std::map<std::string, std::uint64_t> newest_seq;
         const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
         hyq::msg::Status s;
         // every process reported and the simulator's control reader matched
         for (;;) {
-          while (status_reader.take(s)) seen.insert(s.name().to_string());
+          while (status_reader.take(s)) {
+            seen.insert(s.name().to_string());
+            auto& seq = newest_seq[s.name().to_string()];
+            seq = std::max(seq, static_cast<std::uint64_t>(s.header().seq()));
+          }
           bool all = writer.matched() >= 1;
           for (const auto& n : wanted) all = all && seen.count(n);
-          if (all) break;
+          if (all) {
+            // the rest of a late joiner's history comes in the same burst
+            const auto settle = std::chrono::steady_clock::now() + std::chrono::milliseconds(200);
+            while (std::chrono::steady_clock::now() < settle) {
+              while (status_reader.take(s)) {
+                auto& seq = newest_seq[s.name().to_string()];
+                seq = std::max(seq, static_cast<std::uint64_t>(s.header().seq()));
+              }
+              std::this_thread::sleep_for(std::chrono::milliseconds(20));
+            }
+            break;
+          }
           if (p.stop_requested()) return 1;
           if (std::chrono::steady_clock::now() > deadline) {
             std::ostringstream missing;
@@ -87,7 +107,7 @@ int main(int argc, char** argv) {
           const auto resend = std::chrono::steady_clock::now() + std::chrono::milliseconds(1500);
           while (std::chrono::steady_clock::now() < resend) {
             while (status_reader.take(s))
-              if (s.name().to_string() == sim_name && obeyed(s)) {
+              if (s.name().to_string() == sim_name && s.header().seq() > newest_seq[sim_name] && obeyed(s)) {
                 log.info("sent {}{}: {} is {}", command, sent > 1 ? " (" + std::to_string(sent) + " times)" : "",
                          sim_name, want_paused ? "paused" : "running");
                 return 0;

@@ -9,6 +9,7 @@
 #include <hyq/msgs/ImuPubSubTypes.h>
 #include <hyq/msgs/JointStatePubSubTypes.h>
 #include <hyq/msgs/LockstepProgressPubSubTypes.h>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <hyq/msgs/SimControlPubSubTypes.h>
 #include <hyq/msgs/TorqueCommandPubSubTypes.h>
 #include <spdlog/spdlog.h>
@@ -151,8 +152,11 @@ int run(Process& p, const CliExtras& extras) {
   const double degraded_timeout_s = cfg.get<double>("lockstep.degraded_timeout_s", 0.001);
   const double follower_lag_s = cfg.get<double>("lockstep.follower_lag_s", 0.5);
   const double follower_timeout_s = cfg.get<double>("lockstep.follower_timeout_s", 5.0);
-  if (!(follower_lag_s > 0.0)) cfg.fail("lockstep.follower_lag_s", "must be > 0");
-  if (!(follower_timeout_s > 0.0)) cfg.fail("lockstep.follower_timeout_s", "must be > 0");
+  // a follower reports every kProgressPeriodNs: the lag must leave room for two reports
+  if (!(follower_lag_s >= 2e-9 * hyq::runtime::Process::kProgressPeriodNs))
+    cfg.fail("lockstep.follower_lag_s", "must be at least two progress periods (0.1 s)");
+  if (!(follower_timeout_s > 0.0 && follower_timeout_s <= 3600.0))
+    cfg.fail("lockstep.follower_timeout_s", "must be in (0, 3600] s");
   const auto watchdog_ns = static_cast<std::uint64_t>(std::llround(cfg.get<double>("watchdog.timeout_s", 0.010) * 1e9));
   const double watchdog_damping = cfg.get<double>("watchdog.damping", 40.0);
   const double stop_after_s = cfg.get<double>("stop_after_s", 0.0);
@@ -244,6 +248,14 @@ int run(Process& p, const CliExtras& extras) {
   // --- DDS
   auto js_writer = p.make_writer<hyq::msg::JointStatePubSubType>(topic::joint_state);
   auto imu_writer = p.make_writer<hyq::msg::ImuPubSubType>(topic::imu);
+  {
+    // the states a follower may lag by must still be in the writers' history
+    const auto depth = js_writer.raw()->get_qos().history().depth;
+    const double history_s = depth * sp.dt;
+    if (!(follower_lag_s + 1e-9 * hyq::runtime::Process::kProgressPeriodNs <= 0.9 * history_s))
+      cfg.fail("lockstep.follower_lag_s", "plus one progress period must be within 90 % of the robot writers' history (" +
+                                              std::to_string(depth) + " states, " + std::to_string(history_s) + " s)");
+  }
   auto gt_writer = p.make_writer<hyq::msg::GroundTruthPubSubType>(topic::ground_truth);
   hyq::runtime::Reader<hyq::msg::TorqueCommandPubSubType> cmd_reader{
       p.reader_for<hyq::msg::TorqueCommandPubSubType>(topic::torque_command)};
@@ -595,6 +607,7 @@ int run(Process& p, const CliExtras& extras) {
   hyq::msg::LockstepProgress progress;
   eprosima::fastdds::dds::SampleInfo progress_info;
   const auto follower_lag_ns = static_cast<std::uint64_t>(std::llround(follower_lag_s * 1e9));
+  const auto follower_timeout_ns = static_cast<std::uint64_t>(std::llround(follower_timeout_s * 1e9));
   bool held = false;              // answered, but a follower is behind
   bool hold_logged = false;
   std::uint64_t held_since = 0;   // wall time
@@ -603,7 +616,8 @@ int run(Process& p, const CliExtras& extras) {
       hyq::runtime::LockstepFollowers::Key key{};
       const auto& handle = progress_info.publication_handle.value;
       for (std::size_t i = 0; i < key.size(); ++i) key[i] = handle[i];
-      followers.report(key, progress.name().to_string(), progress.header().session_id(), progress.header().stamp_ns());
+      followers.report(key, progress.name().to_string(), progress.header().session_id(), progress.header().stamp_ns(),
+                       hyq::runtime::wall_ns());
     }
     return followers.behind(t_ns, session, follower_lag_ns);
   };
@@ -631,6 +645,17 @@ int run(Process& p, const CliExtras& extras) {
     st.record_step(t_ns, (hyq::runtime::wall_ns() - step_start) * 1e-3);
     if ((st.counter(c_steps) & 1023) == 0) report_gauges();
     arm_deadline();
+  };
+  // Every step on goes through here: held while a follower is behind.
+  auto advance_or_hold = [&] {
+    if (follower_behind()) {
+      held = true;
+      hold_logged = false;
+      held_since = hyq::runtime::wall_ns();
+      st.increment(c_follower_holds);
+      return;
+    }
+    advance();
   };
   // (Re)starts the cycle from the current world state.
   auto start_cycle = [&] {
@@ -664,14 +689,7 @@ int run(Process& p, const CliExtras& extras) {
       answered_while_paused = true;
       return;
     }
-    if (follower_behind()) {
-      held = true;
-      hold_logged = false;
-      held_since = hyq::runtime::wall_ns();
-      st.increment(c_follower_holds);
-      return;
-    }
-    advance();
+    advance_or_hold();
   });
 
   int busy_tries = 0;
@@ -700,7 +718,7 @@ int run(Process& p, const CliExtras& extras) {
         if (!cycling) {
           start_cycle();
         } else if (was_paused) {
-          if (answered_while_paused) advance();
+          if (answered_while_paused) advance_or_hold();
           else arm_deadline();
           answered_while_paused = false;
         } else if (held) {
@@ -710,13 +728,13 @@ int run(Process& p, const CliExtras& extras) {
                      late->stamp_ns * 1e-9);
             hold_logged = true;
           }
-          if (late && hyq::runtime::wall_ns() - held_since > static_cast<std::uint64_t>(follower_timeout_s * 1e9)) {
+          // one that has not reported for the timeout is gone (killed)
+          while (late && hyq::runtime::wall_ns() - late->reported_at_ns > follower_timeout_ns) {
             st.increment(c_follower_timeouts);
-            log.warn("{} has read nothing past t = {:.3f} s for {:.1f} s of wall time: going on without it", late->name,
-                     late->stamp_ns * 1e-9, follower_timeout_s);
+            log.warn("{} has reported nothing past t = {:.3f} s for {:.1f} s of wall time: going on without it",
+                     late->name, late->stamp_ns * 1e-9, follower_timeout_s);
             followers.forget(late->key);
             late = follower_behind();
-            held_since = hyq::runtime::wall_ns();
           }
           if (!late) {
             held = false;
@@ -736,7 +754,7 @@ int run(Process& p, const CliExtras& extras) {
               log.warn("no torque command for t = {:.3f} s within {:.3f} s of wall time", awaiting * 1e-9,
                        lockstep_timeout_s);
             }
-            advance();
+            advance_or_hold();
           }
         }
       } else if (paused) {

@@ -196,7 +196,7 @@ TEST(Scenario, LockstepRunsOfTheBalanceChainGiveIdenticalGroundTruth) {
 // message, in a complete trace.
 TEST(Scenario, AStoppedEstimatorOrRecorderLosesNothingInLockstep) {
   const auto a = out_dir("follow-a"), b = out_dir("follow-b");
-  const double duration = 8.0;
+  const double duration = 12.0;
   auto text = [](const fs::path& f) {
     std::ifstream in(f);
     return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -229,6 +229,19 @@ TEST(Scenario, AStoppedEstimatorOrRecorderLosesNothingInLockstep) {
     return static_cast<pid_t>(0);
   };
   const pid_t estimator = child("hyq_estimator"), recorder = child("hyq_recorder");
+  // whatever fails below: nothing is left stopped, and the runner is reaped
+  struct Cleanup {
+    pid_t runner, victims[2];
+    bool reaped = false;
+    ~Cleanup() {
+      for (pid_t v : victims)
+        if (v > 0) kill(v, SIGCONT);
+      if (!reaped) {
+        kill(runner, SIGTERM);
+        waitpid(runner, nullptr, 0);
+      }
+    }
+  } cleanup{runner, {estimator, recorder}};
   ASSERT_GT(estimator, 0);
   ASSERT_GT(recorder, 0);
   // a follower is waited for from its first report: stop them once the
@@ -243,6 +256,7 @@ TEST(Scenario, AStoppedEstimatorOrRecorderLosesNothingInLockstep) {
   }
   int status = 0;
   ASSERT_EQ(waitpid(runner, &status, 0), runner);
+  cleanup.reaped = true;
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) <= 1) << "see " << b << ".log";
 
   for (const auto& d : {a, b}) {
@@ -258,7 +272,7 @@ TEST(Scenario, AStoppedEstimatorOrRecorderLosesNothingInLockstep) {
   EXPECT_EQ(sim_log.find("going on without it"), std::string::npos) << sim_log;
   EXPECT_NE(sim_log.find("waiting for hyq_estimator"), std::string::npos) << sim_log;
   EXPECT_NE(sim_log.find("waiting for hyq_recorder"), std::string::npos) << sim_log;
-  EXPECT_EQ(last_counter(a / "trace.mcap", "hyq_sim", "follower_holds"), 0u);
+  EXPECT_GE(last_counter(b / "trace.mcap", "hyq_sim", "follower_holds"), 1u);
   const auto ea = payloads(a / "trace.mcap", "hyq/estimator/base_state");
   const auto eb = payloads(b / "trace.mcap", "hyq/estimator/base_state");
   ASSERT_GE(ea.size(), static_cast<std::size_t>(990 * duration));

@@ -24,10 +24,13 @@ class LockstepFollowers {
     std::string name;
     std::uint64_t session = 0;
     std::uint64_t stamp_ns = 0;
+    std::uint64_t reported_at_ns = 0;  ///< the caller's clock when it last reported
   };
 
-  // A follower's newest report; a report of kLeft removes it.
-  void report(const Key& key, std::string_view name, std::uint64_t session, std::uint64_t stamp_ns) {
+  // A follower's newest report, received at `now_ns` (the caller's wall
+  // clock); a report of kLeft removes it.
+  void report(const Key& key, std::string_view name, std::uint64_t session, std::uint64_t stamp_ns,
+              std::uint64_t now_ns) {
     for (auto it = followers_.begin(); it != followers_.end(); ++it) {
       if (it->key != key) continue;
       if (stamp_ns == kLeft) {
@@ -35,10 +38,11 @@ class LockstepFollowers {
       } else {
         it->session = session;
         it->stamp_ns = stamp_ns;
+        it->reported_at_ns = now_ns;
       }
       return;
     }
-    if (stamp_ns != kLeft) followers_.push_back({key, std::string(name), session, stamp_ns});
+    if (stamp_ns != kLeft) followers_.push_back({key, std::string(name), session, stamp_ns, now_ns});
   }
 
   // The first follower of `session` whose newest state is more than lag_ns

@@ -25,7 +25,7 @@ inline constexpr TopicInfo ground_truth{"hyq/sim/ground_truth", "hyq::msg::Groun
 inline constexpr TopicInfo disturbance{"hyq/sim/disturbance", "hyq::msg::Disturbance", "event"};
 inline constexpr TopicInfo sim_control{"hyq/sim/control", "hyq::msg::SimControl", "event"};
 inline constexpr TopicInfo status{"hyq/system/status", "hyq::msg::Status", "status"};
-inline constexpr TopicInfo lockstep_progress{"hyq/system/lockstep_progress", "hyq::msg::LockstepProgress", "event"};
+inline constexpr TopicInfo lockstep_progress{"hyq/system/lockstep_progress", "hyq::msg::LockstepProgress", "progress"};
 }  // namespace topic
 
 inline constexpr std::array<TopicInfo, 12> kAllTopics{
