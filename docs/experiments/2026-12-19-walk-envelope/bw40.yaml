@@ -1,0 +1,5 @@
+extends: ../../../config/scenarios/ninja_walk_robust.yaml
+name: env_bw40
+processes:
+  - executable: hyq_sim
+    set: {noise.enabled: true, actuators.bandwidth_hz: 40.0}
