@@ -611,6 +611,7 @@ int run(Process& p, const CliExtras& extras) {
   bool held = false;              // answered, but a follower is behind
   bool hold_logged = false;
   std::uint64_t held_since = 0;   // wall time
+  std::string held_for;           // the follower the hold began for
   auto follower_behind = [&]() -> const hyq::runtime::LockstepFollowers::Follower* {
     while (progress_reader.take(progress, progress_info)) {
       hyq::runtime::LockstepFollowers::Key key{};
@@ -648,7 +649,8 @@ int run(Process& p, const CliExtras& extras) {
   };
   // Every step on goes through here: held while a follower is behind.
   auto advance_or_hold = [&] {
-    if (follower_behind()) {
+    if (const auto* late = follower_behind()) {
+      held_for = late->name;
       held = true;
       hold_logged = false;
       held_since = hyq::runtime::wall_ns();
@@ -738,6 +740,8 @@ int run(Process& p, const CliExtras& extras) {
           }
           if (!late) {
             held = false;
+            const double held_s = (hyq::runtime::wall_ns() - held_since) * 1e-9;
+            if (held_s > 0.2) log.info("t = {:.3f} s: held {:.2f} s for {}", t_ns * 1e-9, held_s, held_for);
             advance();
           }
         } else if (hyq::runtime::wall_ns() >= deadline) {

@@ -191,8 +191,10 @@ TEST(Scenario, LockstepRunsOfTheBalanceChainGiveIdenticalGroundTruth) {
 // Deliverable 7 of issue 21: a process off the control loop (the estimator
 // under a posture script, the recorder) that is starved of CPU loses nothing
 // in lockstep: the simulator waits for its reported progress. Each is
-// stopped (SIGSTOP) for 2 s, longer than the writers' history lasts at this
-// speed, and the estimates must equal an undisturbed run's, message by
+// stopped (SIGSTOP) for 0.8 s, longer than the writers' history lasts at
+// this speed (and shorter than the 1 s after which Fast DDS 2.9 gives up on
+// a shared-memory lock that a stopped process may hold, and aborts the
+// peer), and the estimates must equal an undisturbed run's, message by
 // message, in a complete trace.
 TEST(Scenario, AStoppedEstimatorOrRecorderLosesNothingInLockstep) {
   const auto a = out_dir("follow-a"), b = out_dir("follow-b");
@@ -201,7 +203,22 @@ TEST(Scenario, AStoppedEstimatorOrRecorderLosesNothingInLockstep) {
     std::ifstream in(f);
     return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   };
-  ASSERT_LE(run_scenario("estimator", a, duration, 3), 1) << "see " << a << ".log";
+  // `estimator`, with the control loop's bounded lockstep waits (0.2 s and
+  // 0.5 s of wall time) long enough that no wait times out while a peer
+  // is stalled, loaded by another test, or held up by a stopped process's
+  // shared-memory lock: what is tested is that the followers lose nothing
+  const fs::path spec = fs::temp_directory_path() / ("hyq-follow-" + std::to_string(getpid()) + ".yaml");
+  {
+    std::ofstream f(spec);
+    f << "extends: " << HYQ_CONFIG_DIR << "/scenarios/estimator.yaml\n"
+      << "name: estimator_followers\n"
+      << "processes:\n"
+      << "  - executable: hyq_joint_impedance\n"
+      << "    set: {reference_timing.lockstep_wait_s: 5.0}\n"
+      << "  - executable: hyq_sim\n"
+      << "    set: {lockstep.timeout_s: 5.0}\n";
+  }
+  ASSERT_LE(run_scenario(spec.string(), a, duration, 3), 1) << "see " << a << ".log";
 
   fs::create_directories(b);
   const pid_t runner = fork();
@@ -211,7 +228,7 @@ TEST(Scenario, AStoppedEstimatorOrRecorderLosesNothingInLockstep) {
     std::freopen(log.c_str(), "w", stdout);
     std::freopen(log.c_str(), "a", stderr);
     const std::string exe = bin("hyq_scenario"), d = std::to_string(duration);
-    execl(exe.c_str(), exe.c_str(), "estimator", "--lockstep", "--quiet", "--duration", d.c_str(), "--seed", "3",
+    execl(exe.c_str(), exe.c_str(), spec.c_str(), "--lockstep", "--quiet", "--duration", d.c_str(), "--seed", "3",
           "--out", b.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
@@ -251,7 +268,7 @@ TEST(Scenario, AStoppedEstimatorOrRecorderLosesNothingInLockstep) {
   for (pid_t victim : {estimator, recorder}) {
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     kill(victim, SIGSTOP);
-    std::this_thread::sleep_for(std::chrono::seconds(2));
+    std::this_thread::sleep_for(std::chrono::milliseconds(800));
     kill(victim, SIGCONT);
   }
   int status = 0;
@@ -270,8 +287,8 @@ TEST(Scenario, AStoppedEstimatorOrRecorderLosesNothingInLockstep) {
   // or too late to test anything), and it never gave up on either
   const std::string sim_log = text(b / "logs" / "hyq_sim.log");
   EXPECT_EQ(sim_log.find("going on without it"), std::string::npos) << sim_log;
-  EXPECT_NE(sim_log.find("waiting for hyq_estimator"), std::string::npos) << sim_log;
-  EXPECT_NE(sim_log.find("waiting for hyq_recorder"), std::string::npos) << sim_log;
+  EXPECT_NE(sim_log.find("s for hyq_estimator"), std::string::npos) << sim_log;  // "held 0.6 s for ..."
+  EXPECT_NE(sim_log.find("s for hyq_recorder"), std::string::npos) << sim_log;
   EXPECT_GE(last_counter(b / "trace.mcap", "hyq_sim", "follower_holds"), 1u);
   const auto ea = payloads(a / "trace.mcap", "hyq/estimator/base_state");
   const auto eb = payloads(b / "trace.mcap", "hyq/estimator/base_state");
@@ -284,6 +301,7 @@ TEST(Scenario, AStoppedEstimatorOrRecorderLosesNothingInLockstep) {
   }
   EXPECT_EQ(differing, 0u) << "of " << ea.size() << " estimates";
   expect_identical(a, b, static_cast<std::size_t>(990 * duration));
+  fs::remove(spec);
 }
 
 }  // namespace
