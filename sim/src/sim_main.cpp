@@ -741,7 +741,7 @@ int run(Process& p, const CliExtras& extras) {
           if (!late) {
             held = false;
             const double held_s = (hyq::runtime::wall_ns() - held_since) * 1e-9;
-            if (held_s > 0.2) log.info("t = {:.3f} s: held {:.2f} s for {}", t_ns * 1e-9, held_s, held_for);
+            if (held_s > 0.1) log.info("t = {:.3f} s: held {:.2f} s for {}", t_ns * 1e-9, held_s, held_for);
             advance();
           }
         } else if (hyq::runtime::wall_ns() >= deadline) {
