@@ -10,6 +10,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <set>
 #include <sstream>
@@ -55,13 +56,11 @@ std::map<std::uint64_t, std::string> payloads(const fs::path& trace, const std::
       &ids);
   return out;
 }
-// A counter of a process's last status in a trace.
-std::uint64_t last_counter(const fs::path& trace, const std::string& process, const std::string& counter) {
+// Every status in a trace, in order; false if the trace has no status channel.
+bool for_each_status(const fs::path& trace, const std::function<void(const hyq::msg::Status&)>& f) {
   hyq::mcap::Reader reader(trace.string());
   const auto* ch = reader.find_channel("hyq/system/status");
-  EXPECT_NE(ch, nullptr);
-  std::uint64_t value = 0;
-  if (!ch) return value;
+  if (!ch) return false;
   std::set<std::uint16_t> ids{ch->id};
   hyq::msg::StatusPubSubType type;
   reader.read_messages(
@@ -70,11 +69,20 @@ std::uint64_t last_counter(const fs::path& trace, const std::string& process, co
         std::memcpy(payload.data, m.data, m.size);
         payload.length = static_cast<std::uint32_t>(m.size);
         hyq::msg::Status s;
-        if (!type.deserialize(&payload, &s) || s.name().to_string() != process) return;
-        for (const auto& c : s.counters())
-          if (c.name().to_string() == counter) value = c.value();
+        if (type.deserialize(&payload, &s)) f(s);
       },
       &ids);
+  return true;
+}
+
+// A counter of a process's last status in a trace.
+std::uint64_t last_counter(const fs::path& trace, const std::string& process, const std::string& counter) {
+  std::uint64_t value = 0;
+  EXPECT_TRUE(for_each_status(trace, [&](const hyq::msg::Status& s) {
+    if (s.name().to_string() != process) return;
+    for (const auto& c : s.counters())
+      if (c.name().to_string() == counter) value = c.value();
+  })) << trace;
   return value;
 }
 std::map<std::uint64_t, std::string> ground_truth(const fs::path& trace) {
@@ -106,19 +114,7 @@ TEST(Scenario, StandTraceHasEveryTopicAtItsRateAndOpensInAnIndependentReader) {
   EXPECT_GE(counts["hyq/sim/control"], 1u);
   // which processes reported status
   std::set<std::string> reporters;
-  const auto* st = reader.find_channel("hyq/system/status");
-  ASSERT_NE(st, nullptr);
-  std::set<std::uint16_t> ids{st->id};
-  hyq::msg::StatusPubSubType type;
-  reader.read_messages(
-      [&](const hyq::mcap::MessageView& m) {
-        eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(m.size));
-        std::memcpy(payload.data, m.data, m.size);
-        payload.length = static_cast<std::uint32_t>(m.size);
-        hyq::msg::Status s;
-        if (type.deserialize(&payload, &s)) reporters.insert(s.name().to_string());
-      },
-      &ids);
+  ASSERT_TRUE(for_each_status(trace, [&](const hyq::msg::Status& s) { reporters.insert(s.name().to_string()); }));
   for (const char* p : {"hyq_sim", "hyq_joint_impedance", "hyq_recorder", "hyq_scenario"})
     EXPECT_TRUE(reporters.count(p)) << p << " has no status in the trace";
 
