@@ -301,7 +301,7 @@
     <!-- ===== progress: how far each follower of a lockstep backend has read
          (docs/lockstep.md), one instance per process, 20 Hz of robot time.
          KEEP_LAST: a write never blocks on a slow reader; the simulator keeps
-         each follower's newest, the recorder 100 (5 s of robot time). ===== -->
+         each follower's newest. Not recorded. ===== -->
     <data_writer profile_name="progress.writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
@@ -314,15 +314,6 @@
     <data_reader profile_name="progress.reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
-      </topic>
-      <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
-      </qos>
-    </data_reader>
-    <data_reader profile_name="progress.record.reader">
-      <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>

@@ -12,7 +12,6 @@
 #include <hyq/msgs/GroundTruthPubSubTypes.h>
 #include <hyq/msgs/ImpedanceReferencePubSubTypes.h>
 #include <hyq/msgs/ImuPubSubTypes.h>
-#include <hyq/msgs/LockstepProgressPubSubTypes.h>
 #include <hyq/msgs/JointStatePubSubTypes.h>
 #include <hyq/msgs/MotionCommandPubSubTypes.h>
 #include <hyq/msgs/SimControlPubSubTypes.h>
@@ -54,7 +53,6 @@ std::unique_ptr<dds::TopicDataType> make_type(std::string_view type_name) {
   if (type_name == "hyq::msg::Disturbance") return std::make_unique<DisturbancePubSubType>();
   if (type_name == "hyq::msg::SimControl") return std::make_unique<SimControlPubSubType>();
   if (type_name == "hyq::msg::Status") return std::make_unique<StatusPubSubType>();
-  if (type_name == "hyq::msg::LockstepProgress") return std::make_unique<LockstepProgressPubSubType>();
   return nullptr;
 }
 
@@ -118,9 +116,8 @@ int run(Process& p, const std::string& output_arg) {
     auto real = make_type(topic.type_name);
     const char* idl = hyq::msgs::idl_schema(std::string(topic.type_name).c_str());
     if (!real || !idl) throw hyq::runtime::StartupError("no type support for " + std::string(topic.type_name));
-    // topics this process also writes: their type is the real one here
-    const bool own_topic = topic.name == hyq::runtime::topic::status.name ||
-                           topic.name == hyq::runtime::topic::lockstep_progress.name;
+    // the topic this process also writes: its type is the real one here
+    const bool own_topic = topic.name == hyq::runtime::topic::status.name;
     Channel ch;
     ch.sample.bytes.resize(1 << 16);
     if (own_topic) {

@@ -28,10 +28,11 @@ inline constexpr TopicInfo status{"hyq/system/status", "hyq::msg::Status", "stat
 inline constexpr TopicInfo lockstep_progress{"hyq/system/lockstep_progress", "hyq::msg::LockstepProgress", "progress"};
 }  // namespace topic
 
-inline constexpr std::array<TopicInfo, 12> kAllTopics{
+// The topics a trace records. Not hyq/system/lockstep_progress: it paces a
+// lockstep backend (docs/lockstep.md) and says nothing about the robot.
+inline constexpr std::array<TopicInfo, 11> kAllTopics{
     topic::joint_state,  topic::imu,          topic::torque_command, topic::base_state,
     topic::impedance_reference, topic::balancer_state, topic::motion_command,
-    topic::ground_truth, topic::disturbance,  topic::sim_control,    topic::status,
-    topic::lockstep_progress};
+    topic::ground_truth, topic::disturbance,  topic::sim_control,    topic::status};
 
 }  // namespace hyq::runtime
