@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.22)
 project(hyq_line_walking LANGUAGES C CXX VERSION 0.1.0)
 
-# One build for the whole system (architecture note, "Layout").
+# One build for the whole system (docs/architecture.md, "Layout").
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)

@@ -1,9 +1,9 @@
-# hyq_balancer: the balance controller (paper §III-IV, reference/balance-controller.md).
+# hyq_balancer: the balance controller (paper §III-IV, docs/balance_controller.md).
 urdf: robot/hyq.urdf
 period_s: 0.004               # 250 Hz on the joint-state stamps
 max_base_state_age_s: 0.02    # older: the last reference is repeated (balancing) or the posture held
 joint_velocity_filter_hz: 0.0   # encoder rates low-passed (two first-order stages) at 1 kHz; 0 = off
-                                # (its lag destabilises the balance: 20 Hz falls within 2 s)
+                                # (its lag destabilises the balance)
 lockstep_wait_s: 0.2          # with a lockstep backend: wait this long for the inputs of a step
 motion_command:               # a command stamped s applies from s + delay_s; one every period_s
   delay_s: 0.001
@@ -28,7 +28,7 @@ external_moment:
 # pair's to the new pair's over this long; 0 = an abrupt switch (the paper).
 load_transfer_s: 0.15
 
-# All four closed-loop poles at -p (note §2): p = pole_factor / T_c when
+# All four closed-loop poles at -p (docs/balance_controller.md §2): p = pole_factor / T_c when
 # pole_factor > 0, else p = pole [1/s].
 pole: 7.5
 pole_factor: 2.0          # p = 2 / T_c: ~3 % overshoot of a previewed step, torques within the limits

@@ -43,7 +43,7 @@ world:
     platform_length: 2.0
     platform_width: 2.0
 
-# Contact settings of the lab's Gazebo model (reference/hyq-parameters.md).
+# Contact settings of the lab's Gazebo model (docs/robot_model.md).
 contact:
   foot:     {mu: 1.0, kp: 1.0e6, kd: 100.0}
   lowerleg: {mu: 1.0, kp: 1.0e6, kd: 100.0}

@@ -1,4 +1,4 @@
-# Scenario `balance` (issue 5): stand, lift LF-RH and balance on RF-LH for
+# Scenario `balance`: stand, lift LF-RH and balance on RF-LH for
 # 60 s, put them down, then the same on the other pair.
 urdf: robot/hyq.urdf
 lockstep_wait_s: 0.2          # with a lockstep backend: wait this long for the base and joint states of a step

@@ -1,4 +1,4 @@
-# Scenario `disturbance` (issue 5): lift LF-RH and balance on RF-LH for as
+# Scenario `disturbance`: lift LF-RH and balance on RF-LH for as
 # long as the scenario runs.
 urdf: robot/hyq.urdf
 lockstep_wait_s: 0.2          # with a lockstep backend: wait this long for the base and joint states of a step

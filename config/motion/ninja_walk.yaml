@@ -1,4 +1,4 @@
-# Scenario `ninja_walk` (issue 6): the Ninja walk along the bridge (paper
+# Scenario `ninja_walk`: the Ninja walk along the bridge (paper
 # §IV, Fig. 3), hyq/motion_generator/line_walk.hpp. The trunk travels
 # distance_m: from the start posture (front feet at the bridge's start, the
 # rearmost foot 0.92 m behind it) until every foot is on the far platform.
@@ -16,29 +16,20 @@ walk:
   # side by side, 3 cm apart, the two feet (4.35 cm spheres) would overlap,
   # and the walk's last, shorter step put them so
   min_stagger_m: 0.06
-  # balanced on first_pair, the others held down. Short: the balancer starts
-  # only once the estimator has converged (0.5 s of a four-foot hold), and
-  # every moment more that the held feet share the load with the balanced
-  # pair the law reads their support as a push and the hip drifts (0.5 s:
-  # the largest roll of the first 4 s with noise, seeds 1-10, 0.072 rad on
-  # average; 0.05 s: 0.057, the level of every later step)
+  # balanced on first_pair, the others held down. Short: while the held feet
+  # share the load with the balanced pair the law reads their support as a
+  # push and the hip drifts (docs/line_walk.md)
   full_stance: {duration_s: 0.05, hold_depth_m: 0.01}
-  # spread: the swing feet ride the trunk's roll during the MoveAlongLine
-  # (0.17 rad after a noisy first lift-off: ~8 cm at the foot). With 4 cm a
-  # hind swing leg brushed the other hind leg as it passed
-  # (ninja_walk_robust seed 1: 0.5 s, 14 mm deep); with 7 cm seeds 13 and
-  # 14 of 1-20 still did; with 10 cm none of them
+  # spread: how far the swing feet move out from the line, so that a swing
+  # leg riding the trunk's roll clears the stance leg it passes
   lift_off: {duration_s: 0.6, lift_m: 0.06, spread_m: 0.10}
   balanced: {max_L: 1.0, max_L_dot: 6.0, max_com_line_distance_m: 0.006, hold_s: 0.1, timeout_s: 4.0}
   move_along_line: {duration_s: 1.5, tolerance_m: 0.01, timeout_s: 1.0}
   # pass_wide: in across the walk over the path's last part, once past the
   # other foot of its end
   line_intersection: {duration_s: 0.8, clearance_m: 0.02, pass_wide: true}
-  # hold_depth_m: a landed foot is held 5 mm below where it touched; held at
-  # its descent's path point (as before) it pressed ~2 cm, since the
-  # estimator sees a contact at 80 N, and during the wait on four feet (align)
-  # the balanced pair's law read that support as a push: the hip swung 0.062
-  # rad in each touch-down of the noise-free walk, 0.024 now (1 cm: 0.041;
-  # 2 cm: the walk fell at its end), the stance margin 0.056 -> 0.088 rad
+  # hold_depth_m: a landed foot is held this far below where it touched. A
+  # deeper press (the estimator sees a contact only at 80 N) reads as a push
+  # to the balanced pair's law during the wait on four feet (align)
   touch_down: {duration_s: 0.5, depth_m: 0.03, timeout_s: 1.0, hold_depth_m: 0.005}
   align: {duration_s: 0.4, max_shift_m: 0.05}   # then along the stance line to where the next pair's line crosses it

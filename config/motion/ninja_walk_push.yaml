@@ -1,8 +1,7 @@
 # The Ninja walk with the push handling (scenario ninja_walk_push): the walk
-# of ninja_walk.yaml with what riding out a 3-5 N push needs (README, "Where
-# the robustness stands"). Not the default: with it the pushed runs' feet land
-# closer to the top's edge (edge margin 1-10 mm against 5-10 mm), and 1-3 of
-# the ten 2 N seeds touched just beyond it.
+# of ninja_walk.yaml with what riding out a 3-5 N push needs (docs/line_walk.md,
+# "Push handling"). Not the default: with it the pushed runs' feet land
+# closer to the top's edge.
 extends: ninja_walk.yaml
 walk:
   max_foothold_offset_m: 0.022  # 8 mm inside the top's edge: room for a landing error

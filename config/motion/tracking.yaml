@@ -1,4 +1,4 @@
-# Scenario `tracking` (issue 5; the paper's Fig. 5): trunk lowered to about
+# Scenario `tracking` (the paper's Fig. 5): trunk lowered to about
 # 0.47 m, swing legs wide open, then a y_h reference of fast ramps, slow
 # ramps and a sine (phase time in s, y_h relative to its lift-off value, rad).
 urdf: robot/hyq.urdf

@@ -1,4 +1,4 @@
-# Excitation of the state estimator (issue 4): the trunk sways over four
+# Excitation of the state estimator: the trunk sways over four
 # feet in all six axes, then shifts over the RF-LH-RH support triangle, lifts
 # LF by 8 cm, puts it down again and comes back. Times are script time (s);
 # trunk = x, y, z (m), roll, pitch, yaw (rad) in the stance frame (the base

@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <!-- HyQ, written for this project from the published model figures
-     (../shared/reference/hyq-parameters.md: IIT DLS lab's hyq-description,
-     Apache-2.0). SI units. Every actuated joint rotates about its local z axis.
+     (IIT DLS lab's hyq-description, Apache-2.0; docs/robot_model.md). SI
+     units. Every actuated joint rotates about its local z axis.
      Collision shapes of the trunk, hip assemblies and upper legs are simple
      primitives sized to the links (the lab uses meshes); the lower legs and the
      point feet are as published. Contact settings (friction, stiffness) are

@@ -1,4 +1,4 @@
-# balance (issue 5): from four-leg stance, lift LF-RH and balance on RF-LH
+# balance: from four-leg stance, lift LF-RH and balance on RF-LH
 # for 60 s, then the same on the other pair; the estimator is the balancer's
 # only state source (config/motion/balance.yaml).
 name: balance

@@ -1,4 +1,4 @@
-# balance_noise (issue 5): `balance` with the sensor noise and bias of
+# balance_noise: `balance` with the sensor noise and bias of
 # config/sim.yaml on. The rest is balance.yaml's (`extends`: mappings merge,
 # process entries merge by executable or name).
 extends: balance.yaml

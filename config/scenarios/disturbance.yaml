@@ -1,4 +1,4 @@
-# disturbance (issue 5; the paper's Fig. 4): balancing on RF-LH, a constant
+# disturbance (the paper's Fig. 4): balancing on RF-LH, a constant
 # push on the trunk perpendicular to the support line, 10 s per level,
 # rising by 2.5 N a level until a swing leg or another body touches the
 # ground (48 levels, to 120 N). max_force_n is the last level survived with

@@ -1,4 +1,4 @@
-# estimator (issue 4): the state estimator against the simulator's ground
+# estimator: the state estimator against the simulator's ground
 # truth, with the sensor noise and bias of config/sim.yaml switched on. The
 # posture player sways the trunk over four feet, then shifts it over the
 # RF-LH-RH triangle and lifts LF by 8 cm and puts it down again

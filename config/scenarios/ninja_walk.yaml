@@ -1,4 +1,4 @@
-# ninja_walk (issue 6): HyQ crosses the 1.5 m x 6 cm bridge (paper §V-A3,
+# ninja_walk: HyQ crosses the 1.5 m x 6 cm bridge (paper §V-A3,
 # Fig. 1) on two point feet at a time, from FullStance on the start platform
 # to FullStance on the far one (config/motion/ninja_walk.yaml).
 name: ninja_walk
@@ -11,10 +11,8 @@ seed: 1
 # bridge's start, legs adducted; the first stance pair's feet (RF, LH) 0.2 m
 # ahead of the others'. The trunk stands 3.2 mm left of the feet's centre
 # line, so that the CoM is over the first pair's line (which crosses the
-# CoM's x at y = +4.1 mm): balancing starts with the CoM on its line. With
-# the trunk centred the walk began 3.1 mm off it, the balancer's first hip
-# swing put a stance HAA at its stop, and seed 18 of ninja_walk_robust fell
-# 2.3 s in. Computed with
+# CoM's x at y = +4.1 mm): balancing starts with the CoM on its line
+# (docs/line_walk.md). Computed with
 #   hyq_model ik --base -0.4735 0.0032 1.19 0 0 0 --feet -0.23 0.015 0.62175 \
 #     -0.03 -0.015 0.62175 -0.717 0.015 0.62175 -0.917 -0.015 0.62175
 # and dropped from 0.5 mm above.

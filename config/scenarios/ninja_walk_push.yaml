@@ -1,10 +1,9 @@
-# ninja_walk_push (issue 6): ninja_walk_robust's noise and a 5 N lateral push
-# for 2 s (the issue's), with the walk's push handling: the balancer of
+# ninja_walk_push: ninja_walk_robust's noise and a 5 N lateral push
+# for 2 s, with the walk's push handling: the balancer of
 # balancer_walk.yaml and the walk of motion/ninja_walk_push.yaml. Not in the
-# test suite: 11 of seeds 1-20 pass (lockstep, deterministic per seed;
-# sessions 12-14, the legs' self-collision on and counted), 0 of them with
-# ninja_walk_robust's walk: a 5 N push needs more of the stance HAA's range
-# than the posture leaves (README, "The room a push finds").
+# test suite: it passes about half of its seeds (a 5 N push needs more of the
+# stance HAA's range than the posture leaves;
+# docs/experiments/2026-12-14-push-robustness.md).
 extends: ninja_walk_robust.yaml
 name: ninja_walk_push
 processes:

@@ -1,6 +1,6 @@
 # stand: HyQ starts slightly above flat ground in the home posture, lands on
 # its four feet and holds for 30 s of robot time under the joint impedance
-# alone (issue 2).
+# alone.
 name: stand
 world: flat
 mode: lockstep

@@ -1,5 +1,5 @@
 # stand_no_gravity_compensation: the stand scenario with the joint impedance
-# alone, without the model's gravity compensation (the comparison of issue 3).
+# alone, without the model's gravity compensation (the comparison for the rigid-body model).
 # The rest is stand.yaml's.
 extends: stand.yaml
 name: stand_no_gravity_compensation

@@ -1,4 +1,4 @@
-# tracking (issue 5; the paper's Fig. 5): balancing on RF-LH with the trunk
+# tracking (the paper's Fig. 5): balancing on RF-LH with the trunk
 # at about 0.47 m and the swing legs wide open, y_h follows fast ramps, slow
 # ramps and a sine (config/motion/tracking.yaml). Paper: 6 % overshoot after
 # the fast ramps, 2 % after the slow ones; goal 3 % and 1 %.

@@ -1,6 +1,6 @@
 // hyq_sim: the robot backend in simulation. Publishes joint state, IMU and
 // ground truth every 1 ms of robot time and applies the torque command that
-// answers them (architecture note, "Time"): in lockstep each step waits for
+// answers them (docs/architecture.md, "Time"): in lockstep each step waits for
 // that command (deterministic, faster than real time); in real time steps
 // are paced by the wall clock. A robot-time watchdog falls back to joint
 // damping when commands stop, as a real robot's low-level controller does.
@@ -99,7 +99,7 @@ int run(Process& p, const CliExtras& extras) {
   // --- the robot and the world
   std::string urdf = cfg.get<std::string>("urdf", "robot/hyq.urdf");
   if (!std::filesystem::path(urdf).is_absolute()) urdf = Process::config_path(urdf);
-  // The system's joint and foot order (architecture note, "Topics").
+  // The system's joint and foot order (docs/architecture.md, "Topics").
   const auto joints = cfg.get<std::vector<std::string>>(
       "joints", {"lf_haa_joint", "lf_hfe_joint", "lf_kfe_joint", "rf_haa_joint", "rf_hfe_joint", "rf_kfe_joint",
                  "lh_haa_joint", "lh_hfe_joint", "lh_kfe_joint", "rh_haa_joint", "rh_hfe_joint", "rh_kfe_joint"});

@@ -10,7 +10,7 @@ add_dependencies(hyq_integration_tests hyq_sim hyq_joint_impedance hyq_recorder 
 gtest_discover_tests(hyq_integration_tests TEST_PREFIX "integration." PROPERTIES LABELS integration
                      DISCOVERY_TIMEOUT 30)
 
-# The acceptance run of issue 2: `deploy/hyq run stand --lockstep` passes.
+# The acceptance run of `stand`: `deploy/hyq run stand --lockstep` passes.
 add_test(NAME scenario.stand
          COMMAND hyq_scenario stand --lockstep --quiet --out ${CMAKE_BINARY_DIR}/test-out/stand)
 set_tests_properties(scenario.stand PROPERTIES LABELS scenario TIMEOUT 600)
@@ -25,7 +25,7 @@ foreach(name estimator balance balance_noise disturbance tracking ninja_walk
   set_tests_properties(scenario.${name} PROPERTIES LABELS scenario TIMEOUT 1200)
 endforeach()
 
-# Issue 6's robustness run: the Ninja walk with sensor noise and a lateral
+# The walk's robustness run: the Ninja walk with sensor noise and a lateral
 # push at a moment (and side) drawn from the seed, for ten seeds (long: about
 # a minute each).
 foreach(seed RANGE 1 10)

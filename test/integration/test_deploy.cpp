@@ -1,6 +1,6 @@
 // Deployment manifests and hyq_launch (components/launcher/include/hyq/launcher/manifest.hpp).
 // The onboard/offboard manifest runs across two "computers": two Linux
-// network namespaces joined by a veth pair (architecture note, "Deployment").
+// network namespaces joined by a veth pair (docs/architecture.md, "Deployment").
 #include <gmock/gmock.h>
 #include <unistd.h>
 

@@ -184,7 +184,7 @@ TEST(Scenario, LockstepRunsOfTheBalanceChainGiveIdenticalGroundTruth) {
   expect_identical(a, b, 3000);
 }
 
-// Deliverable 7 of issue 21: a process off the control loop (the estimator
+// A process off the control loop (the estimator
 // under a posture script, the recorder) that is starved of CPU loses nothing
 // in lockstep: the simulator waits for its reported progress. Each is
 // stopped (SIGSTOP) for 0.9 s, longer than the writers' history lasts at

@@ -116,7 +116,7 @@ TEST(System, WatchdogDampsWhenTheImpedanceDiesAndARestartedOneResumes) {
   // Stopped from outside: it exits without handing over. (Not SIGKILL: Fast
   // DDS 2.9 can abort a peer that later waits on a shared-memory lock the
   // killed process held — "Interprocess mutex timeout when locking" — seen
-  // once in CI; see the README's design notes.)
+  // once in CI; see docs/deployment.md, "Participant profiles".)
   sys.group().signal(imp, SIGTERM);
   ASSERT_TRUE(sys.group().wait(imp, 10s).exited);
   ASSERT_TRUE(System::wait_until([&] { w.poll(); return w.first_damping_stamp != 0; }, 10s))
@@ -218,7 +218,7 @@ TEST(System, NonFiniteReferencesAreRejectedAndCounted) {
 
 }  // namespace
 
-// A backend swap (architecture note, "Swapping"): the estimator sees the new
+// A backend swap (docs/architecture.md, "Swapping"): the estimator sees the new
 // session id, re-initialises and converges again on the new robot, while it
 // keeps running. The backends run in real time and until stopped, as a robot
 // does: a lockstep run of a fixed length paced by the impedance alone can end

@@ -158,7 +158,7 @@ BalancerVerdict Balancer::step(const BalancerInput& in, BalancerOutput& out) {
   out.y_m = ws_.y.tail<kNumMotion>();
   out.yd_m = ws_.yd.tail<kNumMotion>();
 
-  // 3. Model terms, g_j, virtual dynamics (note §5).
+  // 3. Model terms, g_j, virtual dynamics (docs/balance_controller.md §5).
   model::computeAllTerms(model_, data, ws_.q, ws_.v);
   computeMappingBias(data, ws_.yd, km);
   VirtualDynamics& vd = ws_.dynamics;
@@ -205,13 +205,13 @@ BalancerVerdict Balancer::step(const BalancerInput& in, BalancerOutput& out) {
   const double L_dot = vd.L_dot + out.external_moment;
   out.L_dot = L_dot;
 
-  // 4. Gains (note §2), preview (note §3), four-term law.
+  // 4. Gains (docs/balance_controller.md §2), preview (docs/balance_controller.md §3), four-term law.
   const double p = params_.pole_factor > 0.0 ? params_.pole_factor / vd.T_c : params_.pole;
   out.pole = p;
   out.gains = fourTermGains(p, vd.T_c2, vd.Y1);
   // The hip offset that carries the estimated moment: at constant L a hip
   // move dy_h shifts the CoM by G_v dy_h, and L_dot = 0 at d = M/(m g);
-  // -Y2 = 1/(m g G_v) (note §1).
+  // -Y2 = 1/(m g G_v) (docs/balance_controller.md §1).
   const double hip_offset =
       std::clamp(-params_.hip_share * out.external_moment * vd.Y2, -params_.max_hip_offset, params_.max_hip_offset);
   out.y_c = previewFilter(in.y_h_reference, vd.T_c) + hip_offset;

@@ -1,4 +1,4 @@
-// Pole-placement gains of the four-term balance law (note §2).
+// Pole-placement gains of the four-term balance law (docs/balance_controller.md §2).
 #include "hyq/balancer/gains.hpp"
 
 namespace hyq::balancer {

@@ -1,4 +1,4 @@
-// Backwards-in-time low-pass over the reference window (note §3).
+// Backwards-in-time low-pass over the reference window (docs/balance_controller.md §3).
 #include "hyq/balancer/preview_filter.hpp"
 
 #include <algorithm>

@@ -24,7 +24,7 @@ void computeVirtualDynamics(const model::Data& data, const KinematicMapping& m, 
   vd.L_dot = -mg * vd.d;
   vd.L_ddot = -mg * vd.d_dot;
 
-  // 2-DoF pivot/hip block (y_m locked), note §1.
+  // 2-DoF pivot/hip block (y_m locked), docs/balance_controller.md §1.
   const double H_pp = vd.Hv(kYp, kYp), H_ph = vd.Hv(kYp, kYh);
   const double J_dp = vd.J_d[kYp], J_dh = vd.J_d[kYh];
   const double den = mg * J_dp;

@@ -7,8 +7,7 @@ add_library(hyq_idl_cdr STATIC
 target_include_directories(hyq_idl_cdr PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(hyq_idl_cdr PUBLIC cxx_std_17)
 
-# hyq_trace: lists and exports recorded MCAP traces (architecture note,
-# "Recording and analysis").
+# hyq_trace: lists and exports recorded MCAP traces (docs/recording.md).
 add_executable(hyq_trace
   src/main.cpp
   src/trace_info.cpp

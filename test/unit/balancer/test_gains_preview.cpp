@@ -1,5 +1,5 @@
-// Four-term gains (note §2), preview filter (note §3), and the whole loop on
-// the linear 2-DoF plant of note §1.
+// Four-term gains (docs/balance_controller.md §2), preview filter (docs/balance_controller.md §3), and the whole loop on
+// the linear 2-DoF plant of docs/balance_controller.md §1.
 #include <complex>
 
 #include "test_util.hpp"

@@ -1,4 +1,4 @@
-// Virtual dynamics (note §1, §5) from the full model: L, the row of the
+// Virtual dynamics (docs/balance_controller.md §1, §5) from the full model: L, the row of the
 // fictitious joint, L_dot = -m g d with the passive pivot, the plant identity
 // y_h_dot = Y1 L + Y2 L_ddot, and T_c, G_v of the standing posture.
 #include "test_util.hpp"
@@ -104,7 +104,7 @@ TEST(VirtualDynamics, LineMomentumRateIsGravityMomentWithPassivePivot) {
 }
 
 TEST(VirtualDynamics, PlantIdentityWithMotionLocked) {
-  // y_m locked: y_h_dot = Y1 L + Y2 L_ddot (note §1).
+  // y_m locked: y_h_dot = Y1 L + Y2 L_ddot (docs/balance_controller.md §1).
   const hm::Model& m = hyqModel();
   hm::Data d(m);
   std::mt19937 rng(24);

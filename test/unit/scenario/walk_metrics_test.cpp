@@ -1,4 +1,4 @@
-// hyq::scenario::WalkMetrics (issue 6): the walk's time and steps from the
+// hyq::scenario::WalkMetrics: the walk's time and steps from the
 // motion modes, feet off the bridge's top, crossing, the largest |L_dot| per
 // mode, and the stance legs' distance from their joint limits.
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // hyq_trace: lists and exports the recorder's MCAP traces, from the trace
-// alone (schemas are read from the file). See README.md beside this file.
+// alone (schemas are read from the file). See README.md beside this file and docs/recording.md.
 #include <CLI/CLI.hpp>
 
 #include <exception>

@@ -44,7 +44,7 @@ struct Foot {
 
 struct RobotDescription {
   std::vector<Body> bodies;    // bodies[0] is the floating base
-  std::vector<Joint> joints;   // in the order asked for (architecture note's joint order)
+  std::vector<Joint> joints;   // in the order asked for (docs/architecture.md, "Topics")
   std::vector<Foot> feet;      // in the order asked for
   double total_mass = 0;
   std::vector<std::pair<std::string, int>> link_body;  // every URDF link and the body it is part of

@@ -7,8 +7,8 @@
 //  2. G_j (eqs. 6-19); y_m from the chart, y_0_dot and y_m_dot by least squares
 //     of the measured v; v = G_j y_dot (feet-fixed projection of the measurement)
 //  3. model terms at (q, v); g_j; virtual dynamics Hv, Cv, J_d, L, L_dot, L_ddot,
-//     T_c, G_v, Y1, Y2 (note §1, §5); refuse if |G_v| or T_c^2 too small
-//  4. gains (note §2), preview y_c (note §3), L_dddot from the four-term law
+//     T_c, G_v, Y1, Y2 (docs/balance_controller.md §1, §5); refuse if |G_v| or T_c^2 too small
+//  4. gains (docs/balance_controller.md §2), preview y_c (docs/balance_controller.md §3), L_dddot from the four-term law
 //  5. y_ddot_m = y_ddot_m,ff + Kp_m (y_m,ref - y_m) + Kd_m (y_dot_m,ref - y_dot_m)
 //  6. eq. 23 -> y_ddot_p, y_ddot_h, w_h, w_m; q_ddot = G_j y_ddot + g_j (q_ddot_bal)
 //  7. q_dot_vip = joints of G_j [0, y_dot_p, y_dot_h, y_dot_m,ref]; q_vip = q(y)
@@ -74,7 +74,7 @@ struct BalancerParams {
   double max_external_moment = 50.0;  ///< [N m] the estimate is clamped to +-this
   /// Share of M_hat the hip carries: the hip command becomes
   /// y_c + hip_share M_hat / (m g G_v), the hip offset that at constant L
-  /// puts the CoM where L_dot = 0 (d = M/(m g), note §1). 0 = the whole
+  /// puts the CoM where L_dot = 0 (d = M/(m g), docs/balance_controller.md §1). 0 = the whole
   /// robot leans (y_p) and a push's end swings the hip the other way as far
   /// as its start did; 1 = the hip holds the offset and only returns.
   double hip_share = 0.0;
@@ -108,7 +108,7 @@ struct BalancerInput {
   Eigen::Vector3d base_angular_velocity = Eigen::Vector3d::Zero();    ///< BASE coordinates
   model::JointVector q = model::JointVector::Zero(), qd = model::JointVector::Zero();
   StancePair stance = StancePair::RF_LH;
-  PreviewWindow y_h_reference;  ///< y_d samples from now (note §3)
+  PreviewWindow y_h_reference;  ///< y_d samples from now (docs/balance_controller.md §3)
   /// Time since the previous step [s]; <= 0 (or a new stance pair) restarts
   /// the external-moment observer.
   double dt_s = 0.0;

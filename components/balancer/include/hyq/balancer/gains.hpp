@@ -1,5 +1,5 @@
 #pragma once
-// The four-term balance law and its pole-placement gains (note §2):
+// The four-term balance law and its pole-placement gains (docs/balance_controller.md §2):
 //   u = L_dddot = k_DD L_ddot + k_D L_dot + k_L L + k_q (y_h - y_c)
 // Plant x = [L, L_dot, L_ddot, y_h], x_dot = [L_dot, L_ddot, u, Y1 L + Y2 L_ddot];
 // closed-loop characteristic polynomial
@@ -20,7 +20,7 @@ FourTermGains fourTermGains(double p, double T_c2, double Y1);
 /// Any desired polynomial s^4 + a3 s^3 + a2 s^2 + a1 s + a0.
 FourTermGains fourTermGainsFromPolynomial(double a3, double a2, double a1, double a0, double T_c2, double Y1);
 
-/// u = L_dddot (note §2).
+/// u = L_dddot (docs/balance_controller.md §2).
 inline double balanceLaw(const FourTermGains& k, double L, double L_dot, double L_ddot, double y_h, double y_c) {
   return k.k_DD * L_ddot + k.k_D * L_dot + k.k_L * L + k.k_q * (y_h - y_c);
 }

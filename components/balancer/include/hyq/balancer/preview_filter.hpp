@@ -1,5 +1,5 @@
 #pragma once
-// Preview filter (note §3): a first-order low-pass of time constant T_c run
+// Preview filter (docs/balance_controller.md §3): a first-order low-pass of time constant T_c run
 // backwards in time over the reference window, cancelling the zero (1 - T_c s):
 //   y_c(t) = (1/T_c) int_t^inf exp(-(tau - t)/T_c) y_d(tau) d tau
 // Discretely: z_{N-1} = y_d(t_{N-1}) (the last sample is held past the end),

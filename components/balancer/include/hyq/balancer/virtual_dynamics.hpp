@@ -1,6 +1,6 @@
 #pragma once
-// The virtual model's dynamics from the full floating-base model (note §5,
-// paper eq. 22) and the balancing physics (note §1):
+// The virtual model's dynamics from the full floating-base model (docs/balance_controller.md §5,
+// paper eq. 22) and the balancing physics (docs/balance_controller.md §1):
 //   Hv = G^T H G,  Cv = G^T (C + H g)         (C = nle, gravity included)
 //   J_d = n^T J_com G,  J_d_dot y_dot = n^T (J_com g + J_com_dot v)
 //   L = angular momentum of the whole robot about the support line (= (G^T H v)_p)
@@ -8,7 +8,7 @@
 //   T_c^2 = -H_pp / (m g J_dp),  G_v = J_dh - J_dp H_ph / H_pp,
 //   Y1 = 1 / (m g T_c^2 G_v),  Y2 = -1 / (m g G_v)
 // T_c and G_v use the pivot/hip block of Hv with the motion coordinates y_m
-// (and y_0) locked: the 2-DoF plant of note §1 with y_m held by the motion
+// (and y_0) locked: the 2-DoF plant of docs/balance_controller.md §1 with y_m held by the motion
 // controller. With y_m locked, y_h_dot = Y1 L + Y2 L_ddot.
 #include <Eigen/Core>
 

@@ -1,7 +1,7 @@
 #pragma once
 // A deployment manifest (deploy/manifests/*.yaml): the hosts of a deployment,
 // the processes each one runs and the DDS participant profile they use
-// (architecture note, "Deployment"). Each host starts its share with
+// (docs/architecture.md, "Deployment"). Each host starts its share with
 // `hyq_launch MANIFEST --host NAME` (by hand, or from a service unit), and
 // DDS discovery joins the hosts.
 //

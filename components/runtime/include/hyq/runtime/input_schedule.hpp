@@ -1,6 +1,6 @@
 #pragma once
 // When a periodic input applies, so a run is the same whatever the delivery
-// timing (architecture note, "Time"): an input stamped s applies from the
+// timing (docs/architecture.md, "Time"): an input stamped s applies from the
 // state stamped s + delay on. Knowing the producer's period, the consumer also
 // knows when the next one is due: `awaiting` says that an input should have
 // arrived before this state is answered (with a lockstep backend the consumer

@@ -1,5 +1,5 @@
 #pragma once
-// The topics of the system (architecture note, "Topics") and the XML profile
+// The topics of the system (docs/architecture.md, "Topics") and the XML profile
 // family each one uses (config/dds/hyq_qos.xml). Names only: QoS values live
 // in the XML.
 #include <array>

@@ -1,6 +1,6 @@
 #pragma once
 // Input checks shared by every subscriber: a message is applied only when
-// every number in it is finite and in range (architecture note, "Safety").
+// every number in it is finite and in range (docs/architecture.md, "Safety").
 #include <array>
 #include <cmath>
 #include <cstddef>

@@ -39,7 +39,7 @@ struct BalancerSample {
   double L = 0, L_dot = 0, y_p = 0, y_h = 0, y_c = 0, com_line_distance = 0;
 };
 
-// Balancing on a diagonal pair (issue 5): time spent balancing, the CoM's
+// Balancing on a diagonal pair: time spent balancing, the CoM's
 // distance to the line through the stance feet after settling (ground
 // truth), contacts of the swing feet and of non-foot bodies, and how far L
 // and L_dot settle. A balancing stretch starts when the balancer reports
@@ -72,7 +72,7 @@ struct EstimateSample {
 };
 
 // State-estimator accuracy against the ground truth of the same stamp
-// (issue 4): orientation error (angle of q_est^-1 q_true) RMS, base velocity
+//: orientation error (angle of q_est^-1 q_true) RMS, base velocity
 // error RMS, the largest horizontal CoM error, and the fraction of foot
 // samples whose contact flag matches the simulator's contact. Samples before
 // settle_s are left out (the drop onto the ground at the start).
@@ -108,7 +108,7 @@ class StandMetrics {
   double mean_ = 0, m2_ = 0, min_ = 1e9, max_ = -1e9;
 };
 
-// The paper's Fig. 4 experiment (issue 5): a constant push rising level by
+// The paper's Fig. 4 experiment: a constant push rising level by
 // level; a level is survived when, over its whole duration, no swing foot
 // and no other body touches the ground and the trunk stays up. max_force_n is
 // the last level survived with every level before it survived too.
@@ -132,7 +132,7 @@ class DisturbanceMetrics {
   std::vector<BalancerSample> balancer_;
 };
 
-// The paper's Fig. 5 experiment (issue 5): y_h tracking its reference y_d
+// The paper's Fig. 5 experiment: y_h tracking its reference y_d
 // (the motion command's y_h_preview[0]). Ramps are found in y_d itself (a
 // stretch where it changes, between holds); a ramp is fast when it lasts at
 // most fast_ramp_max_s. Overshoot after a ramp of size D: the largest
@@ -167,7 +167,7 @@ class TrackingMetrics {
   std::vector<TruthSample> truth_;
 };
 
-// The Ninja walk (issue 6) on the bridge world: whether all four feet end
+// The Ninja walk on the bridge world: whether all four feet end
 // on the far platform in contact, the time from the first lift-off to the
 // final full stance (the paper counts "from the initial to the final
 // full-stance configurations"), foot contacts outside the bridge's top while
