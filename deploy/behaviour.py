@@ -2,12 +2,13 @@
 """Runs every shipped scenario in lockstep and compares the metrics of two such runs.
 
   deploy/behaviour.py run OUT [-j N] [--bin DIR] [--only NAME,...]
-  deploy/behaviour.py compare BEFORE AFTER
+  deploy/behaviour.py compare BEFORE AFTER [--common]
 
 A refactor that claims to change no behaviour must leave every metric of every
 scenario identical in lockstep; only the figures that measure the computer
 (wall time, real-time factor, loop round trip) may differ. `compare` prints
-each difference and exits 1 if there is one, 2 if a scenario is missing.
+each difference and exits 1 if there is one, 2 if a scenario of BEFORE is
+missing from AFTER (--common: only the scenarios both have).
 """
 import argparse
 import concurrent.futures
@@ -68,7 +69,8 @@ def compare(args):
     for name in names:
         other = after / name / "metrics.json"
         if not other.exists():
-            missing.append(name)
+            if not args.common:
+                missing.append(name)
             continue
         a = dict(flatten(json.loads((before / name / "metrics.json").read_text())))
         b = dict(flatten(json.loads(other.read_text())))
@@ -79,7 +81,8 @@ def compare(args):
             if a.get(key) != b.get(key):
                 differences += 1
                 print(f"{name}: {key}: {a.get(key)!r} -> {b.get(key)!r}")
-    print(f"behaviour: {len(names) - len(missing)} scenarios, {compared} metrics compared, "
+    present = sum(1 for name in names if (after / name / "metrics.json").exists())
+    print(f"behaviour: {present} scenarios, {compared} metrics compared, "
           f"{differences} differ, {len(missing)} missing{(': ' + ', '.join(missing)) if missing else ''}")
     if missing:
         return 2
@@ -98,6 +101,7 @@ def main():
     c = sub.add_parser("compare")
     c.add_argument("before")
     c.add_argument("after")
+    c.add_argument("--common", action="store_true")
     args = parser.parse_args()
     return run(args) if args.command == "run" else compare(args)
 

@@ -20,9 +20,9 @@
 
 #include "hyq/balancer/balancer.hpp"
 #include "hyq/model/hyq_model.hpp"
-#include "hyq/runtime/input_schedule.hpp"
 #include "hyq/runtime/process.hpp"
 #include "hyq/runtime/robot_model.hpp"
+#include "hyq/runtime/step_loop.hpp"
 
 namespace {
 
@@ -137,8 +137,8 @@ int run(Process& p) {
   Vec12 qd_f1 = Vec12::Zero(), qd_f2 = Vec12::Zero();
   std::uint64_t last_js_stamp = 0;
   bool qd_filter_started = false;
-  hyq::runtime::InputSchedule<Command> schedule(ns(cfg.get<double>("motion_command.delay_s", 0.001)),
-                                                ns(cfg.get<double>("motion_command.period_s", 0.004)));
+  const std::uint64_t command_delay_ns = ns(cfg.get<double>("motion_command.delay_s", 0.001));
+  const std::uint64_t command_period_ns = ns(cfg.get<double>("motion_command.period_s", 0.004));
   Vec12 kp_full, kd_full;
   for (int leg = 0; leg < 4; ++leg) {
     kp_full.segment<3>(3 * leg) = bp.kp_stance;
@@ -146,17 +146,10 @@ int run(Process& p) {
   }
 
   p.reject_unused_config();  // every key is read by now, before any endpoint exists
-  hyq::runtime::Reader<hyq::msg::JointStatePubSubType> js_reader{
-      p.reader_for<hyq::msg::JointStatePubSubType>(topic::joint_state)};
-  hyq::runtime::Reader<hyq::msg::BaseStatePubSubType> bs_reader{
-      p.reader_for<hyq::msg::BaseStatePubSubType>(topic::base_state, "stream.reader")};
-  hyq::runtime::Reader<hyq::msg::MotionCommandPubSubType> mc_reader{
-      p.reader_for<hyq::msg::MotionCommandPubSubType>(topic::motion_command, "stream.reader")};
   auto ref_writer = p.make_writer<hyq::msg::ImpedanceReferencePubSubType>(topic::impedance_reference);
   auto state_writer = p.make_writer<hyq::msg::BalancerStatePubSubType>(topic::balancer_state);
 
   auto& st = p.status();
-  const auto c_steps = st.add_counter("steps");
   const auto c_refused = st.add_counter("refused_steps");
   const auto c_saturated = st.add_counter("tau_ff_saturated_steps");
   const auto c_q_saturated = st.add_counter("q_vip_saturated_steps");
@@ -164,15 +157,20 @@ int run(Process& p) {
   const auto c_bad_mc = st.add_counter("rejected_motion_command");
   const auto c_no_bs = st.add_counter("missing_base_state");
   const auto c_unconverged = st.add_counter("estimator_not_converged");
-  const auto c_waits = st.add_counter("input_waits");
   const auto c_repeated = st.add_counter("repeated_references");
-  const auto c_wait_timeouts = st.add_counter("input_wait_timeouts");
   st.set_state(ProcessState::waiting, "waiting for joint states");
 
+  // Each step: the base state of its stamp and the motion command due then.
+  hyq::runtime::Reader<hyq::msg::JointStatePubSubType> js_reader{
+      p.reader_for<hyq::msg::JointStatePubSubType>(topic::joint_state)};
+  hyq::runtime::StepLoop loop(p, lockstep_wait_s, period_ns);
+  hyq::runtime::StampedInput<hyq::msg::BaseStatePubSubType> base_state("base state", p, topic::base_state, {});
+  hyq::runtime::ScheduledInput<hyq::msg::MotionCommandPubSubType, Command> commands(
+      "motion command", p, topic::motion_command, command_delay_ns, command_period_ns, to_command, c_bad_mc);
+  loop.add(base_state);
+  loop.add(commands);
+
   hyq::msg::JointState js;
-  hyq::msg::BaseState bs, bs_in;
-  bool have_bs = false;
-  hyq::msg::MotionCommand mc;
   hyq::msg::ImpedanceReference ref;
   hyq::msg::BalancerState state;
   Command cmd, due;
@@ -180,52 +178,11 @@ int run(Process& p) {
   hb::BalancerInput in;
   hb::BalancerOutput out;
   hm::GravityCompensation gc;
-  std::uint64_t session = 0, next_step = 0;
-  bool started = false;
-  bool bs_sync_lost = false, mc_sync_lost = false;  // a wait for it timed out: not again until one returns
   std::uint8_t mode = hyq::msg::BALANCER_IDLE;
   Vec12 q_hold = Vec12::Zero();
   std::optional<std::uint64_t> last_balance_stamp;
   bool published_balance = false;
   std::string last_detail;
-
-  // The base state of the step's stamp (the newest not after it): later
-  // ones are not used, so a lockstep run is the same whatever the timing.
-  std::uint64_t step_stamp = 0;
-  auto take_base_states = [&] {
-    while (bs_reader.take(bs_in))
-      if (bs_in.header().session_id() == session && bs_in.header().stamp_ns() <= step_stamp &&
-          (!have_bs || bs_in.header().stamp_ns() >= bs.header().stamp_ns())) {
-        bs = bs_in;
-        have_bs = true;
-      }
-  };
-  auto take_commands = [&] {
-    bool any = false;
-    while (mc_reader.take(mc)) {
-      Command c;
-      if (!to_command(mc, c) || c.session_id != session) {
-        st.increment(c_bad_mc);
-        continue;
-      }
-      schedule.push(c);
-      any = true;
-    }
-    return any;
-  };
-  // Lockstep: wait (bounded) until `ready` holds, taking with `take`.
-  const auto lockstep_wait = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(lockstep_wait_s));
-  auto wait_for = [&](bool& lost, const char* what, auto& reader, auto&& take, auto&& ready, auto deadline,
-                      std::uint64_t stamp) {
-    if (ready() || lost) return;
-    st.increment(c_waits);
-    if (!reader.wait_until(take, ready, deadline)) {
-      lost = true;
-      st.increment(c_wait_timeouts);
-      log.warn("t = {:.3f} s: the {} of this step did not come within {:.3f} s; not waiting for it again until one "
-               "comes", stamp * 1e-9, what, lockstep_wait_s);
-    }
-  };
 
   auto set_mode = [&](std::uint8_t m, const std::string& detail, std::uint64_t stamp) {
     if (m == mode && detail == last_detail) return;
@@ -244,7 +201,7 @@ int run(Process& p) {
         continue;
       }
       // the rate filter runs on every joint state
-      if (qd_filter_hz <= 0 || !qd_filter_started || js.header().session_id() != session || stamp <= last_js_stamp ||
+      if (qd_filter_hz <= 0 || !qd_filter_started || js.header().session_id() != loop.session() || stamp <= last_js_stamp ||
           stamp - last_js_stamp > 50'000'000) {
         qd_f1 = qd_f2 = qd;
         qd_filter_started = true;
@@ -255,39 +212,19 @@ int run(Process& p) {
         qd_f2 += alpha * (qd_f1 - qd_f2);
       }
       last_js_stamp = stamp;
-      if (!started || js.header().session_id() != session) {
+      if (loop.on_session(js.header().session_id(), stamp, js.lockstep())) {
         // a new backend: its own timeline; hold what it measures
-        started = true;
-        session = js.header().session_id();
-        st.set_session(session);
-        next_step = stamp;
-        schedule.reset();
-        bs_sync_lost = mc_sync_lost = false;
-        // Lockstep: the motion generator answers every balancer state from
-        // this first one on, so its first command is waited for too (a run
-        // is then the same whatever the delivery timing).
-        if (js.lockstep() && mc_reader.matched() > 0) schedule.expect(stamp);
-        have_cmd = have_bs = false;
+        have_cmd = false;
         mode = hyq::msg::BALANCER_IDLE;
         published_balance = false;
       }
-      if (stamp < next_step) continue;
-      next_step = stamp + period_ns;
+      if (!loop.step_due(stamp)) continue;
       const std::uint64_t t0 = hyq::runtime::wall_ns();
 
-      // inputs: the base state of this stamp, the motion command due now
-      step_stamp = stamp;
-      take_base_states();
-      const auto bs_of_step = [&] { return have_bs && bs.header().stamp_ns() == stamp; };
-      if (bs_of_step()) bs_sync_lost = false;
-      if (take_commands()) mc_sync_lost = false;
-      if (js.lockstep()) {
-        const auto deadline = std::chrono::steady_clock::now() + lockstep_wait;
-        wait_for(bs_sync_lost, "base state", bs_reader, take_base_states, bs_of_step, deadline, stamp);
-        wait_for(mc_sync_lost, "motion command", mc_reader, take_commands, [&] { return !schedule.awaiting(stamp); },
-                 deadline, stamp);
-      }
-      while (schedule.pop_due(stamp, due)) {
+      loop.gather(stamp, js.lockstep());
+      const bool have_bs = base_state.has();
+      const hyq::msg::BaseState& bs = base_state.latest();
+      while (commands.pop_due(stamp, due)) {
         cmd = due;
         have_cmd = true;
       }
@@ -367,7 +304,7 @@ int run(Process& p) {
       }
 
       ref.header().stamp_ns(stamp);
-      ref.header().session_id(session);
+      ref.header().session_id(loop.session());
       ref.mode(hyq::msg::IMPEDANCE_TRACK);
       for (int i = 0; i < 12; ++i) {
         ref.q_des()[i] = q_des[i];
@@ -380,7 +317,7 @@ int run(Process& p) {
       ref_writer.write(ref);
 
       state.header().stamp_ns(stamp);
-      state.header().session_id(session);
+      state.header().session_id(loop.session());
       state.mode(mode);
       state.stance_pair(balance ? cmd.stance_pair : hyq::msg::STANCE_NONE);
       const bool valid = balance && mode != hyq::msg::BALANCER_REFUSED;
@@ -400,11 +337,10 @@ int run(Process& p) {
       state.external_moment(valid ? out.external_moment : 0.0);
       state_writer.write(state);
       published_balance = balance;
-      st.increment(c_steps);
-      st.record_step(stamp, (hyq::runtime::wall_ns() - t0) * 1e-3);
+      loop.stepped(stamp, t0);
     }
   });
-  while (!p.stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  p.wait_for_stop();
   js_reader.stop_callbacks();
   return 0;
 }

@@ -17,6 +17,8 @@
 #include "hyq/model/hyq_model.hpp"
 #include "hyq/runtime/process.hpp"
 #include "hyq/runtime/robot_model.hpp"
+#include "hyq/runtime/stamp_pairing.hpp"
+#include "hyq/runtime/step_loop.hpp"
 
 namespace {
 
@@ -89,7 +91,7 @@ int run(Process& p) {
   auto writer = p.make_writer<hyq::msg::BaseStatePubSubType>(topic::base_state);
 
   auto& st = p.status();
-  const auto c_steps = st.add_counter("steps");
+  hyq::runtime::StepLoop loop(p, 0.0);  // no inputs to wait for: the pair is the step
   const auto c_rejected = st.add_counter("rejected_input");
   const auto c_unpaired = st.add_counter("unpaired_samples");
   const auto c_resets = st.add_counter("session_changes");
@@ -106,7 +108,6 @@ int run(Process& p) {
   std::mutex mutex;
   hyq::msg::JointState js_in, js;
   hyq::msg::Imu imu_in, imu;
-  std::uint64_t session = 0;
   bool converged = false;
   hyq::estimator::EstimatorInput in;
   hyq::msg::BaseState out;
@@ -114,19 +115,19 @@ int run(Process& p) {
   auto step_pair = [&] {  // under mutex; js and imu share a stamp
     const std::uint64_t t0 = hyq::runtime::wall_ns();
     const std::uint64_t stamp = js.header().stamp_ns();
-    if (js.header().session_id() != session) {
-      if (session != 0) {
+    const bool first = !loop.started();
+    const std::uint64_t previous_session = loop.session();
+    if (loop.on_session(js.header().session_id(), stamp, js.lockstep())) {
+      if (!first) {
         st.increment(c_resets);
-        log.warn("t = {:.3f} s: backend session {:016x} -> {:016x}: re-initialising", stamp * 1e-9, session,
+        log.warn("t = {:.3f} s: backend session {:016x} -> {:016x}: re-initialising", stamp * 1e-9, previous_session,
                  js.header().session_id());
       }
-      session = js.header().session_id();
-      st.set_session(session);
       estimator.reset();
       converged = false;
       have_stepped = false;
     }
-    p.report_progress(stamp, session);  // both topics are taken up to here
+    p.report_progress(stamp, loop.session());  // both topics are taken up to here
     // a backend sends its first state again until a controller answers: a
     // repeat of a stamp already stepped is not new input
     if (have_stepped && stamp <= last_stepped) {
@@ -164,7 +165,7 @@ int run(Process& p) {
     last_stepped = stamp;
     const auto& e = estimator.output();
     out.header().stamp_ns(stamp);
-    out.header().session_id(session);
+    out.header().session_id(loop.session());
     out.converged(e.converged);
     for (int k = 0; k < 3; ++k) {
       out.position()[k] = e.position[k];
@@ -189,8 +190,7 @@ int run(Process& p) {
       out.support_line()[3 + k] = e.support_line[1][k];
     }
     writer.write(out);
-    st.increment(c_steps);
-    st.record_step(stamp, (hyq::runtime::wall_ns() - t0) * 1e-3);
+    loop.stepped(stamp, t0);
     if (e.converged != converged) {
       converged = e.converged;
       if (converged) st.increment(c_converged);
@@ -198,81 +198,32 @@ int run(Process& p) {
       log.info("t = {:.3f} s: {}", stamp * 1e-9, converged ? "converged" : "not converged");
     }
   };
-  // Pairs by stamp: a few unmatched samples of each topic wait for their
-  // partner (the two topics come in their own delivery threads and may
-  // interleave); when a pair is stepped, the unmatched older ones are dropped
-  // and counted. Pairs are stepped in stamp order.
   // One topic's delivery thread may run ahead of the other's by up to the
   // writers' history (1000 samples in config/dds/hyq_qos*.xml): in lockstep a
   // reliable writer waits for this reader, so nothing is lost if a whole
   // history's worth can wait for its partner.
-  constexpr std::size_t kPending = 1024;
-  std::vector<hyq::msg::JointState> js_pending(kPending);
-  std::vector<hyq::msg::Imu> imu_pending(kPending);
-  std::size_t n_js = 0, n_imu = 0;
-  // Removes the entries up to `stamp`: the one of `stamp` was just paired,
-  // the older ones never found their partner (counted).
-  auto drop_older = [&](auto& ring, std::size_t& n, std::uint64_t stamp) {
-    std::size_t kept = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (ring[i].header().stamp_ns() <= stamp) {
-        if (ring[i].header().stamp_ns() < stamp) st.increment(c_unpaired);
-        continue;
-      }
-      if (kept != i) ring[kept] = ring[i];
-      ++kept;
-    }
-    n = kept;
-  };
-  auto push = [&](auto& ring, std::size_t& n, const auto& msg) {
-    if (n == kPending) {  // the oldest never found its partner
-      st.increment(c_unpaired);
-      for (std::size_t i = 1; i < n; ++i) ring[i - 1] = ring[i];
-      --n;
-    }
-    ring[n++] = msg;
-  };
-  auto on_joint_state = [&](const hyq::msg::JointState& msg) {
-    for (std::size_t i = 0; i < n_imu; ++i)
-      if (imu_pending[i].header().stamp_ns() == msg.header().stamp_ns() &&
-          imu_pending[i].header().session_id() == msg.header().session_id()) {
-        js = msg;
-        imu = imu_pending[i];
-        const std::uint64_t t = msg.header().stamp_ns();
-        drop_older(imu_pending, n_imu, t);
-        drop_older(js_pending, n_js, t);
-        step_pair();
-        return;
-      }
-    push(js_pending, n_js, msg);
-  };
-  auto on_imu = [&](const hyq::msg::Imu& msg) {
-    for (std::size_t i = 0; i < n_js; ++i)
-      if (js_pending[i].header().stamp_ns() == msg.header().stamp_ns() &&
-          js_pending[i].header().session_id() == msg.header().session_id()) {
-        js = js_pending[i];
-        imu = msg;
-        const std::uint64_t t = msg.header().stamp_ns();
-        drop_older(js_pending, n_js, t);
-        drop_older(imu_pending, n_imu, t);
-        step_pair();
-        return;
-      }
-    push(imu_pending, n_imu, msg);
-  };
+  hyq::runtime::StampPairer<hyq::msg::JointState, hyq::msg::Imu> pairer(1024);
   js_reader.on_data([&] {
     while (js_reader.take(js_in)) {
       std::lock_guard<std::mutex> lock(mutex);
-      on_joint_state(js_in);
+      if (pairer.offer_first(js_in, imu)) {
+        js = js_in;
+        step_pair();
+      }
+      st.set(c_unpaired, pairer.unpaired());
     }
   });
   imu_reader.on_data([&] {
     while (imu_reader.take(imu_in)) {
       std::lock_guard<std::mutex> lock(mutex);
-      on_imu(imu_in);
+      if (pairer.offer_second(imu_in, js)) {
+        imu = imu_in;
+        step_pair();
+      }
+      st.set(c_unpaired, pairer.unpaired());
     }
   });
-  while (!p.stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  p.wait_for_stop();
   js_reader.stop_callbacks();
   imu_reader.stop_callbacks();
   return 0;

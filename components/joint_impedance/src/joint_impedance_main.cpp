@@ -12,7 +12,9 @@
 #include "hyq/joint_impedance/joint_impedance.hpp"
 #include "hyq/model/hyq_model.hpp"
 #include "hyq/runtime/process.hpp"
+#include "hyq/runtime/eigen_msg.hpp"
 #include "hyq/runtime/robot_model.hpp"
+#include "hyq/runtime/step_loop.hpp"
 #include "hyq/runtime/validate.hpp"
 
 namespace {
@@ -20,6 +22,7 @@ namespace {
 using hyq::joint_impedance::Vec12;
 using hyq::runtime::Process;
 using hyq::runtime::ProcessState;
+using hyq::runtime::to_vector;
 namespace topic = hyq::runtime::topic;
 
 Vec12 vec12(const hyq::runtime::Config& cfg, const std::string& key) {
@@ -27,9 +30,18 @@ Vec12 vec12(const hyq::runtime::Config& cfg, const std::string& key) {
   return Eigen::Map<const Vec12>(v.data());
 }
 
-template <class A>
-Vec12 from_array(const A& a) {
-  return Eigen::Map<const Vec12>(a.data());
+std::uint64_t seconds_to_ns(double s) { return static_cast<std::uint64_t>(std::llround(s * 1e9)); }
+
+bool to_reference(const hyq::msg::ImpedanceReference& m, hyq::joint_impedance::Reference& ref) {
+  ref.stamp_ns = m.header().stamp_ns();
+  ref.session_id = m.header().session_id();
+  ref.q_des = to_vector<12>(m.q_des());
+  ref.qd_des = to_vector<12>(m.qd_des());
+  ref.tau_ff = to_vector<12>(m.tau_ff());
+  ref.kp = to_vector<12>(m.kp());
+  ref.kd = to_vector<12>(m.kd());
+  for (int f = 0; f < 4; ++f) ref.stance[f] = m.stance()[f];
+  return true;  // the law judges the values (JointImpedance::offer)
 }
 
 int run(Process& p) {
@@ -75,41 +87,36 @@ int run(Process& p) {
   hyq::model::GravityCompensation gc;
   const Eigen::Quaterniond level = Eigen::Quaterniond::Identity();
 
-  // Reference timing (ReferenceSchedule): deterministic whatever the delivery order.
+  // Reference timing: an input stamped s applies from the state s + delay on
+  // (hyq/runtime/step_loop.hpp), deterministic whatever the delivery order.
   const double ref_delay_s = cfg.get<double>("reference_timing.delay_s", 0.001);
   const double ref_period_s = cfg.get<double>("reference_timing.period_s", 0.004);
   const double ref_wait_s = cfg.get<double>("reference_timing.lockstep_wait_s", 0.2);
   if (ref_delay_s < 0 || ref_delay_s > 0.02) cfg.fail("reference_timing.delay_s", "must be within [0, 0.02] s");
   if (!(ref_period_s > 0)) cfg.fail("reference_timing.period_s", "must be positive");
   if (ref_wait_s < 0) cfg.fail("reference_timing.lockstep_wait_s", "must not be negative");
-  hyq::joint_impedance::ReferenceSchedule schedule(static_cast<std::uint64_t>(std::llround(ref_delay_s * 1e9)),
-                                                   static_cast<std::uint64_t>(std::llround(ref_period_s * 1e9)));
-  const auto ref_wait = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(ref_wait_s));
-  bool reference_sync_lost = false;  // a due reference timed out: no more waiting until one arrives
 
   p.reject_unused_config();  // every key is read by now, before any endpoint exists
-  hyq::runtime::Reader<hyq::msg::JointStatePubSubType> js_reader{
-      p.reader_for<hyq::msg::JointStatePubSubType>(topic::joint_state)};
-  hyq::runtime::Reader<hyq::msg::ImpedanceReferencePubSubType> ref_reader{
-      p.reader_for<hyq::msg::ImpedanceReferencePubSubType>(topic::impedance_reference, "stream.reader")};
-  auto cmd_writer = p.make_writer<hyq::msg::TorqueCommandPubSubType>(topic::torque_command);
-
   auto& st = p.status();
-  const auto c_steps = st.add_counter("steps");
   const auto c_nan = st.add_counter("rejected_nan");
   const auto c_range = st.add_counter("rejected_out_of_range");
   const auto c_stale = st.add_counter("rejected_stale");
   const auto c_session = st.add_counter("rejected_session");
   const auto c_bad_state = st.add_counter("rejected_joint_state");
   const auto c_refs = st.add_counter("references");
-  const auto c_waits = st.add_counter("reference_waits");
-  const auto c_wait_timeouts = st.add_counter("reference_wait_timeouts");
+
+  hyq::runtime::Reader<hyq::msg::JointStatePubSubType> js_reader{
+      p.reader_for<hyq::msg::JointStatePubSubType>(topic::joint_state)};
+  hyq::runtime::StepLoop loop(p, ref_wait_s);
+  hyq::runtime::ScheduledInput<hyq::msg::ImpedanceReferencePubSubType, hyq::joint_impedance::Reference> references(
+      "impedance reference", p, topic::impedance_reference, seconds_to_ns(ref_delay_s), seconds_to_ns(ref_period_s),
+      to_reference, c_session);
+  loop.add(references);
+  auto cmd_writer = p.make_writer<hyq::msg::TorqueCommandPubSubType>(topic::torque_command);
 
   hyq::msg::JointState js;
-  hyq::msg::ImpedanceReference ref_msg;
   hyq::msg::TorqueCommand cmd;
-  hyq::joint_impedance::Reference ref, due;
-  std::uint64_t last_session = 0;
+  hyq::joint_impedance::Reference due;
   hyq::joint_impedance::Source last_source = hyq::joint_impedance::Source::standing;
   st.set_state(ProcessState::waiting, "waiting for joint states");
   bool running = false;
@@ -118,56 +125,16 @@ int run(Process& p) {
   js_reader.on_data([&] {
     while (js_reader.take(js)) {
       const std::uint64_t t0 = hyq::runtime::wall_ns();
-      const Vec12 q = from_array(js.q()), qd = from_array(js.qd());
+      const Vec12 q = to_vector<12>(js.q()), qd = to_vector<12>(js.qd());
       if (!q.allFinite() || !qd.allFinite()) {
         st.increment(c_bad_state);
         continue;
       }
       const std::uint64_t stamp = js.header().stamp_ns(), session = js.header().session_id();
-      st.set_session(session);
-      if (session != last_session) {
-        schedule.reset();  // a swapped backend: its own timeline
-        // Lockstep: the reference's producer (the balancer, a posture
-        // player) steps on every state from this first one on, so its first
-        // reference is waited for too.
-        if (js.lockstep() && ref_reader.matched() > 0) schedule.expect(stamp);
-      }
-      last_session = session;
-      auto take_references = [&] {
-        bool any = false;
-        while (ref_reader.take(ref_msg)) {
-          // another backend's timeline (a swap): never queued ahead of this one's
-          if (ref_msg.header().session_id() != session) {
-            st.increment(c_session);
-            continue;
-          }
-          ref.stamp_ns = ref_msg.header().stamp_ns();
-          ref.session_id = ref_msg.header().session_id();
-          ref.q_des = from_array(ref_msg.q_des());
-          ref.qd_des = from_array(ref_msg.qd_des());
-          ref.tau_ff = from_array(ref_msg.tau_ff());
-          ref.kp = from_array(ref_msg.kp());
-          ref.kd = from_array(ref_msg.kd());
-          for (int f = 0; f < 4; ++f) ref.stance[f] = ref_msg.stance()[f];
-          schedule.push(ref);
-          any = true;
-        }
-        return any;
-      };
-      if (take_references()) reference_sync_lost = false;
-      // Lockstep: the robot waits for this answer, so wait for a reference
-      // that is due (bounded; after a timeout, not again until one arrives).
-      if (js.lockstep() && !reference_sync_lost && schedule.awaiting(stamp)) {
-        st.increment(c_waits);
-        if (!ref_reader.wait_until(take_references, [&] { return !schedule.awaiting(stamp); },
-                                   std::chrono::steady_clock::now() + ref_wait)) {
-          reference_sync_lost = true;
-          st.increment(c_wait_timeouts);
-          log.warn("t = {:.3f} s: the reference stamped {:.3f} s did not come within {:.3f} s", stamp * 1e-9,
-                   schedule.expected_stamp() * 1e-9, ref_wait_s);
-        }
-      }
-      while (schedule.pop_due(stamp, due)) {
+      loop.on_session(session, stamp, js.lockstep());  // a swapped backend: its own timeline
+      // Lockstep: the robot waits for this answer, so wait for a reference that is due.
+      loop.gather(stamp, js.lockstep());
+      while (references.pop_due(stamp, due)) {
         using V = hyq::joint_impedance::Verdict;
         switch (law.offer(due, stamp, session)) {
           case V::ok:
@@ -190,10 +157,9 @@ int run(Process& p) {
       const Vec12& tau = law.step(stamp, session, q, qd, gravity_ff);
       cmd.header().stamp_ns(stamp);
       cmd.header().session_id(session);
-      for (int i = 0; i < 12; ++i) cmd.tau()[i] = tau[i];
+      hyq::runtime::put(cmd.tau(), tau);
       cmd_writer.write(cmd);
-      st.increment(c_steps);
-      st.record_step(stamp, (hyq::runtime::wall_ns() - t0) * 1e-3);
+      loop.stepped(stamp, t0);
       if (!running || law.source() != last_source) {
         running = true;
         last_source = law.source();
@@ -202,7 +168,7 @@ int run(Process& p) {
       }
     }
   });
-  while (!p.stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  p.wait_for_stop();
   js_reader.stop_callbacks();
   return 0;
 }

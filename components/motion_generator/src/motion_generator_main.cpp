@@ -16,9 +16,9 @@
 #include "hyq/model/hyq_model.hpp"
 #include "hyq/motion_generator/line_walk.hpp"
 #include "hyq/motion_generator/motion_generator.hpp"
-#include "hyq/runtime/input_schedule.hpp"
 #include "hyq/runtime/process.hpp"
 #include "hyq/runtime/robot_model.hpp"
+#include "hyq/runtime/step_loop.hpp"
 
 namespace {
 
@@ -119,13 +119,6 @@ mg::LineWalkParams read_walk(const Config& cfg) {
   return w;
 }
 
-// A message as an InputSchedule keeps it.
-template <class Msg>
-struct Stamped {
-  std::uint64_t stamp_ns = 0;
-  Msg msg;
-};
-
 int run(Process& p) {
   const auto& cfg = p.config();
   auto& log = p.log();
@@ -149,13 +142,8 @@ int run(Process& p) {
   p.reject_unused_config();  // every key is read by now, before any endpoint exists
   hyq::runtime::Reader<hyq::msg::BalancerStatePubSubType> state_reader{
       p.reader_for<hyq::msg::BalancerStatePubSubType>(topic::balancer_state)};
-  hyq::runtime::Reader<hyq::msg::BaseStatePubSubType> bs_reader{
-      p.reader_for<hyq::msg::BaseStatePubSubType>(topic::base_state, "stream.reader")};
-  hyq::runtime::Reader<hyq::msg::JointStatePubSubType> js_reader{
-      p.reader_for<hyq::msg::JointStatePubSubType>(topic::joint_state, "stream.reader")};
   auto writer = p.make_writer<hyq::msg::MotionCommandPubSubType>(topic::motion_command);
   auto& st = p.status();
-  const auto c_steps = st.add_counter("steps");
   const auto c_mismatch = st.add_counter("state_stamp_mismatch");
   const auto c_ik = st.add_counter("ik_failures");
   const auto c_phase = st.add_counter("phase");
@@ -164,18 +152,23 @@ int run(Process& p) {
   const auto c_walk_align_clamped = st.add_counter("walk_align_clamped");
   const auto c_repeated = st.add_counter("repeated_commands");
   const auto c_early_dropped = st.add_counter("early_inputs_dropped");
-  const auto c_waits = st.add_counter("input_waits");
-  const auto c_wait_timeouts = st.add_counter("input_wait_timeouts");
-  const auto lockstep_wait =
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(lockstep_wait_s));
   st.set_state(ProcessState::waiting, "waiting for the balancer");
 
+  // Each balancer state is answered with the base and joint states of its
+  // stamp: in lockstep they are waited for, so the walk sees the same inputs
+  // whatever the delivery timing. This process lags the balancer, so the
+  // states of the balancer's next step may already be here: they wait.
+  hyq::runtime::StepLoop loop(p, lockstep_wait_s);
+  hyq::runtime::StampedInput<hyq::msg::BaseStatePubSubType> base_state("base state", p, topic::base_state,
+                                                                        c_early_dropped);
+  hyq::runtime::StampedInput<hyq::msg::JointStatePubSubType> joint_state("joint state", p, topic::joint_state,
+                                                                          c_early_dropped);
+  loop.add(base_state);
+  loop.add(joint_state);
+
   hyq::msg::BalancerState bstate;
-  hyq::msg::BaseState bs, bs_in;
-  hyq::msg::JointState js, js_in;
   hyq::msg::MotionCommand cmd;
-  bool have_bs = false, have_js = false;
-  std::uint64_t session = 0;
+  bool lockstep = false;
   int last_phase = -1;
   mg::WalkInput in;  // a MotionInput with the walk's extra inputs
   std::optional<std::uint64_t> t0;
@@ -187,72 +180,21 @@ int run(Process& p) {
   auto write_idle = [&](std::uint64_t stamp) {
     cmd = hyq::msg::MotionCommand{};
     cmd.header().stamp_ns(stamp);
-    cmd.header().session_id(session);
+    cmd.header().session_id(loop.session());
     cmd.mode(hyq::msg::MOTION_FULL_STANCE);
     cmd.stance_pair(hyq::msg::STANCE_NONE);
     writer.write(cmd);
   };
-  // The base and joint states of the balancer state's stamp (the newest not
-  // after it); in lockstep they are waited for, so the walk sees the same
-  // inputs whatever the delivery timing. Samples newer than the step are kept
-  // for their own: this process lags the balancer, so the states of the
-  // balancer's next step may already be here.
-  bool lockstep = false, sync_lost = false;
-  std::uint64_t step_stamp = 0;
-  hyq::runtime::InputSchedule<Stamped<hyq::msg::BaseState>, 16> bs_pending(0, 0);
-  hyq::runtime::InputSchedule<Stamped<hyq::msg::JointState>, 16> js_pending(0, 0);
-  Stamped<hyq::msg::BaseState> bs_due;
-  Stamped<hyq::msg::JointState> js_due;
-  // The newest of `have`/`current` and `x` not after the step becomes current.
-  auto keep_newest = [&](bool& have, auto& current, const auto& x) {
-    if (!have || x.header().stamp_ns() >= current.header().stamp_ns()) {
-      current = x;
-      have = true;
-    }
-  };
-  // One stream: what was queued and is now due, then what has arrived (up to
-  // the step: current if newest; after it: queued).
-  auto take_stream = [&](auto& reader, auto& sample, auto& pending, auto& due, bool& have, auto& current) {
-    while (pending.pop_due(step_stamp, due)) keep_newest(have, current, due.msg);
-    while (reader.take(sample)) {
-      if (sample.header().session_id() != session) continue;
-      if (sample.header().stamp_ns() <= step_stamp) keep_newest(have, current, sample);
-      else if (!pending.push({sample.header().stamp_ns(), sample})) st.increment(c_early_dropped);
-    }
-  };
-  auto take_inputs = [&] {
-    take_stream(bs_reader, bs_in, bs_pending, bs_due, have_bs, bs);
-    take_stream(js_reader, js_in, js_pending, js_due, have_js, js);
-    if (have_js) lockstep = js.lockstep();
-  };
-  auto bs_of_step = [&] { return have_bs && bs.header().stamp_ns() == step_stamp; };
-  auto js_of_step = [&] { return have_js && js.header().stamp_ns() == step_stamp; };
-
   state_reader.on_data([&] {
     while (state_reader.take(bstate)) {
       const std::uint64_t stamp = bstate.header().stamp_ns();
-      if (bstate.header().session_id() != session) {
-        session = bstate.header().session_id();
-        st.set_session(session);
-        have_bs = have_js = false;
-        sync_lost = false;
-        bs_pending.reset();
-        js_pending.reset();
-      }
-      step_stamp = stamp;
-      take_inputs();
-      if (bs_of_step() && js_of_step()) sync_lost = false;
-      if (lockstep && !sync_lost && !(bs_of_step() && js_of_step())) {
-        st.increment(c_waits);
-        const auto deadline = std::chrono::steady_clock::now() + lockstep_wait;
-        if (!bs_reader.wait_until(take_inputs, bs_of_step, deadline) ||
-            !js_reader.wait_until(take_inputs, js_of_step, deadline)) {
-          sync_lost = true;
-          st.increment(c_wait_timeouts);
-          log.warn("t = {:.3f} s: the base or joint state of this stamp did not come within {:.3f} s; not waiting "
-                   "again until inputs return", stamp * 1e-9, lockstep_wait_s);
-        }
-      }
+      loop.on_session(bstate.header().session_id(), stamp, lockstep);
+      loop.take(stamp);
+      if (joint_state.has()) lockstep = joint_state.latest().lockstep();
+      loop.wait_due(stamp, lockstep);
+      const bool have_bs = base_state.has(), have_js = joint_state.has();
+      const hyq::msg::BaseState& bs = base_state.latest();
+      const hyq::msg::JointState& js = joint_state.latest();
       if (!have_bs || !have_js || !bs.converged()) {
         if (!t0) {
           write_idle(stamp);
@@ -261,7 +203,7 @@ int run(Process& p) {
           // the last command again, so the balancer repeats its last
           // reference rather than drop to full stance with legs in the air
           cmd.header().stamp_ns(stamp);
-          cmd.header().session_id(session);
+          cmd.header().session_id(loop.session());
           writer.write(cmd);
           st.increment(c_repeated);
         }
@@ -302,7 +244,7 @@ int run(Process& p) {
       const mg::MotionOutput& m = *out;
       if (m.ik_failed) st.increment(c_ik);
       cmd.header().stamp_ns(stamp);
-      cmd.header().session_id(session);
+      cmd.header().session_id(loop.session());
       cmd.mode(m.paper_mode);
       cmd.stance_pair(!m.balancing                            ? hyq::msg::STANCE_NONE
                       : m.pair == hb::StancePair::LF_RH ? hyq::msg::STANCE_LF_RH
@@ -316,8 +258,7 @@ int run(Process& p) {
         cmd.ydd_m_ff()[i] = m.ydd_m_ff[i];
       }
       writer.write(cmd);
-      st.increment(c_steps);
-      st.record_step(stamp, (hyq::runtime::wall_ns() - w0) * 1e-3);
+      loop.stepped(stamp, w0);
       if (m.phase != last_phase) {
         last_phase = m.phase;
         st.set(c_phase, static_cast<std::uint64_t>(m.phase));
@@ -334,7 +275,7 @@ int run(Process& p) {
       }
     }
   });
-  while (!p.stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  p.wait_for_stop();
   state_reader.stop_callbacks();
   return 0;
 }

@@ -301,6 +301,10 @@ void Process::check_qos_matches() {
   }
 }
 
+void Process::wait_for_stop() const {
+  while (!stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+}
+
 void Process::status_loop() {
   // 2 Hz, on the wall clock: status is for people and monitors, not control.
   while (!status_thread_stop_.load()) {

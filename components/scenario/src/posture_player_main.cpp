@@ -13,6 +13,7 @@
 #include "hyq/model/hyq_model.hpp"
 #include "hyq/runtime/process.hpp"
 #include "hyq/runtime/robot_model.hpp"
+#include "hyq/runtime/step_loop.hpp"
 #include "hyq/scenario/posture_script.hpp"
 
 namespace {
@@ -94,26 +95,24 @@ int run(Process& p) {
       p.reader_for<hyq::msg::JointStatePubSubType>(topic::joint_state)};
   auto ref_writer = p.make_writer<hyq::msg::ImpedanceReferencePubSubType>(topic::impedance_reference);
   auto& st = p.status();
-  const auto c_refs = st.add_counter("references");
   const auto c_ik = st.add_counter("ik_failures");
   const auto c_resets = st.add_counter("session_changes");
   st.set_state(ProcessState::waiting, "waiting for joint states");
 
   hyq::msg::JointState js;
   hyq::msg::ImpedanceReference ref;
-  std::uint64_t session = 0, t0 = 0, count = 0;
-  bool started = false, finished = false;
+  hyq::runtime::StepLoop loop(p, 0.0);  // a script: no inputs but the joint state's stamp
+  std::uint64_t t0 = 0, count = 0;
+  bool finished = false;
   js_reader.on_data([&] {
     while (js_reader.take(js)) {
       const std::uint64_t stamp = js.header().stamp_ns();
-      if (!started || js.header().session_id() != session) {
-        if (started) st.increment(c_resets);
-        started = true;
+      const bool first = !loop.started();
+      if (loop.on_session(js.header().session_id(), stamp, js.lockstep())) {
+        if (!first) st.increment(c_resets);
         finished = false;
-        session = js.header().session_id();
         t0 = stamp;
         count = 0;
-        st.set_session(session);
         st.set_state(ProcessState::running, "playing");
       }
       if (count++ % static_cast<std::uint64_t>(decimation) != 0) continue;
@@ -122,7 +121,7 @@ int run(Process& p) {
       const auto& s = script->evaluate(t);
       if (!s.ok) st.increment(c_ik);
       ref.header().stamp_ns(stamp);
-      ref.header().session_id(session);
+      ref.header().session_id(loop.session());
       ref.mode(hyq::msg::IMPEDANCE_TRACK);
       for (int i = 0; i < 12; ++i) {
         ref.q_des()[i] = s.q_des[i];
@@ -133,8 +132,7 @@ int run(Process& p) {
       }
       for (int f = 0; f < 4; ++f) ref.stance()[f] = s.stance[f];
       ref_writer.write(ref);
-      st.increment(c_refs);
-      st.record_step(stamp, (hyq::runtime::wall_ns() - w0) * 1e-3);
+      loop.stepped(stamp, w0);
       if (!finished && t > script->duration()) {
         finished = true;
         st.set_state(ProcessState::running, "finished: holding the last keyframe");
@@ -142,7 +140,7 @@ int run(Process& p) {
       }
     }
   });
-  while (!p.stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  p.wait_for_stop();
   js_reader.stop_callbacks();
   return 0;
 }

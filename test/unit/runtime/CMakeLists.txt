@@ -5,6 +5,8 @@ add_executable(hyq_runtime_tests
   loop_stats_test.cpp
   latency_histogram_test.cpp
   lockstep_followers_test.cpp
+  stamp_pairing_test.cpp
+  step_loop_test.cpp
   qos_files_test.cpp
   status_test.cpp
   validate_test.cpp)

@@ -98,6 +98,9 @@ class Process {
   }
 
   bool stop_requested() const { return stop_.load(std::memory_order_relaxed); }
+  // Returns once SIGINT/SIGTERM (or request_stop) asked the process to stop:
+  // the body of a process whose work runs in its readers' callbacks.
+  void wait_for_stop() const;
   void request_stop() { stop_.store(true); }
   // Stops the process at start (ConfigError, one line naming the file) when
   // its configuration holds a key that it has not read: a misspelt key, or
