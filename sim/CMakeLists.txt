@@ -1,11 +1,11 @@
 # hyq_sim_world: HyQ in ODE, built from the URDF, and the sensors and actuators
 # between it and the controllers (no DDS). hyq_sim: the process.
-add_library(hyq_sim_world STATIC src/robot_description.cpp src/sim_world.cpp src/robot_io.cpp)
+add_library(hyq_sim_world STATIC src/robot_description.cpp src/sim_world.cpp src/robot_io.cpp src/sim_backend.cpp)
 target_include_directories(hyq_sim_world PUBLIC include)
 target_link_libraries(hyq_sim_world PUBLIC Eigen3::Eigen PRIVATE PkgConfig::ODE ${urdfdom_LIBRARIES})
 target_include_directories(hyq_sim_world PRIVATE ${urdfdom_INCLUDE_DIRS})
 
-add_executable(hyq_sim src/sim_main.cpp)
+add_executable(hyq_sim src/sim_main.cpp src/sim_setup.cpp src/sim_app.cpp)
 target_link_libraries(hyq_sim PRIVATE hyq_sim_world hyq_runtime CLI11::CLI11)
 
 # hyq_sim_control: pause or resume the simulator (a deployment's start)

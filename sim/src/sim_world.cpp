@@ -163,7 +163,7 @@ SimWorld::SimWorld(RobotDescription robot, const SimParams& params)
   Impl& w = *impl_;
   w.h = params_.dt / params_.substeps;
   w.world = dWorldCreate();
-  dWorldSetGravity(w.world, 0, 0, -9.81);
+  dWorldSetGravity(w.world, params_.gravity.x(), params_.gravity.y(), params_.gravity.z());
   dWorldSetCFM(w.world, 1e-10);
   dWorldSetERP(w.world, 0.2);
   dWorldSetQuickStepNumIterations(w.world, params_.quickstep_iterations);

@@ -48,6 +48,7 @@ struct SimParams {
   // refuses to start with self_collision on.
   bool self_collision = true;
   WorldParams world;
+  Eigen::Vector3d gravity{0.0, 0.0, -9.81};  // world frame, m/s^2
   std::string lower_leg_suffix = "_lowerleg";
 };
 
