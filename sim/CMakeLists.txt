@@ -6,7 +6,7 @@ target_link_libraries(hyq_sim_world PUBLIC Eigen3::Eigen PRIVATE PkgConfig::ODE 
 target_include_directories(hyq_sim_world PRIVATE ${urdfdom_INCLUDE_DIRS})
 
 add_executable(hyq_sim src/sim_main.cpp src/sim_setup.cpp src/sim_app.cpp)
-target_link_libraries(hyq_sim PRIVATE hyq_sim_world hyq_runtime CLI11::CLI11)
+target_link_libraries(hyq_sim PRIVATE hyq_sim_world hyq_model hyq_runtime CLI11::CLI11)
 
 # hyq_sim_control: pause or resume the simulator (a deployment's start)
 add_executable(hyq_sim_control src/sim_control_main.cpp)

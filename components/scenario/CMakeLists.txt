@@ -2,8 +2,14 @@ add_library(hyq_scenario_metrics STATIC src/metrics.cpp)
 target_include_directories(hyq_scenario_metrics PUBLIC include)
 target_link_libraries(hyq_scenario_metrics PUBLIC Eigen3::Eigen PRIVATE hyq_balancer)
 
-add_executable(hyq_scenario src/scenario_main.cpp)
-target_link_libraries(hyq_scenario PRIVATE hyq_scenario_metrics hyq_runtime hyq_launcher hyq_sim_world hyq_model hyq_mcap CLI11::CLI11)
+# The scenario runner's pieces: the scenario file read whole (ScenarioSpec)
+# and the metrics from a trace (TraceMetrics); no DDS endpoints.
+add_library(hyq_scenario_runner STATIC src/scenario_spec.cpp src/trace_metrics.cpp)
+target_include_directories(hyq_scenario_runner PUBLIC include)
+target_link_libraries(hyq_scenario_runner PUBLIC hyq_scenario_metrics hyq_runtime PRIVATE hyq_mcap hyq_msgs)
+
+add_executable(hyq_scenario src/scenario_main.cpp src/scenario_run.cpp)
+target_link_libraries(hyq_scenario PRIVATE hyq_scenario_runner hyq_runtime hyq_launcher hyq_sim_world hyq_model CLI11::CLI11)
 
 # Scripted postures (library) and the process that plays them as impedance references.
 add_library(hyq_posture_script STATIC src/posture_script.cpp)

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "hyq/model/types.hpp"
 #include "hyq/runtime/process.hpp"
 
 namespace hyq::sim {
@@ -43,10 +44,8 @@ RobotDescription read_robot(const Config& cfg) {
   std::string urdf = cfg.get<std::string>("urdf", "robot/hyq.urdf");
   if (!std::filesystem::path(urdf).is_absolute()) urdf = hyq::runtime::Process::config_path(urdf);
   // The system's joint and foot order (docs/architecture.md, "Topics").
-  const auto joints = cfg.get<std::vector<std::string>>(
-      "joints", {"lf_haa_joint", "lf_hfe_joint", "lf_kfe_joint", "rf_haa_joint", "rf_hfe_joint", "rf_kfe_joint",
-                 "lh_haa_joint", "lh_hfe_joint", "lh_kfe_joint", "rh_haa_joint", "rh_hfe_joint", "rh_kfe_joint"});
-  const auto feet = cfg.get<std::vector<std::string>>("feet", {"lf_foot", "rf_foot", "lh_foot", "rh_foot"});
+  const auto joints = cfg.get<std::vector<std::string>>("joints", hyq::model::urdfJointNames());
+  const auto feet = cfg.get<std::vector<std::string>>("feet", hyq::model::footLinkNames());
   if (joints.size() != 12) cfg.fail("joints", "must name the 12 joints");
   if (feet.size() != 4) cfg.fail("feet", "must name the 4 feet");
   try {

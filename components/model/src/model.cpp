@@ -36,6 +36,20 @@ const char* legJointName(LegJoint joint) {
   return "?";
 }
 
+std::vector<std::string> urdfJointNames() {
+  std::vector<std::string> names;
+  for (Leg leg : kAllLegs)
+    for (LegJoint j : {LegJoint::HAA, LegJoint::HFE, LegJoint::KFE})
+      names.push_back(std::string(legName(leg)) + "_" + legJointName(j) + "_joint");
+  return names;
+}
+
+std::vector<std::string> footLinkNames() {
+  std::vector<std::string> names;
+  for (Leg leg : kAllLegs) names.push_back(std::string(legName(leg)) + "_foot");
+  return names;
+}
+
 namespace {
 
 std::string oneLine(std::string s) {

@@ -18,6 +18,8 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <string>
+#include <vector>
 
 namespace hyq::model {
 
@@ -51,6 +53,10 @@ enum class LegJoint : int { HAA = 0, HFE = 1, KFE = 2 };
 const char* legName(Leg leg);
 /// "haa", "hfe", "kfe".
 const char* legJointName(LegJoint joint);
+/// The URDF's names in the project's order: "lf_haa_joint", ... "rh_kfe_joint"
+/// (the joint vector), and "lf_foot", ... "rh_foot" (the legs).
+std::vector<std::string> urdfJointNames();
+std::vector<std::string> footLinkNames();
 
 /// Index 0..11 of a joint in the joint vector.
 constexpr int jointIndex(Leg leg, LegJoint j) { return kJointsPerLeg * static_cast<int>(leg) + static_cast<int>(j); }
