@@ -13,6 +13,6 @@ target_link_libraries(hyq_estimator PUBLIC hyq_model Eigen3::Eigen)
 target_compile_features(hyq_estimator PUBLIC cxx_std_17)
 
 # process: hyq_estimator (src/estimator_main.cpp) below
-add_executable(hyq_estimator_process src/estimator_main.cpp)
+add_executable(hyq_estimator_process src/estimator_main.cpp src/estimator_io.cpp)
 set_target_properties(hyq_estimator_process PROPERTIES OUTPUT_NAME hyq_estimator)
 target_link_libraries(hyq_estimator_process PRIVATE hyq_estimator hyq_runtime hyq_model)

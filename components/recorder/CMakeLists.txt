@@ -6,7 +6,7 @@ foreach(dir mcap trace)
   endif()
 endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/recorder_main.cpp)
-  add_executable(hyq_recorder src/recorder_main.cpp)
+  add_executable(hyq_recorder src/recorder_main.cpp src/recorder_app.cpp)
   target_link_libraries(hyq_recorder PRIVATE hyq_runtime hyq_mcap CLI11::CLI11)
 endif()
 

@@ -19,70 +19,22 @@
 #include "hyq/runtime/robot_model.hpp"
 #include "hyq/runtime/stamp_pairing.hpp"
 #include "hyq/runtime/step_loop.hpp"
+#include "estimator_io.hpp"
 
 namespace {
 
-using hyq::runtime::Config;
 using hyq::runtime::Process;
 using hyq::runtime::ProcessState;
 namespace topic = hyq::runtime::topic;
 using Vec12 = hyq::model::JointVector;
 
-template <class A>
-Vec12 from_array(const A& a) {
-  return Eigen::Map<const Vec12>(a.data());
-}
-
-hyq::estimator::EstimatorParams read_params(const Config& cfg) {
-  hyq::estimator::EstimatorParams p;
-  p.max_dt_s = cfg.get<double>("max_dt_s", p.max_dt_s);
-  p.subtract_joint_damping = cfg.get<bool>("subtract_joint_damping", p.subtract_joint_damping);
-  p.use_imu_orientation = cfg.get<bool>("orientation.use_imu_orientation", p.use_imu_orientation);
-  p.imu_orientation_kp = cfg.get<double>("orientation.imu_orientation_kp", p.imu_orientation_kp);
-  p.imu_orientation_ki = cfg.get<double>("orientation.imu_orientation_ki", p.imu_orientation_ki);
-  p.copy_imu_orientation = cfg.get<bool>("orientation.copy_imu_orientation", p.copy_imu_orientation);
-  p.orientation_kp = cfg.get<double>("orientation.kp", p.orientation_kp);
-  p.orientation_ki = cfg.get<double>("orientation.ki", p.orientation_ki);
-  p.gravity_tolerance = cfg.get<double>("orientation.gravity_tolerance", p.gravity_tolerance);
-  p.gravity_settle_s = cfg.get<double>("orientation.gravity_settle_s", p.gravity_settle_s);
-  p.bias_learning_max_rate = cfg.get<double>("orientation.bias_learning_max_rate", p.bias_learning_max_rate);
-  p.accel_compensation_time_constant_s =
-      cfg.get<double>("orientation.accel_compensation_time_constant_s", p.accel_compensation_time_constant_s);
-  p.foothold_yaw_kp = cfg.get<double>("orientation.foothold_yaw_kp", p.foothold_yaw_kp);
-  p.foothold_yaw_ki = cfg.get<double>("orientation.foothold_yaw_ki", p.foothold_yaw_ki);
-  p.foothold_settle_time_s = cfg.get<double>("orientation.foothold_settle_time_s", p.foothold_settle_time_s);
-  p.alignment_s = cfg.get<double>("orientation.alignment.duration_s", p.alignment_s);
-  p.alignment_gain_factor = cfg.get<double>("orientation.alignment.gain_factor", p.alignment_gain_factor);
-  p.max_gyro_bias = cfg.get<double>("orientation.max_gyro_bias", p.max_gyro_bias);
-  p.accel_noise = cfg.get<double>("kalman.accel_noise", p.accel_noise);
-  p.accel_bias_noise = cfg.get<double>("kalman.accel_bias_noise", p.accel_bias_noise);
-  p.foot_drift_noise = cfg.get<double>("kalman.foot_drift_noise", p.foot_drift_noise);
-  p.swing_foot_noise = cfg.get<double>("kalman.swing_foot_noise", p.swing_foot_noise);
-  p.kinematics_noise = cfg.get<double>("kalman.kinematics_noise", p.kinematics_noise);
-  p.odometry_velocity_noise = cfg.get<double>("kalman.odometry_velocity_noise", p.odometry_velocity_noise);
-  p.contact_force_on_n = cfg.get<double>("contact.force_on_n", p.contact_force_on_n);
-  p.contact_force_off_n = cfg.get<double>("contact.force_off_n", p.contact_force_off_n);
-  p.foot_radius = cfg.get<double>("foot_radius", p.foot_radius);
-  p.foot_rolling_compensation = cfg.get<bool>("foot_rolling_compensation", p.foot_rolling_compensation);
-  p.converge_time_s = cfg.get<double>("convergence.time_s", p.converge_time_s);
-  p.converge_position_var = cfg.get<double>("convergence.position_var", p.converge_position_var);
-  p.converge_velocity_var = cfg.get<double>("convergence.velocity_var", p.converge_velocity_var);
-  auto& co = p.com_offset;
-  co.time_constant_s = cfg.get<double>("com_offset.time_constant_s", co.time_constant_s);
-  co.max_speed_mps = cfg.get<double>("com_offset.max_speed_mps", co.max_speed_mps);
-  co.max_rate_rps = cfg.get<double>("com_offset.max_rate_rps", co.max_rate_rps);
-  co.min_load_fraction = cfg.get<double>("com_offset.min_load_fraction", co.min_load_fraction);
-  co.max_offset_m = cfg.get<double>("com_offset.max_offset_m", co.max_offset_m);
-  if (const char* problem = hyq::estimator::validateParams(p); problem && *problem)
-    throw hyq::runtime::StartupError(cfg.origin() + ": " + problem);
-  return p;
-}
+namespace io = hyq::estimator::io;
 
 int run(Process& p) {
   const auto& cfg = p.config();
   auto& log = p.log();
   const std::optional<hyq::model::Model> model = hyq::runtime::load_robot_model(cfg);
-  hyq::estimator::Estimator estimator(*model, read_params(cfg));
+  hyq::estimator::Estimator estimator(*model, io::read_params(cfg));
 
   p.reject_unused_config();  // every key is read by now, before any endpoint exists
   hyq::runtime::Reader<hyq::msg::JointStatePubSubType> js_reader{
@@ -134,19 +86,7 @@ int run(Process& p) {
       st.increment(c_repeats);
       return;
     }
-    in.stamp_ns = static_cast<std::int64_t>(stamp);
-    in.q = from_array(js.q());
-    in.qd = from_array(js.qd());
-    in.tau = from_array(js.tau());
-    in.imu_has_orientation = imu.has_orientation();
-    const auto& o = imu.orientation();
-    in.imu_orientation = Eigen::Quaterniond(o[0], o[1], o[2], o[3]);
-    in.gyro = Eigen::Vector3d(imu.angular_velocity()[0], imu.angular_velocity()[1], imu.angular_velocity()[2]);
-    in.accel = Eigen::Vector3d(imu.linear_acceleration()[0], imu.linear_acceleration()[1], imu.linear_acceleration()[2]);
-    const auto& mp = imu.mount_position();
-    const auto& mo = imu.mount_orientation();
-    in.imu_mount_position = Eigen::Vector3d(mp[0], mp[1], mp[2]);
-    in.imu_mount_orientation = Eigen::Quaterniond(mo[0], mo[1], mo[2], mo[3]);
+    io::fill_input(js, imu, in);
     auto verdict = estimator.step(in);
     if (verdict != hyq::estimator::StepVerdict::Ok &&
         estimator.lastRejectReason() == hyq::estimator::RejectReason::DtTooLarge) {
@@ -166,29 +106,7 @@ int run(Process& p) {
     const auto& e = estimator.output();
     out.header().stamp_ns(stamp);
     out.header().session_id(loop.session());
-    out.converged(e.converged);
-    for (int k = 0; k < 3; ++k) {
-      out.position()[k] = e.position[k];
-      out.linear_velocity()[k] = e.linear_velocity[k];
-      out.angular_velocity()[k] = e.angular_velocity[k];
-      out.com_position()[k] = e.com_position[k];
-      out.com_velocity()[k] = e.com_velocity[k];
-    }
-    out.orientation() = {e.orientation.w(), e.orientation.x(), e.orientation.y(), e.orientation.z()};
-    for (int f = 0; f < 4; ++f) {
-      for (int k = 0; k < 3; ++k) {
-        out.feet_position_world()[3 * f + k] = e.feet_position_world[f][k];
-        out.feet_position_base()[3 * f + k] = e.feet_position_base[f][k];
-      }
-      out.contact()[f] = e.contact[f];
-    }
-    out.support_line_valid(e.support_line_valid);
-    for (int k = 0; k < 3; ++k) out.com_offset()[k] = e.com_offset_base[k];
-    out.com_offset_valid(e.com_offset_valid);
-    for (int k = 0; k < 3; ++k) {
-      out.support_line()[k] = e.support_line[0][k];
-      out.support_line()[3 + k] = e.support_line[1][k];
-    }
+    io::fill_base_state(e, out);
     writer.write(out);
     loop.stepped(stamp, t0);
     if (e.converged != converged) {
