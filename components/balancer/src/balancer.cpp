@@ -88,10 +88,23 @@ void Balancer::hold(const BalancerInput& in, BalancerVerdict verdict, BalancerOu
 BalancerVerdict Balancer::step(const BalancerInput& in, BalancerOutput& out) {
   out = BalancerOutput{};
   out.stance = in.stance;
-  if (!inputFinite(in)) {
-    hold(in, BalancerVerdict::InvalidInput, out);
+  BalancerVerdict verdict = inputFinite(in) ? BalancerVerdict::Ok : BalancerVerdict::InvalidInput;
+  if (verdict == BalancerVerdict::Ok) verdict = supportAndStates(in, out);
+  if (verdict == BalancerVerdict::Ok) verdict = dynamicsAndLaw(in, out);
+  if (verdict == BalancerVerdict::Ok) verdict = solveAndReference(in, out);
+  if (verdict != BalancerVerdict::Ok) {
+    hold(in, verdict, out);
     return out.verdict;
   }
+  feedforward(in, out);
+  impedanceGains(in.stance, out);
+  out.verdict = BalancerVerdict::Ok;
+  return out.verdict;
+}
+
+// Steps 1-2: the support line, the virtual states (eqs. 1-5), the kinematic
+// mapping G_j (eqs. 6-19) and the virtual velocities.
+BalancerVerdict Balancer::supportAndStates(const BalancerInput& in, BalancerOutput& out) {
   model::Data& data = ws_.data;
   const Eigen::Quaterniond quat = in.base_orientation.normalized();
   const Eigen::Matrix3d R = quat.toRotationMatrix();
@@ -104,12 +117,11 @@ BalancerVerdict Balancer::step(const BalancerInput& in, BalancerOutput& out) {
   model::forwardKinematics(model_, data, ws_.q);
   model::footJacobiansFromKinematics(model_, data, false);
   const StanceLegs legs = stanceLegs(in.stance);
-  const int k1 = model::legIndex(legs.front), k2 = model::legIndex(legs.hind);
+  const int k1 = ws_.k1 = model::legIndex(legs.front), k2 = ws_.k2 = model::legIndex(legs.hind);
   const Eigen::Vector3d up_world = -model_.gravity() / gravity_;
-  const SupportLine line = makeSupportLine(data.foot_pos_world[k1], data.foot_pos_world[k2], up_world);
+  const SupportLine& line = ws_.line = makeSupportLine(data.foot_pos_world[k1], data.foot_pos_world[k2], up_world);
   if (!line.valid || line.length < params_.min_foot_distance) {
-    hold(in, BalancerVerdict::FeetTooClose, out);
-    return out.verdict;
+    return BalancerVerdict::FeetTooClose;
   }
   const int c1 = model::vIndexOfJoint(model::jointIndex(legs.front, model::LegJoint::HAA));
   const int c2 = model::vIndexOfJoint(model::jointIndex(legs.hind, model::LegJoint::HAA));
@@ -119,8 +131,7 @@ BalancerVerdict Balancer::step(const BalancerInput& in, BalancerOutput& out) {
                                     R.transpose() * up_world, in.base_angular_velocity);
   const VirtualPendulumState& st = ws_.states;
   if (!st.valid) {
-    hold(in, BalancerVerdict::TrunkOnLine, out);
-    return out.verdict;
+    return BalancerVerdict::TrunkOnLine;
   }
   out.y_p = st.y_p;
   out.y_h = st.y_h;
@@ -131,12 +142,9 @@ BalancerVerdict Balancer::step(const BalancerInput& in, BalancerOutput& out) {
   KinematicMapping& km = ws_.mapping;
   const MappingStatus ms = computeMapping(data, line, in.stance, params_.min_leg_inverse_condition, km);
   if (ms != MappingStatus::Ok) {
-    hold(in,
-         ms == MappingStatus::SingularStanceLeg ? BalancerVerdict::SingularStanceLeg
-         : ms == MappingStatus::BadLine        ? BalancerVerdict::FeetTooClose
-                                               : BalancerVerdict::TrunkOnLine,
-         out);
-    return out.verdict;
+    return ms == MappingStatus::SingularStanceLeg ? BalancerVerdict::SingularStanceLeg
+           : ms == MappingStatus::BadLine        ? BalancerVerdict::FeetTooClose
+                                                 : BalancerVerdict::TrunkOnLine;
   }
   ws_.y = virtualCoordinates(line, in.stance, ws_.q);
   ws_.y[kYp] = st.y_p;  // eqs. (3)-(4); equal to the chart's
@@ -158,6 +166,15 @@ BalancerVerdict Balancer::step(const BalancerInput& in, BalancerOutput& out) {
   out.y_m = ws_.y.tail<kNumMotion>();
   out.yd_m = ws_.yd.tail<kNumMotion>();
 
+  return BalancerVerdict::Ok;
+}
+
+// Steps 3-5: the model terms, g_j and the virtual dynamics; the external
+// moment; gains, preview and the four-term law; the motion controller.
+BalancerVerdict Balancer::dynamicsAndLaw(const BalancerInput& in, BalancerOutput& out) {
+  model::Data& data = ws_.data;
+  KinematicMapping& km = ws_.mapping;
+  const VirtualPendulumState& st = ws_.states;
   // 3. Model terms, g_j, virtual dynamics (docs/balance_controller.md §5).
   model::computeAllTerms(model_, data, ws_.q, ws_.v);
   computeMappingBias(data, ws_.yd, km);
@@ -173,12 +190,10 @@ BalancerVerdict Balancer::step(const BalancerInput& in, BalancerOutput& out) {
   out.Y1 = vd.Y1;
   out.Y2 = vd.Y2;
   if (!(vd.T_c2 > params_.min_T_c2)) {
-    hold(in, BalancerVerdict::TcNotPositive, out);
-    return out.verdict;
+    return BalancerVerdict::TcNotPositive;
   }
   if (!(std::abs(vd.G_v) >= params_.min_abs_G_v)) {
-    hold(in, BalancerVerdict::GvTooSmall, out);
-    return out.verdict;
+    return BalancerVerdict::GvTooSmall;
   }
 
   // External moment about the line: L_dot = -m g d + M (momentum balance).
@@ -223,11 +238,18 @@ BalancerVerdict Balancer::step(const BalancerInput& in, BalancerOutput& out) {
   e[kMyaw] = wrapAngle(e[kMyaw]);
   out.ydd_m = in.ydd_m_ff + params_.motion_kp.cwiseProduct(e) + params_.motion_kd.cwiseProduct(in.yd_m_ref - out.yd_m);
 
+  return BalancerVerdict::Ok;
+}
+
+// Steps 6-7: the combined solve (eq. 23), q_ddot, and the reference q_vip, q_dot_vip.
+BalancerVerdict Balancer::solveAndReference(const BalancerInput& in, BalancerOutput& out) {
+  KinematicMapping& km = ws_.mapping;
+  const VirtualDynamics& vd = ws_.dynamics;
+  const SupportLine& line = ws_.line;
   // 6. Combined solve, eq. (23); q_ddot = G_j y_ddot + g_j (eq. 6).
   BalanceSolution& sol = ws_.solution;
   if (!solveBalance(vd.Hv, vd.Cv, out.L_dddot, out.ydd_m, gravity_, sol)) {
-    hold(in, BalancerVerdict::SolveFailed, out);
-    return out.verdict;
+    return BalancerVerdict::SolveFailed;
   }
   out.ydd_p = sol.ydd[kYp];
   out.ydd_h = sol.ydd[kYh];
@@ -245,8 +267,7 @@ BalancerVerdict Balancer::step(const BalancerInput& in, BalancerOutput& out) {
   y_des.tail<kNumMotion>() = in.y_m_ref;
   const model::IkStatus ik = configurationFromVirtual(model_, line, in.stance, y_des, in.q, ws_.q_vip);
   if (ik != model::IkStatus::Ok && ik != model::IkStatus::OutOfLimits) {
-    hold(in, BalancerVerdict::IkFailed, out);
-    return out.verdict;
+    return BalancerVerdict::IkFailed;
   }
   // A posture reachable only beyond a joint's limits (a stance HAA at its
   // stop while the hip swings): the joint stays at its limit, the balancer
@@ -254,6 +275,14 @@ BalancerVerdict Balancer::step(const BalancerInput& in, BalancerOutput& out) {
   out.q_vip = ws_.q_vip.tail<model::kNumJoints>().cwiseMax(model_.lowerLimits()).cwiseMin(model_.upperLimits());
   out.q_vip_saturated = ik == model::IkStatus::OutOfLimits;
 
+  return BalancerVerdict::Ok;
+}
+
+// Step 8: the feedforward torques, either way, with the load transfer and the effort limits.
+void Balancer::feedforward(const BalancerInput& in, BalancerOutput& out) {
+  model::Data& data = ws_.data;
+  const SupportLine& line = ws_.line;
+  const int k1 = ws_.k1, k2 = ws_.k2;
   // 8a. Inverse dynamics: H v_dot + C = [0; tau] + J_c^T lambda. The base rows
   // fix lambda up to the squeeze along the line (null vector [a; -a]); the
   // minimum-norm lambda has none.
@@ -306,9 +335,6 @@ BalancerVerdict Balancer::step(const BalancerInput& in, BalancerOutput& out) {
   const model::JointVector& effort = model_.effortLimits();
   out.tau_ff_saturated = (out.tau_ff.array().abs() > effort.array()).any();
   out.tau_ff = out.tau_ff.cwiseMax(-effort).cwiseMin(effort);
-  impedanceGains(in.stance, out);
-  out.verdict = BalancerVerdict::Ok;
-  return out.verdict;
 }
 
 void ExternalMomentObserver::update(double L, double gravity_moment, double dt, double bandwidth, double max_moment) {

@@ -127,14 +127,10 @@ int run(Process& p) {
         st.set_state(c.mode == hb::CycleMode::refused ? ProcessState::degraded : ProcessState::running, detail);
         log.info("t = {:.3f} s: {}", stamp * 1e-9, detail);
       }
-      ref.header().stamp_ns(stamp);
-      ref.header().session_id(loop.session());
       fill_reference(c, ref);
-      ref_writer.write(ref);
-      state.header().stamp_ns(stamp);
-      state.header().session_id(loop.session());
+      ref_writer.write(ref, stamp, loop.session());
       fill_state(c, state);
-      state_writer.write(state);
+      state_writer.write(state, stamp, loop.session());
       loop.stepped(stamp, t0);
     }
   });

@@ -104,10 +104,8 @@ int run(Process& p) {
     have_stepped = true;
     last_stepped = stamp;
     const auto& e = estimator.output();
-    out.header().stamp_ns(stamp);
-    out.header().session_id(loop.session());
     io::fill_base_state(e, out);
-    writer.write(out);
+    writer.write(out, stamp, loop.session());
     loop.stepped(stamp, t0);
     if (e.converged != converged) {
       converged = e.converged;

@@ -44,16 +44,11 @@ bool to_reference(const hyq::msg::ImpedanceReference& m, hyq::joint_impedance::R
   return true;  // the law judges the values (JointImpedance::offer)
 }
 
-int run(Process& p) {
-  const auto& cfg = p.config();
-  auto& log = p.log();
-  const std::optional<hyq::model::Model> model = hyq::runtime::load_robot_model(cfg);
-  hyq::model::Data data(*model);
-
+hyq::joint_impedance::Params read_params(const hyq::runtime::Config& cfg, const hyq::model::Model& model) {
   hyq::joint_impedance::Params params;
-  params.limits.lower = model->lowerLimits();
-  params.limits.upper = model->upperLimits();
-  params.limits.effort = model->effortLimits();
+  params.limits.lower = model.lowerLimits();
+  params.limits.upper = model.upperLimits();
+  params.limits.effort = model.effortLimits();
   params.q_stand = vec12(cfg, "standing_posture");
   params.kp_default = vec12(cfg, "kp_default");
   params.kd_default = vec12(cfg, "kd_default");
@@ -68,7 +63,16 @@ int run(Process& p) {
     cfg.fail("standing_posture", "is outside the URDF's joint limits");
   if ((params.kp_default.array() < 0).any() || (params.kd_default.array() < 0).any())
     cfg.fail("kp_default", "gains must not be negative");
-  hyq::joint_impedance::JointImpedance law(params);
+  return params;
+}
+
+int run(Process& p) {
+  const auto& cfg = p.config();
+  auto& log = p.log();
+  const std::optional<hyq::model::Model> model = hyq::runtime::load_robot_model(cfg);
+  hyq::model::Data data(*model);
+
+  hyq::joint_impedance::JointImpedance law(read_params(cfg, *model));
 
   // Gravity compensation from the model as feedforward of the standing and
   // hold postures: the robot's weight carried by the stance feet (the last
@@ -155,10 +159,8 @@ int run(Process& p) {
         gravity_ff = gc.tau;
       }
       const Vec12& tau = law.step(stamp, session, q, qd, gravity_ff);
-      cmd.header().stamp_ns(stamp);
-      cmd.header().session_id(session);
       hyq::runtime::put(cmd.tau(), tau);
-      cmd_writer.write(cmd);
+      cmd_writer.write(cmd, stamp, session);
       loop.stepped(stamp, t0);
       if (!running || law.source() != last_source) {
         running = true;

@@ -91,11 +91,9 @@ int run(Process& p) {
   // the first one on.
   auto write_idle = [&](std::uint64_t stamp) {
     cmd = hyq::msg::MotionCommand{};
-    cmd.header().stamp_ns(stamp);
-    cmd.header().session_id(loop.session());
     cmd.mode(hyq::msg::MOTION_FULL_STANCE);
     cmd.stance_pair(hyq::msg::STANCE_NONE);
-    writer.write(cmd);
+    writer.write(cmd, stamp, loop.session());
   };
   state_reader.on_data([&] {
     while (state_reader.take(bstate)) {
@@ -114,9 +112,7 @@ int run(Process& p) {
           // inputs lost mid-motion (an estimator re-initialising or swapped):
           // the last command again, so the balancer repeats its last
           // reference rather than drop to full stance with legs in the air
-          cmd.header().stamp_ns(stamp);
-          cmd.header().session_id(loop.session());
-          writer.write(cmd);
+          writer.write(cmd, stamp, loop.session());
           st.increment(c_repeated);
         }
         continue;
@@ -139,10 +135,8 @@ int run(Process& p) {
       }
       const mg::MotionOutput& m = *out;
       if (m.ik_failed) st.increment(c_ik);
-      cmd.header().stamp_ns(stamp);
-      cmd.header().session_id(loop.session());
       io::fill_command(m, cmd);
-      writer.write(cmd);
+      writer.write(cmd, stamp, loop.session());
       loop.stepped(stamp, w0);
       if (m.phase != last_phase) {
         last_phase = m.phase;

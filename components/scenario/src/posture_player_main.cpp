@@ -120,8 +120,6 @@ int run(Process& p) {
       const double t = (static_cast<double>(stamp - t0)) * 1e-9 - start_after_s;
       const auto& s = script->evaluate(t);
       if (!s.ok) st.increment(c_ik);
-      ref.header().stamp_ns(stamp);
-      ref.header().session_id(loop.session());
       ref.mode(hyq::msg::IMPEDANCE_TRACK);
       for (int i = 0; i < 12; ++i) {
         ref.q_des()[i] = s.q_des[i];
@@ -131,7 +129,7 @@ int run(Process& p) {
         ref.kd()[i] = kd[i];
       }
       for (int f = 0; f < 4; ++f) ref.stance()[f] = s.stance[f];
-      ref_writer.write(ref);
+      ref_writer.write(ref, stamp, loop.session());
       loop.stepped(stamp, w0);
       if (!finished && t > script->duration()) {
         finished = true;

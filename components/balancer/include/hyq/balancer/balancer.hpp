@@ -182,6 +182,8 @@ struct BalancerWorkspace {
   model::TangentVector vdot;
   model::GravityCompensation gravity_compensation;
   model::ConfigVector q_vip;
+  SupportLine line;   ///< of the stance feet
+  int k1 = 0, k2 = 0;  ///< the stance feet's leg indices (front, hind)
 };
 
 class Balancer {
@@ -198,6 +200,10 @@ class Balancer {
 
  private:
   void hold(const BalancerInput& in, BalancerVerdict verdict, BalancerOutput& out);
+  BalancerVerdict supportAndStates(const BalancerInput& in, BalancerOutput& out);
+  BalancerVerdict dynamicsAndLaw(const BalancerInput& in, BalancerOutput& out);
+  BalancerVerdict solveAndReference(const BalancerInput& in, BalancerOutput& out);
+  void feedforward(const BalancerInput& in, BalancerOutput& out);
   void impedanceGains(StancePair pair, BalancerOutput& out) const;
   const model::Model& model_;
   BalancerParams params_;

@@ -29,6 +29,12 @@ class Writer {
     msg.header().seq(++seq_);
     return writer_->write(&msg);
   }
+  // The same with the robot-time stamp and the backend session of the header.
+  bool write(Msg& msg, std::uint64_t stamp_ns, std::uint64_t session_id) {
+    msg.header().stamp_ns(stamp_ns);
+    msg.header().session_id(session_id);
+    return write(msg);
+  }
   // Readers currently matched.
   int matched() const {
     eprosima::fastdds::dds::PublicationMatchedStatus s;
