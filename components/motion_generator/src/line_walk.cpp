@@ -466,9 +466,16 @@ const MotionOutput& LineWalk::step(const WalkInput& in) {
   }
   const double dt = std::max(0.0, in.t_s - last_t_);
   last_t_ = in.t_s;
-  double t = in.t_s - mode_start_;
+  const double t = in.t_s - mode_start_;
 
-  // events (paper Fig. 3): balanced, position reached, contact made
+  events(in, dt, t);
+  writeOutput(in);
+  return out_;
+}
+
+// The events of the paper's Fig. 3 (balanced, position reached, contact
+// made) that end the current mode.
+void LineWalk::events(const WalkInput& in, double dt, double t) {
   switch (mode_) {
     case WalkMode::FullStance:
       if (t >= p_.full_stance_s) enter(p_.distance_m > 0.0 ? WalkMode::LiftOff : WalkMode::Done, in);
@@ -484,96 +491,110 @@ const MotionOutput& LineWalk::step(const WalkInput& in) {
       }
       break;
     case WalkMode::MoveAlongLine:
-      if (t >= move_duration_) {
-        const hb::StanceLegs legs = hb::stanceLegs(pair_);
-        const auto line =
-            hb::makeSupportLine(in.feet_world[hm::legIndex(legs.front)], in.feet_world[hm::legIndex(legs.hind)]);
-        const double s = hb::virtualCoordinates(line, pair_, in.q)[hb::kYm + hb::kMs];
-        // once reached, only the balance wait's timeout applies (a push may
-        // take the trunk out of the tolerance again while it waits)
-        reached_ = reached_ || std::abs(s - y_m_to_[hb::kMs]) < p_.position_tolerance_m;
-        const bool reached = reached_;
-        // and balanced, when asked: the swing feet go to their footholds in
-        // the world frame, so a hip swing under way (a push) would be
-        // undone by the swing legs' HAA, up to their stops
-        const bool steady = !p_.balanced_before_intersection || balanced(in, dt, true);
-        if (reached && steady) {
-          enter(WalkMode::LineIntersection, in);
-        } else if (reached && t >= move_duration_ + p_.balanced_timeout_s) {
-          ++counters_.balanced_timeouts;
-          enter(WalkMode::LineIntersection, in);
-        } else if (!reached && t >= move_duration_ + p_.position_timeout_s) {
-          ++counters_.position_timeouts;
-          enter(WalkMode::LineIntersection, in);
-        }
-      }
+      moveAlongLineEvents(in, dt, t);
       break;
     case WalkMode::LineIntersection:
       if (t >= p_.intersection_s) enter(WalkMode::TouchDown, in);
       break;
-    case WalkMode::TouchDown: {
-      const hb::StanceLegs legs = hb::stanceLegs(pair_);
-      double s, ds, dds;
-      quintic(t / p_.touch_down_s, s, ds, dds);
-      for (int j = 0; j < 2; ++j) {
-        contact_steps_[j] = in.contact[hm::legIndex(legs.swing[j])] ? contact_steps_[j] + 1 : 0;
-        // a foot stops where its contact is made (three samples in a row):
-        // pressed by a set depth below where it stands, or at its path point
-        if (!swing_[j].frozen && contact_steps_[j] >= 3) {
-          if (p_.touch_down_hold_depth_m >= 0.0) {
-            const hm::Leg leg = legs.swing[j];
-            const Eigen::Vector3d q_leg = hm::jointPositions(in.q).segment<3>(3 * hm::legIndex(leg));
-            hold(j, in, hm::legForwardKinematics(model_, leg, q_leg), p_.touch_down_hold_depth_m);
-          } else {
-            hold(j, in, pathPoint(swing_[j], in, s));
-          }
-        }
-      }
-      const bool landed = swing_[0].frozen && swing_[1].frozen;
-      const bool timeout = t >= p_.touch_down_s + p_.touch_down_timeout_s;
-      if (aligning_) {
-        // and balanced, when asked: a new pair that takes over during a
-        // push's swing of the hip starts at its stop
-        const double waited = in.t_s - align_start_ - p_.align_s;
-        const bool steady = !p_.balanced_before_lift_off || balanced(in, dt, true);
-        if (waited >= 0.0 && (steady || waited >= p_.balanced_timeout_s)) {
-          if (!steady) ++counters_.balanced_timeouts;
-          pair_ = other(pair_);
-          enter(WalkMode::LiftOff, in);
-        }
-      } else if (landed || timeout) {
-        if (!landed) ++counters_.touch_down_timeouts;
-        ++counters_.steps;
-        // done when what is left is within the position tolerance (no step for a few mm)
-        if (travelled_ >= p_.distance_m - p_.position_tolerance_m) {
-          enter(WalkMode::Done, in);
-        } else if (p_.align_s > 0.0 && landed) {
-          // on four feet: the trunk along the stance line to where the new
-          // pair's line crosses it (the feet where the estimator has them)
-          const hb::StanceLegs now = hb::stanceLegs(pair_), next = hb::stanceLegs(other(pair_));
-          bool clamped = false;
-          const double shift = alignShift(in.feet_world[hm::legIndex(now.front)], in.feet_world[hm::legIndex(now.hind)],
-                                          in.feet_world[hm::legIndex(next.front)], in.feet_world[hm::legIndex(next.hind)],
-                                          in.com_world, p_.align_max_shift_m, &clamped);
-          if (clamped) ++counters_.align_clamped;
-          y_m_from_ = y_m_to_;
-          y_m_to_[hb::kMs] += shift;
-          // and the trunk's heading back to the walk's: the next lift-off
-          // then starts with neither pair's hips turned away from the line
-          if (p_.hold_heading) y_m_to_[hb::kMyaw] = walkHeadingYaw(in);
-          aligning_ = true;
-          align_start_ = in.t_s;
-        } else {
-          pair_ = other(pair_);
-          enter(WalkMode::LiftOff, in);
-        }
-      }
+    case WalkMode::TouchDown:
+      touchDownEvents(in, dt, t);
       break;
-    }
     case WalkMode::Done:
       break;
   }
-  t = in.t_s - mode_start_;
+}
+
+void LineWalk::moveAlongLineEvents(const WalkInput& in, double dt, double t) {
+  if (t >= move_duration_) {
+    const hb::StanceLegs legs = hb::stanceLegs(pair_);
+    const auto line =
+        hb::makeSupportLine(in.feet_world[hm::legIndex(legs.front)], in.feet_world[hm::legIndex(legs.hind)]);
+    const double s = hb::virtualCoordinates(line, pair_, in.q)[hb::kYm + hb::kMs];
+    // once reached, only the balance wait's timeout applies (a push may
+    // take the trunk out of the tolerance again while it waits)
+    reached_ = reached_ || std::abs(s - y_m_to_[hb::kMs]) < p_.position_tolerance_m;
+    const bool reached = reached_;
+    // and balanced, when asked: the swing feet go to their footholds in
+    // the world frame, so a hip swing under way (a push) would be
+    // undone by the swing legs' HAA, up to their stops
+    const bool steady = !p_.balanced_before_intersection || balanced(in, dt, true);
+    if (reached && steady) {
+      enter(WalkMode::LineIntersection, in);
+    } else if (reached && t >= move_duration_ + p_.balanced_timeout_s) {
+      ++counters_.balanced_timeouts;
+      enter(WalkMode::LineIntersection, in);
+    } else if (!reached && t >= move_duration_ + p_.position_timeout_s) {
+      ++counters_.position_timeouts;
+      enter(WalkMode::LineIntersection, in);
+    }
+  }
+}
+
+// The swing feet stop where they touch; once both have landed the trunk
+// aligns on four feet (or the next pair lifts off at once).
+void LineWalk::touchDownEvents(const WalkInput& in, double dt, double t) {
+  const hb::StanceLegs legs = hb::stanceLegs(pair_);
+  double s, ds, dds;
+  quintic(t / p_.touch_down_s, s, ds, dds);
+  for (int j = 0; j < 2; ++j) {
+    contact_steps_[j] = in.contact[hm::legIndex(legs.swing[j])] ? contact_steps_[j] + 1 : 0;
+    // a foot stops where its contact is made (three samples in a row):
+    // pressed by a set depth below where it stands, or at its path point
+    if (!swing_[j].frozen && contact_steps_[j] >= 3) {
+      if (p_.touch_down_hold_depth_m >= 0.0) {
+        const hm::Leg leg = legs.swing[j];
+        const Eigen::Vector3d q_leg = hm::jointPositions(in.q).segment<3>(3 * hm::legIndex(leg));
+        hold(j, in, hm::legForwardKinematics(model_, leg, q_leg), p_.touch_down_hold_depth_m);
+      } else {
+        hold(j, in, pathPoint(swing_[j], in, s));
+      }
+    }
+  }
+  const bool landed = swing_[0].frozen && swing_[1].frozen;
+  const bool timeout = t >= p_.touch_down_s + p_.touch_down_timeout_s;
+  if (aligning_) {
+    // and balanced, when asked: a new pair that takes over during a
+    // push's swing of the hip starts at its stop
+    const double waited = in.t_s - align_start_ - p_.align_s;
+    const bool steady = !p_.balanced_before_lift_off || balanced(in, dt, true);
+    if (waited >= 0.0 && (steady || waited >= p_.balanced_timeout_s)) {
+      if (!steady) ++counters_.balanced_timeouts;
+      pair_ = other(pair_);
+      enter(WalkMode::LiftOff, in);
+    }
+  } else if (landed || timeout) {
+    if (!landed) ++counters_.touch_down_timeouts;
+    ++counters_.steps;
+    // done when what is left is within the position tolerance (no step for a few mm)
+    if (travelled_ >= p_.distance_m - p_.position_tolerance_m) {
+      enter(WalkMode::Done, in);
+    } else if (p_.align_s > 0.0 && landed) {
+      // on four feet: the trunk along the stance line to where the new
+      // pair's line crosses it (the feet where the estimator has them)
+      const hb::StanceLegs now = hb::stanceLegs(pair_), next = hb::stanceLegs(other(pair_));
+      bool clamped = false;
+      const double shift = alignShift(in.feet_world[hm::legIndex(now.front)], in.feet_world[hm::legIndex(now.hind)],
+                                      in.feet_world[hm::legIndex(next.front)], in.feet_world[hm::legIndex(next.hind)],
+                                      in.com_world, p_.align_max_shift_m, &clamped);
+      if (clamped) ++counters_.align_clamped;
+      y_m_from_ = y_m_to_;
+      y_m_to_[hb::kMs] += shift;
+      // and the trunk's heading back to the walk's: the next lift-off
+      // then starts with neither pair's hips turned away from the line
+      if (p_.hold_heading) y_m_to_[hb::kMyaw] = walkHeadingYaw(in);
+      aligning_ = true;
+      align_start_ = in.t_s;
+    } else {
+      pair_ = other(pair_);
+      enter(WalkMode::LiftOff, in);
+    }
+  }
+}
+
+// The references of the current mode: the trunk's coordinates, the swing
+// legs along their paths, the y_h preview.
+void LineWalk::writeOutput(const WalkInput& in) {
+  const double t = in.t_s - mode_start_;
 
   out_.kind = phaseKind(mode_);
   out_.pair = pair_;
@@ -622,7 +643,7 @@ const MotionOutput& LineWalk::step(const WalkInput& in) {
     out_.preview.y_d[i] = y_lift_[hb::kYh] + (y_h_level_ - y_lift_[hb::kYh]) * b;
   }
   out_.y_h_ref = out_.preview.y_d[0];
-  return out_;
 }
+
 
 }  // namespace hyq::motion_generator

@@ -169,6 +169,10 @@ class LineWalk {
   const std::array<Eigen::Vector3d, 2>& footholds() const { return foothold_; }
 
  private:
+  void events(const WalkInput& in, double dt, double t);
+  void moveAlongLineEvents(const WalkInput& in, double dt, double t);
+  void touchDownEvents(const WalkInput& in, double dt, double t);
+  void writeOutput(const WalkInput& in);
   struct SwingPath {  // foot path of one swing leg: quintic from p0 to p1
     Eigen::Vector3d p0 = Eigen::Vector3d::Zero(), p1 = Eigen::Vector3d::Zero();
     /// the part of p1 - p0 that waits until the foot is off the ground (the lift-off's spread)
