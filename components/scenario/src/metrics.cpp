@@ -422,27 +422,40 @@ void WalkMetrics::write(Metrics& m) const {
   std::vector<TruthSample> truth = truth_;
   std::sort(truth.begin(), truth.end(), by_stamp);
 
-  // time: first lift-off (mode leaves FullStance) to the final FullStance
-  std::uint64_t t_start = 0, t_end = 0, steps = 0;
-  bool walking = false, finished = false;
+  const Span span = writeTiming(modes, m);
+  writeModePeaks(modes, bal, m);
+  writeSwingTouches(modes, truth, m);
+  if (has_limits_ && !joints_.empty() && span.walking) writeJointMargins(bal, span, m);
+  writeBridgeContacts(truth, m);
+}
+
+// The walk's time, from the first lift-off (the mode leaves FullStance) to
+// the final FullStance, and its steps.
+WalkMetrics::Span WalkMetrics::writeTiming(const std::vector<ModeSample>& modes, Metrics& m) const {
+  Span span;
+  std::uint64_t steps = 0;
   int previous = -1;
   for (const ModeSample& s : modes) {
-    if (!walking && s.mode != 0) {
-      walking = true;
-      t_start = s.stamp_ns;
-    } else if (walking && !finished && s.mode == 0) {
-      finished = true;
-      t_end = s.stamp_ns;
+    if (!span.walking && s.mode != 0) {
+      span.walking = true;
+      span.start_ns = s.stamp_ns;
+    } else if (span.walking && !span.finished && s.mode == 0) {
+      span.finished = true;
+      span.end_ns = s.stamp_ns;
     }
     // a step: a touch-down (TD14 = 4, TD23 = 8) that ends
     if ((previous == 4 || previous == 8) && s.mode != previous) ++steps;
     previous = s.mode;
   }
-  m["time_s"] = finished ? static_cast<double>(t_end - t_start) * 1e-9 : -1.0;
-  m["walk_finished"] = finished;
+  m["time_s"] = span.finished ? static_cast<double>(span.end_ns - span.start_ns) * 1e-9 : -1.0;
+  m["walk_finished"] = span.finished;
   m["steps"] = static_cast<double>(steps);
   m["cycles"] = static_cast<double>(steps) / 2.0;
+  return span;
+}
 
+void WalkMetrics::writeModePeaks(const std::vector<ModeSample>& modes, const std::vector<BalancerSample>& bal,
+                                 Metrics& m) const {
   // the largest |L_dot| per motion mode
   std::map<std::string, double> peak;
   std::size_t k = 0;
@@ -455,13 +468,17 @@ void WalkMetrics::write(Metrics& m) const {
   }
   for (const auto& [name, v] : peak) m["max_abs_L_dot_" + name] = v;
 
+}
+
+void WalkMetrics::writeSwingTouches(const std::vector<ModeSample>& modes, const std::vector<TruthSample>& truth,
+                                    Metrics& m) const {
   // swing feet on the ground, per motion mode (samples): in modes 1-4 LF and
   // RH swing, in 5-8 RF and LH. While moving along the line and towards the
   // line intersection a swing foot must never touch.
   std::map<std::string, double> swing_touch;
   double swing_touch_moving = 0;
-  k = 0;
-  mode = -1;
+  std::size_t k = 0;
+  int mode = -1;
   for (const TruthSample& t : truth) {
     while (k < modes.size() && modes[k].stamp_ns <= t.stamp_ns) mode = modes[k++].mode;
     if (mode < 1 || mode > 8) continue;
@@ -475,22 +492,26 @@ void WalkMetrics::write(Metrics& m) const {
   for (int md = 1; md <= 8; ++md) m[std::string("swing_foot_contacts_") + modeName(md)] = swing_touch[modeName(md)];
   m["swing_foot_contacts_moving"] = swing_touch_moving;
 
+}
+
+void WalkMetrics::writeJointMargins(const std::vector<BalancerSample>& bal, const Span& span, Metrics& m) const {
+  auto by_stamp = [](const auto& a, const auto& b) { return a.stamp_ns < b.stamp_ns; };
   // the stance legs' distance from their joint limits while walking (from
   // the first lift-off to the final FullStance, or to the end), under the
   // stance pair the balancer reports at each joint state's stamp
-  if (has_limits_ && !joints_.empty() && walking) {
+  {
     std::vector<JointSample> js = joints_;
     std::sort(js.begin(), js.end(), by_stamp);
     static constexpr const char* kJointNames[12] = {"lf_haa", "lf_hfe", "lf_kfe", "rf_haa", "rf_hfe", "rf_kfe",
                                                     "lh_haa", "lh_hfe", "lh_kfe", "rh_haa", "rh_hfe", "rh_kfe"};
-    const std::uint64_t t_stop = finished ? t_end : std::numeric_limits<std::uint64_t>::max();
+    const std::uint64_t t_stop = span.finished ? span.end_ns : std::numeric_limits<std::uint64_t>::max();
     double least = std::numeric_limits<double>::infinity();
     int least_joint = -1;
     std::uint64_t least_at = 0;
     std::size_t kb = 0;
     int pair = 0;
     for (const JointSample& j : js) {
-      if (j.stamp_ns < t_start || j.stamp_ns > t_stop) continue;
+      if (j.stamp_ns < span.start_ns || j.stamp_ns > t_stop) continue;
       while (kb < bal.size() && bal[kb].stamp_ns <= j.stamp_ns) pair = bal[kb++].stance_pair;
       if (pair != 1 && pair != 2) continue;
       const int legs[2] = {pair == 1 ? 0 : 1, pair == 1 ? 3 : 2};  // LF-RH or RF-LH
@@ -512,6 +533,9 @@ void WalkMetrics::write(Metrics& m) const {
     }
   }
 
+}
+
+void WalkMetrics::writeBridgeContacts(const std::vector<TruthSample>& truth, Metrics& m) const {
   // contacts: off the bridge's top while over the pit; non-foot; the end
   const double x0 = bridge_.start_x, x1 = bridge_.start_x + bridge_.length, half = bridge_.width / 2;
   const double top_z = bridge_.height + bridge_.foot_radius;

@@ -215,6 +215,15 @@ class WalkMetrics {
   static const char* modeName(int mode);
 
  private:
+  struct Span {  // from the first lift-off to the final FullStance
+    bool walking = false, finished = false;
+    std::uint64_t start_ns = 0, end_ns = 0;
+  };
+  Span writeTiming(const std::vector<ModeSample>& modes, Metrics& m) const;
+  void writeModePeaks(const std::vector<ModeSample>& modes, const std::vector<BalancerSample>& bal, Metrics& m) const;
+  void writeSwingTouches(const std::vector<ModeSample>& modes, const std::vector<TruthSample>& truth, Metrics& m) const;
+  void writeJointMargins(const std::vector<BalancerSample>& bal, const Span& span, Metrics& m) const;
+  void writeBridgeContacts(const std::vector<TruthSample>& truth, Metrics& m) const;
   BridgeGeometry bridge_;
   double fall_height_;
   std::vector<TruthSample> truth_;
