@@ -169,7 +169,10 @@ Process::~Process() {
   status_.set_state(ProcessState::stopping);
   status_thread_stop_.store(true);
   if (status_thread_.joinable()) status_thread_.join();
+  // The last status holds the final counters: a scenario's metrics are read
+  // from it, so it must reach the readers before the participant goes.
   publish_status();
+  if (status_writer_) status_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 200'000'000));
   {
     // a follower that leaves says so, and a lockstep backend stops waiting for it
     std::lock_guard<std::mutex> lock(progress_mutex_);

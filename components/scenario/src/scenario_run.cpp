@@ -94,6 +94,9 @@ class Run {
                   spec_.duration_s, spec_.seed);
     play(quiet);
     stop_all();
+    // Each process's last status, sent as it exits, holds its final counters
+    // (the 2 Hz ones of the run may be up to 0.5 s of wall time old).
+    poll_status();
     out_.statuses = statuses_;
     return out_;
   }
