@@ -31,6 +31,19 @@ namespace io = hyq::motion_generator::io;
 namespace hb = hyq::balancer;
 namespace hm = hyq::model;
 
+// "MoveAlongLine RF_LH (travelled 0.400000 m)": the phase, for the status and the log.
+std::string describe(const mg::MotionOutput& m, const mg::LineWalk* walk) {
+  return (walk ? std::string(mg::toString(walk->mode())) : std::string(mg::toString(m.kind))) +
+         (m.balancing ? std::string(" ") + hb::toString(m.pair) : "") +
+         (walk ? " (travelled " + std::to_string(walk->travelled_m()) + " m)" : "");
+}
+
+void log_footholds(spdlog::logger& log, const mg::LineWalk& walk) {
+  const auto& f = walk.footholds();
+  log.info("footholds (world): ({:.4f}, {:.4f}, {:.4f}) ({:.4f}, {:.4f}, {:.4f})", f[0].x(), f[0].y(), f[0].z(), f[1].x(),
+           f[1].y(), f[1].z());
+}
+
 int run(Process& p) {
   const auto& cfg = p.config();
   auto& log = p.log();
@@ -141,16 +154,10 @@ int run(Process& p) {
       if (m.phase != last_phase) {
         last_phase = m.phase;
         st.set(c_phase, static_cast<std::uint64_t>(m.phase));
-        const std::string detail = (walk ? std::string(mg::toString(walk->mode())) : std::string(mg::toString(m.kind))) +
-                                   (m.balancing ? std::string(" ") + hb::toString(m.pair) : "") +
-                                   (walk ? " (travelled " + std::to_string(walk->travelled_m()) + " m)" : "");
+        const std::string detail = describe(m, walk ? &*walk : nullptr);
         st.set_state(ProcessState::running, detail);
         log.info("t = {:.3f} s: phase {} {}", stamp * 1e-9, m.phase, detail);
-        if (walk && walk->mode() == mg::WalkMode::LineIntersection) {
-          const auto& f = walk->footholds();
-          log.info("footholds (world): ({:.4f}, {:.4f}, {:.4f}) ({:.4f}, {:.4f}, {:.4f})", f[0].x(), f[0].y(), f[0].z(),
-                   f[1].x(), f[1].y(), f[1].z());
-        }
+        if (walk && walk->mode() == mg::WalkMode::LineIntersection) log_footholds(log, *walk);
       }
     }
   });
