@@ -57,14 +57,12 @@ int run(Process& p) {
   auto ref_writer = p.make_writer<hyq::msg::ImpedanceReferencePubSubType>(topic::impedance_reference);
   auto state_writer = p.make_writer<hyq::msg::BalancerStatePubSubType>(topic::balancer_state);
   auto& st = p.status();
-  const auto c_refused = st.add_counter("refused_steps");
-  const auto c_saturated = st.add_counter("tau_ff_saturated_steps");
-  const auto c_q_saturated = st.add_counter("q_vip_saturated_steps");
-  const auto c_bad_js = st.add_counter("rejected_joint_state");
-  const auto c_bad_mc = st.add_counter("rejected_motion_command");
-  const auto c_no_bs = st.add_counter("missing_base_state");
-  const auto c_unconverged = st.add_counter("estimator_not_converged");
-  const auto c_repeated = st.add_counter("repeated_references");
+  struct Counters {
+    hyq::runtime::StatusBoard::CounterId refused, saturated, q_saturated, bad_js, bad_mc, no_bs, unconverged, repeated;
+  };
+  const auto count = st.add_counters<Counters>({
+      "refused_steps", "tau_ff_saturated_steps", "q_vip_saturated_steps", "rejected_joint_state",
+      "rejected_motion_command", "missing_base_state", "estimator_not_converged", "repeated_references"});
   st.set_state(ProcessState::waiting, "waiting for joint states");
 
   // Each step: the base state of its stamp and the motion command due then.
@@ -73,7 +71,7 @@ int run(Process& p) {
   hyq::runtime::StepLoop loop(p, lockstep_wait_s, period_ns);
   hyq::runtime::StampedInput<hyq::msg::BaseStatePubSubType> base_state("base state", p, topic::base_state, {});
   hyq::runtime::ScheduledInput<hyq::msg::MotionCommandPubSubType, Command> commands(
-      "motion command", p, topic::motion_command, command_delay_ns, command_period_ns, to_command, c_bad_mc);
+      "motion command", p, topic::motion_command, command_delay_ns, command_period_ns, to_command, count.bad_mc);
   loop.add(base_state);
   loop.add(commands);
 
@@ -87,7 +85,7 @@ int run(Process& p) {
       const std::uint64_t stamp = js.header().stamp_ns();
       const Vec12 q = to_vector<12>(js.q()), qd = to_vector<12>(js.qd());
       if (!q.allFinite() || !qd.allFinite()) {
-        st.increment(c_bad_js);
+        st.increment(count.bad_js);
         continue;
       }
       // the rate filter runs on every joint state
@@ -104,8 +102,8 @@ int run(Process& p) {
       const bool have_bs = base_state.has();
       const hyq::msg::BaseState& bs = base_state.latest();
       const bool fresh = have_bs && bs.header().stamp_ns() + max_base_state_age_ns >= stamp;
-      if (!fresh) st.increment(c_no_bs);
-      else if (!bs.converged()) st.increment(c_unconverged);
+      if (!fresh) st.increment(count.no_bs);
+      else if (!bs.converged()) st.increment(count.unconverged);
 
       const hb::CycleOutput& c =
           cycle.step(stamp, q, rate_filter.enabled() ? qd_filtered : qd, to_base_state(bs, fresh && bs.converged()), command);
@@ -116,12 +114,12 @@ int run(Process& p) {
         ref_writer.write(ref);
         state.header().stamp_ns(stamp);
         state_writer.write(state);
-        st.increment(c_repeated);
+        st.increment(count.repeated);
         continue;
       }
-      if (c.balancer && c.balancer->tau_ff_saturated) st.increment(c_saturated);
-      if (c.balancer && c.balancer->q_vip_saturated) st.increment(c_q_saturated);
-      if (c.mode == hb::CycleMode::refused) st.increment(c_refused);
+      if (c.balancer && c.balancer->tau_ff_saturated) st.increment(count.saturated);
+      if (c.balancer && c.balancer->q_vip_saturated) st.increment(count.q_saturated);
+      if (c.mode == hb::CycleMode::refused) st.increment(count.refused);
       if (c.mode_changed) {
         const std::string detail = hb::describe(c);
         st.set_state(c.mode == hb::CycleMode::refused ? ProcessState::degraded : ProcessState::running, detail);

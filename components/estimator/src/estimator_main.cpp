@@ -44,12 +44,11 @@ int run(Process& p) {
 
   auto& st = p.status();
   hyq::runtime::StepLoop loop(p, 0.0);  // no inputs to wait for: the pair is the step
-  const auto c_rejected = st.add_counter("rejected_input");
-  const auto c_unpaired = st.add_counter("unpaired_samples");
-  const auto c_resets = st.add_counter("session_changes");
-  const auto c_converged = st.add_counter("converged");
-  const auto c_gaps = st.add_counter("stream_gaps");
-  const auto c_repeats = st.add_counter("repeated_samples");
+  struct Counters {
+    hyq::runtime::StatusBoard::CounterId rejected, unpaired, resets, converged, gaps, repeats;
+  };
+  const auto count = st.add_counters<Counters>({
+      "rejected_input", "unpaired_samples", "session_changes", "converged", "stream_gaps", "repeated_samples"});
   bool have_stepped = false;
   std::uint64_t last_stepped = 0;
   st.set_state(ProcessState::waiting, "waiting for joint states and IMU");
@@ -71,7 +70,7 @@ int run(Process& p) {
     const std::uint64_t previous_session = loop.session();
     if (loop.on_session(js.header().session_id(), stamp, js.lockstep())) {
       if (!first) {
-        st.increment(c_resets);
+        st.increment(count.resets);
         log.warn("t = {:.3f} s: backend session {:016x} -> {:016x}: re-initialising", stamp * 1e-9, previous_session,
                  js.header().session_id());
       }
@@ -83,7 +82,7 @@ int run(Process& p) {
     // a backend sends its first state again until a controller answers: a
     // repeat of a stamp already stepped is not new input
     if (have_stepped && stamp <= last_stepped) {
-      st.increment(c_repeats);
+      st.increment(count.repeats);
       return;
     }
     io::fill_input(js, imu, in);
@@ -91,14 +90,14 @@ int run(Process& p) {
     if (verdict != hyq::estimator::StepVerdict::Ok &&
         estimator.lastRejectReason() == hyq::estimator::RejectReason::DtTooLarge) {
       // a gap in the robot's stream (paused backend, lost samples): start afresh
-      st.increment(c_gaps);
+      st.increment(count.gaps);
       log.warn("t = {:.3f} s: a gap in the joint states; re-initialising", stamp * 1e-9);
       estimator.reset();
       converged = false;
       verdict = estimator.step(in);
     }
     if (verdict != hyq::estimator::StepVerdict::Ok) {
-      st.increment(c_rejected);
+      st.increment(count.rejected);
       return;
     }
     have_stepped = true;
@@ -109,7 +108,7 @@ int run(Process& p) {
     loop.stepped(stamp, t0);
     if (e.converged != converged) {
       converged = e.converged;
-      if (converged) st.increment(c_converged);
+      if (converged) st.increment(count.converged);
       st.set_state(ProcessState::running, converged ? "converged" : "converging");
       log.info("t = {:.3f} s: {}", stamp * 1e-9, converged ? "converged" : "not converged");
     }
@@ -126,7 +125,7 @@ int run(Process& p) {
         js = js_in;
         step_pair();
       }
-      st.set(c_unpaired, pairer.unpaired());
+      st.set(count.unpaired, pairer.unpaired());
     }
   });
   imu_reader.on_data([&] {
@@ -136,7 +135,7 @@ int run(Process& p) {
         imu = imu_in;
         step_pair();
       }
-      st.set(c_unpaired, pairer.unpaired());
+      st.set(count.unpaired, pairer.unpaired());
     }
   });
   p.wait_for_stop();

@@ -102,19 +102,19 @@ int run(Process& p) {
 
   p.reject_unused_config();  // every key is read by now, before any endpoint exists
   auto& st = p.status();
-  const auto c_nan = st.add_counter("rejected_nan");
-  const auto c_range = st.add_counter("rejected_out_of_range");
-  const auto c_stale = st.add_counter("rejected_stale");
-  const auto c_session = st.add_counter("rejected_session");
-  const auto c_bad_state = st.add_counter("rejected_joint_state");
-  const auto c_refs = st.add_counter("references");
+  struct Counters {
+    hyq::runtime::StatusBoard::CounterId nan, range, stale, session, bad_state, refs;
+  };
+  const auto count = st.add_counters<Counters>({
+      "rejected_nan", "rejected_out_of_range", "rejected_stale", "rejected_session", "rejected_joint_state",
+      "references"});
 
   hyq::runtime::Reader<hyq::msg::JointStatePubSubType> js_reader{
       p.reader_for<hyq::msg::JointStatePubSubType>(topic::joint_state)};
   hyq::runtime::StepLoop loop(p, ref_wait_s);
   hyq::runtime::ScheduledInput<hyq::msg::ImpedanceReferencePubSubType, hyq::joint_impedance::Reference> references(
       "impedance reference", p, topic::impedance_reference, seconds_to_ns(ref_delay_s), seconds_to_ns(ref_period_s),
-      to_reference, c_session);
+      to_reference, count.session);
   loop.add(references);
   auto cmd_writer = p.make_writer<hyq::msg::TorqueCommandPubSubType>(topic::torque_command);
 
@@ -131,7 +131,7 @@ int run(Process& p) {
       const std::uint64_t t0 = hyq::runtime::wall_ns();
       const Vec12 q = to_vector<12>(js.q()), qd = to_vector<12>(js.qd());
       if (!q.allFinite() || !qd.allFinite()) {
-        st.increment(c_bad_state);
+        st.increment(count.bad_state);
         continue;
       }
       const std::uint64_t stamp = js.header().stamp_ns(), session = js.header().session_id();
@@ -142,13 +142,13 @@ int run(Process& p) {
         using V = hyq::joint_impedance::Verdict;
         switch (law.offer(due, stamp, session)) {
           case V::ok:
-            st.increment(c_refs);
+            st.increment(count.refs);
             stance = due.stance;
             break;
-          case V::not_finite: st.increment(c_nan); break;
-          case V::out_of_range: st.increment(c_range); break;
-          case V::stale: st.increment(c_stale); break;
-          case V::wrong_session: st.increment(c_session); break;
+          case V::not_finite: st.increment(count.nan); break;
+          case V::out_of_range: st.increment(count.range); break;
+          case V::stale: st.increment(count.stale); break;
+          case V::wrong_session: st.increment(count.session); break;
         }
       }
       Vec12 gravity_ff = Vec12::Zero();

@@ -69,14 +69,12 @@ int run(Process& p) {
       p.reader_for<hyq::msg::BalancerStatePubSubType>(topic::balancer_state)};
   auto writer = p.make_writer<hyq::msg::MotionCommandPubSubType>(topic::motion_command);
   auto& st = p.status();
-  const auto c_mismatch = st.add_counter("state_stamp_mismatch");
-  const auto c_ik = st.add_counter("ik_failures");
-  const auto c_phase = st.add_counter("phase");
-  const auto c_walk_steps = st.add_counter("walk_steps");
-  const auto c_walk_timeouts = st.add_counter("walk_event_timeouts");
-  const auto c_walk_align_clamped = st.add_counter("walk_align_clamped");
-  const auto c_repeated = st.add_counter("repeated_commands");
-  const auto c_early_dropped = st.add_counter("early_inputs_dropped");
+  struct Counters {
+    hyq::runtime::StatusBoard::CounterId mismatch, ik, phase, walk_steps, walk_timeouts, walk_align_clamped, repeated, early_dropped;
+  };
+  const auto count = st.add_counters<Counters>({
+      "state_stamp_mismatch", "ik_failures", "phase", "walk_steps", "walk_event_timeouts", "walk_align_clamped",
+      "repeated_commands", "early_inputs_dropped"});
   st.set_state(ProcessState::waiting, "waiting for the balancer");
 
   // Each balancer state is answered with the base and joint states of its
@@ -85,9 +83,9 @@ int run(Process& p) {
   // states of the balancer's next step may already be here: they wait.
   hyq::runtime::StepLoop loop(p, lockstep_wait_s);
   hyq::runtime::StampedInput<hyq::msg::BaseStatePubSubType> base_state("base state", p, topic::base_state,
-                                                                        c_early_dropped);
+                                                                        count.early_dropped);
   hyq::runtime::StampedInput<hyq::msg::JointStatePubSubType> joint_state("joint state", p, topic::joint_state,
-                                                                          c_early_dropped);
+                                                                          count.early_dropped);
   loop.add(base_state);
   loop.add(joint_state);
 
@@ -126,11 +124,11 @@ int run(Process& p) {
           // the last command again, so the balancer repeats its last
           // reference rather than drop to full stance with legs in the air
           writer.write(cmd, stamp, loop.session());
-          st.increment(c_repeated);
+          st.increment(count.repeated);
         }
         continue;
       }
-      if (bs.header().stamp_ns() != stamp || js.header().stamp_ns() != stamp) st.increment(c_mismatch);
+      if (bs.header().stamp_ns() != stamp || js.header().stamp_ns() != stamp) st.increment(count.mismatch);
       const std::uint64_t w0 = hyq::runtime::wall_ns();
       if (!t0) t0 = stamp;
       in.t_s = static_cast<double>(stamp - *t0) * 1e-9;
@@ -140,20 +138,20 @@ int run(Process& p) {
         io::fill_walk_inputs(bs, bstate, in);
         out = &walk->step(in);
         const mg::WalkCounters& wc = walk->counters();
-        st.set(c_walk_steps, wc.steps);
-        st.set(c_walk_timeouts, wc.balanced_timeouts + wc.position_timeouts + wc.touch_down_timeouts);
-        st.set(c_walk_align_clamped, wc.align_clamped);
+        st.set(count.walk_steps, wc.steps);
+        st.set(count.walk_timeouts, wc.balanced_timeouts + wc.position_timeouts + wc.touch_down_timeouts);
+        st.set(count.walk_align_clamped, wc.align_clamped);
       } else {
         out = &gen->step(in);
       }
       const mg::MotionOutput& m = *out;
-      if (m.ik_failed) st.increment(c_ik);
+      if (m.ik_failed) st.increment(count.ik);
       io::fill_command(m, cmd);
       writer.write(cmd, stamp, loop.session());
       loop.stepped(stamp, w0);
       if (m.phase != last_phase) {
         last_phase = m.phase;
-        st.set(c_phase, static_cast<std::uint64_t>(m.phase));
+        st.set(count.phase, static_cast<std::uint64_t>(m.phase));
         const std::string detail = describe(m, walk ? &*walk : nullptr);
         st.set_state(ProcessState::running, detail);
         log.info("t = {:.3f} s: phase {} {}", stamp * 1e-9, m.phase, detail);

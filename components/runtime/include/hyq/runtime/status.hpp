@@ -4,6 +4,8 @@
 // Updated from the process's loop, published from the runtime's status
 // thread; nothing here allocates after the counters are registered.
 #include <array>
+#include <type_traits>
+#include <cstring>
 #include <atomic>
 #include <cstdint>
 #include <mutex>
@@ -29,6 +31,20 @@ class StatusBoard {
 
   // Registers a named counter (at start, before the loop runs).
   CounterId add_counter(std::string name);
+  // Registers one counter per field of Ids (a struct of CounterId fields),
+  // named in the fields' order:
+  //   struct Counters { CounterId refused, repeated; };
+  //   const auto c = status.add_counters<Counters>({"refused_steps", "repeated_references"});
+  template <class Ids, std::size_t N>
+  Ids add_counters(const char* const (&names)[N]) {
+    static_assert(std::is_trivially_copyable_v<Ids> && sizeof(Ids) == N * sizeof(CounterId),
+                  "one name for each CounterId field");
+    std::array<CounterId, N> ids{};
+    for (std::size_t i = 0; i < N; ++i) ids[i] = add_counter(names[i]);
+    Ids out;
+    std::memcpy(&out, ids.data(), sizeof out);
+    return out;
+  }
   void increment(CounterId id, std::uint64_t n = 1) {
     counters_[id].fetch_add(n, std::memory_order_relaxed);
   }
