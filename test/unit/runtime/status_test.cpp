@@ -118,3 +118,15 @@ TEST(StatusBoard, LongDetailIsTruncatedToFitTheMessage) {
   b.fill(msg);
   EXPECT_EQ(msg.detail().to_string(), "short");
 }
+
+TEST(StatusBoard, AddCountersNamesEachFieldOfAStructInOrder) {
+  StatusBoard b;
+  struct Counters {
+    StatusBoard::CounterId refused, repeated;
+  };
+  const auto c = b.add_counters<Counters>({"refused_steps", "repeated_references"});
+  EXPECT_NE(c.refused, c.repeated);
+  b.increment(c.repeated, 3);
+  EXPECT_EQ(b.counter("repeated_references"), 3u);
+  EXPECT_EQ(b.counter("refused_steps"), 0u);
+}
