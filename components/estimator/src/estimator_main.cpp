@@ -118,24 +118,25 @@ int run(Process& p) {
   // reliable writer waits for this reader, so nothing is lost if a whole
   // history's worth can wait for its partner.
   hyq::runtime::StampPairer<hyq::msg::JointState, hyq::msg::Imu> pairer(1024);
+  // A sample completes a pair or waits for its partner.
+  auto on_sample = [&](bool paired) {
+    if (paired) step_pair();
+    st.set(count.unpaired, pairer.unpaired());
+  };
   js_reader.on_data([&] {
     while (js_reader.take(js_in)) {
       std::lock_guard<std::mutex> lock(mutex);
-      if (pairer.offer_first(js_in, imu)) {
-        js = js_in;
-        step_pair();
-      }
-      st.set(count.unpaired, pairer.unpaired());
+      const bool paired = pairer.offer_first(js_in, imu);
+      if (paired) js = js_in;
+      on_sample(paired);
     }
   });
   imu_reader.on_data([&] {
     while (imu_reader.take(imu_in)) {
       std::lock_guard<std::mutex> lock(mutex);
-      if (pairer.offer_second(imu_in, js)) {
-        imu = imu_in;
-        step_pair();
-      }
-      st.set(count.unpaired, pairer.unpaired());
+      const bool paired = pairer.offer_second(imu_in, js);
+      if (paired) imu = imu_in;
+      on_sample(paired);
     }
   });
   p.wait_for_stop();
