@@ -13,7 +13,7 @@ pole_factor: 2.5
 
 external_moment:
   # 4/s instead of 2/s: the estimate is there in ~0.5 s of a 2 s push
-  # (faster, noisy runs fell: docs/experiments/2026-12-14-push-robustness.md)
+  # (faster observers: docs/experiments/2026-12-14-push-robustness.md)
   observer_bandwidth: 4.0
   # The hip holds the offset that carries the estimated moment (y_c +
   # M/(m g G_v), ~0.05 rad for 5 N) instead of leaning the whole robot: when
