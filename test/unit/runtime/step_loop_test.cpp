@@ -1,5 +1,5 @@
-// StepLoop: the step policy every periodic consumer shares (sessions, the
-// step period, the bounded lockstep wait, sync loss, the counters), with
+// StepLoop: the step policy every periodic consumer shares (a new backend,
+// the step period, the bounded lockstep wait, sync loss, the counters), with
 // inputs of the test's own making in place of DDS readers.
 #include "hyq/runtime/step_loop.hpp"
 
