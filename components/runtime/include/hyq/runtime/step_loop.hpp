@@ -146,7 +146,7 @@ class StampedInput final : public StepInput {
   bool wait(std::uint64_t stamp, std::chrono::steady_clock::time_point deadline) override {
     return reader_.wait_until([&] { take(stamp); }, [&] { return ready(stamp); }, deadline);
   }
-  // A sample of this session has been taken; latest() is the newest not after the step.
+  // A sample of the current backend session has been taken; latest() is the newest not after the step.
   bool has() const { return have_; }
   const Msg& latest() const { return current_; }
   bool of_step(std::uint64_t stamp) const { return have_ && current_.header().stamp_ns() == stamp; }
