@@ -81,6 +81,10 @@ SimApp::SimApp(hyq::runtime::Process& p, const SimSetup& setup, SimBackend& back
   c_overruns_ = st.add_counter("realtime_overruns");  // the realtime schedule slipped
   js_.header().session_id(session_);
   imu_.header().session_id(session_);
+  // the IMU's mounting is fixed: written into the message once
+  const Eigen::Isometry3d& mount = backend.imu_params().mount;
+  hyq::runtime::put(imu_.mount_position(), mount.translation());
+  hyq::runtime::put(imu_.mount_orientation(), Eigen::Quaterniond(mount.linear()));
   gt_.header().session_id(session_);
   const auto& sp = setup.backend.sim;
   p.log().info("{} mode, world '{}', dt {} s x {} substeps, session {:016x}, seed {}",
@@ -117,9 +121,6 @@ void SimApp::publish() {
   else imu_.orientation() = {1, 0, 0, 0};
   put(imu_.angular_velocity(), m.imu.angular_velocity);
   put(imu_.linear_acceleration(), m.imu.linear_acceleration);
-  const Eigen::Isometry3d& mount = backend_.imu_params().mount;
-  put(imu_.mount_position(), mount.translation());
-  put(imu_.mount_orientation(), Eigen::Quaterniond(mount.linear()));
 
   const WorldState& s = backend_.truth();
   gt_.header().stamp_ns(stamp);
