@@ -1,8 +1,7 @@
 # hyq_sim: the ODE simulator of HyQ (robot backend).
 urdf: robot/hyq.urdf            # relative to config/, or absolute
-joints: [lf_haa_joint, lf_hfe_joint, lf_kfe_joint, rf_haa_joint, rf_hfe_joint, rf_kfe_joint,
-         lh_haa_joint, lh_hfe_joint, lh_kfe_joint, rh_haa_joint, rh_hfe_joint, rh_kfe_joint]
-feet: [lf_foot, rf_foot, lh_foot, rh_foot]
+# joints, feet: the URDF's 12 joint and 4 foot link names in the system's order,
+#   only for a URDF that names them otherwise than lf_haa_joint ... rh_kfe_joint, lf_foot ... rh_foot
 
 mode: lockstep                  # lockstep | realtime (also --lockstep / --realtime)
 control_period_s: 0.001         # 1 kHz

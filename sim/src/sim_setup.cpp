@@ -44,8 +44,8 @@ RobotDescription read_robot(const Config& cfg) {
   std::string urdf = cfg.get<std::string>("urdf", "robot/hyq.urdf");
   if (!std::filesystem::path(urdf).is_absolute()) urdf = hyq::runtime::Process::config_path(urdf);
   // The system's joint and foot order (docs/architecture.md, "Topics").
-  const auto joints = cfg.get<std::vector<std::string>>("joints", hyq::model::urdfJointNames());
-  const auto feet = cfg.get<std::vector<std::string>>("feet", hyq::model::footLinkNames());
+  const auto joints = cfg.get<std::vector<std::string>>("joints", hyq::model::urdf_joint_names());
+  const auto feet = cfg.get<std::vector<std::string>>("feet", hyq::model::foot_link_names());
   if (joints.size() != 12) cfg.fail("joints", "must name the 12 joints");
   if (feet.size() != 4) cfg.fail("feet", "must name the 4 feet");
   try {

@@ -57,11 +57,11 @@ hyq::launcher::ChildSpec launch(std::vector<std::string> args, const fs::path& l
 
 TEST(Manifest, TheShippedManifestsReadAndGiveEveryProcessTheCommonOptions) {
   for (const char* name : {"local.yaml", "onboard_offboard.yaml"}) {
-    const auto m = hyq::launcher::readManifest(hyq::runtime::Config::load(shipped(name)));
+    const auto m = hyq::launcher::read_manifest(hyq::runtime::Config::load(shipped(name)));
     ASSERT_FALSE(m.hosts.empty()) << name;
     for (const auto& [host_name, host] : m.hosts)
       for (const auto& p : host.processes) {
-        const auto spec = hyq::launcher::childSpec(p, host, 17, "/opt/hyq/bin", "/opt/hyq/config", "/var/log/hyq");
+        const auto spec = hyq::launcher::child_spec(p, host, 17, "/opt/hyq/bin", "/opt/hyq/config", "/var/log/hyq");
         EXPECT_TRUE(fs::exists(hyq::test::bin(p.executable))) << name << ": " << p.executable;
         EXPECT_EQ(spec.executable, "/opt/hyq/bin/" + p.executable);
         const std::vector<std::string> common{"--name", p.name, "--domain", "17", "--profile", host.profile};
@@ -69,7 +69,7 @@ TEST(Manifest, TheShippedManifestsReadAndGiveEveryProcessTheCommonOptions) {
         EXPECT_EQ(spec.log_path, "/var/log/hyq/" + p.name + ".log");
       }
   }
-  const auto m = hyq::launcher::readManifest(hyq::runtime::Config::load(shipped("onboard_offboard.yaml")));
+  const auto m = hyq::launcher::read_manifest(hyq::runtime::Config::load(shipped("onboard_offboard.yaml")));
   EXPECT_EQ(m.hosts.at("onboard").profile, "hyq.udp");
   EXPECT_EQ(m.hosts.at("offboard").profile, "hyq.udp");
 }
@@ -77,7 +77,7 @@ TEST(Manifest, TheShippedManifestsReadAndGiveEveryProcessTheCommonOptions) {
 TEST(Manifest, AManifestThatCannotWorkNamesTheFileAndTheKey) {
   const auto error = [](const std::string& text) {
     try {
-      hyq::launcher::readManifest(hyq::runtime::Config::from_string(text, "m.yaml"));
+      hyq::launcher::read_manifest(hyq::runtime::Config::from_string(text, "m.yaml"));
     } catch (const hyq::runtime::ConfigError& e) {
       return std::string(e.what());
     }
@@ -161,7 +161,7 @@ TEST(Manifest, ADiscoveryServerComesFirstOnItsHostAndEveryProcessIsItsClient) {
   const fs::path file = fs::temp_directory_path() / ("hyq-discovery-" + std::to_string(getpid()) + ".yaml");
   write_file(file, "extends: " + shipped("onboard_offboard.yaml") +
                        "\ndiscovery: {server: {host: onboard, address: 10.1.2.3}}\n");
-  const auto m = hyq::launcher::readManifest(hyq::runtime::Config::load(file.string()));
+  const auto m = hyq::launcher::read_manifest(hyq::runtime::Config::load(file.string()));
   fs::remove(file);
   const auto& onboard = m.hosts.at("onboard").processes;
   ASSERT_FALSE(onboard.empty());
@@ -169,7 +169,7 @@ TEST(Manifest, ADiscoveryServerComesFirstOnItsHostAndEveryProcessIsItsClient) {
   EXPECT_THAT(onboard.front().args, ::testing::ElementsAre("--listen", "10.1.2.3:11811"));
   for (const auto& [name, host] : m.hosts)
     for (const auto& p : host.processes) {
-      const auto spec = hyq::launcher::childSpec(p, host, m.domain, "/bin", "/config", "");
+      const auto spec = hyq::launcher::child_spec(p, host, m.domain, "/bin", "/config", "");
       const bool client = std::find(spec.args.begin(), spec.args.end(), "--discovery-server") != spec.args.end();
       EXPECT_EQ(client, !p.is_discovery_server) << name << " " << p.name;
     }

@@ -24,25 +24,25 @@ hyq::launcher::ChildSpec sleeper() {
 // The child's scheduling is set between fork and exec: poll until `done`
 // (at most 5 s).
 template <typename Done>
-void pollUntil(Done done) {
+void poll_until(Done done) {
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
   while (!done() && std::chrono::steady_clock::now() < until) usleep(1000);
 }
 
-bool mayUseFifo(int priority) {
+bool may_use_fifo(int priority) {
   if (geteuid() == 0) return true;
   rlimit rl{};
   return getrlimit(RLIMIT_RTPRIO, &rl) == 0 && rl.rlim_cur >= static_cast<rlim_t>(priority);
 }
 
 TEST(Launcher, ChildRunsAtTheRequestedRtPriority) {
-  if (!mayUseFifo(10)) GTEST_SKIP() << "no privilege for SCHED_FIFO here";
+  if (!may_use_fifo(10)) GTEST_SKIP() << "no privilege for SCHED_FIFO here";
   hyq::launcher::ProcessGroup group;
   hyq::launcher::ChildSpec spec = sleeper();
   spec.rt_priority = 10;
   const std::size_t i = group.start(spec);
   int policy = -1;
-  pollUntil([&] { return (policy = sched_getscheduler(group.pid(i))) == SCHED_FIFO; });
+  poll_until([&] { return (policy = sched_getscheduler(group.pid(i))) == SCHED_FIFO; });
   sched_param sp{};
   ASSERT_EQ(sched_getparam(group.pid(i), &sp), 0);
   EXPECT_EQ(policy, SCHED_FIFO);
@@ -57,7 +57,7 @@ TEST(Launcher, ChildRunsOnTheRequestedCpus) {
   const std::size_t i = group.start(spec);
   cpu_set_t set;
   int count = -1;
-  pollUntil([&] {
+  poll_until([&] {
     CPU_ZERO(&set);
     count = sched_getaffinity(group.pid(i), sizeof(set), &set) == 0 ? CPU_COUNT(&set) : -1;
     return count == 1;

@@ -71,6 +71,6 @@ int posix_memalign(void** out, std::size_t a, std::size_t n) {
 }
 
 namespace hyq::test {
-long newCalls() { return g_news.load(); }
-long mallocCalls() { return g_mallocs.load(); }
+long new_calls() { return g_news.load(); }
+long malloc_calls() { return g_mallocs.load(); }
 }  // namespace hyq::test

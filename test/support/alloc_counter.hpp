@@ -4,14 +4,14 @@
 // around the call.
 namespace hyq::test {
 
-long newCalls();     ///< global operator new calls so far (all forms)
-long mallocCalls();  ///< malloc, calloc, realloc, aligned_alloc, posix_memalign calls so far
+long new_calls();     ///< global operator new calls so far (all forms)
+long malloc_calls();  ///< malloc, calloc, realloc, aligned_alloc, posix_memalign calls so far
 
 /// Counts from its construction on.
 struct AllocationCount {
-  long news0 = newCalls(), mallocs0 = mallocCalls();
-  long news() const { return newCalls() - news0; }
-  long mallocs() const { return mallocCalls() - mallocs0; }
+  long news0 = new_calls(), mallocs0 = malloc_calls();
+  long news() const { return new_calls() - news0; }
+  long mallocs() const { return malloc_calls() - mallocs0; }
 };
 
 }  // namespace hyq::test

@@ -77,7 +77,7 @@ const CycleOutput& BalanceCycle::step(std::uint64_t stamp_ns, const model::Joint
     in_.q = q;
     in_.qd = qd;
     in_.stance = *command.pair;
-    const model::StanceSet on_line = stanceSet(in_.stance);
+    const model::StanceSet on_line = stance_set(in_.stance);
     in_.other_feet_loaded = false;
     for (std::size_t f = 0; f < 4; ++f) in_.other_feet_loaded |= base.contact[f] && !on_line[f];
     in_.y_h_reference = command.preview;
@@ -96,7 +96,7 @@ const CycleOutput& BalanceCycle::step(std::uint64_t stamp_ns, const model::Joint
     c.tau_ff = out_.tau_ff;
     c.kp = out_.kp;
     c.kd = out_.kd;
-    c.stance = stanceSet(in_.stance);
+    c.stance = stance_set(in_.stance);
     c.pair = in_.stance;
     c.verdict = verdict;
     if (verdict == BalancerVerdict::Ok) {
@@ -111,7 +111,7 @@ const CycleOutput& BalanceCycle::step(std::uint64_t stamp_ns, const model::Joint
     // full stance: hold the posture of the entry into it, weight on four feet
     if (mode_ != CycleMode::full_stance) q_hold_ = q;
     c.q_des = q_hold_;
-    model::computeGravityCompensation(model_, data_, model::makeConfiguration(Eigen::Vector3d::Zero(), orientation, c.q_des),
+    model::compute_gravity_compensation(model_, data_, model::make_configuration(Eigen::Vector3d::Zero(), orientation, c.q_des),
                                       c.stance, gc_);
     c.tau_ff = gc_.tau;
     set_mode(CycleMode::full_stance, std::nullopt, BalancerVerdict::Ok, base.usable);
@@ -126,10 +126,10 @@ std::string describe(const CycleOutput& out) {
     case CycleMode::idle: return "idle";
     case CycleMode::full_stance:
       return out.base_state_usable ? "full stance" : "full stance (no converged base state yet)";
-    case CycleMode::refused: return std::string("refused: ") + toString(out.verdict);
-    case CycleMode::lift_off: return std::string("lifting off, balancing on ") + toString(*out.pair);
-    case CycleMode::touch_down: return std::string("touching down, balancing on ") + toString(*out.pair);
-    case CycleMode::balance: return std::string("balancing on ") + toString(*out.pair);
+    case CycleMode::refused: return std::string("refused: ") + to_string(out.verdict);
+    case CycleMode::lift_off: return std::string("lifting off, balancing on ") + to_string(*out.pair);
+    case CycleMode::touch_down: return std::string("touching down, balancing on ") + to_string(*out.pair);
+    case CycleMode::balance: return std::string("balancing on ") + to_string(*out.pair);
   }
   return "";
 }

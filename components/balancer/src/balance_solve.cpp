@@ -5,7 +5,7 @@
 
 namespace hyq::balancer {
 
-bool solveBalance(const VirtualMatrix& Hv, const VirtualVector& Cv, double L_dddot, const MotionVector& ydd_m,
+bool solve_balance(const VirtualMatrix& Hv, const VirtualVector& Cv, double L_dddot, const MotionVector& ydd_m,
                   double gravity, BalanceSolution& out, double min_abs_det) {
   out.ok = false;
   out.tau0 = -L_dddot / gravity;

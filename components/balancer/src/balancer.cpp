@@ -15,9 +15,9 @@ namespace hyq::balancer {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-inline double wrapAngle(double x) { return (x > kPi || x <= -kPi) ? std::remainder(x, 2.0 * kPi) : x; }
+inline double wrap_angle(double x) { return (x > kPi || x <= -kPi) ? std::remainder(x, 2.0 * kPi) : x; }
 
-bool inputFinite(const BalancerInput& in) {
+bool input_finite(const BalancerInput& in) {
   if (!in.base_position.allFinite() || !in.base_orientation.coeffs().allFinite() ||
       !in.base_linear_velocity.allFinite() || !in.base_angular_velocity.allFinite() || !in.q.allFinite() ||
       !in.qd.allFinite() || !in.y_m_ref.allFinite() || !in.yd_m_ref.allFinite() || !in.ydd_m_ff.allFinite())
@@ -33,9 +33,9 @@ bool inputFinite(const BalancerInput& in) {
 
 }  // namespace
 
-const char* toString(Feedforward f) { return f == Feedforward::Paper ? "paper" : "inverse_dynamics"; }
+const char* to_string(Feedforward f) { return f == Feedforward::Paper ? "paper" : "inverse_dynamics"; }
 
-const char* toString(BalancerVerdict v) {
+const char* to_string(BalancerVerdict v) {
   switch (v) {
     case BalancerVerdict::Ok: return "ok";
     case BalancerVerdict::InvalidInput: return "invalid input";
@@ -53,11 +53,11 @@ const char* toString(BalancerVerdict v) {
 Balancer::Balancer(const model::Model& model, const BalancerParams& params)
     : model_(model), params_(params), ws_(model), gravity_(model.gravity().norm()) {}
 
-void Balancer::impedanceGains(StancePair pair, BalancerOutput& out) const {
-  const model::StanceSet st = stanceSet(pair);
+void Balancer::impedance_gains(StancePair pair, BalancerOutput& out) const {
+  const model::StanceSet st = stance_set(pair);
   for (model::Leg leg : model::kAllLegs) {
-    const bool stance = st[static_cast<size_t>(model::legIndex(leg))];
-    const int j0 = model::jointIndex(leg, model::LegJoint::HAA);
+    const bool stance = st[static_cast<size_t>(model::leg_index(leg))];
+    const int j0 = model::joint_index(leg, model::LegJoint::HAA);
     out.kp.segment<3>(j0) = stance ? params_.kp_stance : params_.kp_swing;
     out.kd.segment<3>(j0) = stance ? params_.kd_stance : params_.kd_swing;
   }
@@ -77,57 +77,57 @@ void Balancer::hold(const BalancerInput& in, BalancerVerdict verdict, BalancerOu
   out.q_vip = in.q;
   const double qn = in.base_orientation.norm();
   const Eigen::Quaterniond quat = qn > 1e-9 ? in.base_orientation : Eigen::Quaterniond::Identity();
-  ws_.q = model::makeConfiguration(in.base_position.allFinite() ? in.base_position : Eigen::Vector3d::Zero(), quat, in.q);
+  ws_.q = model::make_configuration(in.base_position.allFinite() ? in.base_position : Eigen::Vector3d::Zero(), quat, in.q);
   const StancePair pair = (in.stance == StancePair::LF_RH) ? StancePair::LF_RH : StancePair::RF_LH;
-  model::computeGravityCompensation(model_, ws_.data, ws_.q, stanceSet(pair), ws_.gravity_compensation);
+  model::compute_gravity_compensation(model_, ws_.data, ws_.q, stance_set(pair), ws_.gravity_compensation);
   out.tau_ff = ws_.gravity_compensation.tau;
   out.tau_paper = out.tau_ff;
-  impedanceGains(pair, out);
+  impedance_gains(pair, out);
 }
 
 BalancerVerdict Balancer::step(const BalancerInput& in, BalancerOutput& out) {
   out = BalancerOutput{};
   out.stance = in.stance;
-  BalancerVerdict verdict = inputFinite(in) ? BalancerVerdict::Ok : BalancerVerdict::InvalidInput;
-  if (verdict == BalancerVerdict::Ok) verdict = supportAndStates(in, out);
-  if (verdict == BalancerVerdict::Ok) verdict = dynamicsAndLaw(in, out);
-  if (verdict == BalancerVerdict::Ok) verdict = solveAndReference(in, out);
+  BalancerVerdict verdict = input_finite(in) ? BalancerVerdict::Ok : BalancerVerdict::InvalidInput;
+  if (verdict == BalancerVerdict::Ok) verdict = support_and_states(in, out);
+  if (verdict == BalancerVerdict::Ok) verdict = dynamics_and_law(in, out);
+  if (verdict == BalancerVerdict::Ok) verdict = solve_and_reference(in, out);
   if (verdict != BalancerVerdict::Ok) {
     hold(in, verdict, out);
     return out.verdict;
   }
   feedforward(in, out);
-  impedanceGains(in.stance, out);
+  impedance_gains(in.stance, out);
   out.verdict = BalancerVerdict::Ok;
   return out.verdict;
 }
 
 // Steps 1-2: the support line, the virtual states (eqs. 1-5), the kinematic
 // mapping G_j (eqs. 6-19) and the virtual velocities.
-BalancerVerdict Balancer::supportAndStates(const BalancerInput& in, BalancerOutput& out) {
+BalancerVerdict Balancer::support_and_states(const BalancerInput& in, BalancerOutput& out) {
   model::Data& data = ws_.data;
   const Eigen::Quaterniond quat = in.base_orientation.normalized();
   const Eigen::Matrix3d R = quat.toRotationMatrix();
-  ws_.q = model::makeConfiguration(in.base_position, quat, in.q);
+  ws_.q = model::make_configuration(in.base_position, quat, in.q);
   ws_.v_measured.head<3>() = R.transpose() * in.base_linear_velocity;
   ws_.v_measured.segment<3>(3) = in.base_angular_velocity;
   ws_.v_measured.tail<model::kNumJoints>() = in.qd;
 
   // 1. Support line and virtual states, eqs. (1)-(5).
-  model::forwardKinematics(model_, data, ws_.q);
-  model::footJacobiansFromKinematics(model_, data, false);
-  const StanceLegs legs = stanceLegs(in.stance);
-  const int k1 = ws_.k1 = model::legIndex(legs.front), k2 = ws_.k2 = model::legIndex(legs.hind);
+  model::forward_kinematics(model_, data, ws_.q);
+  model::foot_jacobians_from_kinematics(model_, data, false);
+  const StanceLegs legs = stance_legs(in.stance);
+  const int k1 = ws_.k1 = model::leg_index(legs.front), k2 = ws_.k2 = model::leg_index(legs.hind);
   const Eigen::Vector3d up_world = -model_.gravity() / gravity_;
-  const SupportLine& line = ws_.line = makeSupportLine(data.foot_pos_world[k1], data.foot_pos_world[k2], up_world);
+  const SupportLine& line = ws_.line = make_support_line(data.foot_pos_world[k1], data.foot_pos_world[k2], up_world);
   if (!line.valid || line.length < params_.min_foot_distance) {
     return BalancerVerdict::FeetTooClose;
   }
-  const int c1 = model::vIndexOfJoint(model::jointIndex(legs.front, model::LegJoint::HAA));
-  const int c2 = model::vIndexOfJoint(model::jointIndex(legs.hind, model::LegJoint::HAA));
+  const int c1 = model::v_index_of_joint(model::joint_index(legs.front, model::LegJoint::HAA));
+  const int c2 = model::v_index_of_joint(model::joint_index(legs.hind, model::LegJoint::HAA));
   const Eigen::Vector3d v_f1 = data.J_foot_base[k1].middleCols<3>(c1) * ws_.v_measured.segment<3>(c1);
   const Eigen::Vector3d v_f2 = data.J_foot_base[k2].middleCols<3>(c2) * ws_.v_measured.segment<3>(c2);
-  ws_.states = computeVirtualStates(data.foot_pos_base[k1], data.foot_pos_base[k2], v_f1, v_f2,
+  ws_.states = compute_virtual_states(data.foot_pos_base[k1], data.foot_pos_base[k2], v_f1, v_f2,
                                     R.transpose() * up_world, in.base_angular_velocity);
   const VirtualPendulumState& st = ws_.states;
   if (!st.valid) {
@@ -140,13 +140,13 @@ BalancerVerdict Balancer::supportAndStates(const BalancerInput& in, BalancerOutp
 
   // 2. Kinematic mapping G_j (eqs. 6-19) and the virtual velocities.
   KinematicMapping& km = ws_.mapping;
-  const MappingStatus ms = computeMapping(data, line, in.stance, params_.min_leg_inverse_condition, km);
+  const MappingStatus ms = compute_mapping(data, line, in.stance, params_.min_leg_inverse_condition, km);
   if (ms != MappingStatus::Ok) {
     return ms == MappingStatus::SingularStanceLeg ? BalancerVerdict::SingularStanceLeg
            : ms == MappingStatus::BadLine        ? BalancerVerdict::FeetTooClose
                                                  : BalancerVerdict::TrunkOnLine;
   }
-  ws_.y = virtualCoordinates(line, in.stance, ws_.q);
+  ws_.y = virtual_coordinates(line, in.stance, ws_.q);
   ws_.y[kYp] = st.y_p;  // eqs. (3)-(4); equal to the chart's
   ws_.y[kYh] = st.y_h;
   if (params_.sigma_base_linear > 0 && params_.sigma_base_angular > 0 && params_.sigma_joint_rate > 0) {
@@ -154,11 +154,11 @@ BalancerVerdict Balancer::supportAndStates(const BalancerInput& in, BalancerOutp
     w.head<3>().setConstant(1.0 / (params_.sigma_base_linear * params_.sigma_base_linear));
     w.segment<3>(3).setConstant(1.0 / (params_.sigma_base_angular * params_.sigma_base_angular));
     w.tail<model::kNumJoints>().setConstant(1.0 / (params_.sigma_joint_rate * params_.sigma_joint_rate));
-    ws_.yd = weightedVirtualVelocity(km, ws_.v_measured, w);
+    ws_.yd = weighted_virtual_velocity(km, ws_.v_measured, w);
     out.yd_p = ws_.yd[kYp];
     out.yd_h = ws_.yd[kYh];
   } else {
-    ws_.yd = decomposeVelocity(km, ws_.v_measured, st.yd_p, st.yd_h);
+    ws_.yd = decompose_velocity(km, ws_.v_measured, st.yd_p, st.yd_h);
   }
   out.yd_0 = ws_.yd[kY0];
   ws_.yd[kY0] = 0.0;
@@ -171,15 +171,15 @@ BalancerVerdict Balancer::supportAndStates(const BalancerInput& in, BalancerOutp
 
 // Steps 3-5: the model terms, g_j and the virtual dynamics; the external
 // moment; gains, preview and the four-term law; the motion controller.
-BalancerVerdict Balancer::dynamicsAndLaw(const BalancerInput& in, BalancerOutput& out) {
+BalancerVerdict Balancer::dynamics_and_law(const BalancerInput& in, BalancerOutput& out) {
   model::Data& data = ws_.data;
   KinematicMapping& km = ws_.mapping;
   const VirtualPendulumState& st = ws_.states;
   // 3. Model terms, g_j, virtual dynamics (docs/balance_controller.md §5).
-  model::computeAllTerms(model_, data, ws_.q, ws_.v);
-  computeMappingBias(data, ws_.yd, km);
+  model::compute_all_terms(model_, data, ws_.q, ws_.v);
+  compute_mapping_bias(data, ws_.yd, km);
   VirtualDynamics& vd = ws_.dynamics;
-  computeVirtualDynamics(data, km, gravity_, vd);
+  compute_virtual_dynamics(data, km, gravity_, vd);
   out.L = vd.L;
   out.L_dot = vd.L_dot;
   out.L_ddot = vd.L_ddot;
@@ -202,14 +202,14 @@ BalancerVerdict Balancer::dynamicsAndLaw(const BalancerInput& in, BalancerOutput
       observer_.reset();
     } else if (in.stance != observer_pair_) {
       if (params_.keep_moment_across_pairs) {
-        observer_.restartKeepingMoment();
+        observer_.restart_keeping_moment();
       } else {
         observer_.reset();
       }
     }
     observer_pair_ = in.stance;
     if (in.other_feet_loaded && in.dt_s > 0.0) {
-      observer_.restartKeepingMoment();  // held; L_hat restarts once they are off the ground
+      observer_.restart_keeping_moment();  // held; L_hat restarts once they are off the ground
     } else {
       observer_.update(vd.L, vd.L_dot, in.dt_s, params_.observer_bandwidth, params_.max_external_moment);
     }
@@ -223,32 +223,32 @@ BalancerVerdict Balancer::dynamicsAndLaw(const BalancerInput& in, BalancerOutput
   // 4. Gains (docs/balance_controller.md §2), preview (docs/balance_controller.md §3), four-term law.
   const double p = params_.pole_factor > 0.0 ? params_.pole_factor / vd.T_c : params_.pole;
   out.pole = p;
-  out.gains = fourTermGains(p, vd.T_c2, vd.Y1);
+  out.gains = four_term_gains(p, vd.T_c2, vd.Y1);
   // The hip offset that carries the estimated moment: at constant L a hip
   // move dy_h shifts the CoM by G_v dy_h, and L_dot = 0 at d = M/(m g);
   // -Y2 = 1/(m g G_v) (docs/balance_controller.md §1).
   const double hip_offset =
       std::clamp(-params_.hip_share * out.external_moment * vd.Y2, -params_.max_hip_offset, params_.max_hip_offset);
-  out.y_c = previewFilter(in.y_h_reference, vd.T_c) + hip_offset;
-  out.L_dddot = balanceLaw(out.gains, vd.L, L_dot, vd.L_ddot, st.y_h, out.y_c);
+  out.y_c = preview_filter(in.y_h_reference, vd.T_c) + hip_offset;
+  out.L_dddot = balance_law(out.gains, vd.L, L_dot, vd.L_ddot, st.y_h, out.y_c);
 
   // 5. Motion controller on y_m.
   MotionVector e = in.y_m_ref - out.y_m;
-  e[kMpitch] = wrapAngle(e[kMpitch]);
-  e[kMyaw] = wrapAngle(e[kMyaw]);
+  e[kMpitch] = wrap_angle(e[kMpitch]);
+  e[kMyaw] = wrap_angle(e[kMyaw]);
   out.ydd_m = in.ydd_m_ff + params_.motion_kp.cwiseProduct(e) + params_.motion_kd.cwiseProduct(in.yd_m_ref - out.yd_m);
 
   return BalancerVerdict::Ok;
 }
 
 // Steps 6-7: the combined solve (eq. 23), q_ddot, and the reference q_vip, q_dot_vip.
-BalancerVerdict Balancer::solveAndReference(const BalancerInput& in, BalancerOutput& out) {
+BalancerVerdict Balancer::solve_and_reference(const BalancerInput& in, BalancerOutput& out) {
   KinematicMapping& km = ws_.mapping;
   const VirtualDynamics& vd = ws_.dynamics;
   const SupportLine& line = ws_.line;
   // 6. Combined solve, eq. (23); q_ddot = G_j y_ddot + g_j (eq. 6).
   BalanceSolution& sol = ws_.solution;
-  if (!solveBalance(vd.Hv, vd.Cv, out.L_dddot, out.ydd_m, gravity_, sol)) {
+  if (!solve_balance(vd.Hv, vd.Cv, out.L_dddot, out.ydd_m, gravity_, sol)) {
     return BalancerVerdict::SolveFailed;
   }
   out.ydd_p = sol.ydd[kYp];
@@ -265,14 +265,14 @@ BalancerVerdict Balancer::solveAndReference(const BalancerInput& in, BalancerOut
   y_des = ws_.y;
   y_des[kY0] = 0.0;
   y_des.tail<kNumMotion>() = in.y_m_ref;
-  const model::IkStatus ik = configurationFromVirtual(model_, line, in.stance, y_des, in.q, ws_.q_vip);
+  const model::IkStatus ik = configuration_from_virtual(model_, line, in.stance, y_des, in.q, ws_.q_vip);
   if (ik != model::IkStatus::Ok && ik != model::IkStatus::OutOfLimits) {
     return BalancerVerdict::IkFailed;
   }
   // A posture reachable only beyond a joint's limits (a stance HAA at its
   // stop while the hip swings): the joint stays at its limit, the balancer
   // goes on and says so; refusing would drop the robot.
-  out.q_vip = ws_.q_vip.tail<model::kNumJoints>().cwiseMax(model_.lowerLimits()).cwiseMin(model_.upperLimits());
+  out.q_vip = ws_.q_vip.tail<model::kNumJoints>().cwiseMax(model_.lower_limits()).cwiseMin(model_.upper_limits());
   out.q_vip_saturated = ik == model::IkStatus::OutOfLimits;
 
   return BalancerVerdict::Ok;
@@ -303,11 +303,11 @@ void Balancer::feedforward(const BalancerInput& in, BalancerOutput& out) {
   out.tau_inverse_dynamics.noalias() -= data.J_foot_world[k2].rightCols<model::kNumJoints>().transpose() * lambda.tail<3>();
 
   // 8b. The paper's feedforward: K_B q_ddot_bal + gravity compensation (eq. 20).
-  model::computeGravityCompensation(model_, data, ws_.q, stanceSet(in.stance), ws_.gravity_compensation);
-  const model::StanceSet ss = stanceSet(in.stance);
+  model::compute_gravity_compensation(model_, data, ws_.q, stance_set(in.stance), ws_.gravity_compensation);
+  const model::StanceSet ss = stance_set(in.stance);
   for (model::Leg leg : model::kAllLegs) {
-    const int j0 = model::jointIndex(leg, model::LegJoint::HAA);
-    const Eigen::Vector3d& kb = ss[static_cast<size_t>(model::legIndex(leg))] ? params_.kb_stance : params_.kb_swing;
+    const int j0 = model::joint_index(leg, model::LegJoint::HAA);
+    const Eigen::Vector3d& kb = ss[static_cast<size_t>(model::leg_index(leg))] ? params_.kb_stance : params_.kb_swing;
     out.tau_paper.segment<3>(j0) = kb.cwiseProduct(out.qdd_bal.segment<3>(j0));
   }
   out.tau_paper += ws_.gravity_compensation.tau;
@@ -332,7 +332,7 @@ void Balancer::feedforward(const BalancerInput& in, BalancerOutput& out) {
     last_pair_ = in.stance;
     have_last_tau_ = true;
   }
-  const model::JointVector& effort = model_.effortLimits();
+  const model::JointVector& effort = model_.effort_limits();
   out.tau_ff_saturated = (out.tau_ff.array().abs() > effort.array()).any();
   out.tau_ff = out.tau_ff.cwiseMax(-effort).cwiseMin(effort);
 }

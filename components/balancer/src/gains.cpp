@@ -3,7 +3,7 @@
 
 namespace hyq::balancer {
 
-FourTermGains fourTermGainsFromPolynomial(double a3, double a2, double a1, double a0, double T_c2, double Y1) {
+FourTermGains four_term_gains_from_polynomial(double a3, double a2, double a1, double a0, double T_c2, double Y1) {
   FourTermGains k;
   k.k_DD = -a3;
   k.k_L = -a1;
@@ -12,9 +12,9 @@ FourTermGains fourTermGainsFromPolynomial(double a3, double a2, double a1, doubl
   return k;
 }
 
-FourTermGains fourTermGains(double p, double T_c2, double Y1) {
+FourTermGains four_term_gains(double p, double T_c2, double Y1) {
   const double p2 = p * p;
-  FourTermGains k = fourTermGainsFromPolynomial(4.0 * p, 6.0 * p2, 4.0 * p2 * p, p2 * p2, T_c2, Y1);
+  FourTermGains k = four_term_gains_from_polynomial(4.0 * p, 6.0 * p2, 4.0 * p2 * p, p2 * p2, T_c2, Y1);
   k.p = p;
   return k;
 }

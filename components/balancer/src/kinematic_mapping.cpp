@@ -15,17 +15,17 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-inline double wrapAngle(double x) { return (x > kPi || x <= -kPi) ? std::remainder(x, 2.0 * kPi) : x; }
+inline double wrap_angle(double x) { return (x > kPi || x <= -kPi) ? std::remainder(x, 2.0 * kPi) : x; }
 
-inline Eigen::Matrix3d rotX(double t) { return Eigen::AngleAxisd(t, Eigen::Vector3d::UnitX()).toRotationMatrix(); }
-inline Eigen::Matrix3d rotY(double t) { return Eigen::AngleAxisd(t, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
-inline Eigen::Matrix3d rotZ(double t) { return Eigen::AngleAxisd(t, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
+inline Eigen::Matrix3d rot_x(double t) { return Eigen::AngleAxisd(t, Eigen::Vector3d::UnitX()).toRotationMatrix(); }
+inline Eigen::Matrix3d rot_y(double t) { return Eigen::AngleAxisd(t, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
+inline Eigen::Matrix3d rot_z(double t) { return Eigen::AngleAxisd(t, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
 
-inline int firstJointOf(model::Leg leg) { return model::jointIndex(leg, model::LegJoint::HAA); }
+inline int first_joint_of(model::Leg leg) { return model::joint_index(leg, model::LegJoint::HAA); }
 
 }  // namespace
 
-SupportLine makeSupportLine(const Eigen::Vector3d& foot_front, const Eigen::Vector3d& foot_hind,
+SupportLine make_support_line(const Eigen::Vector3d& foot_front, const Eigen::Vector3d& foot_hind,
                             const Eigen::Vector3d& up_world) {
   SupportLine l;
   l.foot_front = foot_front;
@@ -46,9 +46,9 @@ SupportLine makeSupportLine(const Eigen::Vector3d& foot_front, const Eigen::Vect
   return l;
 }
 
-VirtualVector virtualCoordinates(const SupportLine& line, StancePair pair, const model::ConfigVector& q) {
+VirtualVector virtual_coordinates(const SupportLine& line, StancePair pair, const model::ConfigVector& q) {
   VirtualVector y = VirtualVector::Zero();
-  const Eigen::Matrix3d R = model::baseQuaternion(q).normalized().toRotationMatrix();
+  const Eigen::Matrix3d R = model::base_quaternion(q).normalized().toRotationMatrix();
   const Eigen::Vector3d r = q.head<3>() - line.pivot;
   const double s = line.a.dot(r);
   const Eigen::Vector3d lv = r - s * line.a;
@@ -60,48 +60,48 @@ VirtualVector virtualCoordinates(const SupportLine& line, StancePair pair, const
   const double psi = std::atan2(-M(1, 2), M(2, 2));
   const double yaw = std::atan2(-M(0, 1), M(0, 0));
   y[kYp] = y_p;
-  y[kYh] = wrapAngle(psi - y_p);
+  y[kYh] = wrap_angle(psi - y_p);
   y[kYm + kMs] = s;
   y[kYm + kMl] = l;
   y[kYm + kMpitch] = pitch;
   y[kYm + kMyaw] = yaw;
-  const StanceLegs legs = stanceLegs(pair);
+  const StanceLegs legs = stance_legs(pair);
   for (int k = 0; k < 2; ++k)
-    y.segment<3>(kYm + kMswing + 3 * k) = q.segment<3>(model::qIndexOfJoint(firstJointOf(legs.swing[k])));
+    y.segment<3>(kYm + kMswing + 3 * k) = q.segment<3>(model::q_index_of_joint(first_joint_of(legs.swing[k])));
   return y;
 }
 
-void trunkPoseFromVirtual(const SupportLine& line, const VirtualVector& y, Eigen::Matrix3d& R, Eigen::Vector3d& o) {
+void trunk_pose_from_virtual(const SupportLine& line, const VirtualVector& y, Eigen::Matrix3d& R, Eigen::Vector3d& o) {
   const double y_p = y[kYp];
   o = line.pivot + y[kYm + kMs] * line.a + y[kYm + kMl] * (std::cos(y_p) * line.z - std::sin(y_p) * line.n);
-  R = line.R_v * rotX(y_p + y[kYh]) * rotY(y[kYm + kMpitch]) * rotZ(y[kYm + kMyaw]);
+  R = line.R_v * rot_x(y_p + y[kYh]) * rot_y(y[kYm + kMpitch]) * rot_z(y[kYm + kMyaw]);
 }
 
-model::IkStatus configurationFromVirtual(const model::Model& model, const SupportLine& line, StancePair pair,
+model::IkStatus configuration_from_virtual(const model::Model& model, const SupportLine& line, StancePair pair,
                                          const VirtualVector& y, const model::JointVector& q_branch,
                                          model::ConfigVector& q_out) {
   Eigen::Matrix3d R;
   Eigen::Vector3d o;
-  trunkPoseFromVirtual(line, y, R, o);
-  const StanceLegs legs = stanceLegs(pair);
+  trunk_pose_from_virtual(line, y, R, o);
+  const StanceLegs legs = stance_legs(pair);
   model::JointVector joints = q_branch;
   model::IkStatus status = model::IkStatus::Ok;
   const model::Leg stance[2] = {legs.front, legs.hind};
   const Eigen::Vector3d feet[2] = {line.foot_front, line.foot_hind};
   for (int i = 0; i < 2; ++i) {
-    const int j0 = firstJointOf(stance[i]);
+    const int j0 = first_joint_of(stance[i]);
     const Eigen::Vector3d p_fi = R.transpose() * (feet[i] - o);  // p_fi(y), eq. (21)
-    const model::LegIkResult ik = model::legInverseKinematics(model, stance[i], p_fi, q_branch.segment<3>(j0));
+    const model::LegIkResult ik = model::leg_inverse_kinematics(model, stance[i], p_fi, q_branch.segment<3>(j0));
     joints.segment<3>(j0) = ik.q;
     if (!ik.ok() && status == model::IkStatus::Ok) status = ik.status;
   }
-  for (int k = 0; k < 2; ++k) joints.segment<3>(firstJointOf(legs.swing[k])) = y.segment<3>(kYm + kMswing + 3 * k);
+  for (int k = 0; k < 2; ++k) joints.segment<3>(first_joint_of(legs.swing[k])) = y.segment<3>(kYm + kMswing + 3 * k);
   o += y[kY0] * line.n;
-  q_out = model::makeConfiguration(o, Eigen::Quaterniond(R), joints);
+  q_out = model::make_configuration(o, Eigen::Quaterniond(R), joints);
   return status;
 }
 
-const char* toString(MappingStatus s) {
+const char* to_string(MappingStatus s) {
   switch (s) {
     case MappingStatus::Ok: return "ok";
     case MappingStatus::BadLine: return "stance feet too close or support line vertical";
@@ -111,19 +111,19 @@ const char* toString(MappingStatus s) {
   return "unknown";
 }
 
-MappingStatus computeMapping(const model::Data& data, const SupportLine& line, StancePair pair,
+MappingStatus compute_mapping(const model::Data& data, const SupportLine& line, StancePair pair,
                              double min_inverse_condition, KinematicMapping& m) {
   m.line = line;
-  m.legs = stanceLegs(pair);
+  m.legs = stance_legs(pair);
   if (!line.valid) return MappingStatus::BadLine;
   m.R = data.oMi[0].R;
   m.o = data.oMi[0].p;
   const model::Leg stance[2] = {m.legs.front, m.legs.hind};
   m.min_inverse_condition = 1.0;
   for (int i = 0; i < 2; ++i) {
-    const model::LegJacobian lj = model::legJacobian(data, stance[i]);
+    const model::LegJacobian lj = model::leg_jacobian(data, stance[i]);
     m.J[i] = lj.J;
-    m.p_f[i] = data.foot_pos_base[model::legIndex(stance[i])];
+    m.p_f[i] = data.foot_pos_base[model::leg_index(stance[i])];
     m.min_inverse_condition = std::min(m.min_inverse_condition, lj.inverse_condition);
   }
   if (!(m.min_inverse_condition >= min_inverse_condition) || m.min_inverse_condition <= 0.0)
@@ -154,10 +154,10 @@ MappingStatus computeMapping(const model::Data& data, const SupportLine& line, S
   G.block<3, 1>(3, kYm + kMpitch) = Rt * m.pitch_axis;
   G.block<3, 1>(3, kYm + kMyaw) = Eigen::Vector3d::UnitZ();
   for (int k = 0; k < 2; ++k)
-    for (int j = 0; j < 3; ++j) G(model::vIndexOfJoint(firstJointOf(m.legs.swing[k]) + j), kYm + kMswing + 3 * k + j) = 1.0;
+    for (int j = 0; j < 3; ++j) G(model::v_index_of_joint(first_joint_of(m.legs.swing[k]) + j), kYm + kMswing + 3 * k + j) = 1.0;
   // Stance legs, eqs. (12)-(18): q_dot_i = J_i^-1 G_fi v_t, G_fi v_t = -(v_o + omega x p_fi).
   for (int i = 0; i < 2; ++i) {
-    const int row = model::vIndexOfJoint(firstJointOf(stance[i]));
+    const int row = model::v_index_of_joint(first_joint_of(stance[i]));
     for (int c = kYp; c < kYm + kMswing; ++c) {
       const Eigen::Vector3d vf = G.block<3, 1>(0, c) + G.block<3, 1>(3, c).cross(m.p_f[i]);
       G.block<3, 1>(row, c).noalias() = -(m.J_inv[i] * vf);
@@ -166,7 +166,7 @@ MappingStatus computeMapping(const model::Data& data, const SupportLine& line, S
   return MappingStatus::Ok;
 }
 
-void computeMappingBias(const model::Data& data, const VirtualVector& yd, KinematicMapping& m) {
+void compute_mapping_bias(const model::Data& data, const VirtualVector& yd, KinematicMapping& m) {
   const Eigen::Vector3d& a = m.line.a;
   const double yd_p = yd[kYp];
   const double psi_dot = yd[kYp] + yd[kYh];
@@ -186,13 +186,13 @@ void computeMappingBias(const model::Data& data, const VirtualVector& yd, Kinema
   // Stance legs: zero foot acceleration (eqs. 13, 17: g_f, g_a).
   const model::Leg stance[2] = {m.legs.front, m.legs.hind};
   for (int i = 0; i < 2; ++i) {
-    const int k = model::legIndex(stance[i]);
+    const int k = model::leg_index(stance[i]);
     const Eigen::Vector3d af = g_lin + g_ang.cross(m.p_f[i]) + Rt * data.foot_Jdot_v_world[k];
-    g.segment<3>(model::vIndexOfJoint(firstJointOf(stance[i]))).noalias() = -(m.J_inv[i] * af);
+    g.segment<3>(model::v_index_of_joint(first_joint_of(stance[i]))).noalias() = -(m.J_inv[i] * af);
   }
 }
 
-VirtualVector decomposeVelocity(const KinematicMapping& m, const model::TangentVector& v, double yd_p, double yd_h) {
+VirtualVector decompose_velocity(const KinematicMapping& m, const model::TangentVector& v, double yd_p, double yd_h) {
   constexpr int kCols = kNumVirtual - 2;
   Eigen::Matrix<double, model::kNv, kCols> A;
   A.col(0) = m.G.col(kY0);
@@ -208,7 +208,7 @@ VirtualVector decomposeVelocity(const KinematicMapping& m, const model::TangentV
   return yd;
 }
 
-VirtualVector weightedVirtualVelocity(const KinematicMapping& m, const model::TangentVector& v,
+VirtualVector weighted_virtual_velocity(const KinematicMapping& m, const model::TangentVector& v,
                                       const model::TangentVector& weights) {
   constexpr int kCols = kNumVirtual - 1;
   const Eigen::Matrix<double, model::kNv, kCols> A = m.G.rightCols<kCols>();
@@ -220,7 +220,7 @@ VirtualVector weightedVirtualVelocity(const KinematicMapping& m, const model::Ta
   return yd;
 }
 
-VirtualVector virtualVelocity(const KinematicMapping& m, const model::TangentVector& v) {
+VirtualVector virtual_velocity(const KinematicMapping& m, const model::TangentVector& v) {
   const VirtualMatrix N = m.G.transpose() * m.G;
   return N.ldlt().solve(m.G.transpose() * v);
 }

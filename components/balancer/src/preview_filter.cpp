@@ -6,7 +6,7 @@
 
 namespace hyq::balancer {
 
-double previewFilter(const PreviewWindow& w, double T_c) {
+double preview_filter(const PreviewWindow& w, double T_c) {
   const int n = std::clamp(w.count, 1, kMaxPreviewSamples);
   if (!(T_c > 0.0) || !(w.dt > 0.0)) return w.y_d[0];
   const double alpha = std::exp(-w.dt / T_c);

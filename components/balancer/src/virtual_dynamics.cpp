@@ -7,7 +7,7 @@
 
 namespace hyq::balancer {
 
-void computeVirtualDynamics(const model::Data& data, const KinematicMapping& m, double gravity, VirtualDynamics& vd) {
+void compute_virtual_dynamics(const model::Data& data, const KinematicMapping& m, double gravity, VirtualDynamics& vd) {
   const MappingMatrix HG = data.M * m.G;
   vd.Hv.noalias() = m.G.transpose() * HG;
   const model::TangentVector c = data.nle + data.M * m.g;
@@ -18,7 +18,7 @@ void computeVirtualDynamics(const model::Data& data, const KinematicMapping& m, 
   vd.mass = data.mass;
   vd.gravity = gravity;
   const double mg = vd.mass * gravity;
-  vd.L = model::angularMomentumAboutAxis(data, m.line.pivot, m.line.a);
+  vd.L = model::angular_momentum_about_axis(data, m.line.pivot, m.line.a);
   vd.d = n.dot(data.com - m.line.pivot);
   vd.d_dot = n.dot(data.com_vel);
   vd.L_dot = -mg * vd.d;

@@ -6,7 +6,7 @@
 
 namespace hyq::balancer {
 
-VirtualPendulumState computeVirtualStates(const Eigen::Vector3d& p_f1, const Eigen::Vector3d& p_f2,
+VirtualPendulumState compute_virtual_states(const Eigen::Vector3d& p_f1, const Eigen::Vector3d& p_f2,
                                           const Eigen::Vector3d& v_f1, const Eigen::Vector3d& v_f2,
                                           const Eigen::Vector3d& up, const Eigen::Vector3d& omega) {
   VirtualPendulumState s;

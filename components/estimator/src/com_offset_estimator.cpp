@@ -6,7 +6,7 @@
 
 namespace hyq::estimator {
 
-const char* validateComOffsetParams(const ComOffsetParams& p) {
+const char* validate_com_offset_params(const ComOffsetParams& p) {
   if (!(p.time_constant_s > 0.0)) return "com_offset.time_constant_s must be > 0";
   if (!(p.max_speed_mps > 0.0)) return "com_offset.max_speed_mps must be > 0";
   if (!(p.max_rate_rps > 0.0)) return "com_offset.max_rate_rps must be > 0";

@@ -18,28 +18,28 @@ bool allFinite(const Eigen::MatrixBase<Derived>& m) {
 }
 
 bool positive(double x) { return x > 0.0 && std::isfinite(x); }
-bool nonNegative(double x) { return x >= 0.0 && std::isfinite(x); }
+bool non_negative(double x) { return x >= 0.0 && std::isfinite(x); }
 
 }  // namespace
 
-const char* validateParams(const EstimatorParams& p) {
+const char* validate_params(const EstimatorParams& p) {
   if (!positive(p.max_dt_s)) return "max_dt_s must be > 0";
   if (!positive(p.quaternion_norm_tolerance)) return "quaternion_norm_tolerance must be > 0";
   if (!positive(p.imu_orientation_kp)) return "imu_orientation_kp must be > 0";
-  if (!nonNegative(p.imu_orientation_ki)) return "imu_orientation_ki must be >= 0";
-  if (!nonNegative(p.orientation_kp)) return "orientation_kp must be >= 0";
-  if (!nonNegative(p.orientation_ki)) return "orientation_ki must be >= 0";
+  if (!non_negative(p.imu_orientation_ki)) return "imu_orientation_ki must be >= 0";
+  if (!non_negative(p.orientation_kp)) return "orientation_kp must be >= 0";
+  if (!non_negative(p.orientation_ki)) return "orientation_ki must be >= 0";
   if (!positive(p.gravity_tolerance)) return "gravity_tolerance must be > 0";
-  if (!nonNegative(p.gravity_settle_s)) return "gravity_settle_s must be >= 0";
+  if (!non_negative(p.gravity_settle_s)) return "gravity_settle_s must be >= 0";
   if (!std::isfinite(p.accel_compensation_time_constant_s)) return "accel_compensation_time_constant_s must be finite";
-  if (!nonNegative(p.foothold_yaw_kp)) return "foothold_yaw_kp must be >= 0";
-  if (!nonNegative(p.foothold_yaw_ki)) return "foothold_yaw_ki must be >= 0";
-  if (!nonNegative(p.foothold_settle_time_s)) return "foothold_settle_time_s must be >= 0";
+  if (!non_negative(p.foothold_yaw_kp)) return "foothold_yaw_kp must be >= 0";
+  if (!non_negative(p.foothold_yaw_ki)) return "foothold_yaw_ki must be >= 0";
+  if (!non_negative(p.foothold_settle_time_s)) return "foothold_settle_time_s must be >= 0";
   if (!p.initial_gyro_bias.allFinite()) return "initial_gyro_bias must be finite";
   if (!positive(p.max_gyro_bias)) return "max_gyro_bias must be > 0";
-  if (!nonNegative(p.accel_noise)) return "accel_noise must be >= 0";
-  if (!nonNegative(p.accel_bias_noise)) return "accel_bias_noise must be >= 0";
-  if (!nonNegative(p.foot_drift_noise)) return "foot_drift_noise must be >= 0";
+  if (!non_negative(p.accel_noise)) return "accel_noise must be >= 0";
+  if (!non_negative(p.accel_bias_noise)) return "accel_bias_noise must be >= 0";
+  if (!non_negative(p.foot_drift_noise)) return "foot_drift_noise must be >= 0";
   if (!positive(p.swing_foot_noise)) return "swing_foot_noise must be > 0";
   if (!positive(p.kinematics_noise)) return "kinematics_noise must be > 0";
   if (!positive(p.odometry_velocity_noise)) return "odometry_velocity_noise must be > 0";
@@ -50,19 +50,19 @@ const char* validateParams(const EstimatorParams& p) {
     return "contact_force_on_n and contact_force_off_n must be finite";
   if (!(p.contact_force_off_n < p.contact_force_on_n)) return "contact_force_off_n must be < contact_force_on_n";
   if (!positive(p.leg_jacobian_damping)) return "leg_jacobian_damping must be > 0";
-  if (!nonNegative(p.foot_radius)) return "foot_radius must be >= 0";
+  if (!non_negative(p.foot_radius)) return "foot_radius must be >= 0";
   if (!p.initial_position_xy.allFinite()) return "initial_position_xy must be finite";
-  if (!nonNegative(p.alignment_s)) return "alignment_s must be >= 0";
+  if (!non_negative(p.alignment_s)) return "alignment_s must be >= 0";
   if (!(p.alignment_gain_factor >= 1.0) || !std::isfinite(p.alignment_gain_factor))
     return "alignment_gain_factor must be >= 1";
-  if (!nonNegative(p.converge_time_s)) return "converge_time_s must be >= 0";
+  if (!non_negative(p.converge_time_s)) return "converge_time_s must be >= 0";
   if (!positive(p.converge_position_var)) return "converge_position_var must be > 0";
   if (!positive(p.converge_velocity_var)) return "converge_velocity_var must be > 0";
-  if (const char* problem = validateComOffsetParams(p.com_offset); *problem) return problem;
+  if (const char* problem = validate_com_offset_params(p.com_offset); *problem) return problem;
   return "";
 }
 
-const char* toString(RejectReason reason) {
+const char* to_string(RejectReason reason) {
   switch (reason) {
     case RejectReason::None: return "none";
     case RejectReason::NonFinite: return "NaN or Inf in the input";
@@ -75,7 +75,7 @@ const char* toString(RejectReason reason) {
 
 namespace {
 const EstimatorParams& checked(const model::Model& model, const EstimatorParams& p) {
-  const char* problem = validateParams(p);
+  const char* problem = validate_params(p);
   if (*problem) throw std::invalid_argument(std::string("estimator params: ") + problem);
   // The tilt reference and the initial height need a gravity direction.
   if (!(model.gravity().norm() > 1e-3)) throw std::invalid_argument("estimator: the model has no gravity");
@@ -123,7 +123,7 @@ void Estimator::reset() {
   }
 }
 
-BaseImu imuAtBase(const EstimatorInput& in, const Eigen::Vector3d* previous_gyro_base, double dt) {
+BaseImu imu_at_base(const EstimatorInput& in, const Eigen::Vector3d* previous_gyro_base, double dt) {
   const Eigen::Quaterniond mount = in.imu_mount_orientation.normalized();
   BaseImu b;
   b.gyro = mount * in.gyro;
@@ -141,7 +141,7 @@ RejectReason Estimator::validate(const EstimatorInput& in, double& dt) const {
     return RejectReason::NonFinite;
   if (!(std::abs(in.imu_mount_orientation.norm() - 1.0) <= params_.quaternion_norm_tolerance))
     return RejectReason::BadQuaternion;
-  if (imuOrientationUsed(in) && !(std::abs(in.imu_orientation.norm() - 1.0) <= params_.quaternion_norm_tolerance))
+  if (imu_orientation_used(in) && !(std::abs(in.imu_orientation.norm() - 1.0) <= params_.quaternion_norm_tolerance))
     return RejectReason::BadQuaternion;
   if (initialised_) {
     if (in.stamp_ns <= last_stamp_ns_) return RejectReason::NonPositiveDt;
@@ -151,7 +151,7 @@ RejectReason Estimator::validate(const EstimatorInput& in, double& dt) const {
   return RejectReason::None;
 }
 
-void Estimator::computeKinematicsAndForces(const EstimatorInput& in, const Eigen::Vector3d& position,
+void Estimator::compute_kinematics_and_forces(const EstimatorInput& in, const Eigen::Vector3d& position,
                                            const Eigen::Matrix3d& R, const Eigen::Vector3d& linear_velocity_world,
                                            const Eigen::Vector3d& angular_velocity_body) {
   const Eigen::Quaterniond quat(R);
@@ -164,16 +164,16 @@ void Estimator::computeKinematicsAndForces(const EstimatorInput& in, const Eigen
 
   // One placement pass for everything: feet, their Jacobians, the CoM and
   // the bias torques h = C(q, v) v + g(q) (RNEA with qdd = 0).
-  model::forwardKinematics(model_, data_, q_fk_);
-  model::footJacobiansFromKinematics(model_, data_, false);
-  model::centerOfMassFromKinematics(model_, data_, false);
-  model::rneaFromKinematics(model_, data_, v_fk_, zero_accel_, data_.nle);
+  model::forward_kinematics(model_, data_, q_fk_);
+  model::foot_jacobians_from_kinematics(model_, data_, false);
+  model::center_of_mass_from_kinematics(model_, data_, false);
+  model::rnea_from_kinematics(model_, data_, v_fk_, zero_accel_, data_.nle);
   R_fk_ = data_.oMi[0].R;
   p_fk_ = data_.oMi[0].p;
 
   const Eigen::Vector3d up = -model_.gravity().normalized();
   for (int i = 0; i < model::kNumLegs; ++i) {
-    const int col = model::vIndexOfJoint(model::kJointsPerLeg * i);
+    const int col = model::v_index_of_joint(model::kJointsPerLeg * i);
     const Eigen::Matrix3d J = data_.J_foot_base[i].middleCols<3>(col);
     foot_base_[i] = data_.foot_pos_base[i];
     foot_rel_vel_base_[i].noalias() = J * in.qd.segment<3>(model::kJointsPerLeg * i);
@@ -182,14 +182,14 @@ void Estimator::computeKinematicsAndForces(const EstimatorInput& in, const Eigen
       tau_leg -= model_.damping().segment<3>(model::kJointsPerLeg * i).cwiseProduct(
           in.qd.segment<3>(model::kJointsPerLeg * i));
     foot_force_base_[i] =
-        estimateFootForce(J, tau_leg, data_.nle.segment<3>(col), params_.leg_jacobian_damping);
+        estimate_foot_force(J, tau_leg, data_.nle.segment<3>(col), params_.leg_jacobian_damping);
     normal_force_[i] = up.dot(R_fk_ * foot_force_base_[i]);
     // Angular velocity of the lower leg (the foot sphere is fixed to it)
     // relative to the base: the joint axes (world) times their rates, along
     // the chain from the foot body to the base.
-    if (rollingCompensated()) {
+    if (rolling_compensated()) {
       Eigen::Vector3d w = Eigen::Vector3d::Zero();
-      for (int b = model_.footBody(static_cast<model::Leg>(i)); b > 0; b = model_.body(b).parent) {
+      for (int b = model_.foot_body(static_cast<model::Leg>(i)); b > 0; b = model_.body(b).parent) {
         const model::Model::Body& body = model_.body(b);
         w.noalias() += data_.oMi[static_cast<size_t>(b)].R * (body.axis * in.qd[body.joint]);
       }
@@ -204,11 +204,11 @@ void Estimator::computeKinematicsAndForces(const EstimatorInput& in, const Eigen
       R_fk_.transpose() * (data_.J_com.rightCols<model::kNumJoints>() * in.qd);
 }
 
-void Estimator::computeRollingVelocities(const Eigen::Matrix3d& R, const Eigen::Vector3d& omega_body) {
+void Estimator::compute_rolling_velocities(const Eigen::Matrix3d& R, const Eigen::Vector3d& omega_body) {
   // Rolling without slipping on the ground (normal e_up): the material point
   // of the sphere at the contact is at rest, so the centre, r e_up above it,
   // moves with omega_shank x (r e_up), omega_shank = R (omega + omega_rel).
-  if (!rollingCompensated()) {
+  if (!rolling_compensated()) {
     for (Eigen::Vector3d& u : foot_roll_vel_world_) u.setZero();
     return;
   }
@@ -220,12 +220,12 @@ void Estimator::computeRollingVelocities(const Eigen::Matrix3d& R, const Eigen::
 void Estimator::initialise(const EstimatorInput& in) {
   // Orientation: the IMU's, or roll/pitch from gravity with yaw 0.
   const Eigen::Quaterniond q0 =
-      imuOrientationUsed(in) ? imu_.orientation : orientationFromGravity(imu_.accel);
+      imu_orientation_used(in) ? imu_.orientation : orientation_from_gravity(imu_.accel);
   orientation_.initialise(q0, params_.initial_gyro_bias, imu_.accel);
   const Eigen::Matrix3d R0 = q0.toRotationMatrix();
-  const Eigen::Vector3d omega = orientation_.angularVelocity(imu_.gyro);
+  const Eigen::Vector3d omega = orientation_.angular_velocity(imu_.gyro);
   const Eigen::Vector3d xy0(params_.initial_position_xy.x(), params_.initial_position_xy.y(), 0.0);
-  computeKinematicsAndForces(in, xy0, R0, Eigen::Vector3d::Zero(), omega);
+  compute_kinematics_and_forces(in, xy0, R0, Eigen::Vector3d::Zero(), omega);
   contacts_.initialise(normal_force_);
 
   // Height: the ground (foot centre - radius, along the vertical) of the feet
@@ -246,7 +246,7 @@ void Estimator::initialise(const EstimatorInput& in) {
   since_contact_change_s_ = 0.0;
   last_stamp_ns_ = in.stamp_ns;
   initialised_ = true;
-  fillOutput(in, omega, 0.0);
+  fill_output(in, omega, 0.0);
 }
 
 StepVerdict Estimator::step(const EstimatorInput& in) {
@@ -254,15 +254,15 @@ StepVerdict Estimator::step(const EstimatorInput& in) {
   const RejectReason reason = validate(in, dt);
   last_reject_ = reason;
   if (reason != RejectReason::None) return StepVerdict::Rejected;
-  imu_ = imuAtBase(in, initialised_ ? &previous_gyro_base_ : nullptr, dt);
+  imu_ = imu_at_base(in, initialised_ ? &previous_gyro_base_ : nullptr, dt);
   previous_gyro_base_ = imu_.gyro;
   if (!initialised_) {
     initialise(in);
     return StepVerdict::Ok;
   }
-  const bool use_imu = imuOrientationUsed(in);
+  const bool use_imu = imu_orientation_used(in);
   const bool copy_imu = use_imu && params_.copy_imu_orientation;
-  const auto usedRotation = [&]() -> Eigen::Matrix3d {
+  const auto used_rotation = [&]() -> Eigen::Matrix3d {
     return copy_imu ? imu_.orientation.toRotationMatrix() : orientation_.rotation();
   };
 
@@ -271,14 +271,14 @@ StepVerdict Estimator::step(const EstimatorInput& in) {
   int n_previous = 0;
   for (int i = 0; i < model::kNumLegs; ++i) n_previous += contacts_.contact()[i];
   orientation_.predict(imu_.gyro, dt, n_previous >= 3);
-  const Eigen::Vector3d omega_predicted = orientation_.angularVelocity(imu_.gyro);
-  const Eigen::Matrix3d R_predicted = usedRotation();
-  computeKinematicsAndForces(in, position_.position(), R_predicted, position_.velocity(), omega_predicted);
+  const Eigen::Vector3d omega_predicted = orientation_.angular_velocity(imu_.gyro);
+  const Eigen::Matrix3d R_predicted = used_rotation();
+  compute_kinematics_and_forces(in, position_.position(), R_predicted, position_.velocity(), omega_predicted);
   const model::StanceSet previous = contacts_.contact();
   const model::StanceSet contact = contacts_.update(normal_force_);
 
   // 2. Orientation corrections.
-  computeRollingVelocities(R_predicted, omega_predicted);
+  compute_rolling_velocities(R_predicted, omega_predicted);
   int n_stance = 0;
   Eigen::Vector3d odometry_velocity = Eigen::Vector3d::Zero();
   for (int i = 0; i < model::kNumLegs; ++i) {
@@ -289,46 +289,46 @@ StepVerdict Estimator::step(const EstimatorInput& in) {
   }
   if (n_stance > 0) odometry_velocity /= n_stance;
   since_contact_change_s_ = contact == previous ? since_contact_change_s_ + dt : 0.0;
-  if (contact != previous && params_.gravity_settle_s > 0.0) orientation_.restartGravityReference(imu_.accel);
+  if (contact != previous && params_.gravity_settle_s > 0.0) orientation_.restart_gravity_reference(imu_.accel);
   const bool gravity_settled = since_contact_change_s_ >= params_.gravity_settle_s - 1e-9;  // 1e-9: a sum of dt
-  orientation_.correctWithGravity(imu_.accel, n_stance > 0 ? &odometry_velocity : nullptr, dt,
+  orientation_.correct_with_gravity(imu_.accel, n_stance > 0 ? &odometry_velocity : nullptr, dt,
                                   !use_imu && gravity_settled);
-  if (use_imu) orientation_.correctWithOrientation(imu_.orientation, dt);
-  orientation_.correctYawWithFootholds(foot_base_, position_.position(), contact, dt, !use_imu,
-                                       rollingCompensated() ? &foot_roll_vel_world_ : nullptr);
-  const Eigen::Matrix3d R = usedRotation();
-  const Eigen::Vector3d omega = orientation_.angularVelocity(imu_.gyro);
+  if (use_imu) orientation_.correct_with_orientation(imu_.orientation, dt);
+  orientation_.correct_yaw_with_footholds(foot_base_, position_.position(), contact, dt, !use_imu,
+                                       rolling_compensated() ? &foot_roll_vel_world_ : nullptr);
+  const Eigen::Matrix3d R = used_rotation();
+  const Eigen::Vector3d omega = orientation_.angular_velocity(imu_.gyro);
   // The rate of the estimated orientation (not gyro - bias alone: while the
   // bias converges their difference would move the footholds with the base).
-  const Eigen::Vector3d omega_odometry = copy_imu ? omega : Eigen::Vector3d(orientation_.estimateRate());
+  const Eigen::Vector3d omega_odometry = copy_imu ? omega : Eigen::Vector3d(orientation_.estimate_rate());
 
   // 3. Position filter: IMU prediction (with the rolling of the stance foot
   //    centres), touch-down anchoring, stance updates. The rolling velocity
   //    uses the same orientation and rate as the leg odometry.
-  computeRollingVelocities(R, omega_odometry);
-  position_.predict(R, imu_.accel, contact, dt, rollingCompensated() ? &foot_roll_vel_world_ : nullptr);
+  compute_rolling_velocities(R, omega_odometry);
+  position_.predict(R, imu_.accel, contact, dt, rolling_compensated() ? &foot_roll_vel_world_ : nullptr);
   for (int i = 0; i < model::kNumLegs; ++i) {
     if (!contact[i]) continue;
     const Eigen::Vector3d relative = R * foot_base_[i];
     if (!previous[i]) {
-      position_.anchorFoot(i, relative);  // the anchor is this sample's kinematic measurement
+      position_.anchor_foot(i, relative);  // the anchor is this sample's kinematic measurement
     } else {
-      position_.updateFootPosition(i, relative);
+      position_.update_foot_position(i, relative);
     }
     // Foot centre velocity v + R (w x p^B + J qd) = its rolling velocity.
-    position_.updateVelocity(foot_roll_vel_world_[i] -
+    position_.update_velocity(foot_roll_vel_world_[i] -
                              R * (foot_rel_vel_base_[i] + omega_odometry.cross(foot_base_[i])));
   }
   position_.symmetrize();
 
   if (n_stance >= 2) stance_time_s_ += dt;
   last_stamp_ns_ = in.stamp_ns;
-  fillOutput(in, omega, dt);
+  fill_output(in, omega, dt);
   return StepVerdict::Ok;
 }
 
-void Estimator::fillOutput(const EstimatorInput& in, const Eigen::Vector3d& omega, double dt) {
-  const bool copy_imu = imuOrientationUsed(in) && params_.copy_imu_orientation;
+void Estimator::fill_output(const EstimatorInput& in, const Eigen::Vector3d& omega, double dt) {
+  const bool copy_imu = imu_orientation_used(in) && params_.copy_imu_orientation;
   const Eigen::Quaterniond orientation =
       copy_imu ? imu_.orientation : orientation_.orientation();
   const Eigen::Matrix3d R = orientation.toRotationMatrix();
@@ -353,7 +353,7 @@ void Estimator::fillOutput(const EstimatorInput& in, const Eigen::Vector3d& omeg
   for (bool c : contact) out_.stance_count += c ? 1 : 0;
 
   // Support line: exactly one diagonal pair (LF-RH or RF-LH) in contact.
-  const auto L = [](model::Leg leg) { return model::legIndex(leg); };
+  const auto L = [](model::Leg leg) { return model::leg_index(leg); };
   int first = -1, second = -1;
   if (out_.stance_count == 2) {
     if (contact[L(model::Leg::LF)] && contact[L(model::Leg::RH)]) {
@@ -373,15 +373,15 @@ void Estimator::fillOutput(const EstimatorInput& in, const Eigen::Vector3d& omeg
     out_.support_line[1].setZero();
   }
 
-  out_.gyro_bias = orientation_.gyroBias();
-  out_.accel_bias = position_.accelBias();
+  out_.gyro_bias = orientation_.gyro_bias();
+  out_.accel_bias = position_.accel_bias();
   out_.converged = stance_time_s_ >= params_.converge_time_s && orientation_.aligned() &&
-                   position_.velocityVarianceTrace() < params_.converge_velocity_var &&
-                   position_.relativePositionVarianceTrace(contact) < params_.converge_position_var;
+                   position_.velocity_variance_trace() < params_.converge_velocity_var &&
+                   position_.relative_position_variance_trace(contact) < params_.converge_position_var;
   if (out_.converged)
     com_offset_.update(out_.feet_position_world, out_.foot_force_world, contact, out_.com_position, R, v.norm(),
-                       omega.norm(), model_.totalMass() * model_.gravity().norm(), dt);
-  out_.com_offset_base = com_offset_.offsetBase();
+                       omega.norm(), model_.total_mass() * model_.gravity().norm(), dt);
+  out_.com_offset_base = com_offset_.offset_base();
   out_.com_offset_valid = com_offset_.valid();
 }
 

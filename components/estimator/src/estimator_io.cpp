@@ -49,7 +49,7 @@ EstimatorParams read_params(const Config& cfg) {
   co.max_rate_rps = cfg.get<double>("com_offset.max_rate_rps", co.max_rate_rps);
   co.min_load_fraction = cfg.get<double>("com_offset.min_load_fraction", co.min_load_fraction);
   co.max_offset_m = cfg.get<double>("com_offset.max_offset_m", co.max_offset_m);
-  if (const char* problem = hyq::estimator::validateParams(p); problem && *problem)
+  if (const char* problem = hyq::estimator::validate_params(p); problem && *problem)
     throw hyq::runtime::StartupError(cfg.origin() + ": " + problem);
   return p;
 }

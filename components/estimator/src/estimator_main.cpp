@@ -88,7 +88,7 @@ int run(Process& p) {
     io::fill_input(js, imu, in);
     auto verdict = estimator.step(in);
     if (verdict != hyq::estimator::StepVerdict::Ok &&
-        estimator.lastRejectReason() == hyq::estimator::RejectReason::DtTooLarge) {
+        estimator.last_reject_reason() == hyq::estimator::RejectReason::DtTooLarge) {
       // a gap in the robot's stream (paused backend, lost samples): start afresh
       st.increment(count.gaps);
       log.warn("t = {:.3f} s: a gap in the joint states; re-initialising", stamp * 1e-9);

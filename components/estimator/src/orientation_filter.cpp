@@ -6,7 +6,7 @@
 
 namespace hyq::estimator {
 
-Eigen::Vector3d rotationVector(const Eigen::Quaterniond& q_in) {
+Eigen::Vector3d rotation_vector(const Eigen::Quaterniond& q_in) {
   // q and -q are the same rotation: take w >= 0 for the angle in [0, pi].
   const Eigen::Quaterniond q = q_in.w() < 0.0 ? Eigen::Quaterniond(-q_in.coeffs()) : q_in;
   const Eigen::Vector3d v = q.vec();
@@ -15,14 +15,14 @@ Eigen::Vector3d rotationVector(const Eigen::Quaterniond& q_in) {
   return (2.0 * std::atan2(s, q.w()) / s) * v;
 }
 
-Eigen::Quaterniond quaternionFromRotationVector(const Eigen::Vector3d& w) {
+Eigen::Quaterniond quaternion_from_rotation_vector(const Eigen::Vector3d& w) {
   const double angle = w.norm();
   if (angle < 1e-12) return Eigen::Quaterniond(1.0, 0.5 * w.x(), 0.5 * w.y(), 0.5 * w.z()).normalized();
   const double s = std::sin(0.5 * angle) / angle;
   return Eigen::Quaterniond(std::cos(0.5 * angle), s * w.x(), s * w.y(), s * w.z());
 }
 
-Eigen::Quaterniond orientationFromGravity(const Eigen::Vector3d& f) {
+Eigen::Quaterniond orientation_from_gravity(const Eigen::Vector3d& f) {
   // At rest f = R^T (0, 0, g): for R = Ry(pitch) Rx(roll),
   // f ~ (-sin p, sin r cos p, cos r cos p).
   const double roll = std::atan2(f.y(), f.z());
@@ -36,7 +36,7 @@ void OrientationFilter::initialise(const Eigen::Quaterniond& orientation, const 
   orientation_ = orientation.normalized();
   bias_ = gyro_bias;
   elapsed_s_ = 0.0;
-  clampBias();
+  clamp_bias();
   force_lpf1_ = force_lpf2_ = orientation_ * specific_force_body;
   accel_lpf1_.setZero();
   accel_lpf2_.setZero();
@@ -53,10 +53,10 @@ void OrientationFilter::initialise(const Eigen::Quaterniond& orientation, const 
 void OrientationFilter::predict(const Eigen::Vector3d& gyro, double dt, bool standing) {
   estimate_rate_ = gyro - bias_;
   if (standing) elapsed_s_ += dt;
-  orientation_ = (orientation_ * quaternionFromRotationVector(estimate_rate_ * dt)).normalized();
+  orientation_ = (orientation_ * quaternion_from_rotation_vector(estimate_rate_ * dt)).normalized();
 }
 
-void OrientationFilter::applyCorrection(const Eigen::Vector3d& error_body, double kp, double ki, double dt,
+void OrientationFilter::apply_correction(const Eigen::Vector3d& error_body, double kp, double ki, double dt,
                                         bool align, bool learn_only_slow) {
   if (align && !aligned()) {
     // Alignment: s^2 + kp s + ki with its roots scaled by f (kp f, ki f^2):
@@ -67,31 +67,31 @@ void OrientationFilter::applyCorrection(const Eigen::Vector3d& error_body, doubl
   }
   // Mahony 2008 eq. 32: the correction kp * w_mes adds to the angular
   // velocity (body frame), the bias integrates -ki * w_mes.
-  orientation_ = (orientation_ * quaternionFromRotationVector(kp * dt * error_body)).normalized();
+  orientation_ = (orientation_ * quaternion_from_rotation_vector(kp * dt * error_body)).normalized();
   const double max_rate = params_->bias_learning_max_rate;
   if (!learn_only_slow || max_rate <= 0.0 || estimate_rate_.norm() <= max_rate) bias_ -= ki * dt * error_body;
   estimate_rate_ += kp * error_body;
-  clampBias();
+  clamp_bias();
 }
 
-void OrientationFilter::clampBias() {
+void OrientationFilter::clamp_bias() {
   const double m = params_->max_gyro_bias;
   bias_ = bias_.cwiseMax(-m).cwiseMin(m);
 }
 
-void OrientationFilter::correctWithOrientation(const Eigen::Quaterniond& measured, double dt) {
+void OrientationFilter::correct_with_orientation(const Eigen::Quaterniond& measured, double dt) {
   // w_mes = rotation vector of R_hat^T R_y (Mahony eq. 13, passive form).
-  const Eigen::Vector3d error = rotationVector(orientation_.conjugate() * measured.normalized());
-  applyCorrection(error, params_->imu_orientation_kp, params_->imu_orientation_ki, dt);
+  const Eigen::Vector3d error = rotation_vector(orientation_.conjugate() * measured.normalized());
+  apply_correction(error, params_->imu_orientation_kp, params_->imu_orientation_ki, dt);
 }
 
-void OrientationFilter::restartGravityReference(const Eigen::Vector3d& specific_force_body) {
+void OrientationFilter::restart_gravity_reference(const Eigen::Vector3d& specific_force_body) {
   force_lpf1_ = force_lpf2_ = orientation_ * specific_force_body;
   accel_lpf1_ = accel_lpf2_ = force_lpf2_ + gravity_;
   have_reference_velocity_ = false;
 }
 
-bool OrientationFilter::correctWithGravity(const Eigen::Vector3d& specific_force_body,
+bool OrientationFilter::correct_with_gravity(const Eigen::Vector3d& specific_force_body,
                                            const Eigen::Vector3d* odometry_velocity_world, double dt, bool apply) {
   // The accelerometer measures f = R^T (a - g). With the base acceleration a
   // known (derivative of the leg-odometry velocity), f_world - a = -g is the
@@ -142,12 +142,12 @@ bool OrientationFilter::correctWithGravity(const Eigen::Vector3d& specific_force
   // Nominal gains even while aligning: with the reference's low-pass in the
   // loop, five times the gains leave it under-damped, and the encoders'
   // differenced rates in the odometry acceleration then tilt it by degrees.
-  applyCorrection(orientation_.conjugate() * error_world, params_->orientation_kp, params_->orientation_ki, dt,
+  apply_correction(orientation_.conjugate() * error_world, params_->orientation_kp, params_->orientation_ki, dt,
                   /*align=*/false, /*learn_only_slow=*/true);
   return true;
 }
 
-bool OrientationFilter::correctYawWithFootholds(const FeetVectors& feet_base,
+bool OrientationFilter::correct_yaw_with_footholds(const FeetVectors& feet_base,
                                                 const Eigen::Vector3d& base_position_world,
                                                 const model::StanceSet& stance, double dt, bool apply,
                                                 const FeetVectors* foot_velocity_world) {
@@ -199,7 +199,7 @@ bool OrientationFilter::correctYawWithFootholds(const FeetVectors& feet_base,
   //    over the steps). With nothing settled, the feet settle at once on the
   //    estimate (start-up, or after all feet were lifted).
   const Eigen::Quaterniond reference_orientation =
-      have_error ? Eigen::Quaterniond(orientation_ * quaternionFromRotationVector(yaw_error_body)) : orientation_;
+      have_error ? Eigen::Quaterniond(orientation_ * quaternion_from_rotation_vector(yaw_error_body)) : orientation_;
   Eigen::Vector3d reference_position = base_position_world;
   if (n > 0) {
     reference_position.setZero();
@@ -223,7 +223,7 @@ bool OrientationFilter::correctYawWithFootholds(const FeetVectors& feet_base,
     if (n == 0 || settle_time_[i] >= params_->foothold_settle_time_s) settled_[i] = true;
   }
   if (!have_error || !apply) return false;
-  applyCorrection(yaw_error_body, params_->foothold_yaw_kp, params_->foothold_yaw_ki, dt, /*align=*/true,
+  apply_correction(yaw_error_body, params_->foothold_yaw_kp, params_->foothold_yaw_ki, dt, /*align=*/true,
                   /*learn_only_slow=*/true);
   return true;
 }

@@ -46,9 +46,9 @@ bool to_reference(const hyq::msg::ImpedanceReference& m, hyq::joint_impedance::R
 
 hyq::joint_impedance::Params read_params(const hyq::runtime::Config& cfg, const hyq::model::Model& model) {
   hyq::joint_impedance::Params params;
-  params.limits.lower = model.lowerLimits();
-  params.limits.upper = model.upperLimits();
-  params.limits.effort = model.effortLimits();
+  params.limits.lower = model.lower_limits();
+  params.limits.upper = model.upper_limits();
+  params.limits.effort = model.effort_limits();
   params.q_stand = vec12(cfg, "standing_posture");
   params.kp_default = vec12(cfg, "kp_default");
   params.kd_default = vec12(cfg, "kd_default");
@@ -154,8 +154,8 @@ int run(Process& p) {
       Vec12 gravity_ff = Vec12::Zero();
       if (gravity_compensation) {
         if (!law.has_reference()) stance = stance_default;
-        hyq::model::computeGravityCompensation(
-            *model, data, hyq::model::makeConfiguration(Eigen::Vector3d::Zero(), level, q), stance, gc);
+        hyq::model::compute_gravity_compensation(
+            *model, data, hyq::model::make_configuration(Eigen::Vector3d::Zero(), level, q), stance, gc);
         gravity_ff = gc.tau;
       }
       const Vec12& tau = law.step(stamp, session, q, qd, gravity_ff);

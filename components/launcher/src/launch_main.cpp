@@ -29,7 +29,7 @@ std::atomic<int> g_signals{0};
 void on_signal(int) { g_signals.fetch_add(1); }
 
 // a word as a POSIX shell reads it: as it is when plain, else in single quotes
-std::string shellWord(const std::string& w) {
+std::string shell_word(const std::string& w) {
   if (!w.empty() && w.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=,@%+") ==
                         std::string::npos)
     return w;
@@ -40,8 +40,8 @@ std::string shellWord(const std::string& w) {
 
 // the command line, to paste into a shell
 std::string quoted(const hyq::launcher::ChildSpec& s) {
-  std::string line = shellWord(s.executable);
-  for (const auto& a : s.args) line += " " + shellWord(a);
+  std::string line = shell_word(s.executable);
+  for (const auto& a : s.args) line += " " + shell_word(a);
   return line;
 }
 
@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
 
   hyq::launcher::Manifest manifest;
   try {
-    manifest = hyq::launcher::readManifest(hyq::runtime::Config::load(manifest_path));
+    manifest = hyq::launcher::read_manifest(hyq::runtime::Config::load(manifest_path));
   } catch (const hyq::runtime::ConfigError& e) {
     std::cerr << "hyq_launch: error: " << e.what() << std::endl;
     return 2;
@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
     for (const auto& [name, host] : manifest.hosts) {
       std::cout << name << " (profile " << host.profile << "):\n";
       for (const auto& p : host.processes)
-        std::cout << "  " << quoted(hyq::launcher::childSpec(p, host, domain, bin_dir, config_dir, "")) << "\n";
+        std::cout << "  " << quoted(hyq::launcher::child_spec(p, host, domain, bin_dir, config_dir, "")) << "\n";
     }
     return 0;
   }
@@ -92,7 +92,7 @@ int main(int argc, char** argv) {
   }
   std::vector<hyq::launcher::ChildSpec> specs;
   for (const auto& p : it->second.processes) {
-    specs.push_back(hyq::launcher::childSpec(p, it->second, domain, bin_dir, config_dir, log_dir));
+    specs.push_back(hyq::launcher::child_spec(p, it->second, domain, bin_dir, config_dir, log_dir));
     // a missing executable stops the launch before anything runs
     if (access(specs.back().executable.c_str(), X_OK) != 0) {
       std::cerr << "hyq_launch: error: " << manifest_path << ": " << p.name << ": no executable "

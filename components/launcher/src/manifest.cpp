@@ -14,19 +14,19 @@ namespace hyq::launcher {
 namespace {
 
 // a name that is also a file name (the process's log) and a status key
-bool plainName(const std::string& n) {
+bool plain_name(const std::string& n) {
   if (n.empty()) return false;
   for (const char ch : n)
     if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_' && ch != '-') return false;
   return true;
 }
 
-ManifestProcess readProcess(const hyq::runtime::Config& c) {
+ManifestProcess read_process(const hyq::runtime::Config& c) {
   ManifestProcess p;
   p.executable = c.get<std::string>("executable");
   if (p.executable.empty()) c.fail("executable", "must not be empty");
   p.name = c.get<std::string>("name", std::filesystem::path(p.executable).filename().string());
-  if (!plainName(p.name)) c.fail("name", "must be letters, digits, '_' and '-' ('" + p.name + "')");
+  if (!plain_name(p.name)) c.fail("name", "must be letters, digits, '_' and '-' ('" + p.name + "')");
   p.config = c.get<std::string>("config", "");
   const YAML::Node args = c.get<YAML::Node>("args", YAML::Node(YAML::NodeType::Sequence));
   if (!args.IsSequence()) c.fail("args", "must be a list of strings");
@@ -64,7 +64,7 @@ ManifestProcess readProcess(const hyq::runtime::Config& c) {
 
 }  // namespace
 
-Manifest readManifest(const hyq::runtime::Config& cfg) {
+Manifest read_manifest(const hyq::runtime::Config& cfg) {
   Manifest m;
   m.domain = cfg.get<int>("domain", 0);
   if (m.domain < 0 || m.domain > 232) cfg.fail("domain", "must be a DDS domain id, 0..232");
@@ -73,7 +73,7 @@ Manifest readManifest(const hyq::runtime::Config& cfg) {
   std::set<std::string> all_names;  // instance names are status keys on the one domain
   for (const auto& kv : hosts.root()) {
     const std::string host_name = kv.first.IsScalar() ? kv.first.Scalar() : "";
-    if (!plainName(host_name)) cfg.fail("hosts", "host names must be letters, digits, '_' and '-' ('" + host_name + "')");
+    if (!plain_name(host_name)) cfg.fail("hosts", "host names must be letters, digits, '_' and '-' ('" + host_name + "')");
     const hyq::runtime::Config h = hosts.child(host_name);
     ManifestHost host;
     host.profile = h.get<std::string>("profile", host.profile);
@@ -82,7 +82,7 @@ Manifest readManifest(const hyq::runtime::Config& cfg) {
     std::set<std::string> names;
     for (std::size_t i = 0; i < list.size(); ++i) {
       const std::string where = "processes[" + std::to_string(i) + "]";
-      ManifestProcess p = readProcess(h.child(where));
+      ManifestProcess p = read_process(h.child(where));
       if (!names.insert(p.name).second) h.fail(where + ".name", "'" + p.name + "' is used twice on this host");
       if (!all_names.insert(p.name).second)
         h.fail(where + ".name", "'" + p.name + "' is used on another host too (names are status keys on the domain)");
@@ -127,7 +127,7 @@ Manifest readManifest(const hyq::runtime::Config& cfg) {
   return m;
 }
 
-ChildSpec childSpec(const ManifestProcess& p, const ManifestHost& host, int domain, const std::string& bin_dir,
+ChildSpec child_spec(const ManifestProcess& p, const ManifestHost& host, int domain, const std::string& bin_dir,
                     const std::string& config_dir, const std::string& log_dir) {
   ChildSpec spec;
   spec.name = p.name;

@@ -7,13 +7,13 @@
 
 namespace hyq::model {
 
-ConfigVector neutralConfiguration() {
+ConfigVector neutral_configuration() {
   ConfigVector q = ConfigVector::Zero();
   q[3] = 1.0;
   return q;
 }
 
-JointVector homeJointPositions() {
+JointVector home_joint_positions() {
   JointVector j;
   //    haa   hfe    kfe
   j << -0.2, 0.75, -1.5,   // lf
@@ -23,7 +23,7 @@ JointVector homeJointPositions() {
   return j;
 }
 
-ConfigVector makeConfiguration(const Eigen::Vector3d& position, const Eigen::Quaterniond& orientation,
+ConfigVector make_configuration(const Eigen::Vector3d& position, const Eigen::Quaterniond& orientation,
                                const JointVector& joints) {
   ConfigVector q;
   const Eigen::Quaterniond o = orientation.normalized();
@@ -36,33 +36,33 @@ ConfigVector makeConfiguration(const Eigen::Vector3d& position, const Eigen::Qua
   return q;
 }
 
-Eigen::Matrix3d rpyToRotation(const Eigen::Vector3d& rpy) {
+Eigen::Matrix3d rpy_to_rotation(const Eigen::Vector3d& rpy) {
   return (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
       .toRotationMatrix();
 }
 
-Eigen::Vector3d rotationToRpy(const Eigen::Matrix3d& R) {
+Eigen::Vector3d rotation_to_rpy(const Eigen::Matrix3d& R) {
   const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
   const double roll = std::atan2(R(2, 1), R(2, 2));
   const double yaw = std::atan2(R(1, 0), R(0, 0));
   return {roll, pitch, yaw};
 }
 
-ConfigVector configurationFromRpy(const RpyConfigVector& x) {
-  const Eigen::Quaterniond o(rpyToRotation(x.segment<3>(3)));
-  return makeConfiguration(x.head<3>(), o, x.tail<kNumJoints>());
+ConfigVector configuration_from_rpy(const RpyConfigVector& x) {
+  const Eigen::Quaterniond o(rpy_to_rotation(x.segment<3>(3)));
+  return make_configuration(x.head<3>(), o, x.tail<kNumJoints>());
 }
 
-RpyConfigVector configurationToRpy(const ConfigVector& q) {
+RpyConfigVector configuration_to_rpy(const ConfigVector& q) {
   RpyConfigVector x;
   x.head<3>() = q.head<3>();
-  x.segment<3>(3) = rotationToRpy(baseQuaternion(q).normalized().toRotationMatrix());
+  x.segment<3>(3) = rotation_to_rpy(base_quaternion(q).normalized().toRotationMatrix());
   x.tail<kNumJoints>() = q.tail<kNumJoints>();
   return x;
 }
 
-void normalizeConfiguration(ConfigVector& q) { q.segment<4>(3).normalize(); }
+void normalize_configuration(ConfigVector& q) { q.segment<4>(3).normalize(); }
 
 void integrate(const ConfigVector& q, const TangentVector& v, double dt, ConfigVector& q_out) {
   // SE(3) exponential of the body twist xi = (v_lin, omega) dt:
@@ -84,7 +84,7 @@ void integrate(const ConfigVector& q, const TangentVector& v, double dt, ConfigV
   }
   const Eigen::Vector3d pc = phi.cross(u);
   const Eigen::Vector3d dp = u + a * pc + b * phi.cross(pc);
-  const Eigen::Quaterniond quat = baseQuaternion(q).normalized();
+  const Eigen::Quaterniond quat = base_quaternion(q).normalized();
   const Eigen::Quaterniond dq(std::cos(0.5 * t), c * phi.x(), c * phi.y(), c * phi.z());
   const Eigen::Vector3d p_new = q.head<3>() + quat * dp;
   const Eigen::Quaterniond quat_new = (quat * dq).normalized();
@@ -96,9 +96,9 @@ void integrate(const ConfigVector& q, const TangentVector& v, double dt, ConfigV
   q_out[6] = quat_new.z();
 }
 
-ConfigVector configurationDerivative(const ConfigVector& q, const TangentVector& v) {
+ConfigVector configuration_derivative(const ConfigVector& q, const TangentVector& v) {
   ConfigVector qd;
-  const Eigen::Quaterniond quat = baseQuaternion(q);
+  const Eigen::Quaterniond quat = base_quaternion(q);
   qd.head<3>() = quat.normalized() * Eigen::Vector3d(v.head<3>());
   const Eigen::Vector3d w = v.segment<3>(3);
   // 1/2 quat (x) (0, w)

@@ -8,7 +8,7 @@
 namespace hyq::model::detail {
 
 /// R = P * Rot(axis, angle) for a revolute joint with placement rotation P.
-inline void jointRotation(const Model::Body& b, double angle, Eigen::Matrix3d& R) {
+inline void joint_rotation(const Model::Body& b, double angle, Eigen::Matrix3d& R) {
   const double c = std::cos(angle), s = std::sin(angle);
   const Eigen::Matrix3d& P = b.joint_placement.R;
   if (b.axis_is_z) {
@@ -33,11 +33,11 @@ inline void placements(const Model& model, Data& data, const ConfigVector& q) {
   data.oMi[0].R = quat.toRotationMatrix();
   data.oMi[0].p = q.head<3>();
   data.liMi[0] = data.oMi[0];
-  const int nb = model.numBodies();
+  const int nb = model.num_bodies();
   for (int i = 1; i < nb; ++i) {
     const Model::Body& b = model.body(i);
     SE3& l = data.liMi[static_cast<size_t>(i)];
-    jointRotation(b, q[qIndexOfJoint(b.joint)], l.R);
+    joint_rotation(b, q[q_index_of_joint(b.joint)], l.R);
     l.p = b.joint_placement.p;
     const SE3& op = data.oMi[static_cast<size_t>(b.parent)];
     SE3& o = data.oMi[static_cast<size_t>(i)];
@@ -47,14 +47,14 @@ inline void placements(const Model& model, Data& data, const ConfigVector& q) {
   }
 }
 
-inline void feetPositions(const Model& model, Data& data) {
+inline void feet_positions(const Model& model, Data& data) {
   const SE3& base = data.oMi[0];
   for (Leg leg : kAllLegs) {
-    const int k = legIndex(leg);
+    const int k = leg_index(leg);
     const Model::LegGeometry& g = model.leg(leg);
     const SE3& o = data.oMi[static_cast<size_t>(g.kfe_body)];
     data.foot_pos_world[k] = o.act(g.foot);
-    data.foot_pos_base[k] = base.actInv(data.foot_pos_world[k]);
+    data.foot_pos_base[k] = base.act_inv(data.foot_pos_world[k]);
   }
 }
 

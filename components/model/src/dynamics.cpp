@@ -8,7 +8,7 @@
 
 namespace hyq::model {
 
-void rneaFromKinematics(const Model& model, Data& data, const TangentVector& v, const TangentVector& a,
+void rnea_from_kinematics(const Model& model, Data& data, const TangentVector& v, const TangentVector& a,
                         TangentVector& tau) {
   // RNEA (RBDA Table 5.1) in body coordinates; gravity enters as the
   // fictitious base acceleration -g (RBDA sec. 5.3). The base is a 6-dof
@@ -17,73 +17,73 @@ void rneaFromKinematics(const Model& model, Data& data, const TangentVector& v, 
   const Inertia& I0 = model.body(0).inertia;
   data.v[0] = Motion{v.head<3>(), v.segment<3>(3)};
   data.a[0] = Motion{a.head<3>() - base.R.transpose() * model.gravity(), a.segment<3>(3)};
-  data.f[0] = I0 * data.a[0] + data.v[0].crossForce(I0 * data.v[0]);
-  const int nb = model.numBodies();
+  data.f[0] = I0 * data.a[0] + data.v[0].cross_force(I0 * data.v[0]);
+  const int nb = model.num_bodies();
   for (int i = 1; i < nb; ++i) {
     const Model::Body& b = model.body(i);
     const size_t si = static_cast<size_t>(i), sp = static_cast<size_t>(b.parent);
     const SE3& l = data.liMi[si];
-    const int iv = vIndexOfJoint(b.joint);
+    const int iv = v_index_of_joint(b.joint);
     const Eigen::Vector3d wj = b.axis * v[iv];
-    Motion vi = l.actInv(data.v[sp]);
+    Motion vi = l.act_inv(data.v[sp]);
     vi.ang += wj;
-    Motion ai = l.actInv(data.a[sp]);
+    Motion ai = l.act_inv(data.a[sp]);
     ai.ang += b.axis * a[iv];
     ai.lin += vi.lin.cross(wj);
     ai.ang += vi.ang.cross(wj);
     data.v[si] = vi;
     data.a[si] = ai;
     const Force hi = b.inertia * vi;
-    data.f[si] = b.inertia * ai + vi.crossForce(hi);
+    data.f[si] = b.inertia * ai + vi.cross_force(hi);
   }
   for (int i = nb - 1; i > 0; --i) {
     const Model::Body& b = model.body(i);
     const size_t si = static_cast<size_t>(i);
-    tau[vIndexOfJoint(b.joint)] = b.axis.dot(data.f[si].ang);
+    tau[v_index_of_joint(b.joint)] = b.axis.dot(data.f[si].ang);
     data.f[static_cast<size_t>(b.parent)] += data.liMi[si].act(data.f[si]);
   }
   tau.head<3>() = data.f[0].lin;
   tau.segment<3>(3) = data.f[0].ang;
 }
 
-void gravityFromKinematics(const Model& model, Data& data) {
+void gravity_from_kinematics(const Model& model, Data& data) {
   // RNEA with v = a = 0: a_i = iXp a_p, f_i = I_i a_i.
   const SE3& base = data.oMi[0];
   data.a[0] = Motion{-(base.R.transpose() * model.gravity()), Eigen::Vector3d::Zero()};
   data.f[0] = model.body(0).inertia * data.a[0];
-  const int nb = model.numBodies();
+  const int nb = model.num_bodies();
   for (int i = 1; i < nb; ++i) {
     const Model::Body& b = model.body(i);
     const size_t si = static_cast<size_t>(i);
-    data.a[si] = data.liMi[si].actInv(data.a[static_cast<size_t>(b.parent)]);
+    data.a[si] = data.liMi[si].act_inv(data.a[static_cast<size_t>(b.parent)]);
     data.f[si] = b.inertia * data.a[si];
   }
   for (int i = nb - 1; i > 0; --i) {
     const Model::Body& b = model.body(i);
     const size_t si = static_cast<size_t>(i);
-    data.g[vIndexOfJoint(b.joint)] = b.axis.dot(data.f[si].ang);
+    data.g[v_index_of_joint(b.joint)] = b.axis.dot(data.f[si].ang);
     data.f[static_cast<size_t>(b.parent)] += data.liMi[si].act(data.f[si]);
   }
   data.g.head<3>() = data.f[0].lin;
   data.g.segment<3>(3) = data.f[0].ang;
 }
 
-void crbaFromKinematics(const Model& model, Data& data) {
+void crba_from_kinematics(const Model& model, Data& data) {
   // Composite-rigid-body algorithm (RBDA Table 6.2; floating base, sec. 9.3):
   // Ic_i = I_i + sum children; F = Ic_i S_i carried up the chain gives the
   // column of M; the base block is Ic_0 itself.
-  const int nb = model.numBodies();
+  const int nb = model.num_bodies();
   for (int i = 0; i < nb; ++i) data.Ycrb[static_cast<size_t>(i)] = model.body(i).inertia;
   for (int i = nb - 1; i > 0; --i)
     data.Ycrb[static_cast<size_t>(model.body(i).parent)] +=
-        data.Ycrb[static_cast<size_t>(i)].transformedBy(data.liMi[static_cast<size_t>(i)]);
+        data.Ycrb[static_cast<size_t>(i)].transformed_by(data.liMi[static_cast<size_t>(i)]);
   MatrixNv& M = data.M;
   M.setZero();
   M.topLeftCorner<6, 6>() = data.Ycrb[0].matrix();
   for (int i = 1; i < nb; ++i) {
     const Model::Body& b = model.body(i);
     const Inertia& Y = data.Ycrb[static_cast<size_t>(i)];
-    const int ci = vIndexOfJoint(b.joint);
+    const int ci = v_index_of_joint(b.joint);
     // F = Ic (0, a) = (a x h, Ibar a)
     Force F{b.axis.cross(Y.h), Y.Ibar * b.axis};
     M(ci, ci) = b.axis.dot(F.ang);
@@ -99,7 +99,7 @@ void crbaFromKinematics(const Model& model, Data& data) {
         break;
       }
       const Model::Body& bj = model.body(j);
-      const int cj = vIndexOfJoint(bj.joint);
+      const int cj = v_index_of_joint(bj.joint);
       M(cj, ci) = M(ci, cj) = bj.axis.dot(F.ang);
     }
   }
@@ -107,66 +107,66 @@ void crbaFromKinematics(const Model& model, Data& data) {
 
 const MatrixNv& crba(const Model& model, Data& data, const ConfigVector& q) {
   detail::placements(model, data, q);
-  crbaFromKinematics(model, data);
+  crba_from_kinematics(model, data);
   return data.M;
 }
 
 const TangentVector& rnea(const Model& model, Data& data, const ConfigVector& q, const TangentVector& v,
                           const TangentVector& a) {
   detail::placements(model, data, q);
-  rneaFromKinematics(model, data, v, a, data.tau);
+  rnea_from_kinematics(model, data, v, a, data.tau);
   return data.tau;
 }
 
-const TangentVector& nonLinearEffects(const Model& model, Data& data, const ConfigVector& q,
+const TangentVector& non_linear_effects(const Model& model, Data& data, const ConfigVector& q,
                                       const TangentVector& v) {
   detail::placements(model, data, q);
-  rneaFromKinematics(model, data, v, TangentVector::Zero(), data.nle);
+  rnea_from_kinematics(model, data, v, TangentVector::Zero(), data.nle);
   return data.nle;
 }
 
-const TangentVector& computeGeneralizedGravity(const Model& model, Data& data, const ConfigVector& q) {
+const TangentVector& compute_generalized_gravity(const Model& model, Data& data, const ConfigVector& q) {
   detail::placements(model, data, q);
-  gravityFromKinematics(model, data);
+  gravity_from_kinematics(model, data);
   return data.g;
 }
 
-JointVector jointGravityTorques(const Model& model, Data& data, const ConfigVector& q) {
-  return computeGeneralizedGravity(model, data, q).tail<kNumJoints>();
+JointVector joint_gravity_torques(const Model& model, Data& data, const ConfigVector& q) {
+  return compute_generalized_gravity(model, data, q).tail<kNumJoints>();
 }
 
-const TangentVector& forwardDynamics(const Model& model, Data& data, const ConfigVector& q, const TangentVector& v,
+const TangentVector& forward_dynamics(const Model& model, Data& data, const ConfigVector& q, const TangentVector& v,
                                      const TangentVector& tau) {
   detail::placements(model, data, q);
-  crbaFromKinematics(model, data);
-  rneaFromKinematics(model, data, v, TangentVector::Zero(), data.nle);
+  crba_from_kinematics(model, data);
+  rnea_from_kinematics(model, data, v, TangentVector::Zero(), data.nle);
   const Eigen::LLT<MatrixNv> llt(data.M);  // fixed size: on the stack
   data.ddq = llt.solve(tau - data.nle);
   return data.ddq;
 }
 
-void computeAllTerms(const Model& model, Data& data, const ConfigVector& q, const TangentVector& v) {
-  forwardKinematics(model, data, q, v);
-  footJacobiansFromKinematics(model, data, true);
-  centerOfMassFromKinematics(model, data, true);
-  momentumFromKinematics(model, data);
-  crbaFromKinematics(model, data);
-  rneaFromKinematics(model, data, v, TangentVector::Zero(), data.nle);
-  gravityFromKinematics(model, data);
+void compute_all_terms(const Model& model, Data& data, const ConfigVector& q, const TangentVector& v) {
+  forward_kinematics(model, data, q, v);
+  foot_jacobians_from_kinematics(model, data, true);
+  center_of_mass_from_kinematics(model, data, true);
+  momentum_from_kinematics(model, data);
+  crba_from_kinematics(model, data);
+  rnea_from_kinematics(model, data, v, TangentVector::Zero(), data.nle);
+  gravity_from_kinematics(model, data);
 }
 
-double kineticEnergy(const Model& model, Data& data, const ConfigVector& q, const TangentVector& v) {
-  forwardKinematics(model, data, q, v);
+double kinetic_energy(const Model& model, Data& data, const ConfigVector& q, const TangentVector& v) {
+  forward_kinematics(model, data, q, v);
   double T = 0.0;
-  for (int i = 0; i < model.numBodies(); ++i) {
+  for (int i = 0; i < model.num_bodies(); ++i) {
     const Motion& vi = data.v[static_cast<size_t>(i)];
     T += vi.dot(model.body(i).inertia * vi);
   }
   return 0.5 * T;
 }
 
-double potentialEnergy(const Model& model, Data& data, const ConfigVector& q) {
-  computeCenterOfMass(model, data, q);
+double potential_energy(const Model& model, Data& data, const ConfigVector& q) {
+  compute_center_of_mass(model, data, q);
   return -data.mass * model.gravity().dot(data.com);
 }
 

@@ -9,11 +9,11 @@
 
 namespace hyq::model {
 
-void computeGravityCompensation(const Model& model, Data& data, const ConfigVector& q, const StanceSet& stance,
+void compute_gravity_compensation(const Model& model, Data& data, const ConfigVector& q, const StanceSet& stance,
                                 GravityCompensation& out) {
-  forwardKinematics(model, data, q);
-  footJacobiansFromKinematics(model, data, false);
-  gravityFromKinematics(model, data);
+  forward_kinematics(model, data, q);
+  foot_jacobians_from_kinematics(model, data, false);
+  gravity_from_kinematics(model, data);
   const SE3& base = data.oMi[0];
 
   int n = 0;
@@ -58,7 +58,7 @@ void computeGravityCompensation(const Model& model, Data& data, const ConfigVect
     if (stance[static_cast<size_t>(k)])
       out.tau.noalias() -= data.J_foot_world[k].rightCols<kNumJoints>().transpose() * lambda.segment<3>(3 * k);
   }
-  const double scale = model.totalMass() * model.gravity().norm();
+  const double scale = model.total_mass() * model.gravity().norm();
   out.balanced = out.residual.norm() <= 1e-9 * scale * (1.0 + p_ref.norm());
 }
 

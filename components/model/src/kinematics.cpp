@@ -8,25 +8,25 @@
 
 namespace hyq::model {
 
-void forwardKinematics(const Model& model, Data& data, const ConfigVector& q) {
+void forward_kinematics(const Model& model, Data& data, const ConfigVector& q) {
   detail::placements(model, data, q);
-  detail::feetPositions(model, data);
+  detail::feet_positions(model, data);
 }
 
-void forwardKinematics(const Model& model, Data& data, const ConfigVector& q, const TangentVector& v) {
-  forwardKinematics(model, data, q);
+void forward_kinematics(const Model& model, Data& data, const ConfigVector& q, const TangentVector& v) {
+  forward_kinematics(model, data, q);
   // Velocity and bias-acceleration propagation (RBDA Table 5.1, first loop
   // with q-ddot = 0, no gravity): v_i = iXp v_p + S qd, a_i = iXp a_p + v_i x S qd.
   data.v[0] = Motion{v.head<3>(), v.segment<3>(3)};
   data.a_bias[0] = Motion::Zero();
-  const int nb = model.numBodies();
+  const int nb = model.num_bodies();
   for (int i = 1; i < nb; ++i) {
     const Model::Body& b = model.body(i);
     const SE3& l = data.liMi[static_cast<size_t>(i)];
-    const Eigen::Vector3d wj = b.axis * v[vIndexOfJoint(b.joint)];
-    Motion vi = l.actInv(data.v[static_cast<size_t>(b.parent)]);
+    const Eigen::Vector3d wj = b.axis * v[v_index_of_joint(b.joint)];
+    Motion vi = l.act_inv(data.v[static_cast<size_t>(b.parent)]);
     vi.ang += wj;
-    Motion ai = l.actInv(data.a_bias[static_cast<size_t>(b.parent)]);
+    Motion ai = l.act_inv(data.a_bias[static_cast<size_t>(b.parent)]);
     // v_i x (0, wj) = (v_lin x wj, w x wj)
     ai.lin += vi.lin.cross(wj);
     ai.ang += vi.ang.cross(wj);
@@ -35,18 +35,18 @@ void forwardKinematics(const Model& model, Data& data, const ConfigVector& q, co
   }
 }
 
-void updateFramePlacements(const Model& model, Data& data) {
+void update_frame_placements(const Model& model, Data& data) {
   const auto& frames = model.frames();
   for (size_t f = 0; f < frames.size(); ++f)
     data.oMf[f] = data.oMi[static_cast<size_t>(frames[f].body)] * frames[f].placement;
 }
 
-void footJacobiansFromKinematics(const Model& model, Data& data, bool with_velocity) {
+void foot_jacobians_from_kinematics(const Model& model, Data& data, bool with_velocity) {
   // Linear Jacobian of a point on body b: columns w_k x (p - o_k) over the
   // joints k supporting b; base columns [R0, -[p - p0]x R0] (body-frame twist).
   const SE3& base = data.oMi[0];
   for (Leg leg : kAllLegs) {
-    const int k = legIndex(leg);
+    const int k = leg_index(leg);
     const Model::LegGeometry& g = model.leg(leg);
     const Eigen::Vector3d& p = data.foot_pos_world[k];
     const Eigen::Vector3d& pb = data.foot_pos_base[k];
@@ -62,7 +62,7 @@ void footJacobiansFromKinematics(const Model& model, Data& data, bool with_veloc
       const Model::Body& b = model.body(i);
       const SE3& o = data.oMi[static_cast<size_t>(i)];
       const Eigen::Vector3d w = o.R * b.axis;
-      const int col = vIndexOfJoint(b.joint);
+      const int col = v_index_of_joint(b.joint);
       Jw.col(col) = w.cross(p - o.p);
       Jb.col(col).noalias() = base.R.transpose() * Jw.col(col);
     }
@@ -84,17 +84,17 @@ void footJacobiansFromKinematics(const Model& model, Data& data, bool with_veloc
   }
 }
 
-void computeFootJacobians(const Model& model, Data& data, const ConfigVector& q) {
-  forwardKinematics(model, data, q);
-  footJacobiansFromKinematics(model, data, false);
+void compute_foot_jacobians(const Model& model, Data& data, const ConfigVector& q) {
+  forward_kinematics(model, data, q);
+  foot_jacobians_from_kinematics(model, data, false);
 }
 
-void computeFootJacobians(const Model& model, Data& data, const ConfigVector& q, const TangentVector& v) {
-  forwardKinematics(model, data, q, v);
-  footJacobiansFromKinematics(model, data, true);
+void compute_foot_jacobians(const Model& model, Data& data, const ConfigVector& q, const TangentVector& v) {
+  forward_kinematics(model, data, q, v);
+  foot_jacobians_from_kinematics(model, data, true);
 }
 
-void computeConditionMeasures(LegJacobian& lj) {
+void compute_condition_measures(LegJacobian& lj) {
   // Singular values from the eigenvalues of J^T J (closed form for 3x3).
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
   es.computeDirect(lj.J.transpose() * lj.J, Eigen::EigenvaluesOnly);
@@ -103,22 +103,22 @@ void computeConditionMeasures(LegJacobian& lj) {
   lj.manipulability = std::abs(lj.J.determinant());
 }
 
-LegJacobian legJacobian(const Data& data, Leg leg) {
+LegJacobian leg_jacobian(const Data& data, Leg leg) {
   LegJacobian lj;
-  lj.J = data.J_foot_base[legIndex(leg)].middleCols<3>(vIndexOfJoint(jointIndex(leg, LegJoint::HAA)));
-  computeConditionMeasures(lj);
+  lj.J = data.J_foot_base[leg_index(leg)].middleCols<3>(v_index_of_joint(joint_index(leg, LegJoint::HAA)));
+  compute_condition_measures(lj);
   return lj;
 }
 
 namespace {
 /// Poses of the leg's three joint frames in the base frame, and the foot.
-inline void legChain(const Model& model, Leg leg, const Eigen::Vector3d& q_leg, SE3 (&T)[3], Eigen::Vector3d& foot) {
+inline void leg_chain(const Model& model, Leg leg, const Eigen::Vector3d& q_leg, SE3 (&T)[3], Eigen::Vector3d& foot) {
   const Model::LegGeometry& g = model.leg(leg);
   const int bodies[3] = {g.haa_body, g.hfe_body, g.kfe_body};
   for (int k = 0; k < 3; ++k) {
     const Model::Body& b = model.body(bodies[k]);
     SE3 l;
-    detail::jointRotation(b, q_leg[k], l.R);
+    detail::joint_rotation(b, q_leg[k], l.R);
     l.p = b.joint_placement.p;
     T[k] = k == 0 ? l : T[k - 1] * l;
   }
@@ -126,27 +126,27 @@ inline void legChain(const Model& model, Leg leg, const Eigen::Vector3d& q_leg, 
 }
 }  // namespace
 
-Eigen::Vector3d legForwardKinematics(const Model& model, Leg leg, const Eigen::Vector3d& q_leg) {
+Eigen::Vector3d leg_forward_kinematics(const Model& model, Leg leg, const Eigen::Vector3d& q_leg) {
   SE3 T[3];
   Eigen::Vector3d foot;
-  legChain(model, leg, q_leg, T, foot);
+  leg_chain(model, leg, q_leg, T, foot);
   return foot;
 }
 
-LegJacobian legJacobian(const Model& model, Leg leg, const Eigen::Vector3d& q_leg) {
+LegJacobian leg_jacobian(const Model& model, Leg leg, const Eigen::Vector3d& q_leg) {
   SE3 T[3];
   Eigen::Vector3d foot;
-  legChain(model, leg, q_leg, T, foot);
+  leg_chain(model, leg, q_leg, T, foot);
   const Model::LegGeometry& g = model.leg(leg);
   const int bodies[3] = {g.haa_body, g.hfe_body, g.kfe_body};
   LegJacobian lj;
   for (int k = 0; k < 3; ++k) lj.J.col(k) = (T[k].R * model.body(bodies[k]).axis).cross(foot - T[k].p);
-  computeConditionMeasures(lj);
+  compute_condition_measures(lj);
   return lj;
 }
 
-void centerOfMassFromKinematics(const Model& model, Data& data, bool with_velocity) {
-  const int nb = model.numBodies();
+void center_of_mass_from_kinematics(const Model& model, Data& data, bool with_velocity) {
+  const int nb = model.num_bodies();
   for (int i = 0; i < nb; ++i) {
     const Inertia& I = model.body(i).inertia;
     const SE3& o = data.oMi[static_cast<size_t>(i)];
@@ -169,7 +169,7 @@ void centerOfMassFromKinematics(const Model& model, Data& data, bool with_veloci
     const Model::Body& b = model.body(i);
     const SE3& o = data.oMi[static_cast<size_t>(i)];
     const Eigen::Vector3d w = o.R * b.axis;
-    data.J_com.col(vIndexOfJoint(b.joint)) =
+    data.J_com.col(v_index_of_joint(b.joint)) =
         w.cross(data.subtree_mc[static_cast<size_t>(i)] - data.subtree_mass[static_cast<size_t>(i)] * o.p) / M;
   }
   if (with_velocity) {
@@ -191,41 +191,41 @@ void centerOfMassFromKinematics(const Model& model, Data& data, bool with_veloci
   }
 }
 
-void computeCenterOfMass(const Model& model, Data& data, const ConfigVector& q) {
-  forwardKinematics(model, data, q);
-  centerOfMassFromKinematics(model, data, false);
+void compute_center_of_mass(const Model& model, Data& data, const ConfigVector& q) {
+  forward_kinematics(model, data, q);
+  center_of_mass_from_kinematics(model, data, false);
 }
 
-void computeCenterOfMass(const Model& model, Data& data, const ConfigVector& q, const TangentVector& v) {
-  forwardKinematics(model, data, q, v);
-  centerOfMassFromKinematics(model, data, true);
+void compute_center_of_mass(const Model& model, Data& data, const ConfigVector& q, const TangentVector& v) {
+  forward_kinematics(model, data, q, v);
+  center_of_mass_from_kinematics(model, data, true);
 }
 
-void momentumFromKinematics(const Model& model, Data& data) {
+void momentum_from_kinematics(const Model& model, Data& data) {
   // h = sum_i  oXi* (I_i v_i)   (spatial momentum about the world origin)
   Force h = Force::Zero();
-  const int nb = model.numBodies();
+  const int nb = model.num_bodies();
   for (int i = 0; i < nb; ++i) h += data.oMi[static_cast<size_t>(i)].act(model.body(i).inertia * data.v[static_cast<size_t>(i)]);
   data.h_world = h;
 }
 
-void computeMomentum(const Model& model, Data& data, const ConfigVector& q, const TangentVector& v) {
-  forwardKinematics(model, data, q, v);
-  momentumFromKinematics(model, data);
+void compute_momentum(const Model& model, Data& data, const ConfigVector& q, const TangentVector& v) {
+  forward_kinematics(model, data, q, v);
+  momentum_from_kinematics(model, data);
 }
 
-SpatialMomentum momentumAboutPoint(const Data& data, const Eigen::Vector3d& point_world) {
+SpatialMomentum momentum_about_point(const Data& data, const Eigen::Vector3d& point_world) {
   SpatialMomentum m;
   m.linear = data.h_world.lin;
   m.angular = data.h_world.ang - point_world.cross(data.h_world.lin);
   return m;
 }
 
-SpatialMomentum centroidalMomentum(const Data& data) { return momentumAboutPoint(data, data.com); }
+SpatialMomentum centroidal_momentum(const Data& data) { return momentum_about_point(data, data.com); }
 
-double angularMomentumAboutAxis(const Data& data, const Eigen::Vector3d& point_world,
+double angular_momentum_about_axis(const Data& data, const Eigen::Vector3d& point_world,
                                 const Eigen::Vector3d& direction_world) {
-  return direction_world.normalized().dot(momentumAboutPoint(data, point_world).angular);
+  return direction_world.normalized().dot(momentum_about_point(data, point_world).angular);
 }
 
 }  // namespace hyq::model

@@ -19,7 +19,7 @@ inline double wrap(double a) {
 inline bool inside(double x, double lo, double hi) { return x >= lo - 1e-12 && x <= hi + 1e-12; }
 
 /// Steps 2-3 for a given q_haa (given with its cosine and sine).
-LegIkResult solveKneeAndHip(const Model::LegGeometry& g, const Eigen::Vector3d& t, double q1, double c1, double s1,
+LegIkResult solve_knee_and_hip(const Model::LegGeometry& g, const Eigen::Vector3d& t, double q1, double c1, double s1,
                             double knee_sign, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
   LegIkResult r;
   r.q[0] = q1;
@@ -55,7 +55,7 @@ LegIkResult solveKneeAndHip(const Model::LegGeometry& g, const Eigen::Vector3d& 
 
 }  // namespace
 
-const char* toString(IkStatus status) {
+const char* to_string(IkStatus status) {
   switch (status) {
     case IkStatus::Ok: return "ok";
     case IkStatus::Unreachable: return "foot target unreachable (outside the leg's workspace)";
@@ -66,20 +66,20 @@ const char* toString(IkStatus status) {
   return "unknown";
 }
 
-const char* LegIkResult::message() const { return toString(status); }
+const char* LegIkResult::message() const { return to_string(status); }
 
 std::string describe(const Model& model, Leg leg, const LegIkResult& r) {
   std::ostringstream os;
-  os << "leg " << legName(leg) << ": " << toString(r.status);
+  os << "leg " << leg_name(leg) << ": " << to_string(r.status);
   if (r.status == IkStatus::OutOfLimits && r.joint >= 0) {
-    const int j = jointIndex(leg, static_cast<LegJoint>(r.joint));
-    os << " (" << model.joint(j).name << " = " << r.q[r.joint] << " rad, limits [" << model.lowerLimits()[j] << ", "
-       << model.upperLimits()[j] << "])";
+    const int j = joint_index(leg, static_cast<LegJoint>(r.joint));
+    os << " (" << model.joint(j).name << " = " << r.q[r.joint] << " rad, limits [" << model.lower_limits()[j] << ", "
+       << model.upper_limits()[j] << "])";
   }
   return os.str();
 }
 
-LegIkResult legInverseKinematics(const Model& model, Leg leg, const Eigen::Vector3d& foot_base,
+LegIkResult leg_inverse_kinematics(const Model& model, Leg leg, const Eigen::Vector3d& foot_base,
                                  const Eigen::Vector3d& q_current) {
   LegIkResult r;
   if (!foot_base.allFinite() || !q_current.allFinite()) {
@@ -91,9 +91,9 @@ LegIkResult legInverseKinematics(const Model& model, Leg leg, const Eigen::Vecto
     r.status = IkStatus::NotSupported;
     return r;
   }
-  const int j0 = jointIndex(leg, LegJoint::HAA);
-  const Eigen::Vector3d lo = model.lowerLimits().segment<3>(j0);
-  const Eigen::Vector3d hi = model.upperLimits().segment<3>(j0);
+  const int j0 = joint_index(leg, LegJoint::HAA);
+  const Eigen::Vector3d lo = model.lower_limits().segment<3>(j0);
+  const Eigen::Vector3d hi = model.upper_limits().segment<3>(j0);
 
   // Step 1: abduction angle.
   const Eigen::Vector3d t = g.haa.R.transpose() * (foot_base - g.haa.p);
@@ -126,22 +126,22 @@ LegIkResult legInverseKinematics(const Model& model, Leg leg, const Eigen::Vecto
     gamma_cur = wrap(0.5 * (lo[2] + hi[2]) + g.beta + g.phi2 - g.phi1);
   const double knee_sign = gamma_cur >= 0.0 ? 1.0 : -1.0;
 
-  const LegIkResult r0 = solveKneeAndHip(g, t, cand[first], cand_c[first], cand_s[first], knee_sign, lo, hi);
+  const LegIkResult r0 = solve_knee_and_hip(g, t, cand[first], cand_c[first], cand_s[first], knee_sign, lo, hi);
   if (r0.ok()) return r0;
   const int second = 1 - first;
-  const LegIkResult r1 = solveKneeAndHip(g, t, cand[second], cand_c[second], cand_s[second], knee_sign, lo, hi);
+  const LegIkResult r1 = solve_knee_and_hip(g, t, cand[second], cand_c[second], cand_s[second], knee_sign, lo, hi);
   if (r1.ok()) return r1;
   return r0;
 }
 
-LegIkResult legInverseKinematics(const Model& model, Leg leg, const Eigen::Vector3d& foot_base) {
-  const int j0 = jointIndex(leg, LegJoint::HAA);
+LegIkResult leg_inverse_kinematics(const Model& model, Leg leg, const Eigen::Vector3d& foot_base) {
+  const int j0 = joint_index(leg, LegJoint::HAA);
   Eigen::Vector3d mid;
   for (int k = 0; k < 3; ++k) {
-    const double lo = model.lowerLimits()[j0 + k], hi = model.upperLimits()[j0 + k];
+    const double lo = model.lower_limits()[j0 + k], hi = model.upper_limits()[j0 + k];
     mid[k] = std::isfinite(lo + hi) ? 0.5 * (lo + hi) : 0.0;
   }
-  return legInverseKinematics(model, leg, foot_base, mid);
+  return leg_inverse_kinematics(model, leg, foot_base, mid);
 }
 
 }  // namespace hyq::model

@@ -17,7 +17,7 @@
 
 namespace hyq::model {
 
-const char* legName(Leg leg) {
+const char* leg_name(Leg leg) {
   switch (leg) {
     case Leg::LF: return "lf";
     case Leg::RF: return "rf";
@@ -27,7 +27,7 @@ const char* legName(Leg leg) {
   return "?";
 }
 
-const char* legJointName(LegJoint joint) {
+const char* leg_joint_name(LegJoint joint) {
   switch (joint) {
     case LegJoint::HAA: return "haa";
     case LegJoint::HFE: return "hfe";
@@ -36,23 +36,26 @@ const char* legJointName(LegJoint joint) {
   return "?";
 }
 
-std::vector<std::string> urdfJointNames() {
+std::string short_joint_name(int j) {
+  return std::string(leg_name(static_cast<Leg>(j / kJointsPerLeg))) + "_" +
+         leg_joint_name(static_cast<LegJoint>(j % kJointsPerLeg));
+}
+
+std::vector<std::string> urdf_joint_names() {
   std::vector<std::string> names;
-  for (Leg leg : kAllLegs)
-    for (LegJoint j : {LegJoint::HAA, LegJoint::HFE, LegJoint::KFE})
-      names.push_back(std::string(legName(leg)) + "_" + legJointName(j) + "_joint");
+  for (int j = 0; j < kNumJoints; ++j) names.push_back(short_joint_name(j) + "_joint");
   return names;
 }
 
-std::vector<std::string> footLinkNames() {
+std::vector<std::string> foot_link_names() {
   std::vector<std::string> names;
-  for (Leg leg : kAllLegs) names.push_back(std::string(legName(leg)) + "_foot");
+  for (Leg leg : kAllLegs) names.push_back(std::string(leg_name(leg)) + "_foot");
   return names;
 }
 
 namespace {
 
-std::string oneLine(std::string s) {
+std::string one_line(std::string s) {
   for (char& c : s)
     if (c == '\n' || c == '\r') c = ' ';
   while (!s.empty() && s.back() == ' ') s.pop_back();
@@ -60,7 +63,7 @@ std::string oneLine(std::string s) {
 }
 
 [[noreturn]] void fail(const std::string& source, const std::string& problem) {
-  throw ModelError(oneLine(source + ": " + problem));
+  throw ModelError(one_line(source + ": " + problem));
 }
 
 /// Captures urdfdom's console_bridge messages instead of printing them.
@@ -72,7 +75,7 @@ class CaptureHandler : public console_bridge::OutputHandler {
   std::string first_error;
 };
 
-SE3 toSE3(const urdf::Pose& pose) {
+SE3 to_se3(const urdf::Pose& pose) {
   const Eigen::Quaterniond quat(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
   return {quat.normalized().toRotationMatrix(), Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z)};
 }
@@ -82,30 +85,33 @@ bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 }  // namespace
 
 struct ModelBuilder {
+  /// The URDF's kinematic tree, bodies in depth-first order (body 0 the root),
+  /// fixed joints merged into their parent body.
+  struct Tree {
+    std::vector<Model::Body> bodies;
+    std::vector<Model::Frame> frames;
+    std::vector<urdf::JointConstSharedPtr> body_joint;  ///< URDF joint of each body (null for the root)
+  };
   static Model build(const urdf::ModelInterface& urdf_model, const std::string& source,
                      const Eigen::Vector3d& gravity);
-  static void computeLegGeometry(Model& m, const std::string& source);
+  static Tree walk_tree(const urdf::ModelInterface& u, const std::string& source);
+  static std::vector<int> canonical_order(const Tree& tree, const std::string& source);
+  static Model::Joint joint_from_urdf(const urdf::Joint& uj, int body, const std::string& source);
+  static void compute_leg_geometry(Model& m, const std::string& source);
 };
 
-Model ModelBuilder::build(const urdf::ModelInterface& u, const std::string& source, const Eigen::Vector3d& gravity) {
-  Model m;
-  m.name_ = u.getName();
-  m.source_ = source;
-  m.gravity_ = gravity;
+ModelBuilder::Tree ModelBuilder::walk_tree(const urdf::ModelInterface& u, const std::string& source) {
   urdf::LinkConstSharedPtr root = u.getRoot();
   if (!root) fail(source, "URDF has no root link");
-
-  // --- walk the tree; bodies in depth-first order (temporary indices) ---
-  std::vector<Model::Body> bodies;
-  std::vector<Model::Frame> frames;
-  std::vector<urdf::JointConstSharedPtr> body_joint;  // URDF joint of each body (null for the root)
+  Tree tree;
+  std::vector<Model::Body>& bodies = tree.bodies;
   bodies.push_back({});
   bodies[0].name = root->name;
-  body_joint.push_back(nullptr);
+  tree.body_joint.push_back(nullptr);
 
   std::function<void(const urdf::Link&, int, const SE3&)> visit = [&](const urdf::Link& link, int body,
                                                                        const SE3& placement) {
-    frames.push_back({link.name, body, placement});
+    tree.frames.push_back({link.name, body, placement});
     if (link.inertial) {
       const urdf::Inertial& in = *link.inertial;
       if (!std::isfinite(in.mass) || in.mass < 0.0)
@@ -113,16 +119,16 @@ Model ModelBuilder::build(const urdf::ModelInterface& u, const std::string& sour
       Eigen::Matrix3d Ic;
       Ic << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
       if (!Ic.allFinite()) fail(source, "link '" + link.name + "' has a non-finite inertia");
-      const SE3 X = toSE3(in.origin);
+      const SE3 X = to_se3(in.origin);
       if (!finite(X.p)) fail(source, "link '" + link.name + "' has a non-finite inertial origin");
       const Inertia I_link = Inertia::FromMassComInertia(in.mass, X.p, X.R * Ic * X.R.transpose());
-      bodies[static_cast<size_t>(body)].inertia += I_link.transformedBy(placement);
+      bodies[static_cast<size_t>(body)].inertia += I_link.transformed_by(placement);
     }
     for (const urdf::JointSharedPtr& j : link.child_joints) {
       if (!j) continue;
       urdf::LinkConstSharedPtr child = u.getLink(j->child_link_name);
       if (!child) fail(source, "joint '" + j->name + "' has no child link '" + j->child_link_name + "'");
-      const SE3 Xj = toSE3(j->parent_to_joint_origin_transform);
+      const SE3 Xj = to_se3(j->parent_to_joint_origin_transform);
       if (!finite(Xj.p) || !Xj.R.allFinite()) fail(source, "joint '" + j->name + "' has a non-finite origin");
       switch (j->type) {
         case urdf::Joint::FIXED:
@@ -140,7 +146,7 @@ Model ModelBuilder::build(const urdf::ModelInterface& u, const std::string& sour
           b.axis = axis;
           b.axis_is_z = (axis - Eigen::Vector3d::UnitZ()).norm() < 1e-12;
           bodies.push_back(b);
-          body_joint.push_back(j);
+          tree.body_joint.push_back(j);
           visit(*child, static_cast<int>(bodies.size()) - 1, SE3::Identity());
           break;
         }
@@ -150,9 +156,13 @@ Model ModelBuilder::build(const urdf::ModelInterface& u, const std::string& sour
     }
   };
   visit(*root, 0, SE3::Identity());
+  return tree;
+}
 
-  // --- canonical order: body 1 + j for joint j in lf_haa, lf_hfe, ... rh_kfe ---
-  const int nb_found = static_cast<int>(bodies.size());
+/// The new index of each body of the tree: body 1 + j for joint j in
+/// lf_haa, lf_hfe, ... rh_kfe (urdf_joint_names()).
+std::vector<int> ModelBuilder::canonical_order(const Tree& tree, const std::string& source) {
+  const int nb_found = static_cast<int>(tree.bodies.size());
   if (nb_found - 1 != kNumJoints) {
     std::ostringstream os;
     os << "found " << nb_found - 1 << " movable joints, expected the " << kNumJoints
@@ -161,54 +171,67 @@ Model ModelBuilder::build(const urdf::ModelInterface& u, const std::string& sour
   }
   std::vector<int> new_index(static_cast<size_t>(nb_found), -1);
   new_index[0] = 0;
-  for (Leg leg : kAllLegs) {
-    for (int k = 0; k < kJointsPerLeg; ++k) {
-      const std::string name =
-          std::string(legName(leg)) + "_" + legJointName(static_cast<LegJoint>(k)) + "_joint";
-      int found = -1;
-      for (int b = 1; b < nb_found; ++b)
-        if (body_joint[static_cast<size_t>(b)]->name == name) found = b;
-      if (found < 0) fail(source, "missing revolute joint '" + name + "'");
-      new_index[static_cast<size_t>(found)] = 1 + jointIndex(leg, static_cast<LegJoint>(k));
-    }
+  const std::vector<std::string> names = urdf_joint_names();
+  for (int j = 0; j < kNumJoints; ++j) {
+    const std::string& name = names[static_cast<size_t>(j)];
+    int found = -1;
+    for (int b = 1; b < nb_found; ++b)
+      if (tree.body_joint[static_cast<size_t>(b)]->name == name) found = b;
+    if (found < 0) fail(source, "missing revolute joint '" + name + "'");
+    new_index[static_cast<size_t>(found)] = 1 + j;
   }
+  return new_index;
+}
+
+Model::Joint ModelBuilder::joint_from_urdf(const urdf::Joint& uj, int body, const std::string& source) {
+  Model::Joint jt;
+  jt.name = uj.name;
+  jt.body = body;
+  if (uj.type == urdf::Joint::CONTINUOUS || !uj.limits) {
+    jt.lower = -std::numeric_limits<double>::infinity();
+    jt.upper = std::numeric_limits<double>::infinity();
+  } else {
+    jt.lower = uj.limits->lower;
+    jt.upper = uj.limits->upper;
+  }
+  if (uj.limits) {
+    jt.effort = uj.limits->effort;
+    jt.velocity = uj.limits->velocity;
+  }
+  if (uj.type == urdf::Joint::REVOLUTE && !(jt.lower <= jt.upper))
+    fail(source, "joint '" + uj.name + "' has lower limit > upper limit");
+  if (uj.dynamics) {
+    jt.damping = uj.dynamics->damping;
+    jt.friction = uj.dynamics->friction;
+  }
+  return jt;
+}
+
+Model ModelBuilder::build(const urdf::ModelInterface& u, const std::string& source, const Eigen::Vector3d& gravity) {
+  Model m;
+  m.name_ = u.getName();
+  m.source_ = source;
+  m.gravity_ = gravity;
+  const Tree tree = walk_tree(u, source);
+  const std::vector<int> new_index = canonical_order(tree, source);
+  const int nb_found = static_cast<int>(tree.bodies.size());
   m.bodies_.resize(static_cast<size_t>(nb_found));
   m.joints_.resize(kNumJoints);
   for (int b = 0; b < nb_found; ++b) {
     const int nbi = new_index[static_cast<size_t>(b)];
-    Model::Body body = bodies[static_cast<size_t>(b)];
+    Model::Body body = tree.bodies[static_cast<size_t>(b)];
     if (b > 0) {
       body.parent = new_index[static_cast<size_t>(body.parent)];
       body.joint = nbi - 1;
-      const urdf::Joint& uj = *body_joint[static_cast<size_t>(b)];
-      Model::Joint& jt = m.joints_[static_cast<size_t>(body.joint)];
-      jt.name = uj.name;
-      jt.body = nbi;
-      if (uj.type == urdf::Joint::CONTINUOUS || !uj.limits) {
-        jt.lower = -std::numeric_limits<double>::infinity();
-        jt.upper = std::numeric_limits<double>::infinity();
-      } else {
-        jt.lower = uj.limits->lower;
-        jt.upper = uj.limits->upper;
-      }
-      if (uj.limits) {
-        jt.effort = uj.limits->effort;
-        jt.velocity = uj.limits->velocity;
-      }
-      if (uj.type == urdf::Joint::REVOLUTE && !(jt.lower <= jt.upper))
-        fail(source, "joint '" + uj.name + "' has lower limit > upper limit");
-      if (uj.dynamics) {
-        jt.damping = uj.dynamics->damping;
-        jt.friction = uj.dynamics->friction;
-      }
+      m.joints_[static_cast<size_t>(body.joint)] = joint_from_urdf(*tree.body_joint[static_cast<size_t>(b)], nbi, source);
     }
     m.bodies_[static_cast<size_t>(nbi)] = body;
   }
   for (int i = 1; i < nb_found; ++i)
     if (m.bodies_[static_cast<size_t>(i)].parent >= i)
       fail(source, "joint '" + m.joints_[static_cast<size_t>(i - 1)].name + "' is not below its leg's previous joint");
-  for (Model::Frame& f : frames) f.body = new_index[static_cast<size_t>(f.body)];
-  m.frames_ = frames;
+  m.frames_ = tree.frames;
+  for (Model::Frame& f : m.frames_) f.body = new_index[static_cast<size_t>(f.body)];
 
   m.mass_ = 0.0;
   for (const Model::Body& b : m.bodies_) m.mass_ += b.inertia.m;
@@ -221,21 +244,21 @@ Model ModelBuilder::build(const urdf::ModelInterface& u, const std::string& sour
     m.velocity_[j] = jt.velocity;
     m.damping_[j] = jt.damping;
   }
-  computeLegGeometry(m, source);
+  compute_leg_geometry(m, source);
   return m;
 }
 
-void ModelBuilder::computeLegGeometry(Model& m, const std::string& source) {
+void ModelBuilder::compute_leg_geometry(Model& m, const std::string& source) {
   for (Leg leg : kAllLegs) {
-    Model::LegGeometry& g = m.legs_[static_cast<size_t>(legIndex(leg))];
-    g.haa_body = 1 + jointIndex(leg, LegJoint::HAA);
-    g.hfe_body = 1 + jointIndex(leg, LegJoint::HFE);
-    g.kfe_body = 1 + jointIndex(leg, LegJoint::KFE);
-    const std::string lname = legName(leg);
+    Model::LegGeometry& g = m.legs_[static_cast<size_t>(leg_index(leg))];
+    g.haa_body = 1 + joint_index(leg, LegJoint::HAA);
+    g.hfe_body = 1 + joint_index(leg, LegJoint::HFE);
+    g.kfe_body = 1 + joint_index(leg, LegJoint::KFE);
+    const std::string lname = leg_name(leg);
     if (m.body(g.haa_body).parent != 0 || m.body(g.hfe_body).parent != g.haa_body ||
         m.body(g.kfe_body).parent != g.hfe_body)
       fail(source, "leg " + lname + ": expected the chain base -> haa -> hfe -> kfe");
-    g.foot_frame = m.frameId(lname + "_foot");
+    g.foot_frame = m.frame_id(lname + "_foot");
     if (g.foot_frame < 0) fail(source, "missing foot link '" + lname + "_foot'");
     if (m.frame(g.foot_frame).body != g.kfe_body)
       fail(source, "foot link '" + lname + "_foot' is not fixed to the lower leg moved by " + lname + "_kfe_joint");
@@ -263,7 +286,7 @@ void ModelBuilder::computeLegGeometry(Model& m, const std::string& source) {
   }
 }
 
-Model Model::fromUrdfString(const std::string& xml, const std::string& source_name, const Eigen::Vector3d& gravity) {
+Model Model::from_urdf_string(const std::string& xml, const std::string& source_name, const Eigen::Vector3d& gravity) {
   static std::mutex mutex;  // console_bridge's output handler is process-global
   std::lock_guard<std::mutex> lock(mutex);
   CaptureHandler capture;
@@ -284,40 +307,40 @@ Model Model::fromUrdfString(const std::string& xml, const std::string& source_na
   return ModelBuilder::build(*parsed, source_name, gravity);
 }
 
-Model Model::fromUrdfFile(const std::string& path, const Eigen::Vector3d& gravity) {
+Model Model::from_urdf_file(const std::string& path, const Eigen::Vector3d& gravity) {
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, "cannot open the URDF file");
   std::ostringstream ss;
   ss << in.rdbuf();
   if (in.bad()) fail(path, "cannot read the URDF file");
-  return fromUrdfString(ss.str(), path, gravity);
+  return from_urdf_string(ss.str(), path, gravity);
 }
 
-Model Model::withGravity(const Eigen::Vector3d& gravity) const {
+Model Model::with_gravity(const Eigen::Vector3d& gravity) const {
   Model m = *this;
   m.gravity_ = gravity;
   return m;
 }
 
-int Model::frameId(const std::string& link_name) const {
+int Model::frame_id(const std::string& link_name) const {
   for (size_t i = 0; i < frames_.size(); ++i)
     if (frames_[i].name == link_name) return static_cast<int>(i);
   return -1;
 }
 
-int Model::bodyId(const std::string& link_name) const {
-  const int f = frameId(link_name);
+int Model::body_id(const std::string& link_name) const {
+  const int f = frame_id(link_name);
   return f < 0 ? -1 : frames_[static_cast<size_t>(f)].body;
 }
 
-int Model::jointId(const std::string& joint_name) const {
+int Model::joint_id(const std::string& joint_name) const {
   for (size_t i = 0; i < joints_.size(); ++i)
     if (joints_[i].name == joint_name) return static_cast<int>(i);
   return -1;
 }
 
 Data::Data(const Model& model) {
-  const size_t nb = static_cast<size_t>(model.numBodies());
+  const size_t nb = static_cast<size_t>(model.num_bodies());
   liMi.assign(nb, SE3::Identity());
   oMi.assign(nb, SE3::Identity());
   oMf.assign(model.frames().size(), SE3::Identity());
@@ -338,7 +361,7 @@ Data::Data(const Model& model) {
     J_foot_world[k].setZero();
     J_foot_base[k].setZero();
   }
-  mass = model.totalMass();
+  mass = model.total_mass();
   J_com.setZero();
   M.setZero();
   tau.setZero();

@@ -18,7 +18,7 @@ namespace hm = hyq::model;
 
 namespace {
 
-std::string defaultUrdf() {
+std::string default_urdf() {
   const std::string local = "config/robot/hyq.urdf";
   std::error_code ec;
   if (std::filesystem::exists(local, ec)) return local;
@@ -53,40 +53,40 @@ std::string str(const std::string& x) {
   return s + "\"";
 }
 
-void printInfo(const hm::Model& model, const std::string& path) {
+void print_info(const hm::Model& model, const std::string& path) {
   hm::Data data(model);
-  hm::ConfigVector q = hm::makeConfiguration(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(),
-                                             hm::homeJointPositions());
-  hm::computeCenterOfMass(model, data, q);
+  hm::ConfigVector q = hm::make_configuration(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(),
+                                             hm::home_joint_positions());
+  hm::compute_center_of_mass(model, data, q);
   std::printf("model: %s (%s)\n", model.name().c_str(), path.c_str());
-  std::printf("bodies: %d, joints: %d, nq: %d, nv: %d\n", model.numBodies(), hm::kNumJoints, hm::kNq, hm::kNv);
-  std::printf("mass: %.4f kg\n", model.totalMass());
+  std::printf("bodies: %d, joints: %d, nq: %d, nv: %d\n", model.num_bodies(), hm::kNumJoints, hm::kNq, hm::kNv);
+  std::printf("mass: %.4f kg\n", model.total_mass());
   std::printf("home posture (base at the origin, level; joints lf_haa lf_hfe lf_kfe rf_* lh_* rh_*):\n  ");
-  for (int j = 0; j < hm::kNumJoints; ++j) std::printf("%s%.2f", j ? " " : "", q[hm::qIndexOfJoint(j)]);
+  for (int j = 0; j < hm::kNumJoints; ++j) std::printf("%s%.2f", j ? " " : "", q[hm::q_index_of_joint(j)]);
   std::printf("\n");
   std::printf("CoM (base frame) [m]: %+.5f %+.5f %+.5f\n", data.com.x(), data.com.y(), data.com.z());
   std::printf("feet (base frame) [m]:\n");
   for (hm::Leg leg : hm::kAllLegs) {
-    const Eigen::Vector3d& p = data.foot_pos_base[hm::legIndex(leg)];
-    std::printf("  %s: %+.5f %+.5f %+.5f\n", hm::legName(leg), p.x(), p.y(), p.z());
+    const Eigen::Vector3d& p = data.foot_pos_base[hm::leg_index(leg)];
+    std::printf("  %s: %+.5f %+.5f %+.5f\n", hm::leg_name(leg), p.x(), p.y(), p.z());
   }
 }
 
-void printEval(const hm::Model& model, const std::string& path, const hm::ConfigVector& q,
+void print_eval(const hm::Model& model, const std::string& path, const hm::ConfigVector& q,
                const hm::TangentVector& v, bool json) {
   hm::Data data(model);
-  hm::computeAllTerms(model, data, q, v);
-  hm::updateFramePlacements(model, data);
+  hm::compute_all_terms(model, data, q, v);
+  hm::update_frame_placements(model, data);
   const hm::SE3& base = data.oMi[0];
-  const Eigen::Vector3d L_base = hm::momentumAboutPoint(data, base.p).angular;
+  const Eigen::Vector3d L_base = hm::momentum_about_point(data, base.p).angular;
   if (!json) {
     std::printf("base position [m]: %+.6f %+.6f %+.6f\n", base.p.x(), base.p.y(), base.p.z());
-    const Eigen::Vector3d rpy = hm::rotationToRpy(base.R);
+    const Eigen::Vector3d rpy = hm::rotation_to_rpy(base.R);
     std::printf("base rpy [rad]: %+.6f %+.6f %+.6f\n", rpy.x(), rpy.y(), rpy.z());
     std::printf("CoM (world) [m]: %+.6f %+.6f %+.6f\n", data.com.x(), data.com.y(), data.com.z());
     for (hm::Leg leg : hm::kAllLegs) {
-      const Eigen::Vector3d& p = data.foot_pos_world[hm::legIndex(leg)];
-      std::printf("foot %s (world) [m]: %+.6f %+.6f %+.6f\n", hm::legName(leg), p.x(), p.y(), p.z());
+      const Eigen::Vector3d& p = data.foot_pos_world[hm::leg_index(leg)];
+      std::printf("foot %s (world) [m]: %+.6f %+.6f %+.6f\n", hm::leg_name(leg), p.x(), p.y(), p.z());
     }
     std::printf("angular momentum about the base origin (world axes): %+.6f %+.6f %+.6f\n", L_base.x(), L_base.y(),
                 L_base.z());
@@ -101,14 +101,14 @@ void printEval(const hm::Model& model, const std::string& path, const hm::Config
                                     "matrices row-major as arrays of rows") << ",\n";
   o << "  \"q\": " << vec(q) << ",\n";
   o << "  \"v\": " << vec(v) << ",\n";
-  o << "  \"mass\": " << num(model.totalMass()) << ",\n";
-  o << "  \"base\": {\"position\": " << vec(base.p) << ", \"rpy\": " << vec(hm::rotationToRpy(base.R))
+  o << "  \"mass\": " << num(model.total_mass()) << ",\n";
+  o << "  \"base\": {\"position\": " << vec(base.p) << ", \"rpy\": " << vec(hm::rotation_to_rpy(base.R))
     << ", \"quaternion_wxyz\": " << vec(q.segment<4>(3)) << ", \"rotation\": " << mat(base.R) << "},\n";
   o << "  \"feet\": {\n";
   for (hm::Leg leg : hm::kAllLegs) {
-    const int k = hm::legIndex(leg);
-    const hm::SE3& F = data.oMf[static_cast<size_t>(model.footFrame(leg))];
-    o << "    " << str(hm::legName(leg)) << ": {\"position_world\": " << vec(F.p)
+    const int k = hm::leg_index(leg);
+    const hm::SE3& F = data.oMf[static_cast<size_t>(model.foot_frame(leg))];
+    o << "    " << str(hm::leg_name(leg)) << ": {\"position_world\": " << vec(F.p)
       << ", \"rotation_world\": " << mat(F.R) << ", \"position_base\": " << vec(data.foot_pos_base[k])
       << ", \"velocity_world\": " << vec(data.foot_vel_world[k])
       << ", \"jacobian_world\": " << mat(data.J_foot_world[k]) << ", \"jacobian_base\": " << mat(data.J_foot_base[k])
@@ -131,18 +131,18 @@ void printEval(const hm::Model& model, const std::string& path, const hm::Config
 // with the base at the given pose; one line per leg, then the 12 angles as a
 // YAML list (what a scenario's initial_posture.q takes). Exit 1 if a foot is
 // out of reach or a joint out of its limits.
-int printIk(const hm::Model& model, const std::vector<double>& base, const std::vector<double>& feet) {
+int print_ik(const hm::Model& model, const std::vector<double>& base, const std::vector<double>& feet) {
   const Eigen::Vector3d p(base[0], base[1], base[2]);
-  const Eigen::Matrix3d R = hm::rpyToRotation(Eigen::Vector3d(base[3], base[4], base[5]));
-  hm::JointVector q = hm::homeJointPositions();
+  const Eigen::Matrix3d R = hm::rpy_to_rotation(Eigen::Vector3d(base[3], base[4], base[5]));
+  hm::JointVector q = hm::home_joint_positions();
   bool ok = true;
   for (int f = 0; f < 4; ++f) {
     const auto leg = static_cast<hm::Leg>(f);
     const Eigen::Vector3d foot_world(feet[3 * f], feet[3 * f + 1], feet[3 * f + 2]);
     const Eigen::Vector3d foot_base = R.transpose() * (foot_world - p);
-    const hm::LegIkResult r = hm::legInverseKinematics(model, leg, foot_base, q.segment<3>(3 * f));
+    const hm::LegIkResult r = hm::leg_inverse_kinematics(model, leg, foot_base, q.segment<3>(3 * f));
     q.segment<3>(3 * f) = r.q;
-    std::printf("%s: %s  q = [%.4f, %.4f, %.4f]\n", hm::legName(leg), r.ok() ? "ok" : hm::describe(model, leg, r).c_str(),
+    std::printf("%s: %s  q = [%.4f, %.4f, %.4f]\n", hm::leg_name(leg), r.ok() ? "ok" : hm::describe(model, leg, r).c_str(),
                 r.q[0], r.q[1], r.q[2]);
     ok = ok && r.ok();
   }
@@ -182,11 +182,11 @@ int main(int argc, char** argv) {
       ->required();
   CLI11_PARSE(app, argc, argv);
 
-  if (urdf.empty()) urdf = defaultUrdf();
+  if (urdf.empty()) urdf = default_urdf();
   try {
-    const hm::Model model = hm::Model::fromUrdfFile(urdf);
+    const hm::Model model = hm::Model::from_urdf_file(urdf);
     if (*info) {
-      printInfo(model, urdf);
+      print_info(model, urdf);
     } else if (*eval) {
       hm::RpyConfigVector x;
       for (int i = 0; i < 18; ++i) x[i] = qv[static_cast<size_t>(i)];
@@ -197,9 +197,9 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "hyq_model: error: --q/--qd must be finite numbers\n");
         return 2;
       }
-      printEval(model, urdf, hm::configurationFromRpy(x), v, json);
+      print_eval(model, urdf, hm::configuration_from_rpy(x), v, json);
     } else if (*ik) {
-      return printIk(model, ik_base, ik_feet);
+      return print_ik(model, ik_base, ik_feet);
     }
   } catch (const hm::ModelError& e) {
     std::fprintf(stderr, "hyq_model: error: %s\n", e.what());

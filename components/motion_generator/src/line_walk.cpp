@@ -25,11 +25,11 @@ hb::StancePair other(hb::StancePair p) {
   return p == hb::StancePair::RF_LH ? hb::StancePair::LF_RH : hb::StancePair::RF_LH;
 }
 
-bool isLeft(hm::Leg leg) { return leg == hm::Leg::LF || leg == hm::Leg::LH; }
-bool isFront(hm::Leg leg) { return leg == hm::Leg::LF || leg == hm::Leg::RF; }
+bool is_left(hm::Leg leg) { return leg == hm::Leg::LF || leg == hm::Leg::LH; }
+bool is_front(hm::Leg leg) { return leg == hm::Leg::LF || leg == hm::Leg::RF; }
 
 // hyq::msg::MotionMode (idl/MotionCommand.idl). RF_LH stance = the "14" legs swing.
-std::uint8_t paperMode(WalkMode m, hb::StancePair pair) {
+std::uint8_t paper_mode(WalkMode m, hb::StancePair pair) {
   const int base = pair == hb::StancePair::RF_LH ? 0 : 4;
   switch (m) {
     case WalkMode::LiftOff: return static_cast<std::uint8_t>(base + 1);
@@ -40,7 +40,7 @@ std::uint8_t paperMode(WalkMode m, hb::StancePair pair) {
   }
 }
 
-PhaseKind phaseKind(WalkMode m) {
+PhaseKind phase_kind(WalkMode m) {
   switch (m) {
     case WalkMode::LiftOff: return PhaseKind::LiftOff;
     case WalkMode::MoveAlongLine:
@@ -52,7 +52,7 @@ PhaseKind phaseKind(WalkMode m) {
 
 }  // namespace
 
-const char* toString(WalkMode m) {
+const char* to_string(WalkMode m) {
   switch (m) {
     case WalkMode::FullStance: return "full_stance";
     case WalkMode::LiftOff: return "lift_off";
@@ -113,7 +113,7 @@ LineWalk::LineWalk(const hm::Model& model, const LineWalkParams& params, const M
   out_.preview.count = preview_.preview_samples;
 }
 
-Eigen::Vector3d LineWalk::toWalkFrame(const Eigen::Vector3d& p_world) const {
+Eigen::Vector3d LineWalk::to_walk_frame(const Eigen::Vector3d& p_world) const {
   return walk_R_.transpose() * (p_world - walk_origin_);
 }
 
@@ -128,25 +128,25 @@ bool LineWalk::balanced(const WalkInput& in, double dt, bool settled) {
   return now && balanced_for_ >= p_.balanced_hold_s;
 }
 
-hb::VirtualVector LineWalk::levelChart(const WalkInput& in, const hb::SupportLine& line, double world_yaw) const {
-  const hm::ConfigVector q_level = hm::makeConfiguration(
+hb::VirtualVector LineWalk::level_chart(const WalkInput& in, const hb::SupportLine& line, double world_yaw) const {
+  const hm::ConfigVector q_level = hm::make_configuration(
       in.q.head<3>(), Eigen::Quaterniond(Eigen::AngleAxisd(world_yaw, Eigen::Vector3d::UnitZ())),
-      hm::jointPositions(in.q));
-  return hb::virtualCoordinates(line, pair_, q_level);
+      hm::joint_positions(in.q));
+  return hb::virtual_coordinates(line, pair_, q_level);
 }
 
-double LineWalk::walkHeadingYaw(const WalkInput& in) const {
-  const hb::StanceLegs legs = hb::stanceLegs(pair_);
+double LineWalk::walk_heading_yaw(const WalkInput& in) const {
+  const hb::StanceLegs legs = hb::stance_legs(pair_);
   const auto line =
-      hb::makeSupportLine(in.feet_world[hm::legIndex(legs.front)], in.feet_world[hm::legIndex(legs.hind)]);
-  return levelChart(in, line, std::atan2(walk_R_(1, 0), walk_R_(0, 0)))[hb::kYm + hb::kMyaw];
+      hb::make_support_line(in.feet_world[hm::leg_index(legs.front)], in.feet_world[hm::leg_index(legs.hind)]);
+  return level_chart(in, line, std::atan2(walk_R_(1, 0), walk_R_(0, 0)))[hb::kYm + hb::kMyaw];
 }
 
 void LineWalk::latch(const WalkInput& in, double lift_m, double spread_m, bool turn) {
-  const hb::StanceLegs legs = hb::stanceLegs(pair_);
+  const hb::StanceLegs legs = hb::stance_legs(pair_);
   const auto line =
-      hb::makeSupportLine(in.feet_world[hm::legIndex(legs.front)], in.feet_world[hm::legIndex(legs.hind)]);
-  const hb::VirtualVector y = hb::virtualCoordinates(line, pair_, in.q);
+      hb::make_support_line(in.feet_world[hm::leg_index(legs.front)], in.feet_world[hm::leg_index(legs.hind)]);
+  const hb::VirtualVector y = hb::virtual_coordinates(line, pair_, in.q);
   const bool first = !y_lift_valid_;
   // the trunk's height and pitch of the first lift-off are the walk's: later
   // lift-offs return to them (no drift from cycle to cycle)
@@ -173,7 +173,7 @@ void LineWalk::latch(const WalkInput& in, double lift_m, double spread_m, bool t
     yaw_target = walk_yaw + (pair_ == hb::StancePair::RF_LH ? 1.0 : -1.0) * p_.stance_yaw_rad;
   }
   {
-    const hb::VirtualVector y_level = levelChart(in, line, yaw_target);
+    const hb::VirtualVector y_level = level_chart(in, line, yaw_target);
     y_h_level_ = y_level[hb::kYh];
     y_yaw_target_ = y_level[hb::kYm + hb::kMyaw];
   }
@@ -191,25 +191,25 @@ void LineWalk::latch(const WalkInput& in, double lift_m, double spread_m, bool t
   const Eigen::Vector3d up_base = R.transpose() * Eigen::Vector3d::UnitZ();
   for (int j = 0; j < 2; ++j) {
     const hm::Leg leg = legs.swing[j];
-    const Eigen::Vector3d q_leg = hm::jointPositions(in.q).segment<3>(3 * hm::legIndex(leg));
+    const Eigen::Vector3d q_leg = hm::joint_positions(in.q).segment<3>(3 * hm::leg_index(leg));
     swing_q_[j] = q_leg;
-    swing_[j].p0 = hm::legForwardKinematics(model_, leg, q_leg);
+    swing_[j].p0 = hm::leg_forward_kinematics(model_, leg, q_leg);
     // up first, out once clear of the ground: a foot that spreads while it
     // still carries load slides outwards on the top (over its edge)
-    swing_[j].late = p_.spread_when_clear ? Eigen::Vector3d((isLeft(leg) ? 1.0 : -1.0) * spread_m * lateral_base)
+    swing_[j].late = p_.spread_when_clear ? Eigen::Vector3d((is_left(leg) ? 1.0 : -1.0) * spread_m * lateral_base)
                                           : Eigen::Vector3d::Zero();
     swing_[j].late_g = 0.0;
     swing_[j].late_t0 = -1.0;
     swing_[j].across.setZero();
     swing_[j].free_steps = 0;
-    swing_[j].start_z = in.feet_world[hm::legIndex(leg)].z();
-    swing_[j].p1 = swing_[j].p0 + lift_m * up_base + (isLeft(leg) ? 1.0 : -1.0) * spread_m * lateral_base;
+    swing_[j].start_z = in.feet_world[hm::leg_index(leg)].z();
+    swing_[j].p1 = swing_[j].p0 + lift_m * up_base + (is_left(leg) ? 1.0 : -1.0) * spread_m * lateral_base;
     swing_[j].world = false;
     swing_[j].frozen = false;
   }
 }
 
-double alignShift(const Eigen::Vector3d& stance_front, const Eigen::Vector3d& stance_hind,
+double align_shift(const Eigen::Vector3d& stance_front, const Eigen::Vector3d& stance_hind,
                   const Eigen::Vector3d& new_front, const Eigen::Vector3d& new_hind, const Eigen::Vector3d& com,
                   double max_shift, bool* clamped) {
   const Eigen::Vector2d h0 = stance_hind.head<2>(), h1 = new_hind.head<2>();
@@ -232,21 +232,21 @@ double alignShift(const Eigen::Vector3d& stance_front, const Eigen::Vector3d& st
   return shift;
 }
 
-void LineWalk::planFootholds(const WalkInput& in) {
-  const hb::StanceLegs legs = hb::stanceLegs(pair_);
+void LineWalk::plan_footholds(const WalkInput& in) {
+  const hb::StanceLegs legs = hb::stance_legs(pair_);
   const Eigen::Matrix3d& R = R_;
   const Eigen::Vector3d base = in.q.head<3>();
   // along the line: step/2 ahead of the nominal x (base frame), in the walk frame
   std::array<Eigen::Vector3d, 2> w;
   for (int j = 0; j < 2; ++j) {
     const hm::Leg leg = legs.swing[j];
-    Eigen::Vector3d p = hm::legForwardKinematics(model_, leg, swing_q_[j]);
-    p.x() = p_.foot_x_base[isFront(leg) ? 0 : 1] + 0.5 * p_.step_m;
-    w[j] = toWalkFrame(R * p + base);
-    w[j].y() = (isLeft(leg) ? 1.0 : -1.0) * p_.lateral_offset_m;
+    Eigen::Vector3d p = hm::leg_forward_kinematics(model_, leg, swing_q_[j]);
+    p.x() = p_.foot_x_base[is_front(leg) ? 0 : 1] + 0.5 * p_.step_m;
+    w[j] = to_walk_frame(R * p + base);
+    w[j].y() = (is_left(leg) ? 1.0 : -1.0) * p_.lateral_offset_m;
     // ahead of the stance foot of its end (front: the other front foot)
-    const hm::Leg beside = isFront(leg) ? legs.front : legs.hind;
-    w[j].x() = std::max(w[j].x(), toWalkFrame(in.feet_world[hm::legIndex(beside)]).x() + p_.min_stagger_m);
+    const hm::Leg beside = is_front(leg) ? legs.front : legs.hind;
+    w[j].x() = std::max(w[j].x(), to_walk_frame(in.feet_world[hm::leg_index(beside)]).x() + p_.min_stagger_m);
   }
   // across: shift both so that the line through them passes under the CoM
   // as it will be once the swing legs are there. The swing legs' own step
@@ -258,14 +258,14 @@ void LineWalk::planFootholds(const WalkInput& in) {
     const hm::Leg leg = legs.swing[j];
     Eigen::Vector3d world = walk_R_ * w[j] + walk_origin_;
     world.z() = surface_z_;
-    const auto ik = hm::legInverseKinematics(model_, leg, R.transpose() * (world - base), swing_q_[j]);
-    if (ik.ok()) q_there.segment<3>(hm::qIndexOfJoint(3 * hm::legIndex(leg))) = ik.q;
+    const auto ik = hm::leg_inverse_kinematics(model_, leg, R.transpose() * (world - base), swing_q_[j]);
+    if (ik.ok()) q_there.segment<3>(hm::q_index_of_joint(3 * hm::leg_index(leg))) = ik.q;
   }
-  hm::computeCenterOfMass(model_, data_, in.q);
+  hm::compute_center_of_mass(model_, data_, in.q);
   const Eigen::Vector3d com_now = data_.com;
-  hm::computeCenterOfMass(model_, data_, q_there);
-  const Eigen::Vector3d a = (in.feet_world[hm::legIndex(legs.front)] - in.feet_world[hm::legIndex(legs.hind)]).normalized();
-  const Eigen::Vector3d c = toWalkFrame(in.com_world + a * a.dot(data_.com - com_now));
+  hm::compute_center_of_mass(model_, data_, q_there);
+  const Eigen::Vector3d a = (in.feet_world[hm::leg_index(legs.front)] - in.feet_world[hm::leg_index(legs.hind)]).normalized();
+  const Eigen::Vector3d c = to_walk_frame(in.com_world + a * a.dot(data_.com - com_now));
   // The front foothold stays at its place on the walk's line and the hind one
   // moves (within max_lateral_correction_m) to put the line under the CoM:
   // moving along that line then takes the CoM back towards the walk's line.
@@ -284,12 +284,12 @@ void LineWalk::planFootholds(const WalkInput& in) {
     foothold_[j] = world;
     // in the world frame: the foothold is reached whatever the trunk's sway
     // (the paper's kinematic adjustment)
-    swing_[j].p0 = R * hm::legForwardKinematics(model_, legs.swing[j], swing_q_[j]) + base;
+    swing_[j].p0 = R * hm::leg_forward_kinematics(model_, legs.swing[j], swing_q_[j]) + base;
     swing_[j].p1 = world + Eigen::Vector3d(0, 0, p_.clearance_m);
     // in across the walk late, once past the other foot of its end (their
     // lower legs, 4 cm thick, pass 3-5 cm apart on a straight path); a foot
     // that has to move out goes straight
-    const Eigen::Vector3d outward = (isLeft(legs.swing[j]) ? 1.0 : -1.0) * walk_R_.col(1);
+    const Eigen::Vector3d outward = (is_left(legs.swing[j]) ? 1.0 : -1.0) * walk_R_.col(1);
     const double out = outward.dot(swing_[j].p1 - swing_[j].p0);
     swing_[j].across = p_.pass_wide && out < 0.0 ? Eigen::Vector3d(out * outward) : Eigen::Vector3d::Zero();
     swing_[j].late.setZero();
@@ -300,13 +300,13 @@ void LineWalk::planFootholds(const WalkInput& in) {
 }
 
 
-bool LineWalk::spreadDone() const {
+bool LineWalk::spread_done() const {
   for (const SwingPath& path : swing_)
     if (!path.late.isZero() && path.late_g < 1.0) return false;
   return true;
 }
 
-Eigen::Vector3d LineWalk::pathPoint(const SwingPath& path, const WalkInput& in, double s) const {
+Eigen::Vector3d LineWalk::path_point(const SwingPath& path, const WalkInput& in, double s) const {
   const Eigen::Vector3d p =
       path.p0 + (path.p1 - path.p0 - path.late - path.across) * s + path.late * path.late_g + path.across * (s * s * s);
   if (!path.world) return p;
@@ -339,18 +339,18 @@ void LineWalk::enter(WalkMode m, const WalkInput& in) {
       // put down stay where they stopped
       y_m_from_ = y_m_to_;
       for (int j = 0; j < 2; ++j)
-        if (!swing_[j].frozen) hold(j, in, pathPoint(swing_[j], in, 1.0));
+        if (!swing_[j].frozen) hold(j, in, path_point(swing_[j], in, 1.0));
       break;
     case WalkMode::LiftOff:
       latch(in, p_.lift_m, p_.spread_m, true);
       break;
     case WalkMode::MoveAlongLine: {
       // the stance feet from where they are to foot_x_base - step/2
-      const hb::StanceLegs legs = hb::stanceLegs(pair_);
+      const hb::StanceLegs legs = hb::stance_legs(pair_);
       double ahead = 0.0;
       for (const hm::Leg leg : {legs.front, legs.hind}) {
-        const Eigen::Vector3d q_leg = hm::jointPositions(in.q).segment<3>(3 * hm::legIndex(leg));
-        ahead += 0.5 * (hm::legForwardKinematics(model_, leg, q_leg).x() - p_.foot_x_base[isFront(leg) ? 0 : 1]);
+        const Eigen::Vector3d q_leg = hm::joint_positions(in.q).segment<3>(3 * hm::leg_index(leg));
+        ahead += 0.5 * (hm::leg_forward_kinematics(model_, leg, q_leg).x() - p_.foot_x_base[is_front(leg) ? 0 : 1]);
       }
       const double remaining = std::max(0.0, p_.distance_m - travelled_);
       move_ = std::clamp(ahead + 0.5 * p_.step_m, 0.0, remaining);
@@ -370,8 +370,8 @@ void LineWalk::enter(WalkMode m, const WalkInput& in) {
       // the heading back to the walk's on the way to the footholds: the
       // turn that brought the stance hips to the line takes the landing
       // legs' hips away from it (their HAA would land near the stop)
-      if (p_.hold_heading) y_m_to_[hb::kMyaw] = walkHeadingYaw(in);
-      planFootholds(in);
+      if (p_.hold_heading) y_m_to_[hb::kMyaw] = walk_heading_yaw(in);
+      plan_footholds(in);
       break;
     case WalkMode::TouchDown:
       aligning_ = false;
@@ -396,18 +396,18 @@ void LineWalk::enter(WalkMode m, const WalkInput& in) {
 // fixed or moving in the world moves in the base frame with the trunk's
 // twist too: pd_base = R^T (pd_world - v) - omega x p_base; without that term
 // the foot lags the trunk's sway and lands several mm off its foothold.
-void LineWalk::swingReference(const WalkInput& in, double tau, double duration) {
+void LineWalk::swing_reference(const WalkInput& in, double tau, double duration) {
   double s, ds, dds;
   quintic(tau, s, ds, dds);
-  const hb::StanceLegs legs = hb::stanceLegs(pair_);
+  const hb::StanceLegs legs = hb::stance_legs(pair_);
   const Eigen::Matrix3d& R = R_;
   for (int j = 0; j < 2; ++j) {
     const hm::Leg leg = legs.swing[j];
     SwingPath& path = swing_[j];
     double late_gd = 0.0, late_gdd = 0.0;  // d/dt, d2/dt2 of late_g
     if (!path.late.isZero()) {
-      path.free_steps = in.contact[hm::legIndex(leg)] ? 0 : path.free_steps + 1;
-      const bool clear = in.feet_world[hm::legIndex(leg)].z() >= path.start_z + kLateClearance;
+      path.free_steps = in.contact[hm::leg_index(leg)] ? 0 : path.free_steps + 1;
+      const bool clear = in.feet_world[hm::leg_index(leg)].z() >= path.start_z + kLateClearance;
       if (path.late_t0 < 0.0 && s >= kLateStart && path.free_steps >= 3 && clear) path.late_t0 = in.t_s;
       if (path.late_t0 >= 0.0) {
         const double T = kLateFraction * duration;
@@ -420,8 +420,8 @@ void LineWalk::swingReference(const WalkInput& in, double tau, double duration) 
     // a foot on the ground is held where it is in the world, whatever the
     // trunk does (the paper's kinematic adjustment): it is not dragged along
     const Eigen::Vector3d p = path.frozen ? Eigen::Vector3d(R.transpose() * (path.p_world - in.q.head<3>()))
-                                          : pathPoint(path, in, s);
-    const auto ik = hm::legInverseKinematics(model_, leg, p, swing_q_[j]);
+                                          : path_point(path, in, s);
+    const auto ik = hm::leg_inverse_kinematics(model_, leg, p, swing_q_[j]);
     if (ik.ok()) swing_q_[j] = ik.q;
     else ++counters_.ik_failures;
     // the path's own rate and acceleration, in the base frame
@@ -437,7 +437,7 @@ void LineWalk::swingReference(const WalkInput& in, double tau, double duration) 
     }
     if (path.world && !path.frozen) pd -= R.transpose() * in.base_linear_velocity + in.base_angular_velocity.cross(p);
     Eigen::Vector3d qd = Eigen::Vector3d::Zero(), qdd = Eigen::Vector3d::Zero();
-    const hm::LegJacobian lj = hm::legJacobian(model_, leg, swing_q_[j]);
+    const hm::LegJacobian lj = hm::leg_jacobian(model_, leg, swing_q_[j]);
     if (lj.inverse_condition > 1e-3) {
       const Eigen::Matrix3d Jinv = lj.J.inverse();
       qd = Jinv * pd;
@@ -450,7 +450,7 @@ void LineWalk::swingReference(const WalkInput& in, double tau, double duration) 
 }
 
 const MotionOutput& LineWalk::step(const WalkInput& in) {
-  R_ = hm::baseQuaternion(in.q).normalized().toRotationMatrix();
+  R_ = hm::base_quaternion(in.q).normalized().toRotationMatrix();
   if (!started_) {
     started_ = true;
     out_.phase = -1;
@@ -469,7 +469,7 @@ const MotionOutput& LineWalk::step(const WalkInput& in) {
   const double t = in.t_s - mode_start_;
 
   events(in, dt, t);
-  writeOutput(in);
+  write_output(in);
   return out_;
 }
 
@@ -482,7 +482,7 @@ void LineWalk::events(const WalkInput& in, double dt, double t) {
       break;
     case WalkMode::LiftOff:
       if (t >= p_.lift_off_s) {
-        if (balanced(in, dt) && spreadDone()) {
+        if (balanced(in, dt) && spread_done()) {
           enter(WalkMode::MoveAlongLine, in);
         } else if (t >= p_.lift_off_s + p_.balanced_timeout_s) {
           ++counters_.balanced_timeouts;
@@ -491,25 +491,25 @@ void LineWalk::events(const WalkInput& in, double dt, double t) {
       }
       break;
     case WalkMode::MoveAlongLine:
-      moveAlongLineEvents(in, dt, t);
+      move_along_line_events(in, dt, t);
       break;
     case WalkMode::LineIntersection:
       if (t >= p_.intersection_s) enter(WalkMode::TouchDown, in);
       break;
     case WalkMode::TouchDown:
-      touchDownEvents(in, dt, t);
+      touch_down_events(in, dt, t);
       break;
     case WalkMode::Done:
       break;
   }
 }
 
-void LineWalk::moveAlongLineEvents(const WalkInput& in, double dt, double t) {
+void LineWalk::move_along_line_events(const WalkInput& in, double dt, double t) {
   if (t >= move_duration_) {
-    const hb::StanceLegs legs = hb::stanceLegs(pair_);
+    const hb::StanceLegs legs = hb::stance_legs(pair_);
     const auto line =
-        hb::makeSupportLine(in.feet_world[hm::legIndex(legs.front)], in.feet_world[hm::legIndex(legs.hind)]);
-    const double s = hb::virtualCoordinates(line, pair_, in.q)[hb::kYm + hb::kMs];
+        hb::make_support_line(in.feet_world[hm::leg_index(legs.front)], in.feet_world[hm::leg_index(legs.hind)]);
+    const double s = hb::virtual_coordinates(line, pair_, in.q)[hb::kYm + hb::kMs];
     // once reached, only the balance wait's timeout applies (a push may
     // take the trunk out of the tolerance again while it waits)
     reached_ = reached_ || std::abs(s - y_m_to_[hb::kMs]) < p_.position_tolerance_m;
@@ -532,21 +532,21 @@ void LineWalk::moveAlongLineEvents(const WalkInput& in, double dt, double t) {
 
 // The swing feet stop where they touch; once both have landed the trunk
 // aligns on four feet (or the next pair lifts off at once).
-void LineWalk::touchDownEvents(const WalkInput& in, double dt, double t) {
-  const hb::StanceLegs legs = hb::stanceLegs(pair_);
+void LineWalk::touch_down_events(const WalkInput& in, double dt, double t) {
+  const hb::StanceLegs legs = hb::stance_legs(pair_);
   double s, ds, dds;
   quintic(t / p_.touch_down_s, s, ds, dds);
   for (int j = 0; j < 2; ++j) {
-    contact_steps_[j] = in.contact[hm::legIndex(legs.swing[j])] ? contact_steps_[j] + 1 : 0;
+    contact_steps_[j] = in.contact[hm::leg_index(legs.swing[j])] ? contact_steps_[j] + 1 : 0;
     // a foot stops where its contact is made (three samples in a row):
     // pressed by a set depth below where it stands, or at its path point
     if (!swing_[j].frozen && contact_steps_[j] >= 3) {
       if (p_.touch_down_hold_depth_m >= 0.0) {
         const hm::Leg leg = legs.swing[j];
-        const Eigen::Vector3d q_leg = hm::jointPositions(in.q).segment<3>(3 * hm::legIndex(leg));
-        hold(j, in, hm::legForwardKinematics(model_, leg, q_leg), p_.touch_down_hold_depth_m);
+        const Eigen::Vector3d q_leg = hm::joint_positions(in.q).segment<3>(3 * hm::leg_index(leg));
+        hold(j, in, hm::leg_forward_kinematics(model_, leg, q_leg), p_.touch_down_hold_depth_m);
       } else {
-        hold(j, in, pathPoint(swing_[j], in, s));
+        hold(j, in, path_point(swing_[j], in, s));
       }
     }
   }
@@ -571,17 +571,17 @@ void LineWalk::touchDownEvents(const WalkInput& in, double dt, double t) {
     } else if (p_.align_s > 0.0 && landed) {
       // on four feet: the trunk along the stance line to where the new
       // pair's line crosses it (the feet where the estimator has them)
-      const hb::StanceLegs now = hb::stanceLegs(pair_), next = hb::stanceLegs(other(pair_));
+      const hb::StanceLegs now = hb::stance_legs(pair_), next = hb::stance_legs(other(pair_));
       bool clamped = false;
-      const double shift = alignShift(in.feet_world[hm::legIndex(now.front)], in.feet_world[hm::legIndex(now.hind)],
-                                      in.feet_world[hm::legIndex(next.front)], in.feet_world[hm::legIndex(next.hind)],
+      const double shift = align_shift(in.feet_world[hm::leg_index(now.front)], in.feet_world[hm::leg_index(now.hind)],
+                                      in.feet_world[hm::leg_index(next.front)], in.feet_world[hm::leg_index(next.hind)],
                                       in.com_world, p_.align_max_shift_m, &clamped);
       if (clamped) ++counters_.align_clamped;
       y_m_from_ = y_m_to_;
       y_m_to_[hb::kMs] += shift;
       // and the trunk's heading back to the walk's: the next lift-off
       // then starts with neither pair's hips turned away from the line
-      if (p_.hold_heading) y_m_to_[hb::kMyaw] = walkHeadingYaw(in);
+      if (p_.hold_heading) y_m_to_[hb::kMyaw] = walk_heading_yaw(in);
       aligning_ = true;
       align_start_ = in.t_s;
     } else {
@@ -593,14 +593,14 @@ void LineWalk::touchDownEvents(const WalkInput& in, double dt, double t) {
 
 // The references of the current mode: the trunk's coordinates, the swing
 // legs along their paths, the y_h preview.
-void LineWalk::writeOutput(const WalkInput& in) {
+void LineWalk::write_output(const WalkInput& in) {
   const double t = in.t_s - mode_start_;
 
-  out_.kind = phaseKind(mode_);
+  out_.kind = phase_kind(mode_);
   out_.pair = pair_;
   out_.balancing = true;
   out_.finished = mode_ == WalkMode::Done;
-  out_.paper_mode = paperMode(mode_, pair_);
+  out_.paper_mode = paper_mode(mode_, pair_);
   out_.ik_failed = false;
   // trunk coordinates: blends from y_m_from_ to y_m_to_ (LiftOff, MoveAlongLine, LineIntersection, the alignment)
   double s = 1.0, ds = 0.0, dds = 0.0, T = 1.0;
@@ -619,10 +619,10 @@ void LineWalk::writeOutput(const WalkInput& in) {
   out_.ydd_m_ff = delta * (dds / (T * T));
   // swing legs: along their paths (LiftOff, LineIntersection, TouchDown), else held
   const std::uint32_t ik_before = counters_.ik_failures;
-  if (mode_ == WalkMode::LiftOff) swingReference(in, t / p_.lift_off_s, p_.lift_off_s);
-  else if (mode_ == WalkMode::LineIntersection) swingReference(in, t / p_.intersection_s, p_.intersection_s);
+  if (mode_ == WalkMode::LiftOff) swing_reference(in, t / p_.lift_off_s, p_.lift_off_s);
+  else if (mode_ == WalkMode::LineIntersection) swing_reference(in, t / p_.intersection_s, p_.intersection_s);
   else if (mode_ == WalkMode::TouchDown || mode_ == WalkMode::FullStance || mode_ == WalkMode::Done)
-    swingReference(in, t / p_.touch_down_s, p_.touch_down_s);
+    swing_reference(in, t / p_.touch_down_s, p_.touch_down_s);
   else {
     for (int j = 0; j < 2; ++j) {
       out_.y_m_ref.segment<3>(hb::kMswing + 3 * j) = swing_q_[j];

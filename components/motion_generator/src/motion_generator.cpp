@@ -11,7 +11,7 @@ namespace {
 
 // hyq::msg::MotionMode values (idl/MotionCommand.idl; the paper's Fig. 3 names:
 // "14" lifts LF and RH, so the stance is RF-LH).
-std::uint8_t paperMode(PhaseKind k, hb::StancePair pair) {
+std::uint8_t paper_mode(PhaseKind k, hb::StancePair pair) {
   const bool lifts14 = pair == hb::StancePair::RF_LH;
   switch (k) {
     case PhaseKind::FullStance: return 0;
@@ -24,7 +24,7 @@ std::uint8_t paperMode(PhaseKind k, hb::StancePair pair) {
 
 }  // namespace
 
-const char* toString(PhaseKind k) {
+const char* to_string(PhaseKind k) {
   switch (k) {
     case PhaseKind::FullStance: return "full_stance";
     case PhaseKind::LiftOff: return "lift_off";
@@ -42,7 +42,7 @@ MotionGenerator::MotionGenerator(const hm::Model& model, std::vector<Phase> phas
   bool lifted = false;
   for (std::size_t k = 0; k < phases_.size(); ++k) {
     const Phase& ph = phases_[k];
-    const std::string where = "phase " + std::to_string(k) + " (" + toString(ph.kind) + ")";
+    const std::string where = "phase " + std::to_string(k) + " (" + to_string(ph.kind) + ")";
     if (!(ph.duration_s > 0)) throw std::invalid_argument(where + ": duration must be positive");
     for (std::size_t i = 1; i < ph.y_h.size(); ++i)
       if (!(ph.y_h[i].t_s > ph.y_h[i - 1].t_s)) throw std::invalid_argument(where + ": y_h keypoint times must increase");
@@ -87,23 +87,23 @@ void MotionGenerator::enter(std::size_t k, double start_s, const MotionInput& in
     case PhaseKind::FullStance:
       break;
     case PhaseKind::LiftOff: {
-      const hb::StanceLegs legs = hb::stanceLegs(ph.pair);
-      const auto line = hb::makeSupportLine(in.feet_world[hm::legIndex(legs.front)], in.feet_world[hm::legIndex(legs.hind)]);
-      y_lift_ = hb::virtualCoordinates(line, ph.pair, in.q);
+      const hb::StanceLegs legs = hb::stance_legs(ph.pair);
+      const auto line = hb::make_support_line(in.feet_world[hm::leg_index(legs.front)], in.feet_world[hm::leg_index(legs.hind)]);
+      y_lift_ = hb::virtual_coordinates(line, ph.pair, in.q);
       y_m_from_ = y_lift_.tail<hb::kNumMotion>();
       y_m_to_ = y_m_from_;
       y_m_to_[hb::kMl] += ph.trunk_l_offset_m;
-      const Eigen::Matrix3d R = hm::baseQuaternion(in.q).normalized().toRotationMatrix();
+      const Eigen::Matrix3d R = hm::base_quaternion(in.q).normalized().toRotationMatrix();
       for (int j = 0; j < 2; ++j) {
         const hm::Leg leg = legs.swing[j];
-        const Eigen::Vector3d q_leg = hm::jointPositions(in.q).segment<3>(3 * hm::legIndex(leg));
-        const Eigen::Vector3d p = hm::legForwardKinematics(model_, leg, q_leg);
+        const Eigen::Vector3d q_leg = hm::joint_positions(in.q).segment<3>(3 * hm::leg_index(leg));
+        const Eigen::Vector3d p = hm::leg_forward_kinematics(model_, leg, q_leg);
         const double side = p.y() >= 0 ? 1.0 : -1.0;
         // the lift is above the ground: a trunk lowered by the phase takes the
         // feet up with it in the base frame
         const Eigen::Vector3d target = p + R.transpose() * Eigen::Vector3d(0, 0, ph.swing_lift_m - ph.trunk_l_offset_m) +
                                        Eigen::Vector3d(0, side * ph.swing_spread_m, 0);
-        const auto ik = hm::legInverseKinematics(model_, leg, target, q_leg);
+        const auto ik = hm::leg_inverse_kinematics(model_, leg, target, q_leg);
         if (ik.ok()) y_m_to_.segment<3>(hb::kMswing + 3 * j) = ik.q;
         else out_.ik_failed = true;
       }
@@ -134,7 +134,7 @@ const MotionOutput& MotionGenerator::step(const MotionInput& in) {
   out_.kind = ph.kind;
   out_.pair = ph.pair;
   out_.balancing = ph.kind != PhaseKind::FullStance;
-  out_.paper_mode = paperMode(ph.kind, ph.pair);
+  out_.paper_mode = paper_mode(ph.kind, ph.pair);
   if (!out_.balancing) {
     out_.y_m_ref.setZero();
     out_.yd_m_ref.setZero();

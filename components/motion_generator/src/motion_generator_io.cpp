@@ -103,7 +103,7 @@ mg::LineWalkParams read_walk(const Config& cfg) {
 }
 
 void fill_posture(const hyq::msg::BaseState& bs, const hyq::msg::JointState& js, MotionInput& in) {
-  in.q = hm::makeConfiguration(to_vec3(bs.position()), hyq::runtime::to_quaternion(bs.orientation()),
+  in.q = hm::make_configuration(to_vec3(bs.position()), hyq::runtime::to_quaternion(bs.orientation()),
                                hyq::runtime::to_vector<12>(js.q()));
   for (std::size_t f = 0; f < 4; ++f) in.feet_world[f] = to_vec3(bs.feet_position_world(), 3 * f);
 }

@@ -33,8 +33,8 @@ namespace hm = hyq::model;
 
 // "MoveAlongLine RF_LH (travelled 0.400000 m)": the phase, for the status and the log.
 std::string describe(const mg::MotionOutput& m, const mg::LineWalk* walk) {
-  return (walk ? std::string(mg::toString(walk->mode())) : std::string(mg::toString(m.kind))) +
-         (m.balancing ? std::string(" ") + hb::toString(m.pair) : "") +
+  return (walk ? std::string(mg::to_string(walk->mode())) : std::string(mg::to_string(m.kind))) +
+         (m.balancing ? std::string(" ") + hb::to_string(m.pair) : "") +
          (walk ? " (travelled " + std::to_string(walk->travelled_m()) + " m)" : "");
 }
 

@@ -346,7 +346,7 @@ bool is_ipv4_address(const std::string& address) {
 namespace {
 
 // "ADDRESS:PORT;ADDRESS:PORT...": every entry an IPv4 address and a UDP port
-bool serverList(const std::string& list) {
+bool server_list(const std::string& list) {
   std::stringstream in(list);
   int entries = 0;
   for (std::string entry; std::getline(in, entry, ';'); ++entries) {
@@ -374,7 +374,7 @@ void Process::apply_discovery(dds::DomainParticipantQos& pqos) {
                        " is set: Fast DDS would mix those servers into this participant's discovery; unset it");
   if (!cli_.discovery_listen.empty()) {
     rtps::RemoteServerList_t listen;
-    if (!serverList(cli_.discovery_listen) || !rtps::load_environment_server_info(cli_.discovery_listen, listen) || listen.size() != 1)
+    if (!server_list(cli_.discovery_listen) || !rtps::load_environment_server_info(cli_.discovery_listen, listen) || listen.size() != 1)
       throw StartupError("--listen " + cli_.discovery_listen + ": not an IPv4 ADDRESS:PORT");
     if (!rtps::get_server_client_default_guidPrefix(cli_.discovery_server_id, pqos.wire_protocol().prefix))
       throw StartupError("--id " + std::to_string(cli_.discovery_server_id) + ": must be 0..255");
@@ -383,7 +383,7 @@ void Process::apply_discovery(dds::DomainParticipantQos& pqos) {
     log_->info("discovery server {} at {}", cli_.discovery_server_id, cli_.discovery_listen);
   } else if (!cli_.discovery_servers.empty()) {
     rtps::RemoteServerList_t servers;
-    if (!serverList(cli_.discovery_servers) || !rtps::load_environment_server_info(cli_.discovery_servers, servers))
+    if (!server_list(cli_.discovery_servers) || !rtps::load_environment_server_info(cli_.discovery_servers, servers))
       throw StartupError("--discovery-server " + cli_.discovery_servers +
                          ": not a list of IPv4 ADDRESS:PORT separated by ';'");
     discovery.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;

@@ -1,6 +1,7 @@
 #include "hyq/scenario/metrics.hpp"
 
 #include "hyq/balancer/virtual_states.hpp"
+#include "hyq/model/types.hpp"
 
 #include <algorithm>
 #include <limits>
@@ -216,13 +217,13 @@ void DisturbanceMetrics::write(Metrics& m) const {
 namespace {
 
 // y_h and y_p of a stance pair from the ground truth (eqs. 1-5 through the
-// balancer's own computeVirtualStates, on the true feet and trunk).
-bool trueVirtualStates(const TruthSample& t, int stance_pair, double& y_h, double& y_p) {
+// balancer's own compute_virtual_states, on the true feet and trunk).
+bool true_virtual_states(const TruthSample& t, int stance_pair, double& y_h, double& y_p) {
   if (stance_pair != 1 && stance_pair != 2) return false;
   const int front = stance_pair == 1 ? 0 : 1, hind = stance_pair == 1 ? 3 : 2;  // LF-RH, RF-LH
   const Eigen::Matrix3d Rt = t.base_orientation.normalized().toRotationMatrix().transpose();
   const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
-  const auto s = balancer::computeVirtualStates(Rt * (t.feet_position[front] - t.base_position),
+  const auto s = balancer::compute_virtual_states(Rt * (t.feet_position[front] - t.base_position),
                                                 Rt * (t.feet_position[hind] - t.base_position), zero, zero,
                                                 Rt * Eigen::Vector3d::UnitZ(), zero);
   if (!s.valid) return false;
@@ -237,10 +238,10 @@ void TrackingMetrics::write(Metrics& m) const {
   std::vector<BalancerSample> bal = balancer_;
   std::sort(bal.begin(), bal.end(), [](const BalancerSample& a, const BalancerSample& b) { return a.stamp_ns < b.stamp_ns; });
   if (truth_.empty()) {
-    writeSeries(bal, "", m);
+    write_series(bal, "", m);
     return;
   }
-  writeSeries(bal, "_estimated", m);
+  write_series(bal, "_estimated", m);
   // the same samples with the true y_h and y_p (a sample without a truth at its stamp is left out)
   std::vector<TruthSample> truth = truth_;
   std::sort(truth.begin(), truth.end(), [](const TruthSample& a, const TruthSample& b) { return a.stamp_ns < b.stamp_ns; });
@@ -252,16 +253,16 @@ void TrackingMetrics::write(Metrics& m) const {
     while (j < truth.size() && truth[j].stamp_ns < b.stamp_ns) ++j;
     if (j == truth.size() || truth[j].stamp_ns != b.stamp_ns) continue;
     BalancerSample r = b;
-    if (b.mode == BalanceMetrics::kModeBalance && !trueVirtualStates(truth[j], b.stance_pair, r.y_h, r.y_p)) continue;
+    if (b.mode == BalanceMetrics::kModeBalance && !true_virtual_states(truth[j], b.stance_pair, r.y_h, r.y_p)) continue;
     if (b.mode == BalanceMetrics::kModeBalance) y_h_error = std::max(y_h_error, std::fabs(r.y_h - b.y_h));
     real.push_back(r);
   }
-  writeSeries(real, "", m);
+  write_series(real, "", m);
   m["y_h_estimate_error_max_rad"] = y_h_error;
   m["tracking_truth_samples"] = static_cast<double>(real.size());
 }
 
-void TrackingMetrics::writeSeries(const std::vector<BalancerSample>& bal, const std::string& suffix,
+void TrackingMetrics::write_series(const std::vector<BalancerSample>& bal, const std::string& suffix,
                                   Metrics& m) const {
   std::vector<ReferenceSample> ref = ref_;
   std::sort(ref.begin(), ref.end(), [](const ReferenceSample& a, const ReferenceSample& b) { return a.stamp_ns < b.stamp_ns; });
@@ -408,7 +409,7 @@ Verdict evaluate(const Metrics& m, const std::vector<Criterion>& criteria) {
   return verdict;
 }
 
-const char* WalkMetrics::modeName(int mode) {
+const char* WalkMetrics::mode_name(int mode) {
   static const char* const names[] = {"FS", "LO14", "MAL23", "LI14", "TD14", "LO23", "MAL14", "LI23", "TD23", "BAL"};
   return mode >= 0 && mode < 10 ? names[mode] : "unknown";
 }
@@ -422,16 +423,16 @@ void WalkMetrics::write(Metrics& m) const {
   std::vector<TruthSample> truth = truth_;
   std::sort(truth.begin(), truth.end(), by_stamp);
 
-  const Span span = writeTiming(modes, m);
-  writeModePeaks(modes, bal, m);
-  writeSwingTouches(modes, truth, m);
-  if (has_limits_ && !joints_.empty() && span.walking) writeJointMargins(bal, span, m);
-  writeBridgeContacts(truth, m);
+  const Span span = write_timing(modes, m);
+  write_mode_peaks(modes, bal, m);
+  write_swing_touches(modes, truth, m);
+  if (has_limits_ && !joints_.empty() && span.walking) write_joint_margins(bal, span, m);
+  write_bridge_contacts(truth, m);
 }
 
 // The walk's time, from the first lift-off (the mode leaves FullStance) to
 // the final FullStance, and its steps.
-WalkMetrics::Span WalkMetrics::writeTiming(const std::vector<ModeSample>& modes, Metrics& m) const {
+WalkMetrics::Span WalkMetrics::write_timing(const std::vector<ModeSample>& modes, Metrics& m) const {
   Span span;
   std::uint64_t steps = 0;
   int previous = -1;
@@ -454,7 +455,7 @@ WalkMetrics::Span WalkMetrics::writeTiming(const std::vector<ModeSample>& modes,
   return span;
 }
 
-void WalkMetrics::writeModePeaks(const std::vector<ModeSample>& modes, const std::vector<BalancerSample>& bal,
+void WalkMetrics::write_mode_peaks(const std::vector<ModeSample>& modes, const std::vector<BalancerSample>& bal,
                                  Metrics& m) const {
   // the largest |L_dot| per motion mode
   std::map<std::string, double> peak;
@@ -463,14 +464,14 @@ void WalkMetrics::writeModePeaks(const std::vector<ModeSample>& modes, const std
   for (const BalancerSample& b : bal) {
     while (k < modes.size() && modes[k].stamp_ns <= b.stamp_ns) mode = modes[k++].mode;
     if (mode < 0 || b.stance_pair == 0) continue;
-    double& p = peak[modeName(mode)];
+    double& p = peak[mode_name(mode)];
     p = std::max(p, std::abs(b.L_dot));
   }
   for (const auto& [name, v] : peak) m["max_abs_L_dot_" + name] = v;
 
 }
 
-void WalkMetrics::writeSwingTouches(const std::vector<ModeSample>& modes, const std::vector<TruthSample>& truth,
+void WalkMetrics::write_swing_touches(const std::vector<ModeSample>& modes, const std::vector<TruthSample>& truth,
                                     Metrics& m) const {
   // swing feet on the ground, per motion mode (samples): in modes 1-4 LF and
   // RH swing, in 5-8 RF and LH. While moving along the line and towards the
@@ -483,18 +484,18 @@ void WalkMetrics::writeSwingTouches(const std::vector<ModeSample>& modes, const 
     while (k < modes.size() && modes[k].stamp_ns <= t.stamp_ns) mode = modes[k++].mode;
     if (mode < 1 || mode > 8) continue;
     const int a = mode <= 4 ? 0 : 1, b = mode <= 4 ? 3 : 2;
-    double& n = swing_touch[modeName(mode)];
+    double& n = swing_touch[mode_name(mode)];
     if (t.foot_contact[a] || t.foot_contact[b]) {
       n += 1;
       if (mode == 2 || mode == 3 || mode == 6 || mode == 7) swing_touch_moving += 1;
     }
   }
-  for (int md = 1; md <= 8; ++md) m[std::string("swing_foot_contacts_") + modeName(md)] = swing_touch[modeName(md)];
+  for (int md = 1; md <= 8; ++md) m[std::string("swing_foot_contacts_") + mode_name(md)] = swing_touch[mode_name(md)];
   m["swing_foot_contacts_moving"] = swing_touch_moving;
 
 }
 
-void WalkMetrics::writeJointMargins(const std::vector<BalancerSample>& bal, const Span& span, Metrics& m) const {
+void WalkMetrics::write_joint_margins(const std::vector<BalancerSample>& bal, const Span& span, Metrics& m) const {
   auto by_stamp = [](const auto& a, const auto& b) { return a.stamp_ns < b.stamp_ns; };
   // the stance legs' distance from their joint limits while walking (from
   // the first lift-off to the final FullStance, or to the end), under the
@@ -502,8 +503,6 @@ void WalkMetrics::writeJointMargins(const std::vector<BalancerSample>& bal, cons
   {
     std::vector<JointSample> js = joints_;
     std::sort(js.begin(), js.end(), by_stamp);
-    static constexpr const char* kJointNames[12] = {"lf_haa", "lf_hfe", "lf_kfe", "rf_haa", "rf_hfe", "rf_kfe",
-                                                    "lh_haa", "lh_hfe", "lh_kfe", "rh_haa", "rh_hfe", "rh_kfe"};
     const std::uint64_t t_stop = span.finished ? span.end_ns : std::numeric_limits<std::uint64_t>::max();
     double least = std::numeric_limits<double>::infinity();
     int least_joint = -1;
@@ -528,14 +527,14 @@ void WalkMetrics::writeJointMargins(const std::vector<BalancerSample>& bal, cons
     }
     if (least_joint >= 0) {
       m["stance_joint_limit_margin_min_rad"] = least;
-      m["stance_joint_limit_margin_joint"] = std::string(kJointNames[least_joint]);
+      m["stance_joint_limit_margin_joint"] = model::short_joint_name(least_joint);
       m["stance_joint_limit_margin_at_s"] = static_cast<double>(least_at) * 1e-9;
     }
   }
 
 }
 
-void WalkMetrics::writeBridgeContacts(const std::vector<TruthSample>& truth, Metrics& m) const {
+void WalkMetrics::write_bridge_contacts(const std::vector<TruthSample>& truth, Metrics& m) const {
   // contacts: off the bridge's top while over the pit; non-foot; the end
   const double x0 = bridge_.start_x, x1 = bridge_.start_x + bridge_.length, half = bridge_.width / 2;
   const double top_z = bridge_.height + bridge_.foot_radius;

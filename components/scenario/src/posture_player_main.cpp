@@ -34,7 +34,6 @@ std::vector<hyq::scenario::PostureKeyframe> read_keyframes(const Config& cfg) {
   const YAML::Node list = cfg.node("keyframes");
   if (!list) return out;
   if (!list.IsSequence()) cfg.fail("keyframes", "must be a list");
-  static const char* kFeet[4] = {"lf", "rf", "lh", "rh"};
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string where = "keyframes[" + std::to_string(i) + "]";
     const Config k = cfg.child(where);
@@ -43,7 +42,7 @@ std::vector<hyq::scenario::PostureKeyframe> read_keyframes(const Config& cfg) {
     const auto trunk = k.get_vector("trunk", 6, std::vector<double>(6, 0.0));
     kf.trunk = Eigen::Map<const hyq::scenario::Vector6d>(trunk.data());
     for (int f = 0; f < 4; ++f) {
-      const auto off = k.get_vector(std::string("feet.") + kFeet[f], 3, {0, 0, 0});
+      const auto off = k.get_vector(std::string("feet.") + hyq::model::leg_name(static_cast<hyq::model::Leg>(f)), 3, {0, 0, 0});
       kf.foot_offset[f] = Eigen::Vector3d(off[0], off[1], off[2]);
     }
     const auto stance = k.get<std::vector<bool>>("stance", {true, true, true, true});

@@ -28,9 +28,9 @@ PostureScript::PostureScript(const model::Model& model, const model::JointVector
       throw std::invalid_argument("sway: needs end_s > start_s, frequency_hz > 0, ramp_s >= 0");
 
   // The stance frame: the nominal posture's base frame, feet where it puts them.
-  model::forwardKinematics(model_, data_,
-                           model::makeConfiguration(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), q_nominal_));
-  model::updateFramePlacements(model_, data_);
+  model::forward_kinematics(model_, data_,
+                           model::make_configuration(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), q_nominal_));
+  model::update_frame_placements(model_, data_);
   for (int f = 0; f < 4; ++f) feet_nominal_[f] = data_.foot_pos_base[f];
 
   // Every instant of the script must be reachable: checked once here, so a
@@ -42,7 +42,7 @@ PostureScript::PostureScript(const model::Model& model, const model::JointVector
     int leg = -1;
     if (!joints_at(t, q, leg)) {
       std::ostringstream os;
-      os << "the " << model::legName(static_cast<model::Leg>(leg)) << " leg cannot reach its foot at t = " << t
+      os << "the " << model::leg_name(static_cast<model::Leg>(leg)) << " leg cannot reach its foot at t = " << t
          << " s (inverse kinematics)";
       throw std::invalid_argument(os.str());
     }
@@ -86,11 +86,11 @@ Eigen::Vector3d PostureScript::foot_offset_at(int foot, double t) const {
 
 bool PostureScript::joints_at(double t, model::JointVector& q, int& failed_leg) const {
   const Vector6d x = trunk_at(t);
-  const Eigen::Matrix3d R = model::rpyToRotation(x.tail<3>());
+  const Eigen::Matrix3d R = model::rpy_to_rotation(x.tail<3>());
   for (int f = 0; f < 4; ++f) {
     const Eigen::Vector3d foot_base = R.transpose() * (feet_nominal_[f] + foot_offset_at(f, t) - x.head<3>());
     const auto leg = static_cast<model::Leg>(f);
-    const auto ik = model::legInverseKinematics(model_, leg, foot_base, q_nominal_.segment<3>(3 * f));
+    const auto ik = model::leg_inverse_kinematics(model_, leg, foot_base, q_nominal_.segment<3>(3 * f));
     if (!ik.ok()) {
       failed_leg = f;
       return false;
@@ -122,9 +122,9 @@ const PostureSample& PostureScript::evaluate(double t) {
   for (int f = 0; f < 4; ++f)
     sample_.stance[f] = keyframes_[k].stance[f] && (k + 1 >= keyframes_.size() || t < keyframes_.front().t_s ||
                                                     keyframes_[k + 1].stance[f]);
-  const Eigen::Matrix3d R = model::rpyToRotation(sample_.trunk.tail<3>());
-  model::computeGravityCompensation(
-      model_, data_, model::makeConfiguration(sample_.trunk.head<3>(), Eigen::Quaterniond(R), q), sample_.stance, gc_);
+  const Eigen::Matrix3d R = model::rpy_to_rotation(sample_.trunk.tail<3>());
+  model::compute_gravity_compensation(
+      model_, data_, model::make_configuration(sample_.trunk.head<3>(), Eigen::Quaterniond(R), q), sample_.stance, gc_);
   sample_.tau_ff = gc_.tau;
   return sample_;
 }

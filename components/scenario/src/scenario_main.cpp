@@ -38,14 +38,14 @@ struct Options {
 // the base plus the foot radius (the model's kinematics; the radius from the
 // URDF's foot spheres, as the simulator reads them).
 double standing_height(const std::string& urdf, const std::vector<double>& q) {
-  const auto model = hyq::model::Model::fromUrdfFile(urdf);
+  const auto model = hyq::model::Model::from_urdf_file(urdf);
   hyq::model::Data data(model);
   const hyq::model::JointVector joints = Eigen::Map<const hyq::model::JointVector>(q.data());
-  hyq::model::forwardKinematics(model, data,
-                                hyq::model::makeConfiguration(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), joints));
-  hyq::model::updateFramePlacements(model, data);
+  hyq::model::forward_kinematics(model, data,
+                                hyq::model::make_configuration(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), joints));
+  hyq::model::update_frame_placements(model, data);
   const auto robot =
-      hyq::sim::RobotDescription::from_urdf_file(urdf, hyq::model::urdfJointNames(), hyq::model::footLinkNames());
+      hyq::sim::RobotDescription::from_urdf_file(urdf, hyq::model::urdf_joint_names(), hyq::model::foot_link_names());
   double lowest = 1e9;
   for (int f = 0; f < 4; ++f) lowest = std::min(lowest, data.foot_pos_world[f].z() - robot.feet[f].radius);
   return -lowest;
@@ -67,11 +67,11 @@ sc::BridgeGeometry bridge_of(const sc::ScenarioSpec& spec) {
 
 std::optional<sc::JointLimits> joint_limits(const sc::ScenarioSpec& spec, const std::string& urdf) {
   if (!spec.metrics.kinds.count("walk")) return std::nullopt;
-  const auto model = hyq::model::Model::fromUrdfFile(urdf);
+  const auto model = hyq::model::Model::from_urdf_file(urdf);
   sc::JointLimits limits;
   for (int i = 0; i < 12; ++i) {
-    limits.lower[i] = model.lowerLimits()[i];
-    limits.upper[i] = model.upperLimits()[i];
+    limits.lower[i] = model.lower_limits()[i];
+    limits.upper[i] = model.upper_limits()[i];
   }
   return limits;
 }

@@ -12,32 +12,32 @@ namespace hb = hyq::balancer;
 namespace {
 
 const hm::Model& model() {
-  static const hm::Model m = hm::Model::fromUrdfFile(HYQ_BENCH_URDF);
+  static const hm::Model m = hm::Model::from_urdf_file(HYQ_BENCH_URDF);
   return m;
 }
 
 /// Home posture on the RF-LH pair, swing legs retracted, leaning and moving a little.
-hb::BalancerInput benchInput() {
+hb::BalancerInput bench_input() {
   const hm::Model& m = model();
   hm::Data d(m);
   const hb::StancePair pair = hb::StancePair::RF_LH;
-  hm::JointVector j = hm::homeJointPositions();
-  j[hm::jointIndex(hm::Leg::LF, hm::LegJoint::KFE)] = -2.1;
-  j[hm::jointIndex(hm::Leg::RH, hm::LegJoint::KFE)] = 2.1;
-  hm::ConfigVector q = hm::makeConfiguration(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), j);
-  hm::forwardKinematics(m, d, q);
-  q[2] = -d.foot_pos_world[hm::legIndex(hm::Leg::RF)].z();
-  hm::forwardKinematics(m, d, q);
+  hm::JointVector j = hm::home_joint_positions();
+  j[hm::joint_index(hm::Leg::LF, hm::LegJoint::KFE)] = -2.1;
+  j[hm::joint_index(hm::Leg::RH, hm::LegJoint::KFE)] = 2.1;
+  hm::ConfigVector q = hm::make_configuration(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), j);
+  hm::forward_kinematics(m, d, q);
+  q[2] = -d.foot_pos_world[hm::leg_index(hm::Leg::RF)].z();
+  hm::forward_kinematics(m, d, q);
   const hb::SupportLine line =
-      hb::makeSupportLine(d.foot_pos_world[hm::legIndex(hm::Leg::RF)], d.foot_pos_world[hm::legIndex(hm::Leg::LH)]);
-  hb::VirtualVector y = hb::virtualCoordinates(line, pair, q);
+      hb::make_support_line(d.foot_pos_world[hm::leg_index(hm::Leg::RF)], d.foot_pos_world[hm::leg_index(hm::Leg::LH)]);
+  hb::VirtualVector y = hb::virtual_coordinates(line, pair, q);
   y[hb::kYp] += 0.02;
   y[hb::kYh] -= 0.03;
-  hb::configurationFromVirtual(m, line, pair, y, q.tail<hm::kNumJoints>(), q);
-  hm::forwardKinematics(m, d, q);
-  hm::footJacobiansFromKinematics(m, d, false);
+  hb::configuration_from_virtual(m, line, pair, y, q.tail<hm::kNumJoints>(), q);
+  hm::forward_kinematics(m, d, q);
+  hm::foot_jacobians_from_kinematics(m, d, false);
   hb::KinematicMapping km;
-  hb::computeMapping(d, line, pair, 0.0, km);
+  hb::compute_mapping(d, line, pair, 0.0, km);
   hb::VirtualVector yd = hb::VirtualVector::Zero();
   yd[hb::kYp] = 0.1;
   yd[hb::kYh] = -0.2;
@@ -45,7 +45,7 @@ hb::BalancerInput benchInput() {
   const hm::TangentVector v = km.G * yd;
   hb::BalancerInput in;
   in.base_position = q.head<3>();
-  in.base_orientation = hm::baseQuaternion(q);
+  in.base_orientation = hm::base_quaternion(q);
   in.base_linear_velocity = in.base_orientation.toRotationMatrix() * v.head<3>();
   in.base_angular_velocity = v.segment<3>(3);
   in.q = q.tail<hm::kNumJoints>();
@@ -62,10 +62,10 @@ void BM_BalancerStep(benchmark::State& st) {
   hb::BalancerParams p;
   p.pole_factor = 3.0;
   hb::Balancer bal(model(), p);
-  const hb::BalancerInput in = benchInput();
+  const hb::BalancerInput in = bench_input();
   hb::BalancerOutput out;
   if (bal.step(in, out) != hb::BalancerVerdict::Ok) {
-    st.SkipWithError(hb::toString(out.verdict));
+    st.SkipWithError(hb::to_string(out.verdict));
     return;
   }
   for (auto _ : st) {

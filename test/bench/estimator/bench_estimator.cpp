@@ -14,7 +14,7 @@ namespace hm = hyq::model;
 namespace he = hyq::estimator;
 
 const hm::Model& model() {
-  static const hm::Model m = hm::Model::fromUrdfFile(HYQ_BENCH_URDF);
+  static const hm::Model m = hm::Model::from_urdf_file(HYQ_BENCH_URDF);
   return m;
 }
 
@@ -30,15 +30,15 @@ const std::vector<synth::Sample>& samples(bool imu_orientation) {
     sw.t_lift = 1.2;
     sw.t_land = 1.6;
     sw.displacement = Eigen::Vector3d(0.03, 0.0, 0.0);
-    c.swings[hm::legIndex(hm::Leg::LF)].push_back(sw);
-    c.swings[hm::legIndex(hm::Leg::RH)].push_back(sw);
+    c.swings[hm::leg_index(hm::Leg::LF)].push_back(sw);
+    c.swings[hm::leg_index(hm::Leg::RH)].push_back(sw);
     synth::SyntheticRobot robot(model(), c);
     s = robot.generate(2000);
   }
   return s;
 }
 
-void runSteps(benchmark::State& state, bool imu_orientation, bool rolling_compensation = true) {
+void run_steps(benchmark::State& state, bool imu_orientation, bool rolling_compensation = true) {
   const std::vector<synth::Sample>& s = samples(imu_orientation);
   he::EstimatorParams params;
   params.foot_rolling_compensation = rolling_compensation;
@@ -62,10 +62,10 @@ void runSteps(benchmark::State& state, bool imu_orientation, bool rolling_compen
   state.SetItemsProcessed(state.iterations());
 }
 
-void BM_EstimatorStep(benchmark::State& state) { runSteps(state, true); }
-void BM_EstimatorStepNoImuOrientation(benchmark::State& state) { runSteps(state, false); }
+void BM_EstimatorStep(benchmark::State& state) { run_steps(state, true); }
+void BM_EstimatorStepNoImuOrientation(benchmark::State& state) { run_steps(state, false); }
 /// Without the foot rolling compensation (its cost).
-void BM_EstimatorStepNoRollingCompensation(benchmark::State& state) { runSteps(state, true, false); }
+void BM_EstimatorStepNoRollingCompensation(benchmark::State& state) { run_steps(state, true, false); }
 
 }  // namespace
 

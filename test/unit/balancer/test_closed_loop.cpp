@@ -3,7 +3,7 @@
 // a hip step, L -> 0 and the CoM comes over the support line.
 #include "test_util.hpp"
 
-using btest::hyqModel;
+using btest::hyq_model;
 
 namespace {
 
@@ -32,20 +32,20 @@ struct LoopResult {
   hb::BalancerOutput last;
 };
 
-LoopResult runLoop(const LoopConfig& c) {
-  const hm::Model& m = hyqModel();
+LoopResult run_loop(const LoopConfig& c) {
+  const hm::Model& m = hyq_model();
   hm::Data d(m);
   hb::Balancer bal(m, c.params);
   // Start balanced (CoM over the line), then lean by c.lean.
-  hm::ConfigVector q = btest::stanceConfiguration(c.pair, btest::balancedLean(c.pair, 0.0) + c.lean, 0.0);
-  const hb::SupportLine line0 = btest::lineOf(q, c.pair);
-  const hb::VirtualVector y0 = hb::virtualCoordinates(line0, c.pair, q);
+  hm::ConfigVector q = btest::stance_configuration(c.pair, btest::balanced_lean(c.pair, 0.0) + c.lean, 0.0);
+  const hb::SupportLine line0 = btest::line_of(q, c.pair);
+  const hb::VirtualVector y0 = hb::virtual_coordinates(line0, c.pair, q);
   hm::TangentVector v = hm::TangentVector::Zero();
   {  // a push: rigid rotation rate about the line
-    hm::forwardKinematics(m, d, q);
-    hm::footJacobiansFromKinematics(m, d, false);
+    hm::forward_kinematics(m, d, q);
+    hm::foot_jacobians_from_kinematics(m, d, false);
     hb::KinematicMapping km;
-    hb::computeMapping(d, line0, c.pair, 0.0, km);
+    hb::compute_mapping(d, line0, c.pair, 0.0, km);
     v = km.G.col(hb::kYp) * c.push;
   }
   const Eigen::Vector3d feet0[2] = {line0.foot_front, line0.foot_hind};
@@ -57,7 +57,7 @@ LoopResult runLoop(const LoopConfig& c) {
   for (int i = 0; i < n; ++i) {
     const double t = i * dt;
     if (i % c.balancer_every == 0) {
-      in = btest::inputFrom(q, v, c.pair);
+      in = btest::input_from(q, v, c.pair);
       in.y_m_ref = y0.tail<hb::kNumMotion>();
       hb::PreviewWindow& w = in.y_h_reference;
       w.dt = 0.012;
@@ -83,7 +83,7 @@ LoopResult runLoop(const LoopConfig& c) {
     r.max_abs_tau = std::max(r.max_abs_tau, tau.cwiseAbs().maxCoeff());
     // RK4 with tau held over the step; feet held by a stiff Baumgarte constraint.
     const auto acc = [&](const hm::ConfigVector& qs, const hm::TangentVector& vs) {
-      return btest::constrainedForwardDynamics(m, d, c.pair, qs, vs, tau, feet0, 2500.0, 100.0);
+      return btest::constrained_forward_dynamics(m, d, c.pair, qs, vs, tau, feet0, 2500.0, 100.0);
     };
     const hm::TangentVector a1 = acc(q, v);
     const hm::TangentVector v2 = v + 0.5 * dt * a1;
@@ -94,10 +94,10 @@ LoopResult runLoop(const LoopConfig& c) {
     const hm::TangentVector a4 = acc(hm::integrate(q, v3, dt), v4);
     q = hm::integrate(q, (v + 2 * v2 + 2 * v3 + v4) / 6.0, dt);
     v += dt / 6.0 * (a1 + 2 * a2 + 2 * a3 + a4);
-    hm::forwardKinematics(m, d, q);
+    hm::forward_kinematics(m, d, q);
     for (int k = 0; k < 2; ++k) {
-      const hb::StanceLegs l = hb::stanceLegs(c.pair);
-      const int leg = hm::legIndex(k == 0 ? l.front : l.hind);
+      const hb::StanceLegs l = hb::stance_legs(c.pair);
+      const int leg = hm::leg_index(k == 0 ? l.front : l.hind);
       r.max_foot_drift = std::max(r.max_foot_drift, (d.foot_pos_world[leg] - feet0[k]).norm());
     }
     if (!q.allFinite()) {
@@ -109,8 +109,8 @@ LoopResult runLoop(const LoopConfig& c) {
   return r;
 }
 
-void expectBalanced(const LoopResult& r, double y_h_ref) {
-  ASSERT_TRUE(r.ok) << hb::toString(r.verdict) << " at t = " << r.t_fail;
+void expect_balanced(const LoopResult& r, double y_h_ref) {
+  ASSERT_TRUE(r.ok) << hb::to_string(r.verdict) << " at t = " << r.t_fail;
   EXPECT_LT(std::abs(r.last.L), 1e-3);
   EXPECT_LT(std::abs(r.last.L_dot), 0.05);        // = m g |d|: |d| < 0.06 mm
   EXPECT_LT(std::abs(r.last.com_distance), 1e-4);
@@ -127,11 +127,11 @@ TEST(ClosedLoop, RegulatesInitialLeanInverseDynamics) {
       c.pair = pair;
       c.params.pole_factor = factor;
       c.duration = factor < 2.5 ? 4.0 : 3.0;
-      const LoopResult r = runLoop(c);
-      expectBalanced(r, 0.0);
+      const LoopResult r = run_loop(c);
+      expect_balanced(r, 0.0);
       EXPECT_LT(r.max_abs_d, 0.02);
       std::printf("[ info ] %s lean 0.02, p = %.0f/T_c: max |d| %.4f m, max |L| %.3f, max |tau| %.0f N m, final d %.2e m, L %.2e\n",
-                  hb::toString(pair), factor, r.max_abs_d, r.max_abs_L, r.max_abs_tau, r.last.com_distance, r.last.L);
+                  hb::to_string(pair), factor, r.max_abs_d, r.max_abs_L, r.max_abs_tau, r.last.com_distance, r.last.L);
     }
   }
 }
@@ -140,8 +140,8 @@ TEST(ClosedLoop, RegulatesLeanWithImpedancePd) {
   LoopConfig c;
   c.impedance_pd = true;
   c.params.pole_factor = 3.0;
-  const LoopResult r = runLoop(c);
-  expectBalanced(r, 0.0);
+  const LoopResult r = run_loop(c);
+  expect_balanced(r, 0.0);
   std::printf("[ info ] with impedance PD: max |d| %.4f m, max |tau| %.0f N m, final d %.2e m, L %.2e\n", r.max_abs_d,
               r.max_abs_tau, r.last.com_distance, r.last.L);
 }
@@ -152,8 +152,8 @@ TEST(ClosedLoop, RecoversFromAPush) {
   c.push = 0.15;  // rad/s about the line
   c.params.pole_factor = 2.0;  // the configured poles: at 3/T_c the recovery needs more than the 150 N m the joints have
   c.duration = 4.0;
-  const LoopResult r = runLoop(c);
-  expectBalanced(r, 0.0);
+  const LoopResult r = run_loop(c);
+  expect_balanced(r, 0.0);
   std::printf("[ info ] push 0.15 rad/s: max |d| %.4f m, max |L| %.2f, max |tau| %.0f N m\n", r.max_abs_d, r.max_abs_L,
               r.max_abs_tau);
 }
@@ -167,8 +167,8 @@ TEST(ClosedLoop, HipStepWithPreviewLeansFirst) {
   c.preview = true;
   c.duration = c.t_step + 3.0;
   c.params.pole_factor = 3.0;
-  const LoopResult r = runLoop(c);
-  expectBalanced(r, 0.05);
+  const LoopResult r = run_loop(c);
+  expect_balanced(r, 0.05);
   EXPECT_GT(std::abs(r.d_before_step), 5e-4);   // the CoM leans before the step ...
   EXPECT_LT(std::abs(r.y_h_at_step), 0.002);    // ... while the hip waits for it
   EXPECT_GT(r.min_y_h, -0.001);                 // no wrong-way hip motion
@@ -184,8 +184,8 @@ TEST(ClosedLoop, HipStepWithoutPreviewGoesTheWrongWayFirst) {
   c.t_step = 0.5;
   c.duration = 3.5;
   c.params.pole_factor = 3.0;
-  const LoopResult r = runLoop(c);
-  expectBalanced(r, 0.05);
+  const LoopResult r = run_loop(c);
+  expect_balanced(r, 0.05);
   EXPECT_NEAR(r.d_before_step, 0.0, 1e-9);  // nothing happens before the step
   EXPECT_LT(r.min_y_h, -0.02);              // non-minimum phase: the hip first moves the other way
   std::printf("[ info ] hip step 0.05 without preview: min %.4f, max %.4f\n", r.min_y_h, r.max_y_h);

@@ -16,7 +16,7 @@ struct Plant {
 };
 
 /// Closed-loop matrix of x = [L, L_dot, L_ddot, y_h] with u = four-term law (y_c = 0).
-Mat4 closedLoop(const hb::FourTermGains& k, double Y1, double Y2) {
+Mat4 closed_loop(const hb::FourTermGains& k, double Y1, double Y2) {
   Mat4 A = Mat4::Zero();
   A(0, 1) = 1.0;
   A(1, 2) = 1.0;
@@ -26,21 +26,21 @@ Mat4 closedLoop(const hb::FourTermGains& k, double Y1, double Y2) {
   return A;
 }
 
-Vec4 plantRate(const Vec4& x, double u, const Plant& p) {
+Vec4 plant_rate(const Vec4& x, double u, const Plant& p) {
   return Vec4(x[1], x[2], u, p.Y1() * x[0] + p.Y2() * x[2]);
 }
 
 /// RK4 of the plant with the four-term law; y_c(t) given.
 template <typename YC>
 std::vector<Vec4> simulate(const Plant& p, double pole, Vec4 x, double T, double dt, const YC& y_c) {
-  const hb::FourTermGains k = hb::fourTermGains(pole, p.T_c2, p.Y1());
+  const hb::FourTermGains k = hb::four_term_gains(pole, p.T_c2, p.Y1());
   std::vector<Vec4> traj;
   const int n = static_cast<int>(std::round(T / dt));
   for (int i = 0; i <= n; ++i) {
     traj.push_back(x);
     const double t = i * dt;
     const double yc = y_c(t);  // held over the step (controller rate = dt)
-    const auto f = [&](const Vec4& s) { return plantRate(s, hb::balanceLaw(k, s[0], s[1], s[2], s[3], yc), p); };
+    const auto f = [&](const Vec4& s) { return plant_rate(s, hb::balance_law(k, s[0], s[1], s[2], s[3], yc), p); };
     const Vec4 k1 = f(x), k2 = f(x + 0.5 * dt * k1), k3 = f(x + 0.5 * dt * k2), k4 = f(x + dt * k3);
     x += dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
   }
@@ -52,10 +52,10 @@ std::vector<Vec4> simulate(const Plant& p, double pole, Vec4 x, double T, double
 TEST(FourTermGains, CharacteristicPolynomialHasAllPolesAtMinusP) {
   for (const Plant& p : {Plant{}, Plant{90.0, 9.81, 0.05, -0.02}, Plant{40.0, 9.81, 0.1, 0.3}}) {
     for (double pole : {2.0, 6.0, 15.0}) {
-      const hb::FourTermGains k = hb::fourTermGains(pole, p.T_c2, p.Y1());
+      const hb::FourTermGains k = hb::four_term_gains(pole, p.T_c2, p.Y1());
       EXPECT_DOUBLE_EQ(k.k_DD, -4 * pole);
       EXPECT_DOUBLE_EQ(k.k_L, -4 * pole * pole * pole);
-      const Mat4 A = closedLoop(k, p.Y1(), p.Y2());
+      const Mat4 A = closed_loop(k, p.Y1(), p.Y2());
       // det(sI - A) = (s + p)^4 at several s.
       for (double s : {-3.0, -0.5, 0.0, 1.0, 7.0, 20.0}) {
         const double det = (s * Mat4::Identity() - A).determinant();
@@ -77,8 +77,8 @@ TEST(FourTermGains, GeneralPolynomialPlacesDistinctPoles) {
   const double a2 = r[0] * r[1] + r[0] * r[2] + r[0] * r[3] + r[1] * r[2] + r[1] * r[3] + r[2] * r[3];
   const double a1 = -(r[0] * r[1] * r[2] + r[0] * r[1] * r[3] + r[0] * r[2] * r[3] + r[1] * r[2] * r[3]);
   const double a0 = r[0] * r[1] * r[2] * r[3];
-  const hb::FourTermGains k = hb::fourTermGainsFromPolynomial(a3, a2, a1, a0, p.T_c2, p.Y1());
-  Eigen::Vector4cd ev = closedLoop(k, p.Y1(), p.Y2()).eigenvalues();
+  const hb::FourTermGains k = hb::four_term_gains_from_polynomial(a3, a2, a1, a0, p.T_c2, p.Y1());
+  Eigen::Vector4cd ev = closed_loop(k, p.Y1(), p.Y2()).eigenvalues();
   std::vector<double> re;
   for (int i = 0; i < 4; ++i) {
     EXPECT_NEAR(ev[i].imag(), 0.0, 1e-8);
@@ -129,7 +129,7 @@ TEST(LinearPlantLoop, StepWithPreviewLeansInAnticipation) {
   const double t_step = 0.5 + w.count * w.dt;
   const auto y_c = [&](double t) {
     for (int k = 0; k < w.count; ++k) w.y_d[k] = (t + k * w.dt >= t_step) ? 0.1 : 0.0;
-    return hb::previewFilter(w, T_c);
+    return hb::preview_filter(w, T_c);
   };
   const auto traj = simulate(p, pole, Vec4::Zero(), t_step + 4.0, dt, y_c);
   double lo = 0.0, hi = 0.0;
@@ -153,12 +153,12 @@ TEST(PreviewFilter, StepResponseIsExponential) {
   w.dt = 0.02;  // horizon 2.56 s >> T_c
   for (int K : {0, 1, 5, 20, 60}) {
     for (int k = 0; k < w.count; ++k) w.y_d[k] = k >= K ? 1.0 : 0.0;
-    EXPECT_NEAR(hb::previewFilter(w, T_c), std::exp(-K * w.dt / T_c), 1e-12);
+    EXPECT_NEAR(hb::preview_filter(w, T_c), std::exp(-K * w.dt / T_c), 1e-12);
   }
   // A step between samples: within the discretisation (dt / T_c).
   const double t_s = 0.31;
   for (int k = 0; k < w.count; ++k) w.y_d[k] = k * w.dt >= t_s ? 1.0 : 0.0;
-  EXPECT_NEAR(hb::previewFilter(w, T_c), std::exp(-t_s / T_c), w.dt / T_c * std::exp(-t_s / T_c));
+  EXPECT_NEAR(hb::preview_filter(w, T_c), std::exp(-t_s / T_c), w.dt / T_c * std::exp(-t_s / T_c));
 }
 
 TEST(PreviewFilter, ConstantHoldAndNoPreview) {
@@ -166,12 +166,12 @@ TEST(PreviewFilter, ConstantHoldAndNoPreview) {
   w.count = 50;
   w.dt = 0.004;
   for (int k = 0; k < w.count; ++k) w.y_d[k] = 0.3;
-  EXPECT_NEAR(hb::previewFilter(w, 0.2), 0.3, 1e-15);
+  EXPECT_NEAR(hb::preview_filter(w, 0.2), 0.3, 1e-15);
   // The last sample is held past the end of the window.
   for (int k = 0; k < w.count; ++k) w.y_d[k] = k == w.count - 1 ? 1.0 : 0.0;
-  EXPECT_NEAR(hb::previewFilter(w, 0.2), std::exp(-(w.count - 1) * w.dt / 0.2), 1e-15);
+  EXPECT_NEAR(hb::preview_filter(w, 0.2), std::exp(-(w.count - 1) * w.dt / 0.2), 1e-15);
   w.count = 1;
   w.y_d[0] = -0.7;
-  EXPECT_EQ(hb::previewFilter(w, 0.2), -0.7);
-  EXPECT_EQ(hb::previewFilter(w, 0.0), -0.7);
+  EXPECT_EQ(hb::preview_filter(w, 0.2), -0.7);
+  EXPECT_EQ(hb::preview_filter(w, 0.0), -0.7);
 }

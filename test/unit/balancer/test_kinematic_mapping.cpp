@@ -2,7 +2,7 @@
 // q(y) (eq. 21), and the structure of G_j (feet fixed, rank, G_j S_p = 0).
 #include "test_util.hpp"
 
-using btest::hyqModel;
+using btest::hyq_model;
 
 namespace {
 
@@ -13,37 +13,37 @@ struct MapFixture {
   hb::KinematicMapping km;
 };
 
-MapFixture setupAt(const hm::ConfigVector& q, hb::StancePair pair) {
-  const hm::Model& m = hyqModel();
+MapFixture setup_at(const hm::ConfigVector& q, hb::StancePair pair) {
+  const hm::Model& m = hyq_model();
   hm::Data d(m);
   MapFixture s;
   s.q = q;
-  s.line = btest::lineOf(q, pair);
-  s.y = hb::virtualCoordinates(s.line, pair, q);
-  hm::forwardKinematics(m, d, q);
-  hm::footJacobiansFromKinematics(m, d, false);
-  EXPECT_EQ(hb::computeMapping(d, s.line, pair, 0.0, s.km), hb::MappingStatus::Ok);
+  s.line = btest::line_of(q, pair);
+  s.y = hb::virtual_coordinates(s.line, pair, q);
+  hm::forward_kinematics(m, d, q);
+  hm::foot_jacobians_from_kinematics(m, d, false);
+  EXPECT_EQ(hb::compute_mapping(d, s.line, pair, 0.0, s.km), hb::MappingStatus::Ok);
   return s;
 }
 
-hm::ConfigVector qOfY(const MapFixture& s, hb::StancePair pair, const hb::VirtualVector& y) {
+hm::ConfigVector q_of_y(const MapFixture& s, hb::StancePair pair, const hb::VirtualVector& y) {
   hm::ConfigVector q;
-  EXPECT_EQ(hb::configurationFromVirtual(hyqModel(), s.line, pair, y, s.q.tail<hm::kNumJoints>(), q), hm::IkStatus::Ok);
+  EXPECT_EQ(hb::configuration_from_virtual(hyq_model(), s.line, pair, y, s.q.tail<hm::kNumJoints>(), q), hm::IkStatus::Ok);
   return q;
 }
 
 /// G_j and g_j at configuration q for velocity yd (g_j from the model with v = G_j yd).
-void mappingWithBias(const hm::ConfigVector& q, const hb::SupportLine& line, hb::StancePair pair,
+void mapping_with_bias(const hm::ConfigVector& q, const hb::SupportLine& line, hb::StancePair pair,
                      const hb::VirtualVector& yd, hb::KinematicMapping& km) {
-  const hm::Model& m = hyqModel();
+  const hm::Model& m = hyq_model();
   hm::Data d(m);
-  hm::forwardKinematics(m, d, q);
-  hm::footJacobiansFromKinematics(m, d, false);
-  ASSERT_EQ(hb::computeMapping(d, line, pair, 0.0, km), hb::MappingStatus::Ok);
+  hm::forward_kinematics(m, d, q);
+  hm::foot_jacobians_from_kinematics(m, d, false);
+  ASSERT_EQ(hb::compute_mapping(d, line, pair, 0.0, km), hb::MappingStatus::Ok);
   hb::VirtualVector yd0 = yd;
   yd0[hb::kY0] = 0.0;
-  hm::computeAllTerms(m, d, q, km.G * yd0);
-  hb::computeMappingBias(d, yd0, km);
+  hm::compute_all_terms(m, d, q, km.G * yd0);
+  hb::compute_mapping_bias(d, yd0, km);
 }
 
 }  // namespace
@@ -52,8 +52,8 @@ TEST(KinematicMapping, ChartRoundTrip) {
   std::mt19937 rng(11);
   for (int n = 0; n < 20; ++n) {
     const hb::StancePair pair = n % 2 ? hb::StancePair::RF_LH : hb::StancePair::LF_RH;
-    const MapFixture s = setupAt(btest::randomStance(rng, pair), pair);
-    const hm::ConfigVector q2 = qOfY(s, pair, s.y);
+    const MapFixture s = setup_at(btest::random_stance(rng, pair), pair);
+    const hm::ConfigVector q2 = q_of_y(s, pair, s.y);
     EXPECT_LT((q2 - s.q).norm(), 1e-10) << (q2 - s.q).transpose();
   }
 }
@@ -63,17 +63,17 @@ TEST(KinematicMapping, ColumnsAreFiniteDifferencesOfIkMapping) {
   const double h = 1e-6;
   for (int n = 0; n < 10; ++n) {
     const hb::StancePair pair = n % 2 ? hb::StancePair::RF_LH : hb::StancePair::LF_RH;
-    const MapFixture s = setupAt(btest::randomStance(rng, pair), pair);
+    const MapFixture s = setup_at(btest::random_stance(rng, pair), pair);
     Eigen::MatrixXd G_fd(hm::kNv, hb::kNumVirtual);
     for (int j = 0; j < hb::kNumVirtual; ++j) {
       const auto q_of_t = [&](double t) {
         hb::VirtualVector y = s.y;
         y[j] += t;
-        return qOfY(s, pair, y);
+        return q_of_y(s, pair, y);
       };
-      G_fd.col(j) = btest::fdVelocity(q_of_t, h);
+      G_fd.col(j) = btest::fd_velocity(q_of_t, h);
     }
-    EXPECT_LT(btest::relErr(s.km.G, G_fd), 1e-7) << "G\n" << s.km.G << "\nfd\n" << G_fd;
+    EXPECT_LT(btest::rel_err(s.km.G, G_fd), 1e-7) << "G\n" << s.km.G << "\nfd\n" << G_fd;
   }
 }
 
@@ -82,20 +82,20 @@ TEST(KinematicMapping, BiasIsSecondDerivativeOfIkMapping) {
   std::mt19937 rng(13);
   for (int n = 0; n < 10; ++n) {
     const hb::StancePair pair = n % 2 ? hb::StancePair::RF_LH : hb::StancePair::LF_RH;
-    const MapFixture s = setupAt(btest::randomStance(rng, pair), pair);
-    hb::VirtualVector yd = btest::randomVirtual(rng, 1.0);
+    const MapFixture s = setup_at(btest::random_stance(rng, pair), pair);
+    hb::VirtualVector yd = btest::random_virtual(rng, 1.0);
     yd[hb::kY0] = 0.0;
     hb::KinematicMapping km;
-    mappingWithBias(s.q, s.line, pair, yd, km);
+    mapping_with_bias(s.q, s.line, pair, yd, km);
     const double h_outer = 1e-4, h_inner = 1e-5;
     const auto v_at = [&](double t) {
-      const auto q_of_u = [&](double u) { return qOfY(s, pair, s.y + yd * (t + u)); };
-      return btest::fdVelocity(q_of_u, h_inner);
+      const auto q_of_u = [&](double u) { return q_of_y(s, pair, s.y + yd * (t + u)); };
+      return btest::fd_velocity(q_of_u, h_inner);
     };
     const hm::TangentVector v0 = v_at(0.0);
-    EXPECT_LT(btest::relErr(km.G * yd, v0), 1e-7);
+    EXPECT_LT(btest::rel_err(km.G * yd, v0), 1e-7);
     const hm::TangentVector vdot_fd = (v_at(h_outer) - v_at(-h_outer)) / (2 * h_outer);
-    EXPECT_LT(btest::relErr(km.g, vdot_fd), 1e-5) << "g  " << km.g.transpose() << "\nfd " << vdot_fd.transpose();
+    EXPECT_LT(btest::rel_err(km.g, vdot_fd), 1e-5) << "g  " << km.g.transpose() << "\nfd " << vdot_fd.transpose();
   }
 }
 
@@ -104,34 +104,34 @@ TEST(KinematicMapping, BiasIsDerivativeOfMappedVelocity) {
   std::mt19937 rng(14);
   for (int n = 0; n < 10; ++n) {
     const hb::StancePair pair = n % 2 ? hb::StancePair::RF_LH : hb::StancePair::LF_RH;
-    const MapFixture s = setupAt(btest::randomStance(rng, pair), pair);
-    hb::VirtualVector yd = btest::randomVirtual(rng, 1.0);
+    const MapFixture s = setup_at(btest::random_stance(rng, pair), pair);
+    hb::VirtualVector yd = btest::random_virtual(rng, 1.0);
     yd[hb::kY0] = 0.0;
     hb::KinematicMapping km;
-    mappingWithBias(s.q, s.line, pair, yd, km);
+    mapping_with_bias(s.q, s.line, pair, yd, km);
     const double h = 1e-5;
     const auto v_at = [&](double t) {
       hb::KinematicMapping kt;
-      mappingWithBias(qOfY(s, pair, s.y + yd * t), s.line, pair, yd, kt);
+      mapping_with_bias(q_of_y(s, pair, s.y + yd * t), s.line, pair, yd, kt);
       return hm::TangentVector(kt.G * yd);
     };
     const hm::TangentVector vdot_fd = (v_at(h) - v_at(-h)) / (2 * h);
-    EXPECT_LT(btest::relErr(km.g, vdot_fd), 1e-6);
+    EXPECT_LT(btest::rel_err(km.g, vdot_fd), 1e-6);
   }
 }
 
 TEST(KinematicMapping, StanceFeetFixedAndFullRank) {
-  const hm::Model& m = hyqModel();
+  const hm::Model& m = hyq_model();
   hm::Data d(m);
   std::mt19937 rng(15);
   for (int n = 0; n < 10; ++n) {
     const hb::StancePair pair = n % 2 ? hb::StancePair::RF_LH : hb::StancePair::LF_RH;
-    const MapFixture s = setupAt(btest::randomStance(rng, pair), pair);
-    hm::forwardKinematics(m, d, s.q);
-    hm::footJacobiansFromKinematics(m, d, false);
-    const hb::StanceLegs l = hb::stanceLegs(pair);
+    const MapFixture s = setup_at(btest::random_stance(rng, pair), pair);
+    hm::forward_kinematics(m, d, s.q);
+    hm::foot_jacobians_from_kinematics(m, d, false);
+    const hb::StanceLegs l = hb::stance_legs(pair);
     for (hm::Leg leg : {l.front, l.hind}) {
-      const Eigen::Matrix<double, 3, hb::kNumVirtual> JG = d.J_foot_world[hm::legIndex(leg)] * s.km.G;
+      const Eigen::Matrix<double, 3, hb::kNumVirtual> JG = d.J_foot_world[hm::leg_index(leg)] * s.km.G;
       EXPECT_LT(JG.rightCols<hb::kNumVirtual - 1>().norm(), 1e-12);  // columns 1..12 keep the feet
       EXPECT_LT((JG.col(hb::kY0) - s.line.n).norm(), 1e-12);        // y_0 moves them across the line
     }
@@ -145,7 +145,7 @@ TEST(KinematicMapping, StanceFeetFixedAndFullRank) {
     // ... and any feet-fixed velocity is in their span.
     Eigen::MatrixXd Jc;
     Eigen::VectorXd Jcdv;
-    btest::stanceJacobian(d, pair, Jc, Jcdv);
+    btest::stance_jacobian(d, pair, Jc, Jcdv);
     Eigen::FullPivLU<Eigen::MatrixXd> lu(Jc);
     EXPECT_EQ(lu.dimensionOfKernel(), 12);
     const Eigen::MatrixXd K = lu.kernel();
@@ -161,11 +161,11 @@ TEST(KinematicMapping, ColumnsMoveTheirVirtualCoordinate) {
   const double h = 1e-6;
   for (int n = 0; n < 6; ++n) {
     const hb::StancePair pair = n % 2 ? hb::StancePair::RF_LH : hb::StancePair::LF_RH;
-    const MapFixture s = setupAt(btest::randomStance(rng, pair), pair);
+    const MapFixture s = setup_at(btest::random_stance(rng, pair), pair);
     for (int j = 1; j < hb::kNumVirtual; ++j) {
       const hm::TangentVector v = s.km.G.col(j);
-      const hb::VirtualVector dy = (hb::virtualCoordinates(s.line, pair, hm::integrate(s.q, v, h)) -
-                                    hb::virtualCoordinates(s.line, pair, hm::integrate(s.q, v, -h))) /
+      const hb::VirtualVector dy = (hb::virtual_coordinates(s.line, pair, hm::integrate(s.q, v, h)) -
+                                    hb::virtual_coordinates(s.line, pair, hm::integrate(s.q, v, -h))) /
                                    (2 * h);
       hb::VirtualVector e = hb::VirtualVector::Zero();
       e[j] = 1.0;
@@ -178,29 +178,29 @@ TEST(KinematicMapping, VelocityDecomposition) {
   std::mt19937 rng(17);
   for (int n = 0; n < 10; ++n) {
     const hb::StancePair pair = n % 2 ? hb::StancePair::RF_LH : hb::StancePair::LF_RH;
-    const MapFixture s = setupAt(btest::randomStance(rng, pair), pair);
-    const hb::VirtualVector yd = btest::randomVirtual(rng, 1.0);
+    const MapFixture s = setup_at(btest::random_stance(rng, pair), pair);
+    const hb::VirtualVector yd = btest::random_virtual(rng, 1.0);
     const hm::TangentVector v = s.km.G * yd;
-    EXPECT_LT((hb::virtualVelocity(s.km, v) - yd).norm(), 1e-10);
-    EXPECT_LT((hb::decomposeVelocity(s.km, v, yd[hb::kYp], yd[hb::kYh]) - yd).norm(), 1e-10);
+    EXPECT_LT((hb::virtual_velocity(s.km, v) - yd).norm(), 1e-10);
+    EXPECT_LT((hb::decompose_velocity(s.km, v, yd[hb::kYp], yd[hb::kYh]) - yd).norm(), 1e-10);
   }
 }
 
 TEST(KinematicMapping, StatesRatesMatchDecomposition) {
   // For feet-fixed motion, eqs. (2), (5) give the pivot and hip components of v = G_j y_dot.
-  const hm::Model& m = hyqModel();
+  const hm::Model& m = hyq_model();
   hm::Data d(m);
   std::mt19937 rng(18);
   for (int n = 0; n < 10; ++n) {
     const hb::StancePair pair = n % 2 ? hb::StancePair::RF_LH : hb::StancePair::LF_RH;
-    const MapFixture s = setupAt(btest::randomStance(rng, pair), pair);
-    hb::VirtualVector yd = btest::randomVirtual(rng, 1.0);
+    const MapFixture s = setup_at(btest::random_stance(rng, pair), pair);
+    hb::VirtualVector yd = btest::random_virtual(rng, 1.0);
     yd[hb::kY0] = 0.0;
     const hm::TangentVector v = s.km.G * yd;
-    hm::computeFootJacobians(m, d, s.q, v);
-    const hb::StanceLegs l = hb::stanceLegs(pair);
-    const int k1 = hm::legIndex(l.front), k2 = hm::legIndex(l.hind);
-    const hb::VirtualPendulumState st = hb::computeVirtualStates(
+    hm::compute_foot_jacobians(m, d, s.q, v);
+    const hb::StanceLegs l = hb::stance_legs(pair);
+    const int k1 = hm::leg_index(l.front), k2 = hm::leg_index(l.hind);
+    const hb::VirtualPendulumState st = hb::compute_virtual_states(
         d.foot_pos_base[k1], d.foot_pos_base[k2], d.J_foot_base[k1].rightCols<hm::kNumJoints>() * v.tail<hm::kNumJoints>(),
         d.J_foot_base[k2].rightCols<hm::kNumJoints>() * v.tail<hm::kNumJoints>(), d.oMi[0].R.transpose().col(2),
         v.segment<3>(3));

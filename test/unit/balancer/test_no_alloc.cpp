@@ -17,7 +17,7 @@ TEST(NoAllocation, CountersWork) {
 }
 
 TEST(NoAllocation, BalancerStep) {
-  const hm::Model& m = btest::hyqModel();
+  const hm::Model& m = btest::hyq_model();
   hb::BalancerParams params;
   hb::Balancer bal(m, params);
   hb::BalancerParams paper = params;
@@ -27,11 +27,11 @@ TEST(NoAllocation, BalancerStep) {
   std::vector<hb::BalancerInput> inputs;
   for (int n = 0; n < 6; ++n) {
     const hb::StancePair pair = n % 2 ? hb::StancePair::RF_LH : hb::StancePair::LF_RH;
-    const hm::ConfigVector q = btest::randomStance(rng, pair);
+    const hm::ConfigVector q = btest::random_stance(rng, pair);
     hm::TangentVector v;
     for (int i = 0; i < hm::kNv; ++i) v[i] = btest::uniform(rng, -0.3, 0.3);
-    hb::BalancerInput in = btest::inputFrom(q, v, pair);
-    in.y_m_ref = hb::virtualCoordinates(btest::lineOf(q, pair), pair, q).tail<hb::kNumMotion>();
+    hb::BalancerInput in = btest::input_from(q, v, pair);
+    in.y_m_ref = hb::virtual_coordinates(btest::line_of(q, pair), pair, q).tail<hb::kNumMotion>();
     in.y_h_reference.count = hb::kMaxPreviewSamples;
     for (int k = 0; k < in.y_h_reference.count; ++k) in.y_h_reference.y_d[k] = 0.001 * k;
     inputs.push_back(in);

@@ -14,8 +14,8 @@ namespace esttest {
 namespace hm = hyq::model;
 namespace he = hyq::estimator;
 
-inline const hm::Model& hyqModel() {
-  static const hm::Model model = hm::Model::fromUrdfFile(HYQ_TEST_URDF);
+inline const hm::Model& hyq_model() {
+  static const hm::Model model = hm::Model::from_urdf_file(HYQ_TEST_URDF);
   return model;
 }
 
@@ -38,7 +38,7 @@ struct RunStats {
 /// Tilt error: the angle between the world vertical seen in the estimated
 /// and in the true base frame (independent of yaw). Yaw error: the twist
 /// about the world vertical of the world-frame error R_est R_true^T.
-inline void tiltYawError(const Eigen::Quaterniond& est, const Eigen::Quaterniond& truth, double& tilt, double& yaw) {
+inline void tilt_yaw_error(const Eigen::Quaterniond& est, const Eigen::Quaterniond& truth, double& tilt, double& yaw) {
   const Eigen::Vector3d up_est = est.conjugate() * Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d up_true = truth.conjugate() * Eigen::Vector3d::UnitZ();
   tilt = std::atan2(up_est.cross(up_true).norm(), up_est.dot(up_true));
@@ -65,9 +65,9 @@ inline RunStats run(he::Estimator& est, const std::vector<synth::Sample>& sample
     if (o.converged && s.first_converged_t < 0) s.first_converged_t = t.t;
     if (t.t < settle_s) continue;
     ++n;
-    const double ang = synth::angleBetween(o.orientation, t.orientation);
+    const double ang = synth::angle_between(o.orientation, t.orientation);
     double tilt, yaw;
-    tiltYawError(o.orientation, t.orientation, tilt, yaw);
+    tilt_yaw_error(o.orientation, t.orientation, tilt, yaw);
     so += ang * ang;
     st += tilt * tilt;
     sy += yaw * yaw;

@@ -6,7 +6,7 @@
 // from the leg IK of the feet in base coordinates, joint rates from the leg
 // Jacobians, gyro = true angular velocity, accel = R^T (a - g), torques such
 // that the ground reaction force on each stance foot is (0, 0, F) in world:
-// tau_leg = h_leg - J_leg^T R^T f (h = the model's nonLinearEffects, qdd ignored,
+// tau_leg = h_leg - J_leg^T R^T f (h = the model's non_linear_effects, qdd ignored,
 // as the estimator assumes). Seeded Gaussian noise and constant biases on top.
 // The feet are spheres of foot_radius (their centres are the "feet") which,
 // with foot_rolling, roll on the ground without slipping: in stance the
@@ -110,10 +110,10 @@ class SyntheticRobot {
       : model_(model), cfg_(std::move(config)), data_(model), rng_(cfg_.seed) {
     // Footholds: the home posture with the feet (sphere centres) at z =
     // radius, i.e. the ground at z = 0, base at x = y = 0, yaw 0.
-    const hm::JointVector home = hm::homeJointPositions();
+    const hm::JointVector home = hm::home_joint_positions();
     double mean_z = 0.0;
     for (int i = 0; i < hm::kNumLegs; ++i) {
-      home_base_[i] = hm::legForwardKinematics(model_, static_cast<hm::Leg>(i), home.segment<3>(3 * i));
+      home_base_[i] = hm::leg_forward_kinematics(model_, static_cast<hm::Leg>(i), home.segment<3>(3 * i));
       mean_z += home_base_[i].z() / hm::kNumLegs;
     }
     p0_ = Eigen::Vector3d(0.0, 0.0, cfg_.foot_radius - mean_z);
@@ -126,7 +126,7 @@ class SyntheticRobot {
   }
 
   /// Base height at t = 0 (ground at 0).
-  double initialHeight() const { return p0_.z(); }
+  double initial_height() const { return p0_.z(); }
   const hm::Model& model() const { return model_; }
 
   /// Samples k = 0 .. n-1 (call once per robot; the noise sequence and the
@@ -175,7 +175,7 @@ class SyntheticRobot {
     int n_stance = 0;
     std::array<Eigen::Vector3d, hm::kNumLegs> foot_vel;
     for (int i = 0; i < hm::kNumLegs; ++i) {
-      footAt(i, t, tr.feet_world[i], foot_vel[i], tr.stance[i]);
+      foot_at(i, t, tr.feet_world[i], foot_vel[i], tr.stance[i]);
       tr.feet_world[i] += rolled_[i];
       tr.rolled[i] = rolled_[i];
       n_stance += tr.stance[i] ? 1 : 0;
@@ -186,12 +186,12 @@ class SyntheticRobot {
     for (int i = 0; i < hm::kNumLegs; ++i) {
       const hm::Leg leg = static_cast<hm::Leg>(i);
       pb[i] = R.transpose() * (tr.feet_world[i] - p);
-      const hm::LegIkResult ik = hm::legInverseKinematics(model_, leg, pb[i], q_prev_.segment<3>(3 * i));
+      const hm::LegIkResult ik = hm::leg_inverse_kinematics(model_, leg, pb[i], q_prev_.segment<3>(3 * i));
       if (!ik.ok()) throw std::runtime_error("synthetic robot: IK failed: " + hm::describe(model_, leg, ik));
       q.segment<3>(3 * i) = ik.q;
-      J[i] = hm::legJacobian(model_, leg, ik.q).J;
+      J[i] = hm::leg_jacobian(model_, leg, ik.q).J;
     }
-    if (cfg_.foot_rolling && cfg_.foot_radius > 0.0) rollingFootVelocities(q, R, omega, pd, pb, J, tr.stance, foot_vel);
+    if (cfg_.foot_rolling && cfg_.foot_radius > 0.0) rolling_foot_velocities(q, R, omega, pd, pb, J, tr.stance, foot_vel);
     for (int i = 0; i < hm::kNumLegs; ++i) {
       const Eigen::Vector3d pb_dot = R.transpose() * (foot_vel[i] - pd) - omega.cross(pb[i]);
       qd.segment<3>(3 * i) = J[i].inverse() * pb_dot;
@@ -201,12 +201,12 @@ class SyntheticRobot {
     }
     q_prev_ = q;
 
-    const hm::ConfigVector qf = hm::makeConfiguration(p, Eigen::Quaterniond(R), q);
+    const hm::ConfigVector qf = hm::make_configuration(p, Eigen::Quaterniond(R), q);
     hm::TangentVector vf;
     vf << R.transpose() * pd, omega, qd;
-    const hm::TangentVector h = hm::nonLinearEffects(model_, data_, qf, vf);
+    const hm::TangentVector h = hm::non_linear_effects(model_, data_, qf, vf);
     hm::JointVector tau;
-    const double weight = model_.totalMass() * model_.gravity().norm();
+    const double weight = model_.total_mass() * model_.gravity().norm();
     for (int i = 0; i < hm::kNumLegs; ++i) {
       double fz = tr.stance[i] ? weight / n_stance : 0.0;
       if (cfg_.normal_force) fz = cfg_.normal_force(i, t, tr.stance[i], n_stance);
@@ -216,7 +216,7 @@ class SyntheticRobot {
       if (cfg_.damping_in_torque)
         tau.segment<3>(3 * i) += model_.damping().segment<3>(3 * i).cwiseProduct(qd.segment<3>(3 * i));
     }
-    hm::computeCenterOfMass(model_, data_, qf, vf);
+    hm::compute_center_of_mass(model_, data_, qf, vf);
 
     tr.position = p;
     tr.orientation = Eigen::Quaterniond(R);
@@ -238,16 +238,16 @@ class SyntheticRobot {
     in.accel = R.transpose() * (pdd - model_.gravity()) + nz.accel_bias + gauss3(nz.accel_std);
     in.imu_has_orientation = cfg_.imu_has_orientation;
     const Eigen::Vector3d e = gauss3(nz.orientation_std);
-    in.imu_orientation = cfg_.imu_has_orientation ? tr.orientation * he::quaternionFromRotationVector(e)
+    in.imu_orientation = cfg_.imu_has_orientation ? tr.orientation * he::quaternion_from_rotation_vector(e)
                                                   : Eigen::Quaterniond::Identity();
     return s;
   }
 
   /// Added to every stamp (e.g. to start a second run later in robot time).
-  void setStampOffset(int64_t ns) { stamp_offset_ns_ = ns; }
+  void set_stamp_offset(int64_t ns) { stamp_offset_ns_ = ns; }
 
  private:
-  void footAt(int i, double t, Eigen::Vector3d& pos, Eigen::Vector3d& vel, bool& stance) const {
+  void foot_at(int i, double t, Eigen::Vector3d& pos, Eigen::Vector3d& vel, bool& stance) const {
     Eigen::Vector3d foothold = footholds_[i];
     for (const FootSwing& sw : cfg_.swings[i]) {
       if (t < sw.t_lift) break;
@@ -272,13 +272,13 @@ class SyntheticRobot {
   /// c_dot = r (omega_shank x e_z), omega_shank = R (omega + A qd_leg) (A: the
   /// leg's angular Jacobian, base frame) with qd_leg = J^-1 (R^T (c_dot - pd)
   /// - omega x p^B): linear in c_dot, solved exactly.
-  void rollingFootVelocities(const hm::JointVector& q, const Eigen::Matrix3d& R, const Eigen::Vector3d& omega,
+  void rolling_foot_velocities(const hm::JointVector& q, const Eigen::Matrix3d& R, const Eigen::Vector3d& omega,
                              const Eigen::Vector3d& pd, const std::array<Eigen::Vector3d, hm::kNumLegs>& pb,
                              const std::array<Eigen::Matrix3d, hm::kNumLegs>& J, const hm::StanceSet& stance,
                              std::array<Eigen::Vector3d, hm::kNumLegs>& foot_vel) {
     // Joint axes in the base frame: FK with the base at the identity.
-    hm::forwardKinematics(model_, data_,
-                          hm::makeConfiguration(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), q));
+    hm::forward_kinematics(model_, data_,
+                          hm::make_configuration(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), q));
     Eigen::Matrix3d ez_cross;
     ez_cross << 0, -1, 0, 1, 0, 0, 0, 0, 0;  // [e_z]x
     for (int i = 0; i < hm::kNumLegs; ++i) {
@@ -322,8 +322,8 @@ class SyntheticRobot {
 };
 
 /// Angle of the rotation between two orientations [rad].
-inline double angleBetween(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
-  return he::rotationVector(a.conjugate() * b).norm();
+inline double angle_between(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
+  return he::rotation_vector(a.conjugate() * b).norm();
 }
 
 }  // namespace synth

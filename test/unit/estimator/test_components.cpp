@@ -10,7 +10,7 @@ namespace {
 
 using namespace esttest;
 
-Eigen::Vector3d randomVector(std::mt19937& rng, double scale) {
+Eigen::Vector3d random_vector(std::mt19937& rng, double scale) {
   std::uniform_real_distribution<double> u(-scale, scale);
   return Eigen::Vector3d(u(rng), u(rng), u(rng));
 }
@@ -20,12 +20,12 @@ Eigen::Vector3d randomVector(std::mt19937& rng, double scale) {
 TEST(Rotation, VectorAndQuaternionRoundTrip) {
   std::mt19937 rng(1);
   for (int k = 0; k < 200; ++k) {
-    Eigen::Vector3d w = randomVector(rng, 1.8);
+    Eigen::Vector3d w = random_vector(rng, 1.8);
     if (k % 3 == 0) w *= 1e-9;  // the small-angle branch
-    const Eigen::Quaterniond q = he::quaternionFromRotationVector(w);
+    const Eigen::Quaterniond q = he::quaternion_from_rotation_vector(w);
     EXPECT_NEAR(q.norm(), 1.0, 1e-15);
-    EXPECT_LT((he::rotationVector(q) - w).norm(), 1e-12 * std::max(1.0, w.norm())) << w.transpose();
-    EXPECT_LT((he::rotationVector(Eigen::Quaterniond(-q.coeffs())) - w).norm(), 1e-12) << "q and -q";
+    EXPECT_LT((he::rotation_vector(q) - w).norm(), 1e-12 * std::max(1.0, w.norm())) << w.transpose();
+    EXPECT_LT((he::rotation_vector(Eigen::Quaterniond(-q.coeffs())) - w).norm(), 1e-12) << "q and -q";
     const Eigen::AngleAxisd aa(q);
     if (w.norm() > 1e-6) {
       EXPECT_NEAR(aa.angle(), w.norm(), 1e-12);
@@ -36,12 +36,12 @@ TEST(Rotation, VectorAndQuaternionRoundTrip) {
 TEST(Rotation, OrientationFromGravityLevelsTheAccelerometer) {
   std::mt19937 rng(2);
   for (int k = 0; k < 100; ++k) {
-    const Eigen::Vector3d rpy(randomVector(rng, 1.2).x(), randomVector(rng, 1.2).y(), randomVector(rng, 3.0).z());
-    const Eigen::Matrix3d R = hm::rpyToRotation(rpy);
+    const Eigen::Vector3d rpy(random_vector(rng, 1.2).x(), random_vector(rng, 1.2).y(), random_vector(rng, 3.0).z());
+    const Eigen::Matrix3d R = hm::rpy_to_rotation(rpy);
     const Eigen::Vector3d f = R.transpose() * Eigen::Vector3d(0, 0, 9.81);
-    const Eigen::Quaterniond q = he::orientationFromGravity(f);
+    const Eigen::Quaterniond q = he::orientation_from_gravity(f);
     EXPECT_LT((q * f - Eigen::Vector3d(0, 0, 9.81)).norm(), 1e-12);  // levelled
-    const Eigen::Vector3d rpy_est = hm::rotationToRpy(q.toRotationMatrix());
+    const Eigen::Vector3d rpy_est = hm::rotation_to_rpy(q.toRotationMatrix());
     EXPECT_NEAR(rpy_est.x(), rpy.x(), 1e-12);
     EXPECT_NEAR(rpy_est.y(), rpy.y(), 1e-12);
     EXPECT_NEAR(rpy_est.z(), 0.0, 1e-12);  // yaw 0
@@ -52,15 +52,15 @@ TEST(Rotation, OrientationFromGravityLevelsTheAccelerometer) {
 
 TEST(FootForce, InvertsTheLegJacobianTranspose) {
   std::mt19937 rng(3);
-  const hm::JointVector home = hm::homeJointPositions();
+  const hm::JointVector home = hm::home_joint_positions();
   for (hm::Leg leg : hm::kAllLegs) {
     for (int k = 0; k < 20; ++k) {
-      const Eigen::Vector3d q = home.segment<3>(3 * hm::legIndex(leg)) + randomVector(rng, 0.3);
-      const Eigen::Matrix3d J = hm::legJacobian(hyqModel(), leg, q).J;
-      const Eigen::Vector3d f = randomVector(rng, 300.0), h = randomVector(rng, 20.0);
+      const Eigen::Vector3d q = home.segment<3>(3 * hm::leg_index(leg)) + random_vector(rng, 0.3);
+      const Eigen::Matrix3d J = hm::leg_jacobian(hyq_model(), leg, q).J;
+      const Eigen::Vector3d f = random_vector(rng, 300.0), h = random_vector(rng, 20.0);
       const Eigen::Vector3d tau = h - J.transpose() * f;
-      const Eigen::Vector3d f_est = he::estimateFootForce(J, tau, h, 1e-3);
-      EXPECT_LT((f_est - f).norm(), 1e-3 * f.norm()) << hm::legName(leg);
+      const Eigen::Vector3d f_est = he::estimate_foot_force(J, tau, h, 1e-3);
+      EXPECT_LT((f_est - f).norm(), 1e-3 * f.norm()) << hm::leg_name(leg);
     }
   }
 }
@@ -68,8 +68,8 @@ TEST(FootForce, InvertsTheLegJacobianTranspose) {
 TEST(FootForce, BoundedAtASingularLeg) {
   // Stretched knee: J is rank 2. The damped inverse stays finite and bounded.
   Eigen::Vector3d q(0.0, 0.3, 0.0);
-  const Eigen::Matrix3d J = hm::legJacobian(hyqModel(), hm::Leg::LF, q).J;
-  const Eigen::Vector3d f = he::estimateFootForce(J, Eigen::Vector3d(1.0, 1.0, 1.0), Eigen::Vector3d::Zero(), 1e-3);
+  const Eigen::Matrix3d J = hm::leg_jacobian(hyq_model(), hm::Leg::LF, q).J;
+  const Eigen::Vector3d f = he::estimate_foot_force(J, Eigen::Vector3d(1.0, 1.0, 1.0), Eigen::Vector3d::Zero(), 1e-3);
   EXPECT_TRUE(f.allFinite());
   EXPECT_LT(f.norm(), 1e4);
 }
@@ -107,31 +107,31 @@ TEST(ImuAtBase, UndoesTheMountAndTheLeverArm) {
   in.gyro = mount.conjugate() * w;
   in.accel = mount.conjugate() * (f_base + alpha.cross(r) + w.cross(w.cross(r)));
   in.imu_orientation = mount;  // the base is level with yaw 0
-  const he::BaseImu b = he::imuAtBase(in, &w_before, 0.001);
+  const he::BaseImu b = he::imu_at_base(in, &w_before, 0.001);
   EXPECT_LT((b.gyro - w).norm(), 1e-12);
   EXPECT_LT((b.accel - f_base).norm(), 1e-9);
-  EXPECT_LT(synth::angleBetween(b.orientation, Eigen::Quaterniond::Identity()), 1e-12);
+  EXPECT_LT(synth::angle_between(b.orientation, Eigen::Quaterniond::Identity()), 1e-12);
   // without the previous sample the tangential term alpha x r stays
-  const he::BaseImu first = he::imuAtBase(in, nullptr, 0.001);
+  const he::BaseImu first = he::imu_at_base(in, nullptr, 0.001);
   EXPECT_LT((first.accel - (f_base + alpha.cross(r))).norm(), 1e-9);
 }
 
 TEST(OrientationFilter, GyroBiasAgainstAMeasuredOrientation) {
   he::EstimatorParams p;
-  const Eigen::Vector3d g = hyqModel().gravity();
+  const Eigen::Vector3d g = hyq_model().gravity();
   he::OrientationFilter f(p, g);
   const Eigen::Vector3d bias(0.02, -0.03, 0.01), omega(0.3, -0.2, 0.5);
   f.initialise(Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero(), -g);
   Eigen::Quaterniond truth = Eigen::Quaterniond::Identity();
   const double dt = 0.001;
   for (int k = 0; k < 10000; ++k) {
-    truth = (truth * he::quaternionFromRotationVector(omega * dt)).normalized();
+    truth = (truth * he::quaternion_from_rotation_vector(omega * dt)).normalized();
     f.predict(omega + bias, dt);
-    f.correctWithOrientation(truth, dt);
+    f.correct_with_orientation(truth, dt);
   }
-  EXPECT_LT((f.gyroBias() - bias).norm(), 1e-5);
-  EXPECT_LT(synth::angleBetween(f.orientation(), truth), 1e-6);
-  EXPECT_LT((f.angularVelocity(omega + bias) - omega).norm(), 1e-5);
+  EXPECT_LT((f.gyro_bias() - bias).norm(), 1e-5);
+  EXPECT_LT(synth::angle_between(f.orientation(), truth), 1e-6);
+  EXPECT_LT((f.angular_velocity(omega + bias) - omega).norm(), 1e-5);
 }
 
 // A standing base with a 0.01 rad/s gyro bias (the simulator's roll bias):
@@ -139,7 +139,7 @@ TEST(OrientationFilter, GyroBiasAgainstAMeasuredOrientation) {
 // quarter of it, the alignment (the poles 5x faster for those 0.5 s) all but
 // 4 %; afterwards the nominal gains hold it.
 TEST(OrientationFilter, AlignmentLearnsTheGyroBiasBeforeTheNominalGainsTakeOver) {
-  const Eigen::Vector3d g = hyqModel().gravity(), bias(0.01, -0.008, 0.006);
+  const Eigen::Vector3d g = hyq_model().gravity(), bias(0.01, -0.008, 0.006);
   const Eigen::Quaterniond truth = Eigen::Quaterniond::Identity();
   const double dt = 0.001;
   auto unlearnt_after = [&](const he::EstimatorParams& p, double t_s, bool* aligned_at_0_499) {
@@ -148,11 +148,11 @@ TEST(OrientationFilter, AlignmentLearnsTheGyroBiasBeforeTheNominalGainsTakeOver)
     const int n = static_cast<int>(std::lround(t_s / dt));
     for (int k = 0; k < n; ++k) {
       f.predict(bias, dt);
-      f.correctWithOrientation(truth, dt);
+      f.correct_with_orientation(truth, dt);
       if (aligned_at_0_499 && k == 498) *aligned_at_0_499 = f.aligned();
     }
     EXPECT_TRUE(f.aligned());
-    return (f.gyroBias() - bias).norm() / bias.norm();
+    return (f.gyro_bias() - bias).norm() / bias.norm();
   };
   he::EstimatorParams nominal;  // alignment_s = 0: aligned from the start
   he::EstimatorParams aligning;
@@ -179,7 +179,7 @@ TEST(OrientationFilter, GravityCorrectionKeepsItsGainsWhileAligningAndSettles) {
   p.alignment_s = 0.5;
   p.alignment_gain_factor = 5.0;
   he::EstimatorParams nominal;
-  const Eigen::Vector3d g = hyqModel().gravity();
+  const Eigen::Vector3d g = hyq_model().gravity();
   const Eigen::Quaterniond truth(Eigen::AngleAxisd(0.05, Eigen::Vector3d(1, -1, 0).normalized()));
   const Eigen::Vector3d accel = truth.conjugate() * (-g), bias(0.01, -0.02, 0.0), still = Eigen::Vector3d::Zero();
   auto run = [&](const he::EstimatorParams& params, int steps, double* tilt) {
@@ -187,11 +187,11 @@ TEST(OrientationFilter, GravityCorrectionKeepsItsGainsWhileAligningAndSettles) {
     f.initialise(Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero(), accel);
     for (int k = 0; k < steps; ++k) {
       f.predict(bias, 0.001);
-      f.correctWithGravity(accel, &still, 0.001, true);
+      f.correct_with_gravity(accel, &still, 0.001, true);
     }
     double yaw;
-    tiltYawError(f.orientation(), truth, *tilt, yaw);
-    return (f.gyroBias().head<2>() - bias.head<2>()).norm();
+    tilt_yaw_error(f.orientation(), truth, *tilt, yaw);
+    return (f.gyro_bias().head<2>() - bias.head<2>()).norm();
   };
   // (a faster gravity loop is under-damped with its reference's low-pass)
   double tilt_aligned, tilt_nominal;
@@ -205,42 +205,42 @@ TEST(OrientationFilter, GravityCorrectionKeepsItsGainsWhileAligningAndSettles) {
 
 TEST(OrientationFilter, GravityLevelsAStandingBaseAndLearnsTheTiltRateBias) {
   he::EstimatorParams p;
-  const Eigen::Vector3d g = hyqModel().gravity();
+  const Eigen::Vector3d g = hyq_model().gravity();
   he::OrientationFilter f(p, g);
   const Eigen::Quaterniond truth(Eigen::AngleAxisd(0.1, Eigen::Vector3d(1, -1, 0).normalized()));
   const Eigen::Vector3d accel = truth.conjugate() * (-g), bias(0.01, -0.02, 0.0), still = Eigen::Vector3d::Zero();
   f.initialise(Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero(), accel);  // 5.7 deg off
   for (int k = 0; k < 20000; ++k) {
     f.predict(bias, 0.001);
-    EXPECT_TRUE(f.correctWithGravity(accel, &still, 0.001, true));
+    EXPECT_TRUE(f.correct_with_gravity(accel, &still, 0.001, true));
   }
   double tilt, yaw;
-  tiltYawError(f.orientation(), truth, tilt, yaw);
+  tilt_yaw_error(f.orientation(), truth, tilt, yaw);
   EXPECT_LT(tilt, 1e-4);
-  EXPECT_LT((f.gyroBias().head<2>() - bias.head<2>()).norm(), 1e-4);
+  EXPECT_LT((f.gyro_bias().head<2>() - bias.head<2>()).norm(), 1e-4);
 }
 
 TEST(OrientationFilter, NoStanceFootMeansNoGravityCorrection) {
   // Without the odometry velocity (no stance foot) the base acceleration is
   // unknown: the accelerometer is not taken as gravity.
   he::EstimatorParams p;
-  const Eigen::Vector3d g = hyqModel().gravity();
+  const Eigen::Vector3d g = hyq_model().gravity();
   he::OrientationFilter f(p, g);
   const Eigen::Quaterniond start(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX()));
   const Eigen::Vector3d accel = -g;  // a level base: the estimate is 0.1 rad off
   f.initialise(start, Eigen::Vector3d::Zero(), accel);
   for (int k = 0; k < 2000; ++k) {
     f.predict(Eigen::Vector3d::Zero(), 0.001);
-    f.correctWithGravity(accel, nullptr, 0.001, true);
+    f.correct_with_gravity(accel, nullptr, 0.001, true);
   }
-  EXPECT_LT(synth::angleBetween(f.orientation(), start), 1e-9);
+  EXPECT_LT(synth::angle_between(f.orientation(), start), 1e-9);
 }
 
 TEST(OrientationFilter, AccelerationCompensationKeepsTheTiltDuringSway) {
   // The base sways sideways (0.5 m/s^2 peak) without rotating; the
   // odometry velocity tells the filter, so the accelerometer's lateral part
   // is not mistaken for a tilt. Plain Mahony (no compensation) tilts.
-  const Eigen::Vector3d g = hyqModel().gravity();
+  const Eigen::Vector3d g = hyq_model().gravity();
   double worst[2] = {0.0, 0.0};
   for (int compensate = 0; compensate < 2; ++compensate) {
     he::EstimatorParams p;
@@ -252,8 +252,8 @@ TEST(OrientationFilter, AccelerationCompensationKeepsTheTiltDuringSway) {
       const double t = k * 0.001;
       const Eigen::Vector3d a(0.0, A * w * w * std::sin(w * t), 0.0), v(0.0, -A * w * std::cos(w * t), 0.0);
       f.predict(Eigen::Vector3d::Zero(), 0.001);
-      f.correctWithGravity(a - g, &v, 0.001, true);
-      if (t > 2.0) worst[compensate] = std::max(worst[compensate], synth::angleBetween(f.orientation(), Eigen::Quaterniond::Identity()));
+      f.correct_with_gravity(a - g, &v, 0.001, true);
+      if (t > 2.0) worst[compensate] = std::max(worst[compensate], synth::angle_between(f.orientation(), Eigen::Quaterniond::Identity()));
     }
   }
   EXPECT_LT(worst[1], 1e-3);                // < 0.06 deg
@@ -265,7 +265,7 @@ TEST(OrientationFilter, ARestartedGravityReferenceForgetsALandingsVelocityStep) 
   // -0.3 m/s was never in it, and the specific force has no matching step.
   // Without a restart the low-pass holds that step and the filter tilts;
   // restarted at the landing it does not.
-  const Eigen::Vector3d g = hyqModel().gravity(), still = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d g = hyq_model().gravity(), still = Eigen::Vector3d::Zero();
   double tilt[2] = {0.0, 0.0};
   for (int restart = 0; restart < 2; ++restart) {
     he::EstimatorParams p;
@@ -274,13 +274,13 @@ TEST(OrientationFilter, ARestartedGravityReferenceForgetsALandingsVelocityStep) 
     const Eigen::Vector3d falling(0.05, 0.0, -0.3);  // the odometry's last velocity before it stops
     for (int k = 0; k < 20; ++k) {
       f.predict(Eigen::Vector3d::Zero(), 0.001);
-      f.correctWithGravity(-g, &falling, 0.001, true);
+      f.correct_with_gravity(-g, &falling, 0.001, true);
     }
-    if (restart) f.restartGravityReference(-g);
+    if (restart) f.restart_gravity_reference(-g);
     for (int k = 0; k < 500; ++k) {
       f.predict(Eigen::Vector3d::Zero(), 0.001);
-      f.correctWithGravity(-g, &still, 0.001, true);
-      tilt[restart] = std::max(tilt[restart], synth::angleBetween(f.orientation(), Eigen::Quaterniond::Identity()));
+      f.correct_with_gravity(-g, &still, 0.001, true);
+      tilt[restart] = std::max(tilt[restart], synth::angle_between(f.orientation(), Eigen::Quaterniond::Identity()));
     }
   }
   EXPECT_LT(tilt[1], 1e-9);
@@ -290,7 +290,7 @@ TEST(OrientationFilter, ARestartedGravityReferenceForgetsALandingsVelocityStep) 
 TEST(OrientationFilter, TheGravityLoopLearnsNoBiasWhileTheBaseTurnsFast) {
   // The same tilt error, the base turning at 1 rad/s or at 0.1 rad/s: only
   // the slow turn teaches the bias integral.
-  const Eigen::Vector3d g = hyqModel().gravity(), still = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d g = hyq_model().gravity(), still = Eigen::Vector3d::Zero();
   const Eigen::Quaterniond start(Eigen::AngleAxisd(0.02, Eigen::Vector3d::UnitX()));
   double learnt[2];
   for (int fast = 0; fast < 2; ++fast) {
@@ -300,9 +300,9 @@ TEST(OrientationFilter, TheGravityLoopLearnsNoBiasWhileTheBaseTurnsFast) {
     const Eigen::Vector3d gyro(0.0, 0.0, fast ? 1.0 : 0.1);  // about the vertical: the tilt error stays
     for (int k = 0; k < 100; ++k) {
       f.predict(gyro, 0.001);
-      f.correctWithGravity(-g, &still, 0.001, true);
+      f.correct_with_gravity(-g, &still, 0.001, true);
     }
-    learnt[fast] = f.gyroBias().norm();
+    learnt[fast] = f.gyro_bias().norm();
   }
   EXPECT_EQ(learnt[1], 0.0);
   EXPECT_GT(learnt[0], 1e-5);
@@ -311,7 +311,7 @@ TEST(OrientationFilter, TheGravityLoopLearnsNoBiasWhileTheBaseTurnsFast) {
 TEST(OrientationFilter, TheAlignmentTimeRunsOnlyWhileStanding) {
   he::EstimatorParams p;
   p.alignment_s = 0.5;
-  const Eigen::Vector3d g = hyqModel().gravity();
+  const Eigen::Vector3d g = hyq_model().gravity();
   he::OrientationFilter f(p, g);
   f.initialise(Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero(), -g);
   for (int k = 0; k < 1000; ++k) f.predict(Eigen::Vector3d::Zero(), 0.001, /*standing=*/false);  // 1 s in the air
@@ -324,7 +324,7 @@ TEST(OrientationFilter, TheAlignmentTimeRunsOnlyWhileStanding) {
 
 TEST(OrientationFilter, FootholdsCorrectTheYaw) {
   he::EstimatorParams p;
-  const Eigen::Vector3d g = hyqModel().gravity();
+  const Eigen::Vector3d g = hyq_model().gravity();
   he::OrientationFilter f(p, g);
   he::FeetVectors feet;
   feet[0] = {0.4, 0.3, -0.6};
@@ -334,27 +334,27 @@ TEST(OrientationFilter, FootholdsCorrectTheYaw) {
   const hm::StanceSet all{true, true, true, true};
   f.initialise(Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero(), -g);
   // Settle the footholds, then a yaw-rate bias of 0.02 rad/s appears.
-  for (int k = 0; k < 100; ++k) f.correctYawWithFootholds(feet, Eigen::Vector3d::Zero(), all, 0.001, true);
+  for (int k = 0; k < 100; ++k) f.correct_yaw_with_footholds(feet, Eigen::Vector3d::Zero(), all, 0.001, true);
   for (int k = 0; k < 20000; ++k) {
     f.predict(Eigen::Vector3d(0, 0, 0.02), 0.001);
-    f.correctYawWithFootholds(feet, Eigen::Vector3d::Zero(), all, 0.001, true);
+    f.correct_yaw_with_footholds(feet, Eigen::Vector3d::Zero(), all, 0.001, true);
   }
-  EXPECT_LT(synth::angleBetween(f.orientation(), Eigen::Quaterniond::Identity()), 1e-5);
-  EXPECT_NEAR(f.gyroBias().z(), 0.02, 1e-5);
+  EXPECT_LT(synth::angle_between(f.orientation(), Eigen::Quaterniond::Identity()), 1e-5);
+  EXPECT_NEAR(f.gyro_bias().z(), 0.02, 1e-5);
   // Applied only when asked (with the IMU orientation the IMU has the yaw).
   const Eigen::Quaterniond before = f.orientation();
   f.predict(Eigen::Vector3d(0, 0, 0.02) + Eigen::Vector3d(0, 0, 0.5), 0.001);  // 0.5 mrad of yaw
   const Eigen::Quaterniond predicted = f.orientation();
-  EXPECT_FALSE(f.correctYawWithFootholds(feet, Eigen::Vector3d::Zero(), all, 0.001, false));
+  EXPECT_FALSE(f.correct_yaw_with_footholds(feet, Eigen::Vector3d::Zero(), all, 0.001, false));
   EXPECT_TRUE(f.orientation().coeffs() == predicted.coeffs());
-  EXPECT_GT(synth::angleBetween(before, predicted), 4e-4);
+  EXPECT_GT(synth::angle_between(before, predicted), 4e-4);
 }
 
 // ---------------------------------------------------------------- position filter
 
 TEST(LegOdometryFilter, IntegratesTheAccelerometerExactly) {
   he::EstimatorParams p;
-  const Eigen::Vector3d g = hyqModel().gravity();
+  const Eigen::Vector3d g = hyq_model().gravity();
   he::LegOdometryFilter kf(p, g);
   std::array<Eigen::Vector3d, hm::kNumLegs> feet{};
   for (auto& f : feet) f.setZero();
@@ -372,29 +372,29 @@ TEST(LegOdometryFilter, CovarianceStaysConsistent) {
   // semi-definite, the relative-position variance equals H P H^T by hand,
   // the foot anchor has the covariance of p + r.
   he::EstimatorParams p;
-  he::LegOdometryFilter kf(p, hyqModel().gravity());
+  he::LegOdometryFilter kf(p, hyq_model().gravity());
   std::mt19937 rng(4);
   std::array<Eigen::Vector3d, hm::kNumLegs> feet;
-  for (int i = 0; i < hm::kNumLegs; ++i) feet[i] = randomVector(rng, 0.5);
+  for (int i = 0; i < hm::kNumLegs; ++i) feet[i] = random_vector(rng, 0.5);
   kf.initialise(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), feet);
   std::bernoulli_distribution coin(0.9);
   for (int k = 0; k < 2000; ++k) {
     const hm::StanceSet stance{coin(rng), coin(rng), coin(rng), coin(rng)};
-    const Eigen::Matrix3d R = he::quaternionFromRotationVector(randomVector(rng, 0.2)).toRotationMatrix();
-    kf.predict(R, Eigen::Vector3d(0, 0, 9.81) + randomVector(rng, 0.5), stance, 0.001);
+    const Eigen::Matrix3d R = he::quaternion_from_rotation_vector(random_vector(rng, 0.2)).toRotationMatrix();
+    kf.predict(R, Eigen::Vector3d(0, 0, 9.81) + random_vector(rng, 0.5), stance, 0.001);
     for (int i = 0; i < hm::kNumLegs; ++i) {
       if (!stance[i]) continue;
       if (k % 97 == i) {
-        kf.anchorFoot(i, randomVector(rng, 0.5));
-        const int f = he::LegOdometryFilter::footIndex(i);
+        kf.anchor_foot(i, random_vector(rng, 0.5));
+        const int f = he::LegOdometryFilter::foot_index(i);
         const auto& P = kf.covariance();
         EXPECT_LT((P.block<3, 3>(f, f) - P.block<3, 3>(0, 0) -
                    std::pow(p.kinematics_noise, 2) * Eigen::Matrix3d::Identity()).norm(), 1e-15);
         EXPECT_LT((P.block<3, 3>(f, 3) - P.block<3, 3>(0, 3)).norm(), 1e-15);
       } else {
-        kf.updateFootPosition(i, kf.foot(i) - kf.position() + randomVector(rng, 0.003));
+        kf.update_foot_position(i, kf.foot(i) - kf.position() + random_vector(rng, 0.003));
       }
-      kf.updateVelocity(kf.velocity() + randomVector(rng, 0.02));
+      kf.update_velocity(kf.velocity() + random_vector(rng, 0.02));
     }
     kf.symmetrize();
   }
@@ -405,27 +405,27 @@ TEST(LegOdometryFilter, CovarianceStaysConsistent) {
   const hm::StanceSet use{true, false, true, true};
   Eigen::Matrix<double, 3, he::LegOdometryFilter::kStateSize> H = Eigen::Matrix<double, 3, 21>::Zero();
   H.leftCols<3>().setIdentity();
-  for (int i : {0, 2, 3}) H.block<3, 3>(0, he::LegOdometryFilter::footIndex(i)) = -Eigen::Matrix3d::Identity() / 3.0;
-  EXPECT_NEAR(kf.relativePositionVarianceTrace(use), (H * P * H.transpose()).trace(), 1e-15);
-  EXPECT_TRUE(std::isinf(kf.relativePositionVarianceTrace({false, false, false, false})));
+  for (int i : {0, 2, 3}) H.block<3, 3>(0, he::LegOdometryFilter::foot_index(i)) = -Eigen::Matrix3d::Identity() / 3.0;
+  EXPECT_NEAR(kf.relative_position_variance_trace(use), (H * P * H.transpose()).trace(), 1e-15);
+  EXPECT_TRUE(std::isinf(kf.relative_position_variance_trace({false, false, false, false})));
 }
 
 TEST(LegOdometryFilter, PredictIsFPFtPlusQ) {
   // The block-wise propagation equals the dense F P F^T + Q (Bloesch 2013
   // eq. 27-31 linearised with R given).
   he::EstimatorParams p;
-  he::LegOdometryFilter kf(p, hyqModel().gravity());
+  he::LegOdometryFilter kf(p, hyq_model().gravity());
   std::mt19937 rng(5);
   std::array<Eigen::Vector3d, hm::kNumLegs> feet;
-  for (int i = 0; i < hm::kNumLegs; ++i) feet[i] = randomVector(rng, 0.5);
+  for (int i = 0; i < hm::kNumLegs; ++i) feet[i] = random_vector(rng, 0.5);
   kf.initialise(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), feet);
   for (int k = 0; k < 50; ++k) {  // some correlations
     kf.predict(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, 9.81), {true, true, true, true}, 0.01);
-    for (int i = 0; i < hm::kNumLegs; ++i) kf.updateFootPosition(i, randomVector(rng, 0.5));
-    kf.updateVelocity(randomVector(rng, 0.1));
+    for (int i = 0; i < hm::kNumLegs; ++i) kf.update_foot_position(i, random_vector(rng, 0.5));
+    kf.update_velocity(random_vector(rng, 0.1));
   }
   const he::LegOdometryFilter::Covariance P0 = kf.covariance();
-  const Eigen::Matrix3d R = he::quaternionFromRotationVector(Eigen::Vector3d(0.1, -0.2, 0.3)).toRotationMatrix();
+  const Eigen::Matrix3d R = he::quaternion_from_rotation_vector(Eigen::Vector3d(0.1, -0.2, 0.3)).toRotationMatrix();
   const double dt = 0.004;
   const hm::StanceSet stance{true, false, true, true};
   kf.predict(R, Eigen::Vector3d(0.3, -0.2, 9.5), stance, dt);
@@ -450,7 +450,7 @@ TEST(LegOdometryFilter, StanceFeetHoldThePosition) {
   // The base stands still; the accelerometer has a bias the filter does not
   // know: the kinematics and the odometry hold p, and b_a is learnt.
   he::EstimatorParams p;
-  const Eigen::Vector3d g = hyqModel().gravity();
+  const Eigen::Vector3d g = hyq_model().gravity();
   he::LegOdometryFilter kf(p, g);
   std::array<Eigen::Vector3d, hm::kNumLegs> feet = {Eigen::Vector3d(0.4, 0.3, 0), Eigen::Vector3d(0.4, -0.3, 0),
                                                     Eigen::Vector3d(-0.4, 0.3, 0), Eigen::Vector3d(-0.4, -0.3, 0)};
@@ -460,13 +460,13 @@ TEST(LegOdometryFilter, StanceFeetHoldThePosition) {
   for (int k = 0; k < 10000; ++k) {
     kf.predict(Eigen::Matrix3d::Identity(), -g + bias, all, 0.001);
     for (int i = 0; i < hm::kNumLegs; ++i) {
-      kf.updateFootPosition(i, feet[i] - base);
-      kf.updateVelocity(Eigen::Vector3d::Zero());
+      kf.update_foot_position(i, feet[i] - base);
+      kf.update_velocity(Eigen::Vector3d::Zero());
     }
     kf.symmetrize();
   }
   EXPECT_LT((kf.position() - base).norm(), 2e-3);
-  EXPECT_LT((kf.accelBias() - bias).norm(), 1e-3);
+  EXPECT_LT((kf.accel_bias() - bias).norm(), 1e-3);
   EXPECT_LT(kf.velocity().norm(), 1e-4);
 }
 

@@ -11,7 +11,7 @@ using namespace esttest;
 
 constexpr int LF = 0, RF = 1, LH = 2, RH = 3;
 
-synth::Config swayConfig(bool imu_orientation, unsigned seed = 1) {
+synth::Config sway_config(bool imu_orientation, unsigned seed = 1) {
   synth::Config c;
   c.noise = synth::Noise::realistic();
   c.imu_has_orientation = imu_orientation;
@@ -21,11 +21,11 @@ synth::Config swayConfig(bool imu_orientation, unsigned seed = 1) {
 }
 
 std::vector<synth::Sample> generate(const synth::Config& c, double duration_s) {
-  synth::SyntheticRobot robot(hyqModel(), c);
+  synth::SyntheticRobot robot(hyq_model(), c);
   return robot.generate(static_cast<int>(std::lround(duration_s / c.dt)));
 }
 
-void expectSameOutput(const he::EstimatorOutput& a, const he::EstimatorOutput& b) {
+void expect_same_output(const he::EstimatorOutput& a, const he::EstimatorOutput& b) {
   EXPECT_EQ(a.stamp_ns, b.stamp_ns);
   EXPECT_EQ(a.converged, b.converged);
   EXPECT_TRUE(a.position == b.position) << a.position.transpose() << " vs " << b.position.transpose();
@@ -50,8 +50,8 @@ void expectSameOutput(const he::EstimatorOutput& a, const he::EstimatorOutput& b
 
 TEST(EstimatorSway, WithImuOrientation) {
   // 20 s of sway on four feet, realistic noise, gyro and accelerometer bias.
-  const auto samples = generate(swayConfig(true), 20.0);
-  he::Estimator est(hyqModel(), he::EstimatorParams{});
+  const auto samples = generate(sway_config(true), 20.0);
+  he::Estimator est(hyq_model(), he::EstimatorParams{});
   const RunStats s = run(est, samples, 1.0);
   std::cout << "  " << s << "\n";
   EXPECT_EQ(s.rejected, 0);
@@ -66,8 +66,8 @@ TEST(EstimatorSway, WithImuOrientation) {
   EXPECT_TRUE(s.converged_at_end);
   EXPECT_GE(s.first_converged_t, 0.5);  // converge_time_s
   EXPECT_LT(s.first_converged_t, 1.0);
-  EXPECT_LT((s.gyro_bias_final - swayConfig(true).noise.gyro_bias).cwiseAbs().maxCoeff(), 1e-3);
-  EXPECT_LT((s.accel_bias_final - swayConfig(true).noise.accel_bias).cwiseAbs().maxCoeff(), 0.01);
+  EXPECT_LT((s.gyro_bias_final - sway_config(true).noise.gyro_bias).cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_LT((s.accel_bias_final - sway_config(true).noise.accel_bias).cwiseAbs().maxCoeff(), 0.01);
 }
 
 TEST(EstimatorSway, NearlyExactWithoutNoise) {
@@ -75,12 +75,12 @@ TEST(EstimatorSway, NearlyExactWithoutNoise) {
   // filters' lags, so the model-derived outputs (CoM, feet, velocities) must
   // match closely; catches frame and sign slips that noise would hide.
   for (bool imu : {true, false}) {
-    synth::Config c = swayConfig(imu);
+    synth::Config c = sway_config(imu);
     c.noise = synth::Noise{};
     c.rpy_amplitude = Eigen::Vector3d(0.08, 0.06, 0.1);
     c.rpy_frequency = Eigen::Vector3d(0.7, 0.9, 0.5);
     const auto samples = generate(c, 6.0);
-    he::Estimator est(hyqModel(), he::EstimatorParams{});
+    he::Estimator est(hyq_model(), he::EstimatorParams{});
     const RunStats s = run(est, samples, 1.0);
     std::cout << "  imu orientation " << imu << ": " << s << "\n";
     EXPECT_LT(s.orientation_rms_deg, 0.03);
@@ -97,10 +97,10 @@ TEST(EstimatorSway, WithoutImuOrientation) {
   // No IMU orientation: gravity (accelerometer) for the tilt, the footholds
   // for the yaw. A horizontal accelerometer bias is indistinguishable from a
   // tilt (next test), so the bias is vertical here; the gyro bias is the full one.
-  synth::Config c = swayConfig(false);
+  synth::Config c = sway_config(false);
   c.noise.accel_bias = Eigen::Vector3d(0.0, 0.0, 0.05);
   const auto samples = generate(c, 20.0);
-  he::Estimator est(hyqModel(), he::EstimatorParams{});
+  he::Estimator est(hyq_model(), he::EstimatorParams{});
   const RunStats s = run(est, samples, 5.0);  // after the gyro bias has settled
   std::cout << "  " << s << "\n";
   EXPECT_LT(s.orientation_rms_deg, 0.2);
@@ -117,9 +117,9 @@ TEST(EstimatorSway, WithoutImuOrientationHorizontalAccelBiasBecomesTilt) {
   // The physics of any accelerometer-levelled estimator: a horizontal
   // accelerometer bias b_h tilts the estimate by atan(|b_h| / g) (the
   // direction is unobservable from a quasi-static base), nothing more.
-  const synth::Config c = swayConfig(false);
+  const synth::Config c = sway_config(false);
   const auto samples = generate(c, 20.0);
-  he::Estimator est(hyqModel(), he::EstimatorParams{});
+  he::Estimator est(hyq_model(), he::EstimatorParams{});
   const RunStats s = run(est, samples, 5.0);
   std::cout << "  " << s << "\n";
   const double expected_tilt_deg = std::atan(c.noise.accel_bias.head<2>().norm() / 9.81) * kDeg;
@@ -133,11 +133,11 @@ TEST(GyroBias, ConvergesWithoutImuOrientation) {
   // Per-axis biases of both signs: roll/pitch rate biases from gravity, the
   // yaw-rate bias from the footholds.
   for (const Eigen::Vector3d& bias : {Eigen::Vector3d(0.01, -0.01, 0.01), Eigen::Vector3d(-0.03, 0.02, -0.04)}) {
-    synth::Config c = swayConfig(false, 7);
+    synth::Config c = sway_config(false, 7);
     c.noise.gyro_bias = bias;
     c.noise.accel_bias.setZero();
     const auto samples = generate(c, 20.0);
-    he::Estimator est(hyqModel(), he::EstimatorParams{});
+    he::Estimator est(hyq_model(), he::EstimatorParams{});
     const RunStats s = run(est, samples, 10.0);
     std::cout << "  bias " << bias.transpose() << ": " << s << "\n";
     EXPECT_LT((s.gyro_bias_final - bias).cwiseAbs().maxCoeff(), 1e-3) << s.gyro_bias_final.transpose();
@@ -146,10 +146,10 @@ TEST(GyroBias, ConvergesWithoutImuOrientation) {
 }
 
 TEST(GyroBias, ConvergesWithImuOrientation) {
-  synth::Config c = swayConfig(true, 8);
+  synth::Config c = sway_config(true, 8);
   c.noise.gyro_bias = Eigen::Vector3d(-0.03, 0.02, -0.04);
   const auto samples = generate(c, 10.0);
-  he::Estimator est(hyqModel(), he::EstimatorParams{});
+  he::Estimator est(hyq_model(), he::EstimatorParams{});
   const RunStats s = run(est, samples, 3.0);
   EXPECT_LT((s.gyro_bias_final - c.noise.gyro_bias).cwiseAbs().maxCoeff(), 1e-3) << s.gyro_bias_final.transpose();
   EXPECT_LT(s.orientation_rms_deg, 0.2);
@@ -160,7 +160,7 @@ TEST(EstimatorWalk, DiagonalPairsSteppingForward) {
   // the diagonal pairs LF-RH and RF-LH swing in turn (0.4 s each, 5 cm steps):
   // the footholds are re-anchored at each touch-down.
   for (bool imu : {true, false}) {
-    synth::Config c = swayConfig(imu, 3);
+    synth::Config c = sway_config(imu, 3);
     c.position_amplitude = Eigen::Vector3d(0.01, 0.015, 0.01);
     c.rpy_amplitude = Eigen::Vector3d(0.01, 0.01, 0.01);
     c.constant_velocity = Eigen::Vector3d(0.05, 0.0, 0.0);
@@ -174,7 +174,7 @@ TEST(EstimatorWalk, DiagonalPairsSteppingForward) {
       c.swings[LH].push_back(b);
     }
     const auto samples = generate(c, 20.0);
-    he::Estimator est(hyqModel(), he::EstimatorParams{});
+    he::Estimator est(hyq_model(), he::EstimatorParams{});
     int contact_mismatch = 0, line_mismatch = 0;
     double line_error = 0.0;
     const RunStats s = run(est, samples, 5.0, [&](const he::EstimatorOutput& o, const synth::Truth& t) {
@@ -205,8 +205,8 @@ TEST(EstimatorWalk, DiagonalPairsSteppingForward) {
 // ---------------------------------------------------------------- contacts
 
 TEST(Contact, FootForceEstimateMatchesTheAppliedForce) {
-  const auto samples = generate(swayConfig(true), 3.0);
-  he::Estimator est(hyqModel(), he::EstimatorParams{});
+  const auto samples = generate(sway_config(true), 3.0);
+  he::Estimator est(hyq_model(), he::EstimatorParams{});
   double max_error = 0.0;
   for (const synth::Sample& smp : samples) {
     ASSERT_EQ(est.step(smp.input), he::StepVerdict::Ok);
@@ -223,7 +223,7 @@ TEST(Contact, FootForceEstimateMatchesTheAppliedForce) {
 TEST(Contact, TheNormalForceIsTheWorldVertical) {
   // Base rolled by 0.2 rad: 100 N of vertical force are 98 N along the
   // base z axis. With the on threshold at 99 N the foot is in contact.
-  synth::Config c = swayConfig(true);
+  synth::Config c = sway_config(true);
   c.noise = synth::Noise{};
   c.rpy_offset = Eigen::Vector3d(0.2, 0.0, 0.0);
   c.rpy_amplitude.setZero();
@@ -231,7 +231,7 @@ TEST(Contact, TheNormalForceIsTheWorldVertical) {
   const auto samples = generate(c, 0.5);
   he::EstimatorParams p;
   p.contact_force_on_n = 99.0;
-  he::Estimator est(hyqModel(), p);
+  he::Estimator est(hyq_model(), p);
   for (const synth::Sample& smp : samples) {
     ASSERT_EQ(est.step(smp.input), he::StepVerdict::Ok);
     EXPECT_EQ(est.output().stance_count, 4) << smp.truth.t;
@@ -241,10 +241,10 @@ TEST(Contact, TheNormalForceIsTheWorldVertical) {
 }
 
 TEST(Contact, LiftedFootDetectedWithinAFewSamples) {
-  synth::Config c = swayConfig(true);
+  synth::Config c = sway_config(true);
   c.swings[LF].push_back({2.0, 2.4, Eigen::Vector3d(0.02, 0.0, 0.0), 0.06});
   const auto samples = generate(c, 4.0);
-  he::Estimator est(hyqModel(), he::EstimatorParams{});
+  he::Estimator est(hyq_model(), he::EstimatorParams{});
   double off_at = -1, on_at = -1;
   bool others_always = true;
   for (const synth::Sample& smp : samples) {
@@ -255,7 +255,7 @@ TEST(Contact, LiftedFootDetectedWithinAFewSamples) {
     if (t >= 2.4 && on_at < 0 && o.contact[LF]) {
       on_at = t;
       // Touch-down re-anchors the foot state at its kinematic position.
-      const Eigen::Vector3d relative = est.positionFilter().foot(LF) - est.positionFilter().position();
+      const Eigen::Vector3d relative = est.position_filter().foot(LF) - est.position_filter().position();
       EXPECT_LT((relative - o.orientation * o.feet_position_base[LF]).norm(), 1e-9);
     }
     if (t < 2.0 && t > 0.0) {
@@ -278,7 +278,7 @@ TEST(Contact, HysteresisBetweenTheThresholds) {
   he::EstimatorParams p;
   p.contact_force_on_n = 100.0;
   p.contact_force_off_n = 50.0;
-  synth::Config c = swayConfig(true);
+  synth::Config c = sway_config(true);
   c.noise = synth::Noise{};  // exact forces, so the switching points are sharp
   const auto profile = [](double t) {
     if (t < 1.0) return 200.0;
@@ -288,7 +288,7 @@ TEST(Contact, HysteresisBetweenTheThresholds) {
   };
   c.normal_force = [&](int leg, double t, bool stance, int n) { return leg == RF ? profile(t) : 200.0; };
   const auto samples = generate(c, 6.0);
-  he::Estimator est(hyqModel(), p);
+  he::Estimator est(hyq_model(), p);
   double off_at = -1, on_at = -1;
   for (const synth::Sample& smp : samples) {
     ASSERT_EQ(est.step(smp.input), he::StepVerdict::Ok);
@@ -306,7 +306,7 @@ TEST(Contact, HysteresisBetweenTheThresholds) {
 // ---------------------------------------------------------------- support line
 
 TEST(SupportLine, ValidForExactlyOneDiagonalPair) {
-  synth::Config c = swayConfig(true);
+  synth::Config c = sway_config(true);
   c.swings[LF].push_back({1.0, 1.5, Eigen::Vector3d::Zero(), 0.05});  // RF-LH-RH
   c.swings[LF].push_back({2.0, 2.5, Eigen::Vector3d::Zero(), 0.05});  // RF-LH
   c.swings[RH].push_back({2.0, 2.5, Eigen::Vector3d::Zero(), 0.05});
@@ -315,7 +315,7 @@ TEST(SupportLine, ValidForExactlyOneDiagonalPair) {
   c.swings[RF].push_back({4.0, 4.5, Eigen::Vector3d::Zero(), 0.05});  // LF-RF: not diagonal
   c.swings[RH].push_back({4.0, 4.5, Eigen::Vector3d::Zero(), 0.05});
   const auto samples = generate(c, 5.0);
-  he::Estimator est(hyqModel(), he::EstimatorParams{});
+  he::Estimator est(hyq_model(), he::EstimatorParams{});
   for (const synth::Sample& smp : samples) {
     ASSERT_EQ(est.step(smp.input), he::StepVerdict::Ok);
     const he::EstimatorOutput& o = est.output();
@@ -338,24 +338,24 @@ TEST(SupportLine, ValidForExactlyOneDiagonalPair) {
 // ---------------------------------------------------------------- initialisation
 
 TEST(Initialisation, PoseFromTheImuAndTheStanceFeet) {
-  synth::Config c = swayConfig(true);
+  synth::Config c = sway_config(true);
   c.noise = synth::Noise{};
   c.rpy_amplitude.setZero();
-  synth::SyntheticRobot robot(hyqModel(), c);
+  synth::SyntheticRobot robot(hyq_model(), c);
   synth::Sample s = robot.sample(0);
   // A tilted, yawed IMU orientation is taken as it is.
   s.input.imu_orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()));
   he::EstimatorParams p;
   p.initial_position_xy = Eigen::Vector2d(1.0, -2.0);
-  he::Estimator est(hyqModel(), p);
+  he::Estimator est(hyq_model(), p);
   ASSERT_FALSE(est.initialised());
   ASSERT_EQ(est.step(s.input), he::StepVerdict::Ok);
   ASSERT_TRUE(est.initialised());
   const he::EstimatorOutput& o = est.output();
-  EXPECT_LT(synth::angleBetween(o.orientation, s.input.imu_orientation), 1e-12);
+  EXPECT_LT(synth::angle_between(o.orientation, s.input.imu_orientation), 1e-12);
   EXPECT_DOUBLE_EQ(o.position.x(), 1.0);
   EXPECT_DOUBLE_EQ(o.position.y(), -2.0);
-  EXPECT_NEAR(o.position.z(), robot.initialHeight(), 1e-9);
+  EXPECT_NEAR(o.position.z(), robot.initial_height(), 1e-9);
   for (int i = 0; i < hm::kNumLegs; ++i) {
     EXPECT_TRUE(o.contact[i]);
     EXPECT_NEAR(o.feet_position_world[i].z(), p.foot_radius, 1e-9);  // ground at z = 0
@@ -365,34 +365,34 @@ TEST(Initialisation, PoseFromTheImuAndTheStanceFeet) {
 }
 
 TEST(Initialisation, TiltFromGravityWithoutImuOrientation) {
-  synth::Config c = swayConfig(false);
+  synth::Config c = sway_config(false);
   c.noise = synth::Noise{};
   c.start_delay_s = 1.0;
   c.rpy_amplitude.setZero();
-  synth::SyntheticRobot robot(hyqModel(), c);
+  synth::SyntheticRobot robot(hyq_model(), c);
   synth::Sample s = robot.sample(0);
   // Rotate the whole robot: the accelerometer sees gravity in a tilted base.
   const Eigen::Quaterniond tilt(Eigen::AngleAxisd(0.1, Eigen::Vector3d(1, 2, 0).normalized()));
   s.input.accel = tilt.conjugate() * s.input.accel;
-  he::Estimator est(hyqModel(), he::EstimatorParams{});
+  he::Estimator est(hyq_model(), he::EstimatorParams{});
   ASSERT_EQ(est.step(s.input), he::StepVerdict::Ok);
   const Eigen::Quaterniond q = est.output().orientation;
   double tilt_err, yaw;
-  tiltYawError(q, tilt, tilt_err, yaw);
+  tilt_yaw_error(q, tilt, tilt_err, yaw);
   EXPECT_LT(tilt_err, 1e-9);
-  const Eigen::Vector3d rpy = hm::rotationToRpy(q.toRotationMatrix());
+  const Eigen::Vector3d rpy = hm::rotation_to_rpy(q.toRotationMatrix());
   EXPECT_NEAR(rpy.z(), 0.0, 1e-12);
 }
 
 TEST(Initialisation, AllFeetGiveTheHeightWhenNoneIsInContact) {
-  synth::Config c = swayConfig(true);
+  synth::Config c = sway_config(true);
   c.noise = synth::Noise{};
   c.normal_force = [](int, double, bool, int) { return 0.0; };  // robot held in the air
-  synth::SyntheticRobot robot(hyqModel(), c);
-  he::Estimator est(hyqModel(), he::EstimatorParams{});
+  synth::SyntheticRobot robot(hyq_model(), c);
+  he::Estimator est(hyq_model(), he::EstimatorParams{});
   ASSERT_EQ(est.step(robot.sample(0).input), he::StepVerdict::Ok);
   EXPECT_EQ(est.output().stance_count, 0);
-  EXPECT_NEAR(est.output().position.z(), robot.initialHeight(), 1e-9);
+  EXPECT_NEAR(est.output().position.z(), robot.initial_height(), 1e-9);
 }
 
 // ---------------------------------------------------------------- convergence, reset
@@ -403,8 +403,8 @@ TEST(Converged, NotBeforeTheOrientationAlignmentIsOver) {
   p.alignment_s = 0.6;
   he::EstimatorParams without = p;
   without.alignment_s = 0.0;
-  const auto samples = generate(swayConfig(true), 1.0);
-  he::Estimator est(hyqModel(), p), control(hyqModel(), without);
+  const auto samples = generate(sway_config(true), 1.0);
+  he::Estimator est(hyq_model(), p), control(hyq_model(), without);
   bool control_converged_early = false;
   for (const synth::Sample& smp : samples) {
     ASSERT_EQ(est.step(smp.input), he::StepVerdict::Ok);
@@ -424,8 +424,8 @@ TEST(Converged, AfterTheConvergeTimeOnTwoOrMoreFeet) {
   he::EstimatorParams p;
   p.converge_time_s = 1.0;
   {
-    const auto samples = generate(swayConfig(true), 2.0);
-    he::Estimator est(hyqModel(), p);
+    const auto samples = generate(sway_config(true), 2.0);
+    he::Estimator est(hyq_model(), p);
     for (const synth::Sample& smp : samples) {
       ASSERT_EQ(est.step(smp.input), he::StepVerdict::Ok);
       if (smp.truth.t < 0.999) {
@@ -441,56 +441,56 @@ TEST(Converged, AfterTheConvergeTimeOnTwoOrMoreFeet) {
   }
   {
     // Only LF carries weight: one stance foot is not enough.
-    synth::Config c = swayConfig(true);
+    synth::Config c = sway_config(true);
     c.normal_force = [](int leg, double, bool, int) { return leg == LF ? 800.0 : 0.0; };
     const auto samples = generate(c, 2.0);
-    he::Estimator est(hyqModel(), p);
+    he::Estimator est(hyq_model(), p);
     for (const synth::Sample& smp : samples) {
       ASSERT_EQ(est.step(smp.input), he::StepVerdict::Ok);
       EXPECT_EQ(est.output().stance_count, 1);
       EXPECT_FALSE(est.output().converged);
     }
-    EXPECT_DOUBLE_EQ(est.stanceTime(), 0.0);
+    EXPECT_DOUBLE_EQ(est.stance_time(), 0.0);
   }
   {
     // A too strict covariance threshold keeps it false.
     he::EstimatorParams strict = p;
     strict.converge_velocity_var = 1e-12;
-    const auto samples = generate(swayConfig(true), 2.0);
-    he::Estimator est(hyqModel(), strict);
+    const auto samples = generate(sway_config(true), 2.0);
+    he::Estimator est(hyq_model(), strict);
     for (const synth::Sample& smp : samples) est.step(smp.input);
     EXPECT_FALSE(est.output().converged);
   }
 }
 
 TEST(Reset, ReinitialisesLikeAFreshEstimator) {
-  const auto first = generate(swayConfig(true, 11), 3.0);
-  synth::Config other = swayConfig(false, 12);
+  const auto first = generate(sway_config(true, 11), 3.0);
+  synth::Config other = sway_config(false, 12);
   other.position_amplitude *= 0.5;
-  synth::SyntheticRobot robot(hyqModel(), other);
-  robot.setStampOffset(1000000000000);  // a new backend session: another time line
+  synth::SyntheticRobot robot(hyq_model(), other);
+  robot.set_stamp_offset(1000000000000);  // a new backend session: another time line
   const auto second = robot.generate(2000);
 
   he::EstimatorParams p;
   p.alignment_s = 0.3;  // aligns again after the reset
-  he::Estimator used(hyqModel(), p);
+  he::Estimator used(hyq_model(), p);
   for (const synth::Sample& s : first) used.step(s.input);
   ASSERT_TRUE(used.output().converged);
   used.reset();
   EXPECT_FALSE(used.initialised());
-  he::Estimator fresh(hyqModel(), p);
+  he::Estimator fresh(hyq_model(), p);
   for (const synth::Sample& s : second) {
     ASSERT_EQ(used.step(s.input), he::StepVerdict::Ok);
     ASSERT_EQ(fresh.step(s.input), he::StepVerdict::Ok);
   }
-  expectSameOutput(used.output(), fresh.output());
-  EXPECT_TRUE(used.positionFilter().covariance() == fresh.positionFilter().covariance());
+  expect_same_output(used.output(), fresh.output());
+  EXPECT_TRUE(used.position_filter().covariance() == fresh.position_filter().covariance());
 }
 
 // ---------------------------------------------------------------- bad input
 
 TEST(Reject, NonFiniteSampleLeavesTheFilterAsIfItWereSkipped) {
-  const auto samples = generate(swayConfig(true, 5), 1.5);
+  const auto samples = generate(sway_config(true, 5), 1.5);
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
   const std::vector<std::function<void(he::EstimatorInput&)>> corruptions = {
       [&](he::EstimatorInput& in) { in.q[4] = nan; },
@@ -501,31 +501,31 @@ TEST(Reject, NonFiniteSampleLeavesTheFilterAsIfItWereSkipped) {
       [&](he::EstimatorInput& in) { in.imu_orientation.x() = nan; },
   };
   const size_t bad = 700;
-  he::Estimator skipped(hyqModel(), he::EstimatorParams{});
+  he::Estimator skipped(hyq_model(), he::EstimatorParams{});
   for (size_t k = 0; k < samples.size(); ++k)
     if (k != bad) {
       ASSERT_EQ(skipped.step(samples[k].input), he::StepVerdict::Ok);
     }
   for (size_t c = 0; c < corruptions.size(); ++c) {
     SCOPED_TRACE(c);
-    he::Estimator est(hyqModel(), he::EstimatorParams{});
+    he::Estimator est(hyq_model(), he::EstimatorParams{});
     for (size_t k = 0; k < samples.size(); ++k) {
       if (k == bad) {
         he::EstimatorInput in = samples[k].input;
         corruptions[c](in);
         const he::EstimatorOutput before = est.output();
         EXPECT_EQ(est.step(in), he::StepVerdict::Rejected);
-        EXPECT_EQ(est.lastRejectReason(), he::RejectReason::NonFinite);
-        expectSameOutput(est.output(), before);
+        EXPECT_EQ(est.last_reject_reason(), he::RejectReason::NonFinite);
+        expect_same_output(est.output(), before);
         continue;
       }
       ASSERT_EQ(est.step(samples[k].input), he::StepVerdict::Ok);
     }
-    expectSameOutput(est.output(), skipped.output());
-    EXPECT_TRUE(est.positionFilter().covariance() == skipped.positionFilter().covariance());
+    expect_same_output(est.output(), skipped.output());
+    EXPECT_TRUE(est.position_filter().covariance() == skipped.position_filter().covariance());
   }
   // Also before initialisation: a NaN first sample does not initialise.
-  he::Estimator est(hyqModel(), he::EstimatorParams{});
+  he::Estimator est(hyq_model(), he::EstimatorParams{});
   he::EstimatorInput in = samples[0].input;
   in.accel.x() = nan;
   EXPECT_EQ(est.step(in), he::StepVerdict::Rejected);
@@ -533,9 +533,9 @@ TEST(Reject, NonFiniteSampleLeavesTheFilterAsIfItWereSkipped) {
 }
 
 TEST(Reject, BadStampsAndQuaternions) {
-  const auto samples = generate(swayConfig(true, 6), 1.0);
+  const auto samples = generate(sway_config(true, 6), 1.0);
   he::EstimatorParams p;
-  he::Estimator est(hyqModel(), p), reference(hyqModel(), p);
+  he::Estimator est(hyq_model(), p), reference(hyq_model(), p);
   for (size_t k = 0; k < 500; ++k) {
     ASSERT_EQ(est.step(samples[k].input), he::StepVerdict::Ok);
     ASSERT_EQ(reference.step(samples[k].input), he::StepVerdict::Ok);
@@ -561,15 +561,15 @@ TEST(Reject, BadStampsAndQuaternions) {
     bad.imu_orientation.coeffs() *= c.quat_scale;
     bad.imu_has_orientation = c.has_orientation;
     EXPECT_EQ(est.step(bad), he::StepVerdict::Rejected);
-    EXPECT_EQ(est.lastRejectReason(), c.reason) << he::toString(est.lastRejectReason());
-    expectSameOutput(est.output(), reference.output());
+    EXPECT_EQ(est.last_reject_reason(), c.reason) << he::to_string(est.last_reject_reason());
+    expect_same_output(est.output(), reference.output());
   }
   // A slightly non-unit quaternion within the tolerance is normalised and
   // accepted; an unused (has_orientation false) one is not checked.
   he::EstimatorInput ok = in;
   ok.imu_orientation.coeffs() *= 1.0 + 5e-4;
   EXPECT_EQ(est.step(ok), he::StepVerdict::Ok);
-  EXPECT_EQ(est.lastRejectReason(), he::RejectReason::None);
+  EXPECT_EQ(est.last_reject_reason(), he::RejectReason::None);
   he::EstimatorInput unused = samples[501].input;
   unused.imu_has_orientation = false;
   unused.imu_orientation.coeffs() *= 3.0;
@@ -577,44 +577,44 @@ TEST(Reject, BadStampsAndQuaternions) {
 }
 
 TEST(Params, InvalidParamsAreRefused) {
-  EXPECT_STREQ(he::validateParams(he::EstimatorParams{}), "");
+  EXPECT_STREQ(he::validate_params(he::EstimatorParams{}), "");
   he::EstimatorParams p;
   p.contact_force_off_n = p.contact_force_on_n;
-  EXPECT_STRNE(he::validateParams(p), "");
-  EXPECT_THROW(he::Estimator(hyqModel(), p), std::invalid_argument);
+  EXPECT_STRNE(he::validate_params(p), "");
+  EXPECT_THROW(he::Estimator(hyq_model(), p), std::invalid_argument);
   p = he::EstimatorParams{};
   p.odometry_velocity_noise = -1.0;
-  EXPECT_THROW(he::Estimator(hyqModel(), p), std::invalid_argument);
+  EXPECT_THROW(he::Estimator(hyq_model(), p), std::invalid_argument);
   p = he::EstimatorParams{};
   p.max_dt_s = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(he::Estimator(hyqModel(), p), std::invalid_argument);
+  EXPECT_THROW(he::Estimator(hyq_model(), p), std::invalid_argument);
   p = he::EstimatorParams{};
   p.alignment_s = -0.1;
-  EXPECT_THROW(he::Estimator(hyqModel(), p), std::invalid_argument);
+  EXPECT_THROW(he::Estimator(hyq_model(), p), std::invalid_argument);
   p = he::EstimatorParams{};
   p.alignment_gain_factor = 0.5;
-  EXPECT_THROW(he::Estimator(hyqModel(), p), std::invalid_argument);
-  const hm::Model weightless = hyqModel().withGravity(Eigen::Vector3d::Zero());
+  EXPECT_THROW(he::Estimator(hyq_model(), p), std::invalid_argument);
+  const hm::Model weightless = hyq_model().with_gravity(Eigen::Vector3d::Zero());
   EXPECT_THROW(he::Estimator(weightless, he::EstimatorParams{}), std::invalid_argument);
 }
 
 TEST(Params, CopyImuOrientation) {
   he::EstimatorParams p;
   p.copy_imu_orientation = true;
-  const auto samples = generate(swayConfig(true), 3.0);
-  he::Estimator est(hyqModel(), p);
+  const auto samples = generate(sway_config(true), 3.0);
+  he::Estimator est(hyq_model(), p);
   for (const synth::Sample& s : samples) {
     ASSERT_EQ(est.step(s.input), he::StepVerdict::Ok);
-    EXPECT_LT(synth::angleBetween(est.output().orientation, s.input.imu_orientation), 1e-12);
+    EXPECT_LT(synth::angle_between(est.output().orientation, s.input.imu_orientation), 1e-12);
   }
   // The bias is still estimated against it.
-  EXPECT_LT((est.output().gyro_bias - swayConfig(true).noise.gyro_bias).cwiseAbs().maxCoeff(), 2e-3);
+  EXPECT_LT((est.output().gyro_bias - sway_config(true).noise.gyro_bias).cwiseAbs().maxCoeff(), 2e-3);
 }
 
 TEST(Params, JointDampingIsSubtractedFromTheMeasuredTorque) {
   // The synthetic torques include D qd as the simulator's do; without the
   // subtraction the force estimate carries J^-T D qd.
-  synth::Config c = swayConfig(true);
+  synth::Config c = sway_config(true);
   c.noise = synth::Noise{};
   c.position_amplitude *= 3.0;  // faster joints
   const auto samples = generate(c, 2.0);
@@ -622,7 +622,7 @@ TEST(Params, JointDampingIsSubtractedFromTheMeasuredTorque) {
   for (bool subtract : {true, false}) {
     he::EstimatorParams p;
     p.subtract_joint_damping = subtract;
-    he::Estimator est(hyqModel(), p);
+    he::Estimator est(hyq_model(), p);
     double& err = subtract ? err_with : err_without;
     for (const synth::Sample& s : samples) {
       est.step(s.input);

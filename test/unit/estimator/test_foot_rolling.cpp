@@ -10,7 +10,7 @@ using namespace esttest;
 
 /// The trunk shifts smoothly by 2 * amplitude (x, y) and back, period 1 / frequency,
 /// without turning (the shanks turn by ~0.2 rad for a 10 cm shift).
-synth::Config shiftConfig(const Eigen::Vector3d& amplitude, bool noise, bool rolling = true) {
+synth::Config shift_config(const Eigen::Vector3d& amplitude, bool noise, bool rolling = true) {
   synth::Config c;
   if (noise) c.noise = synth::Noise::realistic();
   c.start_delay_s = 0.5;
@@ -22,7 +22,7 @@ synth::Config shiftConfig(const Eigen::Vector3d& amplitude, bool noise, bool rol
 }
 
 std::vector<synth::Sample> generate(const synth::Config& c, double duration_s) {
-  synth::SyntheticRobot robot(hyqModel(), c);
+  synth::SyntheticRobot robot(hyq_model(), c);
   return robot.generate(static_cast<int>(std::lround(duration_s / c.dt)));
 }
 
@@ -32,7 +32,7 @@ struct ShiftErrors {
 };
 
 /// Max xy norm of the difference of two runs' position errors, sample by sample.
-double maxXyDifference(const ShiftErrors& a, const ShiftErrors& b) {
+double max_xy_difference(const ShiftErrors& a, const ShiftErrors& b) {
   EXPECT_EQ(a.position_error.size(), b.position_error.size());
   double m = 0.0;
   for (size_t k = 0; k < std::min(a.position_error.size(), b.position_error.size()); ++k)
@@ -40,10 +40,10 @@ double maxXyDifference(const ShiftErrors& a, const ShiftErrors& b) {
   return m;
 }
 
-ShiftErrors runShift(const std::vector<synth::Sample>& samples, bool compensation) {
+ShiftErrors run_shift(const std::vector<synth::Sample>& samples, bool compensation) {
   he::EstimatorParams p;
   p.foot_rolling_compensation = compensation;
-  he::Estimator est(hyqModel(), p);
+  he::Estimator est(hyq_model(), p);
   ShiftErrors e;
   e.position_error.reserve(samples.size());
   double sv = 0.0;
@@ -78,8 +78,8 @@ std::ostream& operator<<(std::ostream& os, const ShiftErrors& e) {
 // point at the contact, omega_shank from the FK body velocities) is zero on
 // every stance foot, and the centres stay at height r.
 TEST(FootRolling, SyntheticStanceFeetRollWithoutSlipping) {
-  const hm::Model& model = hyqModel();
-  synth::Config c = shiftConfig(Eigen::Vector3d(0.05, 0.03, 0.0), false);
+  const hm::Model& model = hyq_model();
+  synth::Config c = shift_config(Eigen::Vector3d(0.05, 0.03, 0.0), false);
   c.rpy_amplitude = Eigen::Vector3d(0.03, 0.025, 0.04);  // turning too
   synth::SyntheticRobot robot(model, c);
   hm::Data data(model);
@@ -89,15 +89,15 @@ TEST(FootRolling, SyntheticStanceFeetRollWithoutSlipping) {
     const synth::Truth& t = s.truth;
     // Noise-free sample: the inputs are the exact joint state.
     const Eigen::Matrix3d R = t.orientation.toRotationMatrix();
-    const hm::ConfigVector q = hm::makeConfiguration(t.position, t.orientation, s.input.q);
+    const hm::ConfigVector q = hm::make_configuration(t.position, t.orientation, s.input.q);
     hm::TangentVector v;
     v << R.transpose() * t.linear_velocity, t.angular_velocity, s.input.qd;
-    hm::forwardKinematics(model, data, q, v);
-    hm::footJacobiansFromKinematics(model, data, true);
+    hm::forward_kinematics(model, data, q, v);
+    hm::foot_jacobians_from_kinematics(model, data, true);
     for (int i = 0; i < hm::kNumLegs; ++i) {
       EXPECT_LT((data.foot_pos_world[i] - t.feet_world[i]).norm(), 1e-9);
       if (!t.stance[i]) continue;
-      const int b = model.footBody(static_cast<hm::Leg>(i));
+      const int b = model.foot_body(static_cast<hm::Leg>(i));
       const Eigen::Vector3d omega_shank = data.oMi[static_cast<size_t>(b)].R * data.v[static_cast<size_t>(b)].ang;
       const Eigen::Vector3d centre_vel = data.foot_vel_world[i];
       const Eigen::Vector3d contact_vel = centre_vel + omega_shank.cross(Eigen::Vector3d(0, 0, -c.foot_radius));
@@ -116,7 +116,7 @@ TEST(FootRolling, SyntheticStanceFeetRollWithoutSlipping) {
 }
 
 TEST(FootRolling, PointFeetStayAtTheirFootholds) {
-  const std::vector<synth::Sample> s = generate(shiftConfig(Eigen::Vector3d(0.05, 0.0, 0.0), false, false), 2.0);
+  const std::vector<synth::Sample> s = generate(shift_config(Eigen::Vector3d(0.05, 0.0, 0.0), false, false), 2.0);
   for (const synth::Sample& smp : s)
     for (int i = 0; i < hm::kNumLegs; ++i) {
       EXPECT_EQ(smp.truth.rolled[i], Eigen::Vector3d::Zero());
@@ -160,8 +160,8 @@ TEST(FootRolling, FilterPredictionMovesTheStanceFeetByTheInput) {
 // fraction of a millimetre, without it the error is that of the rolled
 // centres.
 TEST(FootRolling, TrunkShiftWithoutNoise) {
-  const std::vector<synth::Sample> s = generate(shiftConfig(Eigen::Vector3d(0.05, 0.03, 0.0), false), 10.5);
-  const ShiftErrors on = runShift(s, true), off = runShift(s, false);
+  const std::vector<synth::Sample> s = generate(shift_config(Eigen::Vector3d(0.05, 0.03, 0.0), false), 10.5);
+  const ShiftErrors on = run_shift(s, true), off = run_shift(s, false);
   std::cout << "compensated:   " << on << "\nuncompensated: " << off << "\n";
   EXPECT_GT(on.rolled_max, 3e-3);
   EXPECT_LT(on.position_max, 5e-4);
@@ -179,18 +179,18 @@ TEST(FootRolling, TrunkShiftWithoutNoise) {
 // 4.6 mm not).
 TEST(FootRolling, TrunkShiftWithNoise) {
   for (unsigned seed : {1u, 2u, 3u}) {
-    synth::Config still = shiftConfig(Eigen::Vector3d::Zero(), true);
+    synth::Config still = shift_config(Eigen::Vector3d::Zero(), true);
     still.seed = seed;
     const std::vector<synth::Sample> s0 = generate(still, 10.5);
-    const ShiftErrors still_on = runShift(s0, true), still_off = runShift(s0, false);
+    const ShiftErrors still_on = run_shift(s0, true), still_off = run_shift(s0, false);
     for (const Eigen::Vector3d& amplitude : {Eigen::Vector3d(0.05, 0.0, 0.0), Eigen::Vector3d(0.0, 0.05, 0.0),
                                              Eigen::Vector3d(0.05, 0.03, 0.0)}) {
       SCOPED_TRACE(testing::Message() << "seed " << seed << ", shift " << 2 * amplitude.transpose());
-      synth::Config c = shiftConfig(amplitude, true);
+      synth::Config c = shift_config(amplitude, true);
       c.seed = seed;
       const std::vector<synth::Sample> s = generate(c, 10.5);
-      const ShiftErrors on = runShift(s, true), off = runShift(s, false);
-      const double rolling_on = maxXyDifference(on, still_on), rolling_off = maxXyDifference(off, still_off);
+      const ShiftErrors on = run_shift(s, true), off = run_shift(s, false);
+      const double rolling_on = max_xy_difference(on, still_on), rolling_off = max_xy_difference(off, still_off);
       std::cout << "seed " << seed << ", shift " << 2 * amplitude.transpose() << " m (still: " << still_on.position_xy_max * 1e3
                 << " mm xy):\n  compensated:   " << on << ", of it rolling " << rolling_on * 1e3
                 << " mm\n  uncompensated: " << off << ", of it rolling " << rolling_off * 1e3 << " mm\n";
@@ -207,8 +207,8 @@ TEST(FootRolling, TrunkShiftWithNoise) {
 // Point feet (no rolling in the data) with the compensation switched off:
 // the estimator of before.
 TEST(FootRolling, PointFeetWithoutCompensation) {
-  const std::vector<synth::Sample> s = generate(shiftConfig(Eigen::Vector3d(0.05, 0.03, 0.0), false, false), 10.5);
-  const ShiftErrors off = runShift(s, false);
+  const std::vector<synth::Sample> s = generate(shift_config(Eigen::Vector3d(0.05, 0.03, 0.0), false, false), 10.5);
+  const ShiftErrors off = run_shift(s, false);
   std::cout << "point feet, uncompensated: " << off << "\n";
   EXPECT_LT(off.position_max, 5e-4);
 }

@@ -29,11 +29,11 @@ TEST(NoAllocation, Step) {
     cfg.imu_has_orientation = imu;
     cfg.swings[0].push_back({0.3, 0.6, Eigen::Vector3d(0.02, 0, 0), 0.05});
     cfg.swings[3].push_back({0.3, 0.6, Eigen::Vector3d(0.02, 0, 0), 0.05});
-    synth::SyntheticRobot robot(hyqModel(), cfg);
+    synth::SyntheticRobot robot(hyq_model(), cfg);
     const std::vector<synth::Sample> samples = robot.generate(1000);
     he::EstimatorInput bad = samples[500].input;
     bad.gyro.x() = std::numeric_limits<double>::quiet_NaN();
-    he::Estimator est(hyqModel(), he::EstimatorParams{});
+    he::Estimator est(hyq_model(), he::EstimatorParams{});
     double sink = 0.0;
 
     AllocationCount c;

@@ -26,7 +26,7 @@ ToolRun run(const std::string& args) {
   return r;
 }
 
-double jsonNumberAfter(const std::string& s, const std::string& key) {
+double json_number_after(const std::string& s, const std::string& key) {
   const size_t k = s.find("\"" + key + "\"");
   if (k == std::string::npos) return NAN;
   const size_t c = s.find_first_of("-0123456789", s.find(':', k));
@@ -45,7 +45,7 @@ TEST(Tool, Info) {
 
 TEST(Tool, EvalJson) {
   std::string q = "0 0 0.6 0.1 -0.2 0.3";
-  for (int j = 0; j < 12; ++j) q += " " + std::to_string(hm::homeJointPositions()[j]);
+  for (int j = 0; j < 12; ++j) q += " " + std::to_string(hm::home_joint_positions()[j]);
   std::string qd;
   for (int i = 0; i < 18; ++i) qd += " " + std::to_string(0.1 * (i % 5) - 0.2);
   const ToolRun r = run("--urdf " HYQ_TEST_URDF " eval --q " + q + " --qd" + qd + " --json");
@@ -53,16 +53,16 @@ TEST(Tool, EvalJson) {
   for (const char* key : {"\"H\"", "\"bias\"", "\"feet\"", "\"jacobian_world\"", "\"jacobian_base\"", "\"com\"",
                           "\"angular_momentum_base_origin\"", "\"base\""})
     EXPECT_NE(r.out.find(key), std::string::npos) << key;
-  EXPECT_NEAR(jsonNumberAfter(r.out, "mass"), 84.756, 1e-9);
+  EXPECT_NEAR(json_number_after(r.out, "mass"), 84.756, 1e-9);
   // The lf foot position agrees with the library.
-  const hm::Model& m = testutil::hyqModel();
+  const hm::Model& m = testutil::hyq_model();
   hm::Data d(m);
   hm::RpyConfigVector x;
-  x << 0, 0, 0.6, 0.1, -0.2, 0.3, hm::homeJointPositions();
-  hm::forwardKinematics(m, d, hm::configurationFromRpy(x));
+  x << 0, 0, 0.6, 0.1, -0.2, 0.3, hm::home_joint_positions();
+  hm::forward_kinematics(m, d, hm::configuration_from_rpy(x));
   const size_t lf = r.out.find("\"lf\"");
   ASSERT_NE(lf, std::string::npos);
-  EXPECT_NEAR(jsonNumberAfter(r.out.substr(lf), "position_world"), d.foot_pos_world[0].x(), 1e-12);
+  EXPECT_NEAR(json_number_after(r.out.substr(lf), "position_world"), d.foot_pos_world[0].x(), 1e-12);
 }
 
 TEST(Tool, MalformedUrdfExitsNonZeroWithOneLine) {

@@ -28,13 +28,13 @@ struct IdealRobot {
   IdealRobot() {
     hm::JointVector j;
     j << 0.3309, 0.9152, -1.3624, 0.3208, 0.5659, -1.4225, 0.3309, -0.9152, 1.3624, 0.3208, -0.5659, 1.4225;
-    q = hm::makeConfiguration(Eigen::Vector3d(-0.4735, 0.0032, 1.19), Eigen::Quaterniond::Identity(), j);
-    updateFeet();
+    q = hm::make_configuration(Eigen::Vector3d(-0.4735, 0.0032, 1.19), Eigen::Quaterniond::Identity(), j);
+    update_feet();
   }
-  void updateFeet() {
+  void update_feet() {
     hm::Data d(model());
-    hm::forwardKinematics(model(), d, q);
-    hm::updateFramePlacements(model(), d);
+    hm::forward_kinematics(model(), d, q);
+    hm::update_frame_placements(model(), d);
     feet = d.foot_pos_world;
   }
   mg::WalkInput input(double t) const {
@@ -44,22 +44,22 @@ struct IdealRobot {
     in.feet_world = feet;
     in.contact = contact;
     hm::Data d(model());
-    hm::computeCenterOfMass(model(), d, q);
+    hm::compute_center_of_mass(model(), d, q);
     in.com_world = d.com;
     in.balancing = true;
     return in;
   }
   // q(y) of the references: the pendulum coordinates as they are, y_m as commanded
   void follow(const mg::MotionOutput& out) {
-    const hb::StanceLegs legs = hb::stanceLegs(out.pair);
-    const auto line = hb::makeSupportLine(feet[hm::legIndex(legs.front)], feet[hm::legIndex(legs.hind)]);
-    hb::VirtualVector y = hb::virtualCoordinates(line, out.pair, q);
+    const hb::StanceLegs legs = hb::stance_legs(out.pair);
+    const auto line = hb::make_support_line(feet[hm::leg_index(legs.front)], feet[hm::leg_index(legs.hind)]);
+    hb::VirtualVector y = hb::virtual_coordinates(line, out.pair, q);
     y.tail<hb::kNumMotion>() = out.y_m_ref;
     hm::ConfigVector q_new;
-    last_ik = hb::configurationFromVirtual(model(), line, out.pair, y, hm::jointPositions(q), q_new);
+    last_ik = hb::configuration_from_virtual(model(), line, out.pair, y, hm::joint_positions(q), q_new);
     if (last_ik == hm::IkStatus::Ok) q = q_new;
     const std::array<Eigen::Vector3d, 4> before = feet;
-    updateFeet();
+    update_feet();
     for (int f = 0; f < 4; ++f) {
       const hm::Leg leg = static_cast<hm::Leg>(f);
       const bool stance = leg == legs.front || leg == legs.hind;
@@ -69,7 +69,7 @@ struct IdealRobot {
   }
 };
 
-mg::LineWalkParams walkParams(double distance) {
+mg::LineWalkParams walk_params(double distance) {
   mg::LineWalkParams p;
   p.distance_m = distance;
   p.step_m = 0.2;
@@ -114,15 +114,15 @@ WalkRun walk(const mg::LineWalkParams& params, double max_t = 80.0, bool balance
     if (r.modes.empty() || r.modes.back() != out.paper_mode) r.modes.push_back(out.paper_mode);
     if (w.mode() == mg::WalkMode::LineIntersection && last_mode != mg::WalkMode::LineIntersection) {
       r.footholds.push_back(w.footholds());
-      const Eigen::Matrix3d R = hm::baseQuaternion(robot.q).normalized().toRotationMatrix();
+      const Eigen::Matrix3d R = hm::base_quaternion(robot.q).normalized().toRotationMatrix();
       r.headings.emplace_back(w.pair(), std::atan2(R(1, 0), R(0, 0)));
-      const hb::StanceLegs legs = hb::stanceLegs(w.pair());
+      const hb::StanceLegs legs = hb::stance_legs(w.pair());
       for (const hm::Leg leg : {legs.front, legs.hind})
         r.max_stance_haa_at_intersection =
-            std::max(r.max_stance_haa_at_intersection, hm::jointPositions(robot.q)[3 * hm::legIndex(leg)]);
+            std::max(r.max_stance_haa_at_intersection, hm::joint_positions(robot.q)[3 * hm::leg_index(leg)]);
     }
     if (w.mode() == mg::WalkMode::TouchDown && last_mode != mg::WalkMode::TouchDown) {
-      const Eigen::Matrix3d R = hm::baseQuaternion(robot.q).normalized().toRotationMatrix();
+      const Eigen::Matrix3d R = hm::base_quaternion(robot.q).normalized().toRotationMatrix();
       r.headings_touch_down.push_back(std::atan2(R(1, 0), R(0, 0)));
     }
     last_mode = w.mode();
@@ -130,17 +130,17 @@ WalkRun walk(const mg::LineWalkParams& params, double max_t = 80.0, bool balance
     if (robot.last_ik != hm::IkStatus::Ok) ++r.ik_failures;
     if (w.mode() == mg::WalkMode::LineIntersection || w.mode() == mg::WalkMode::MoveAlongLine) {
       // the surface: where the stance feet stand
-      const hb::StanceLegs legs = hb::stanceLegs(w.pair());
-      const double surface = 0.5 * (robot.feet[hm::legIndex(legs.front)].z() + robot.feet[hm::legIndex(legs.hind)].z());
+      const hb::StanceLegs legs = hb::stance_legs(w.pair());
+      const double surface = 0.5 * (robot.feet[hm::leg_index(legs.front)].z() + robot.feet[hm::leg_index(legs.hind)].z());
       for (const hm::Leg leg : legs.swing)
         r.min_swing_height_above_surface =
-            std::min(r.min_swing_height_above_surface, robot.feet[hm::legIndex(leg)].z() - surface);
+            std::min(r.min_swing_height_above_surface, robot.feet[hm::leg_index(leg)].z() - surface);
     }
     if (w.mode() == mg::WalkMode::LineIntersection) {
-      const hb::StanceLegs legs = hb::stanceLegs(w.pair());
+      const hb::StanceLegs legs = hb::stance_legs(w.pair());
       for (const hm::Leg leg : legs.swing) {
         const bool front = leg == hm::Leg::LF || leg == hm::Leg::RF;
-        const Eigen::Vector3d d = robot.feet[hm::legIndex(leg)] - robot.feet[hm::legIndex(front ? legs.front : legs.hind)];
+        const Eigen::Vector3d d = robot.feet[hm::leg_index(leg)] - robot.feet[hm::leg_index(front ? legs.front : legs.hind)];
         if (std::abs(d.x()) < 0.08 && d.z() < 0.08) r.min_pass_gap = std::min(r.min_pass_gap, std::abs(d.y()));
       }
     }
@@ -160,7 +160,7 @@ WalkRun walk(const mg::LineWalkParams& params, double max_t = 80.0, bool balance
 }
 
 TEST(LineWalk, ModesFollowThePapersStateMachine) {
-  const WalkRun r = walk(walkParams(0.8));
+  const WalkRun r = walk(walk_params(0.8));
   ASSERT_EQ(r.final_mode, mg::WalkMode::Done);
   // FullStance, then LO14 MAL23 LI14 TD14 LO23 MAL14 LI23 TD23 ..., then FullStance
   ASSERT_GE(r.modes.size(), 10u);
@@ -179,7 +179,7 @@ TEST(LineWalk, ModesFollowThePapersStateMachine) {
 }
 
 TEST(LineWalk, TheTrunkTravelsTheDistanceAlongTheLine) {
-  const WalkRun r = walk(walkParams(1.0));
+  const WalkRun r = walk(walk_params(1.0));
   ASSERT_EQ(r.final_mode, mg::WalkMode::Done);
   EXPECT_NEAR(r.travelled, 1.0, 1e-9);
   EXPECT_NEAR(r.base_end.x() - r.base_start.x(), 1.0, 0.02);
@@ -204,7 +204,7 @@ TEST(LineWalk, TheTrunkTravelsTheDistanceAlongTheLine) {
 // ground), not at its descent's path point, which lies deeper the later the
 // contact is seen.
 TEST(LineWalk, ALandedFootIsHeldItsHoldDepthBelowWhereItTouched) {
-  mg::LineWalkParams shallow = walkParams(0.4), deeper = shallow, at_path = shallow;
+  mg::LineWalkParams shallow = walk_params(0.4), deeper = shallow, at_path = shallow;
   shallow.touch_down_hold_depth_m = 0.0;
   deeper.touch_down_hold_depth_m = 0.004;
   at_path.touch_down_hold_depth_m = -1.0;
@@ -218,7 +218,7 @@ TEST(LineWalk, ALandedFootIsHeldItsHoldDepthBelowWhereItTouched) {
 }
 
 TEST(LineWalk, FootholdsLieOnTheLineAndUnderTheCom) {
-  const mg::LineWalkParams p = walkParams(1.0);
+  const mg::LineWalkParams p = walk_params(1.0);
   const WalkRun r = walk(p);
   ASSERT_EQ(r.footholds.size(), 5u);
   for (const auto& pair : r.footholds) {
@@ -236,7 +236,7 @@ TEST(LineWalk, FootholdsLieOnTheLineAndUnderTheCom) {
 }
 
 TEST(LineWalk, FootholdsStayWithinTheirLargestOffset) {
-  mg::LineWalkParams p = walkParams(1.0);
+  mg::LineWalkParams p = walk_params(1.0);
   p.max_foothold_offset_m = p.lateral_offset_m;  // no room for the hind foot's correction
   const WalkRun r = walk(p);
   ASSERT_EQ(r.footholds.size(), 5u);
@@ -249,7 +249,7 @@ TEST(LineWalk, FootholdsStayWithinTheirLargestOffset) {
 // stance pair (RF_LH: +), which takes the stance HAA joints away from their
 // adduction stop; back to the walk's heading for the touch-down.
 TEST(LineWalk, TheTrunkTurnsTowardsEachStancePair) {
-  mg::LineWalkParams straight = walkParams(0.6);
+  mg::LineWalkParams straight = walk_params(0.6);
   straight.hold_heading = true;
   mg::LineWalkParams turned = straight;
   turned.stance_yaw_rad = 0.05;
@@ -274,7 +274,7 @@ TEST(LineWalk, TheTrunkTurnsTowardsEachStancePair) {
 TEST(LineWalk, LiftOffRaisesTheFeetBeforeSpreadingThem) {
   for (const double yaw : {0.0, 0.05}) {  // the heading's turn must not drag them either
   SCOPED_TRACE(yaw);
-  mg::LineWalkParams p = walkParams(0.2);
+  mg::LineWalkParams p = walk_params(0.2);
   p.hold_heading = true;
   p.stance_yaw_rad = yaw;
   p.spread_when_clear = true;
@@ -285,14 +285,14 @@ TEST(LineWalk, LiftOffRaisesTheFeetBeforeSpreadingThem) {
   double spread_end = 0;
   for (double t = 0; t < 5 && !checked; t += 0.004) {
     robot.follow(w.step(robot.input(t)));
-    const hb::StanceLegs legs = hb::stanceLegs(w.pair());
+    const hb::StanceLegs legs = hb::stance_legs(w.pair());
     if (w.mode() == mg::WalkMode::LiftOff && !lifting) {
       lifting = true;
-      for (int j = 0; j < 2; ++j) start[j] = robot.feet[hm::legIndex(legs.swing[j])];
+      for (int j = 0; j < 2; ++j) start[j] = robot.feet[hm::leg_index(legs.swing[j])];
     }
     if (!lifting) continue;
     for (int j = 0; j < 2; ++j) {
-      const Eigen::Vector3d d = robot.feet[hm::legIndex(legs.swing[j])] - start[j];
+      const Eigen::Vector3d d = robot.feet[hm::leg_index(legs.swing[j])] - start[j];
       if (d.z() < 0.01) {
         EXPECT_LT(std::abs(d.y()), 0.002) << "t " << t;  // not out before it is 1 cm up
       }
@@ -313,7 +313,7 @@ TEST(LineWalk, TheFeetOfOneEndNeverStandSideBySide) {
   // a last step of a quarter step or a little more: 4-5 cm apart without
   for (const double distance : {0.44, 0.645, 0.85}) {
     SCOPED_TRACE(distance);
-    mg::LineWalkParams p = walkParams(distance);
+    mg::LineWalkParams p = walk_params(distance);
     const WalkRun r0 = walk(p);
     least_without = std::min(least_without, r0.min_stagger_down);
     p.min_stagger_m = 0.08;
@@ -329,7 +329,7 @@ TEST(LineWalk, TheFeetOfOneEndNeverStandSideBySide) {
 // so it passes the stance foot of its end further out; it lands where it
 // would have.
 TEST(LineWalk, PassWideKeepsASwingFootOutWhilePassingTheOtherFootOfItsEnd) {
-  mg::LineWalkParams p = walkParams(0.6);
+  mg::LineWalkParams p = walk_params(0.6);
   const WalkRun straight = walk(p);
   p.pass_wide = true;
   const WalkRun wide = walk(p);
@@ -342,14 +342,14 @@ TEST(LineWalk, PassWideKeepsASwingFootOutWhilePassingTheOtherFootOfItsEnd) {
 }
 
 TEST(LineWalk, SwingFeetStayAboveTheSurfaceUntilTouchDown) {
-  const mg::LineWalkParams p = walkParams(0.6);
+  const mg::LineWalkParams p = walk_params(0.6);
   const WalkRun r = walk(p);
   ASSERT_EQ(r.final_mode, mg::WalkMode::Done);
   EXPECT_GE(r.min_swing_height_above_surface, p.clearance_m - 1e-3);
 }
 
 TEST(LineWalk, WaitsForBalanceAndCountsTheTimeout) {
-  mg::LineWalkParams p = walkParams(0.2);
+  mg::LineWalkParams p = walk_params(0.2);
   p.balanced_timeout_s = 2.0;
   // balanced: the first MoveAlongLine starts right after the lift-off
   IdealRobot robot;
@@ -383,7 +383,7 @@ TEST(LineWalk, WaitsForBalanceAndCountsTheTimeout) {
 struct UnbalancedRun {
   double t_from = -1, t_until = -1;
 };
-UnbalancedRun runUnbalancedFrom(mg::LineWalk& w, mg::WalkMode from, mg::WalkMode until, int n, double max_t,
+UnbalancedRun run_unbalanced_from(mg::LineWalk& w, mg::WalkMode from, mg::WalkMode until, int n, double max_t,
                                 double pushed_moment = 0.0) {
   IdealRobot robot;
   UnbalancedRun r;
@@ -404,13 +404,13 @@ UnbalancedRun runUnbalancedFrom(mg::LineWalk& w, mg::WalkMode from, mg::WalkMode
 }
 
 TEST(LineWalk, TheLineIntersectionCanWaitForBalance) {
-  mg::LineWalkParams p = walkParams(0.2);
+  mg::LineWalkParams p = walk_params(0.2);
   p.balanced_timeout_s = 2.0;
   p.balanced_before_intersection = true;
   // unbalanced from the end of the lift-off's wait on: the MoveAlongLine
   // waits balanced_timeout_s after its trajectory, counted
   mg::LineWalk w(model(), p, {});
-  const UnbalancedRun u = runUnbalancedFrom(w, mg::WalkMode::MoveAlongLine, mg::WalkMode::LineIntersection, 1, 12.0);
+  const UnbalancedRun u = run_unbalanced_from(w, mg::WalkMode::MoveAlongLine, mg::WalkMode::LineIntersection, 1, 12.0);
   const double t_move = u.t_from, t_intersection = u.t_until;
   ASSERT_GT(t_move, 0);
   ASSERT_GT(t_intersection, 0);
@@ -426,14 +426,14 @@ TEST(LineWalk, TheLineIntersectionCanWaitForBalance) {
 // line intersection asks the balancer's external-moment estimate too, when
 // settled_max_external_moment is set, and only then.
 TEST(LineWalk, TheLineIntersectionCanWaitForAPushToEnd) {
-  mg::LineWalkParams p = walkParams(0.2);
+  mg::LineWalkParams p = walk_params(0.2);
   p.balanced_timeout_s = 2.0;
   p.balanced_before_intersection = true;
   p.settled_max_external_moment = 1.5;
   auto wait = [&](const mg::LineWalkParams& params, double moment, std::uint32_t& timeouts) {
     mg::LineWalk w(model(), params, {});
     const UnbalancedRun u =
-        runUnbalancedFrom(w, mg::WalkMode::MoveAlongLine, mg::WalkMode::LineIntersection, 1, 12.0, moment);
+        run_unbalanced_from(w, mg::WalkMode::MoveAlongLine, mg::WalkMode::LineIntersection, 1, 12.0, moment);
     timeouts = w.counters().balanced_timeouts;
     return u.t_from > 0 && u.t_until > 0 ? u.t_until - u.t_from : -1.0;
   };
@@ -452,13 +452,13 @@ TEST(LineWalk, TheLineIntersectionCanWaitForAPushToEnd) {
 }
 
 TEST(LineWalk, TheChangeOfPairCanWaitForBalance) {
-  mg::LineWalkParams p = walkParams(0.6);
+  mg::LineWalkParams p = walk_params(0.6);
   p.balanced_timeout_s = 1.5;
   p.balanced_before_lift_off = true;
   // unbalanced once the first touch-down has its feet down: the second
   // lift-off waits balanced_timeout_s after the alignment, counted
   mg::LineWalk w(model(), p, {});
-  const UnbalancedRun u = runUnbalancedFrom(w, mg::WalkMode::TouchDown, mg::WalkMode::LiftOff, 2, 20.0);
+  const UnbalancedRun u = run_unbalanced_from(w, mg::WalkMode::TouchDown, mg::WalkMode::LiftOff, 2, 20.0);
   const double t_td = u.t_from, t_lift2 = u.t_until;
   ASSERT_GT(t_lift2, 0);
   // the descent (contact before its end), then the alignment and the wait
@@ -479,7 +479,7 @@ TEST(AlignShift, PutsTheComOnTheLinesCrossing) {
   for (const double along : {-0.03, 0.0, 0.04}) {
     const Eigen::Vector3d com = lh + a * (0.35 + along) + Eigen::Vector3d(0, 0, 0.6);
     bool clamped = true;
-    const double shift = mg::alignShift(rf, lh, lf, rh, com, 0.5, &clamped);
+    const double shift = mg::align_shift(rf, lh, lf, rh, com, 0.5, &clamped);
     EXPECT_FALSE(clamped);
     const Eigen::Vector2d p = (com + a * shift).head<2>();
     const Eigen::Vector2d a1 = (lf - rh).head<2>().normalized();
@@ -488,7 +488,7 @@ TEST(AlignShift, PutsTheComOnTheLinesCrossing) {
   }
   // a CoM off the stance line counts where it projects onto it
   const Eigen::Vector3d on = lh + a * 0.35, off = on + 0.004 * Eigen::Vector3d(-a.y(), a.x(), 0.0);
-  EXPECT_NEAR(mg::alignShift(rf, lh, lf, rh, on, 0.5), mg::alignShift(rf, lh, lf, rh, off, 0.5), 1e-12);
+  EXPECT_NEAR(mg::align_shift(rf, lh, lf, rh, on, 0.5), mg::align_shift(rf, lh, lf, rh, off, 0.5), 1e-12);
 }
 
 TEST(AlignShift, IsClampedAndZeroForParallelLines) {
@@ -496,14 +496,14 @@ TEST(AlignShift, IsClampedAndZeroForParallelLines) {
   const Eigen::Vector3d lf(0.55, 0.015, 0.6), rh(-0.15, -0.02, 0.6);
   const Eigen::Vector3d com(0.0, 0.0, 1.2);
   bool clamped = false;
-  const double free = mg::alignShift(rf, lh, lf, rh, com, 1.0, &clamped);
+  const double free = mg::align_shift(rf, lh, lf, rh, com, 1.0, &clamped);
   ASSERT_FALSE(clamped);
   ASSERT_GT(std::abs(free), 0.01);
-  EXPECT_NEAR(mg::alignShift(rf, lh, lf, rh, com, 0.01, &clamped), std::copysign(0.01, free), 1e-15);
+  EXPECT_NEAR(mg::align_shift(rf, lh, lf, rh, com, 0.01, &clamped), std::copysign(0.01, free), 1e-15);
   EXPECT_TRUE(clamped);
   // the new line parallel to the stance line, 1 cm beside it: no shift helps
   const Eigen::Vector3d side(0, 0.01, 0);
-  EXPECT_EQ(mg::alignShift(rf, lh, rf + side, lh + side, com, 1.0, &clamped), 0.0);
+  EXPECT_EQ(mg::align_shift(rf, lh, rf + side, lh + side, com, 1.0, &clamped), 0.0);
   EXPECT_TRUE(clamped);
 }
 
@@ -512,7 +512,7 @@ TEST(AlignShift, IsClampedAndZeroForParallelLines) {
 // pair takes the CoM mm off its line).
 TEST(LineWalk, EachLiftOffFindsTheComOnTheNewLine) {
   auto worst = [](double align_s) {
-    mg::LineWalkParams p = walkParams(0.8);
+    mg::LineWalkParams p = walk_params(0.8);
     p.align_s = align_s;
     IdealRobot robot;
     mg::LineWalk w(model(), p, {});
@@ -525,9 +525,9 @@ TEST(LineWalk, EachLiftOffFindsTheComOnTheNewLine) {
       const mg::MotionOutput& out = w.step(in);
       if (w.mode() == mg::WalkMode::LiftOff && last != mg::WalkMode::LiftOff && lift_offs++ > 0) {
         // the CoM projected onto the old pair's line, against the new pair's line
-        const hb::StanceLegs old_legs = hb::stanceLegs(last_pair), new_legs = hb::stanceLegs(w.pair());
-        const Eigen::Vector3d f0 = in.feet_world[hm::legIndex(old_legs.front)], h0 = in.feet_world[hm::legIndex(old_legs.hind)];
-        const Eigen::Vector3d f1 = in.feet_world[hm::legIndex(new_legs.front)], h1 = in.feet_world[hm::legIndex(new_legs.hind)];
+        const hb::StanceLegs old_legs = hb::stance_legs(last_pair), new_legs = hb::stance_legs(w.pair());
+        const Eigen::Vector3d f0 = in.feet_world[hm::leg_index(old_legs.front)], h0 = in.feet_world[hm::leg_index(old_legs.hind)];
+        const Eigen::Vector3d f1 = in.feet_world[hm::leg_index(new_legs.front)], h1 = in.feet_world[hm::leg_index(new_legs.hind)];
         const Eigen::Vector2d a0 = (f0 - h0).head<2>().normalized(), a1 = (f1 - h1).head<2>().normalized();
         const Eigen::Vector2d c = h0.head<2>() + a0 * a0.dot((in.com_world - h0).head<2>());
         const double d = a1.x() * (c.y() - h1.y()) - a1.y() * (c.x() - h1.x());
@@ -547,21 +547,21 @@ TEST(LineWalk, EachLiftOffFindsTheComOnTheNewLine) {
 }
 
 TEST(LineWalk, TouchDownWithoutContactTimesOutAndIsCounted) {
-  mg::LineWalkParams p = walkParams(0.2);
+  mg::LineWalkParams p = walk_params(0.2);
   const WalkRun r = walk(p, 30.0, true, false);
   EXPECT_EQ(r.final_mode, mg::WalkMode::Done);
   EXPECT_EQ(r.counters.touch_down_timeouts, 1u);
 }
 
 TEST(LineWalk, ZeroDistanceStaysInFullStance) {
-  const WalkRun r = walk(walkParams(0.0), 5.0);
+  const WalkRun r = walk(walk_params(0.0), 5.0);
   EXPECT_EQ(r.final_mode, mg::WalkMode::Done);
   for (int m : r.modes) EXPECT_EQ(m, 0);
 }
 
 TEST(LineWalk, InconsistentParametersAreRejected) {
   auto bad = [](auto edit) {
-    mg::LineWalkParams p = walkParams(1.0);
+    mg::LineWalkParams p = walk_params(1.0);
     edit(p);
     EXPECT_THROW(mg::LineWalk(model(), p, {}), std::invalid_argument);
   };
@@ -578,7 +578,7 @@ TEST(LineWalk, InconsistentParametersAreRejected) {
   bad([](mg::LineWalkParams& p) { p.touch_down_hold_depth_m = std::numeric_limits<double>::quiet_NaN(); });
   mg::MotionParams preview;
   preview.preview_samples = 0;
-  EXPECT_THROW(mg::LineWalk(model(), walkParams(1.0), preview), std::invalid_argument);
+  EXPECT_THROW(mg::LineWalk(model(), walk_params(1.0), preview), std::invalid_argument);
 }
 
 }  // namespace

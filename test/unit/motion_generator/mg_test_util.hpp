@@ -8,6 +8,6 @@ namespace hb = hyq::balancer;
 namespace hm = hyq::model;
 
 inline const hm::Model& model() {
-  static const hm::Model m = hm::Model::fromUrdfFile(HYQ_TEST_URDF);
+  static const hm::Model m = hm::Model::from_urdf_file(HYQ_TEST_URDF);
   return m;
 }

@@ -13,10 +13,10 @@ mg::MotionInput standing(double t) {
   q << -0.2, 0.75, -1.5, -0.2, 0.75, -1.5, -0.2, -0.75, 1.5, -0.2, -0.75, 1.5;
   mg::MotionInput in;
   in.t_s = t;
-  in.q = hm::makeConfiguration(Eigen::Vector3d(0, 0, 0.6), Eigen::Quaterniond::Identity(), q);
+  in.q = hm::make_configuration(Eigen::Vector3d(0, 0, 0.6), Eigen::Quaterniond::Identity(), q);
   hm::Data d(model());
-  hm::forwardKinematics(model(), d, in.q);
-  hm::updateFramePlacements(model(), d);
+  hm::forward_kinematics(model(), d, in.q);
+  hm::update_frame_placements(model(), d);
   in.feet_world = d.foot_pos_world;
   return in;
 }
@@ -58,8 +58,8 @@ TEST(MotionGenerator, LiftOffLatchesThePostureAndRaisesTheSwingFeet) {
   mg::MotionGenerator gen(model(), lift_balance_down(), {});
   gen.step(standing(0.0));
   const auto in = standing(1.0);
-  const hb::VirtualVector y0 = hb::virtualCoordinates(
-      hb::makeSupportLine(in.feet_world[1], in.feet_world[2]), hb::StancePair::RF_LH, in.q);
+  const hb::VirtualVector y0 = hb::virtual_coordinates(
+      hb::make_support_line(in.feet_world[1], in.feet_world[2]), hb::StancePair::RF_LH, in.q);
   const auto start = gen.step(in);
   EXPECT_LT((start.y_m_ref - y0.tail<hb::kNumMotion>()).norm(), 1e-9);  // starts where the robot is
   EXPECT_LT(start.yd_m_ref.norm(), 1e-9);
@@ -68,9 +68,9 @@ TEST(MotionGenerator, LiftOffLatchesThePostureAndRaisesTheSwingFeet) {
   EXPECT_LT((end.y_m_ref.head<4>() - y0.segment<4>(hb::kYm)).norm(), 1e-6);
   for (int j = 0; j < 2; ++j) {
     const hm::Leg leg = j == 0 ? hm::Leg::LF : hm::Leg::RH;
-    const Eigen::Vector3d lifted = hm::legForwardKinematics(model(), leg, end.y_m_ref.segment<3>(hb::kMswing + 3 * j));
-    const Eigen::Vector3d before = hm::legForwardKinematics(
-        model(), leg, hm::jointPositions(in.q).segment<3>(3 * hm::legIndex(leg)));
+    const Eigen::Vector3d lifted = hm::leg_forward_kinematics(model(), leg, end.y_m_ref.segment<3>(hb::kMswing + 3 * j));
+    const Eigen::Vector3d before = hm::leg_forward_kinematics(
+        model(), leg, hm::joint_positions(in.q).segment<3>(3 * hm::leg_index(leg)));
     EXPECT_NEAR((lifted - before).z(), 0.1, 1e-6);
     EXPECT_NEAR((lifted - before).head<2>().norm(), 0.0, 1e-6);
   }
@@ -107,8 +107,8 @@ TEST(MotionGenerator, TouchDownBringsTheSwingJointsBack) {
   gen.step(in);
   const auto& down = gen.step(standing(7.0 - 1e-9));
   EXPECT_EQ(down.kind, mg::PhaseKind::TouchDown);
-  EXPECT_LT((down.y_m_ref.segment<3>(hb::kMswing) - hm::jointPositions(in.q).segment<3>(0)).norm(), 1e-6);
-  EXPECT_LT((down.y_m_ref.segment<3>(hb::kMswing + 3) - hm::jointPositions(in.q).segment<3>(9)).norm(), 1e-6);
+  EXPECT_LT((down.y_m_ref.segment<3>(hb::kMswing) - hm::joint_positions(in.q).segment<3>(0)).norm(), 1e-6);
+  EXPECT_LT((down.y_m_ref.segment<3>(hb::kMswing + 3) - hm::joint_positions(in.q).segment<3>(9)).norm(), 1e-6);
 }
 
 TEST(MotionGenerator, InconsistentPhaseListsAreRefused) {

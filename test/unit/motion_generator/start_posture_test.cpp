@@ -15,7 +15,7 @@
 namespace {
 
 template <int N>
-Eigen::Matrix<double, N, 1> vectorOf(const YAML::Node& node) {
+Eigen::Matrix<double, N, 1> vector_of(const YAML::Node& node) {
   EXPECT_EQ(node.size(), static_cast<std::size_t>(N));
   Eigen::Matrix<double, N, 1> v;
   for (int i = 0; i < N; ++i) v[i] = node[i].as<double>();
@@ -28,20 +28,20 @@ TEST(NinjaWalkStart, FeetOnTheTopJointsWithinLimitsCoMOverTheFirstPairsLine) {
   // the platforms' top, as the simulator builds the bridge world
   const double top_z = YAML::LoadFile(HYQ_TEST_CONFIG_DIR "/sim.yaml")["world"]["bridge"]["height"].as<double>();
   const YAML::Node posture = scenario["initial_posture"];
-  const Eigen::Vector3d base = vectorOf<3>(posture["base_position"]);
-  const Eigen::Vector4d wxyz = vectorOf<4>(posture["base_orientation"]);
-  const hm::JointVector joints = vectorOf<12>(posture["q"]);
+  const Eigen::Vector3d base = vector_of<3>(posture["base_position"]);
+  const Eigen::Vector4d wxyz = vector_of<4>(posture["base_orientation"]);
+  const hm::JointVector joints = vector_of<12>(posture["q"]);
   const hm::ConfigVector q =
-      hm::makeConfiguration(base, Eigen::Quaterniond(wxyz[0], wxyz[1], wxyz[2], wxyz[3]), joints);
+      hm::make_configuration(base, Eigen::Quaterniond(wxyz[0], wxyz[1], wxyz[2], wxyz[3]), joints);
 
   for (int i = 0; i < 12; ++i) {
-    EXPECT_GT(joints[i], model().lowerLimits()[i]) << "joint " << i;
-    EXPECT_LT(joints[i], model().upperLimits()[i]) << "joint " << i;
+    EXPECT_GT(joints[i], model().lower_limits()[i]) << "joint " << i;
+    EXPECT_LT(joints[i], model().upper_limits()[i]) << "joint " << i;
   }
   hm::Data d(model());
-  hm::forwardKinematics(model(), d, q);
-  hm::updateFramePlacements(model(), d);
-  hm::centerOfMassFromKinematics(model(), d, false);
+  hm::forward_kinematics(model(), d, q);
+  hm::update_frame_placements(model(), d);
+  hm::center_of_mass_from_kinematics(model(), d, false);
   // feet centres one foot radius (the URDF's foot sphere) above the top,
   // dropped from at most 1 mm
   const double foot_radius = 0.02175;
@@ -51,9 +51,9 @@ TEST(NinjaWalkStart, FeetOnTheTopJointsWithinLimitsCoMOverTheFirstPairsLine) {
   }
   const std::string first = walk["first_pair"].as<std::string>();
   ASSERT_TRUE(first == "RF_LH" || first == "LF_RH") << first;
-  const hb::StanceLegs legs = hb::stanceLegs(first == "RF_LH" ? hb::StancePair::RF_LH : hb::StancePair::LF_RH);
-  const Eigen::Vector2d front = d.foot_pos_world[hm::legIndex(legs.front)].head<2>();
-  const Eigen::Vector2d hind = d.foot_pos_world[hm::legIndex(legs.hind)].head<2>();
+  const hb::StanceLegs legs = hb::stance_legs(first == "RF_LH" ? hb::StancePair::RF_LH : hb::StancePair::LF_RH);
+  const Eigen::Vector2d front = d.foot_pos_world[hm::leg_index(legs.front)].head<2>();
+  const Eigen::Vector2d hind = d.foot_pos_world[hm::leg_index(legs.hind)].head<2>();
   const Eigen::Vector2d along = (front - hind).normalized();
   const Eigen::Vector2d across(-along.y(), along.x());
   EXPECT_NEAR(across.dot(d.com.head<2>() - hind), 0.0, 5e-4) << "the CoM's distance to the " << first << " line";

@@ -16,7 +16,7 @@ double num(const sc::Metrics& m, const std::string& k) { return std::get<double>
 
 // Balancing on RF-LH (stance pair 2): RF at (0.4, -0.2), LH at (-0.4, 0.2);
 // the line through them passes the origin. LF and RH are lifted.
-sc::TruthSample onRfLh(double t_s, const Eigen::Vector3d& com) {
+sc::TruthSample on_rf_lh(double t_s, const Eigen::Vector3d& com) {
   sc::TruthSample s;
   s.stamp_ns = ns(t_s);
   s.base_position = {0.0, 0.0, 0.6};
@@ -37,7 +37,7 @@ sc::BalancerSample balancing(double t_s) {
 
 // The unit normal of the RF-LH line in the ground plane: the line's
 // direction is (0.8, -0.4), so a CoM at d * (0.4, 0.8)/|.| is d off it.
-Eigen::Vector3d offLine(double d) { return Eigen::Vector3d(0.4, 0.8, 0.0).normalized() * d + Eigen::Vector3d(0, 0, 0.55); }
+Eigen::Vector3d off_line(double d) { return Eigen::Vector3d(0.4, 0.8, 0.0).normalized() * d + Eigen::Vector3d(0, 0, 0.55); }
 
 }  // namespace
 
@@ -47,7 +47,7 @@ TEST(BalanceMetrics, CountsTheTimeBalancedAndTheCoMsDistanceAfterSettling) {
   for (int k = 0; k <= 300; ++k) {
     const double t = 0.01 * k;
     // 5 mm off the line while settling, 2 mm after
-    b.add_truth(onRfLh(t, offLine(t < 1.0 ? 0.005 : 0.002)));
+    b.add_truth(on_rf_lh(t, off_line(t < 1.0 ? 0.005 : 0.002)));
   }
   sc::Metrics m;
   b.write(m);
@@ -62,7 +62,7 @@ TEST(BalanceMetrics, ASwingFootDownEndsTheBalancedTimeAndIsCounted) {
   sc::BalanceMetrics b(1.0, 0.3);
   b.add_balancer(balancing(0.0));
   for (int k = 0; k <= 300; ++k) {
-    sc::TruthSample s = onRfLh(0.01 * k, offLine(0.001));
+    sc::TruthSample s = on_rf_lh(0.01 * k, off_line(0.001));
     if (k == 150 || k == 151) s.foot_contact[0] = true;  // LF touches at 1.5 s
     b.add_truth(s);
   }
@@ -74,9 +74,9 @@ TEST(BalanceMetrics, ASwingFootDownEndsTheBalancedTimeAndIsCounted) {
 
 TEST(BalanceMetrics, ALowTrunkIsAFallAndNothingIsBalancedWithoutTheBalancer) {
   sc::BalanceMetrics b(0.0, 0.3);
-  sc::TruthSample low = onRfLh(0.5, offLine(0.0));
+  sc::TruthSample low = on_rf_lh(0.5, off_line(0.0));
   low.base_position.z() = 0.2;
-  b.add_truth(onRfLh(0.0, offLine(0.0)));
+  b.add_truth(on_rf_lh(0.0, off_line(0.0)));
   b.add_truth(low);
   sc::Metrics m;
   b.write(m);
@@ -91,7 +91,7 @@ TEST(BalanceMetrics, AStretchEndsWhenTheBalancerStopsBalancing) {
   refused.mode = 4;
   b.add_balancer(refused);
   b.add_balancer(balancing(1.5));
-  for (int k = 0; k <= 200; ++k) b.add_truth(onRfLh(0.01 * k, offLine(0.0)));
+  for (int k = 0; k <= 200; ++k) b.add_truth(on_rf_lh(0.01 * k, off_line(0.0)));
   sc::Metrics m;
   b.write(m);
   EXPECT_EQ(num(m, "balance_stretches"), 2.0);
@@ -103,7 +103,7 @@ TEST(DisturbanceMetrics, TheLastLevelSurvivedIsTheOneBeforeTheFirstFailure) {
   sc::DisturbanceMetrics d(levels, 0.3, 2.0);
   for (int k = 0; k <= 300; ++k) d.add_balancer(balancing(0.1 * k));
   for (int k = 0; k <= 300; ++k) {
-    sc::TruthSample s = onRfLh(0.1 * k, offLine(0.0));
+    sc::TruthSample s = on_rf_lh(0.1 * k, off_line(0.0));
     if (k == 250) s.base_position.z() = 0.2;  // fell during the 7.5 N level
     d.add_truth(s);
   }
@@ -120,7 +120,7 @@ TEST(DisturbanceMetrics, ALevelNotRunToItsEndIsNotSurvivedNorIsOneWithASwingFoot
     sc::DisturbanceMetrics d(levels, 0.3, 2.0);
     for (int k = 0; k <= 150; ++k) {  // the run stops at 15 s
       d.add_balancer(balancing(0.1 * k));
-      d.add_truth(onRfLh(0.1 * k, offLine(0.0)));
+      d.add_truth(on_rf_lh(0.1 * k, off_line(0.0)));
     }
     sc::Metrics m;
     d.write(m);
@@ -130,7 +130,7 @@ TEST(DisturbanceMetrics, ALevelNotRunToItsEndIsNotSurvivedNorIsOneWithASwingFoot
     sc::DisturbanceMetrics d(levels, 0.3, 2.0);
     for (int k = 0; k <= 200; ++k) {
       d.add_balancer(balancing(0.1 * k));
-      sc::TruthSample s = onRfLh(0.1 * k, offLine(0.0));
+      sc::TruthSample s = on_rf_lh(0.1 * k, off_line(0.0));
       if (k == 5) s.foot_contact[3] = true;  // RH down in the first level
       d.add_truth(s);
     }
@@ -143,7 +143,7 @@ TEST(DisturbanceMetrics, ALevelNotRunToItsEndIsNotSurvivedNorIsOneWithASwingFoot
 
 TEST(StandMetrics, AStateSentAgainIsOneStamp) {
   sc::StandMetrics s(0.0, 0.3);
-  sc::TruthSample t = onRfLh(0.0, offLine(0.0));
+  sc::TruthSample t = on_rf_lh(0.0, off_line(0.0));
   s.add(t);
   s.add(t);  // the backend's first state, repeated until answered
   t.stamp_ns = ns(0.001);

@@ -15,7 +15,7 @@ using hyq::scenario::PostureSway;
 using hyq::scenario::Vector6d;
 
 const hm::Model& model() {
-  static const hm::Model m = hm::Model::fromUrdfFile(HYQ_TEST_URDF);
+  static const hm::Model m = hm::Model::from_urdf_file(HYQ_TEST_URDF);
   return m;
 }
 
@@ -42,9 +42,9 @@ std::vector<PostureKeyframe> lift_script() {
 // Feet in the stance frame for joints q and a trunk pose x.
 std::array<Eigen::Vector3d, 4> feet_in_stance_frame(const hm::JointVector& q, const Vector6d& x) {
   hm::Data d(model());
-  const Eigen::Quaterniond R(hm::rpyToRotation(x.tail<3>()));
-  hm::forwardKinematics(model(), d, hm::makeConfiguration(x.head<3>(), R, q));
-  hm::updateFramePlacements(model(), d);
+  const Eigen::Quaterniond R(hm::rpy_to_rotation(x.tail<3>()));
+  hm::forward_kinematics(model(), d, hm::make_configuration(x.head<3>(), R, q));
+  hm::update_frame_placements(model(), d);
   return d.foot_pos_world;
 }
 

@@ -27,7 +27,7 @@ sc::BridgeGeometry bridge() {
 }
 
 // all four feet touching the top at the given x (left feet at +y, right at -y)
-sc::TruthSample feetAt(double t_s, double x, double y = 0.015) {
+sc::TruthSample feet_at(double t_s, double x, double y = 0.015) {
   sc::TruthSample s;
   s.stamp_ns = ns(t_s);
   s.base_position = {x, 0.0, 1.19};
@@ -40,7 +40,7 @@ sc::TruthSample feetAt(double t_s, double x, double y = 0.015) {
 
 // A short walk: FS until 1 s, one step (LO14 .. TD14), LO23 from 4 s, the
 // final FullStance at 6 s.
-sc::WalkMetrics shortWalk() {
+sc::WalkMetrics short_walk() {
   sc::WalkMetrics w(bridge(), 0.9);
   const std::pair<double, int> modes[] = {{0.0, FS}, {1.0, LO14}, {1.5, MAL23}, {2.5, LI14},
                                           {3.0, TD14}, {4.0, LO23}, {6.0, FS}};
@@ -51,9 +51,9 @@ sc::WalkMetrics shortWalk() {
 double num(const sc::Metrics& m, const std::string& k) { return std::get<double>(m.at(k)); }
 
 TEST(WalkMetrics, TimeRunsFromTheFirstLiftOffToTheFinalFullStance) {
-  sc::WalkMetrics w = shortWalk();
-  w.add_truth(feetAt(0.0, -0.5));
-  w.add_truth(feetAt(6.5, 1.8));
+  sc::WalkMetrics w = short_walk();
+  w.add_truth(feet_at(0.0, -0.5));
+  w.add_truth(feet_at(6.5, 1.8));
   sc::Metrics m;
   w.write(m);
   EXPECT_NEAR(num(m, "time_s"), 5.0, 1e-9);
@@ -65,11 +65,11 @@ TEST(WalkMetrics, TimeRunsFromTheFirstLiftOffToTheFinalFullStance) {
 }
 
 TEST(WalkMetrics, AFootBeyondTheTopsEdgeOverThePitCountsOnceAndSetsTheMargin) {
-  sc::WalkMetrics w = shortWalk();
-  w.add_truth(feetAt(1.0, 0.5, 0.02));   // 1 cm from the edge
-  w.add_truth(feetAt(1.1, 0.5, 0.035));  // off: beyond the 3 cm half width
-  w.add_truth(feetAt(1.2, 0.5, 0.035));  // the same episode
-  w.add_truth(feetAt(1.3, 0.5, 0.02));
+  sc::WalkMetrics w = short_walk();
+  w.add_truth(feet_at(1.0, 0.5, 0.02));   // 1 cm from the edge
+  w.add_truth(feet_at(1.1, 0.5, 0.035));  // off: beyond the 3 cm half width
+  w.add_truth(feet_at(1.2, 0.5, 0.035));  // the same episode
+  w.add_truth(feet_at(1.3, 0.5, 0.02));
   sc::Metrics m;
   w.write(m);
   EXPECT_EQ(num(m, "foot_off_bridge"), 4.0);  // one episode for each of the four feet
@@ -78,9 +78,9 @@ TEST(WalkMetrics, AFootBeyondTheTopsEdgeOverThePitCountsOnceAndSetsTheMargin) {
 }
 
 TEST(WalkMetrics, SamplesWithTwoLegsTouchingAreCounted) {
-  sc::WalkMetrics w = shortWalk();
+  sc::WalkMetrics w = short_walk();
   for (int k = 0; k < 5; ++k) {
-    sc::TruthSample s = feetAt(2.0 + 0.001 * k, 0.5);
+    sc::TruthSample s = feet_at(2.0 + 0.001 * k, 0.5);
     s.self_contact = k == 1 || k == 2;
     w.add_truth(s);
   }
@@ -91,7 +91,7 @@ TEST(WalkMetrics, SamplesWithTwoLegsTouchingAreCounted) {
 }
 
 TEST(WalkMetrics, LDotPeaksAreKeptPerMotionMode) {
-  sc::WalkMetrics w = shortWalk();
+  sc::WalkMetrics w = short_walk();
   auto bal = [](double t, double L_dot) {
     sc::BalancerSample b;
     b.stamp_ns = ns(t);
@@ -112,7 +112,7 @@ TEST(WalkMetrics, LDotPeaksAreKeptPerMotionMode) {
 }
 
 TEST(WalkMetrics, StanceJointMarginIsTheClosestStanceJointToItsLimitWhileWalking) {
-  sc::WalkMetrics w = shortWalk();
+  sc::WalkMetrics w = short_walk();
   sc::JointLimits limits;
   for (int i = 0; i < 12; ++i) {
     limits.lower[i] = -1.0;
@@ -148,7 +148,7 @@ TEST(WalkMetrics, StanceJointMarginIsTheClosestStanceJointToItsLimitWhileWalking
 }
 
 TEST(WalkMetrics, NoJointMarginWithoutLimits) {
-  sc::WalkMetrics w = shortWalk();
+  sc::WalkMetrics w = short_walk();
   sc::JointSample j;
   j.stamp_ns = ns(2.0);
   w.add_joints(j);
@@ -160,9 +160,9 @@ TEST(WalkMetrics, NoJointMarginWithoutLimits) {
 }  // namespace
 
 TEST(WalkMetrics, SwingFeetOnTheGroundAreCountedPerModeAndWhileMoving) {
-  sc::WalkMetrics w = shortWalk();  // LO14 1 s, MAL23 1.5 s, LI14 2.5 s, TD14 3 s, LO23 4 s
+  sc::WalkMetrics w = short_walk();  // LO14 1 s, MAL23 1.5 s, LI14 2.5 s, TD14 3 s, LO23 4 s
   auto at = [](double t, bool lf, bool rf, bool lh, bool rh) {
-    sc::TruthSample s = feetAt(t, 0.5);
+    sc::TruthSample s = feet_at(t, 0.5);
     s.foot_contact = {lf, rf, lh, rh};
     return s;
   };

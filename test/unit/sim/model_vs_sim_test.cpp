@@ -1,4 +1,4 @@
-// The rigid-body model (hyq_model forwardDynamics) against the simulator
+// The rigid-body model (hyq_model forward_dynamics) against the simulator
 // (ODE): for the robot in the air, the model's joint accelerations agree
 // with the simulator's one-step finite-difference accelerations.
 #include <gtest/gtest.h>
@@ -27,7 +27,7 @@ struct Comparison {
 // base origin, base angular velocity] in BASE coordinates, then joint rates.
 void model_state(const hyq::sim::WorldState& s, hm::ConfigVector& q, hm::TangentVector& v) {
   const hm::JointVector qj = s.q;
-  q = hm::makeConfiguration(s.base_position, s.base_orientation, qj);
+  q = hm::make_configuration(s.base_position, s.base_orientation, qj);
   const Eigen::Matrix3d R = s.base_orientation.toRotationMatrix();
   v.head<3>() = R.transpose() * s.base_linear_velocity;
   v.segment<3>(3) = R.transpose() * s.base_angular_velocity;
@@ -38,7 +38,7 @@ void model_state(const hyq::sim::WorldState& s, hm::ConfigVector& q, hm::Tangent
 // compare at rest). with_damping: add the simulator's joint damping to the
 // model's torques (false only to show that the comparison sees it).
 Comparison compare(int trials, double dt, unsigned seed, double spin_up_s = 2e-3, bool with_damping = true) {
-  const hm::Model model = hm::Model::fromUrdfFile(HYQ_URDF);
+  const hm::Model model = hm::Model::from_urdf_file(HYQ_URDF);
   hm::Data data(model);
   SimParams p;
   p.dt = dt;
@@ -69,7 +69,7 @@ Comparison compare(int trials, double dt, unsigned seed, double spin_up_s = 2e-3
     hm::TangentVector tau_m = hm::TangentVector::Zero();
     // the simulator adds the URDF's viscous damping (0.1 N m s/rad), evaluated at the step's start
     for (int j = 0; j < 12; ++j) tau_m[6 + j] = tau[j] - (with_damping ? 1.0 : 0.0) * simtest::robot().joints[static_cast<std::size_t>(j)].damping * before.qd[j];
-    const hm::TangentVector qdd_model = hm::forwardDynamics(model, data, q, v, tau_m);
+    const hm::TangentVector qdd_model = hm::forward_dynamics(model, data, q, v, tau_m);
     const Eigen::VectorXd qj_model = qdd_model.tail<12>();
     const double rel = (qj_model - qdd_sim).norm() / qj_model.norm();
     c.worst_relative = std::max(c.worst_relative, rel);

@@ -122,14 +122,14 @@ TEST(RobotDescription, FeetAreSpheresOnTheLowerLegs) {
 
 TEST(RobotDescription, FeetAgreeWithTheRigidBodyModel) {
   // two independent URDF readers: hyq_sim's forward kinematics and hyq_model's
-  const hyq::model::Model m = hyq::model::Model::fromUrdfFile(HYQ_URDF);
+  const hyq::model::Model m = hyq::model::Model::from_urdf_file(HYQ_URDF);
   hyq::model::Data d(m);
   std::mt19937 rng(3);
   for (int trial = 0; trial < 20; ++trial) {
     const auto p = simtest::posture(Eigen::Vector3d(0.3, -0.2, 1.1), simtest::random_q(rng, 0.0),
                                     simtest::random_orientation(rng));
     hyq::model::JointVector qj = p.q;
-    hyq::model::forwardKinematics(m, d, hyq::model::makeConfiguration(p.base_position, p.base_orientation, qj));
+    hyq::model::forward_kinematics(m, d, hyq::model::make_configuration(p.base_position, p.base_orientation, qj));
     const auto feet = simtest::fk_feet(p);
     for (int f = 0; f < 4; ++f)
       EXPECT_LT((feet[static_cast<std::size_t>(f)] - d.foot_pos_world[static_cast<std::size_t>(f)]).norm(), 1e-9)

@@ -89,8 +89,8 @@ TEST(ImuModel, BiasRandomWalkGrowsWithTheSquareRootOfTime) {
     NoiseSource noise(seed);
     ImuModel imu(p, kGravity);
     for (int k = 0; k < 4000; ++k) imu.measure(BaseMotion{}, kDt, noise);  // 4 s
-    gyro.push_back(imu.gyroBias().x());
-    accel.push_back(imu.accelBias().y());
+    gyro.push_back(imu.gyro_bias().x());
+    accel.push_back(imu.accel_bias().y());
   }
   EXPECT_NEAR(sample_std(gyro), 0.01 * 2.0, 0.004);
   EXPECT_NEAR(sample_std(accel), 0.02 * 2.0, 0.008);
@@ -106,10 +106,10 @@ TEST(ImuModel, TheUnitsOrientationDriftsInYawAndStaysBoundedInTilt) {
   ImuModel imu(p, kGravity);
   for (int k = 0; k < 60000; ++k) {
     const ImuReading r = imu.measure(BaseMotion{}, kDt, noise);
-    if (k % 500 == 0 && k > 5000) roll.push_back(imu.orientationDrift().x());
+    if (k % 500 == 0 && k > 5000) roll.push_back(imu.orientation_drift().x());
     if (k == 59999) {
       // 60 s at 2 mrad/s: 0.12 rad of heading, and the reading shows it
-      EXPECT_NEAR(imu.orientationDrift().z(), 0.12, 1e-9);
+      EXPECT_NEAR(imu.orientation_drift().z(), 0.12, 1e-9);
       const Eigen::Vector3d heading = r.orientation * Eigen::Vector3d::UnitX();
       EXPECT_NEAR(std::atan2(heading.y(), heading.x()), 0.12, 0.05);
     }

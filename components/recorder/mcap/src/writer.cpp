@@ -272,6 +272,53 @@ void Writer::flush_chunk() {
   chunk_start_time_ = chunk_end_time_ = 0;
 }
 
+namespace {
+
+// Summary records (op=0x03 Schema, 0x04 Channel, 0x08 Chunk Index), field by field as the spec lists them.
+void write_schema_record(ByteWriter& w, const Schema& s) {
+  const std::size_t rec = w.begin_record(kOpSchema);
+  w.u16(s.id);
+  w.str(s.name);
+  w.str(s.encoding);
+  w.str(s.data);
+  w.end_record(rec);
+}
+
+void write_channel_record(ByteWriter& w, const Channel& c) {
+  const std::size_t rec = w.begin_record(kOpChannel);
+  w.u16(c.id);
+  w.u16(c.schema_id);
+  w.str(c.topic);
+  w.str(c.message_encoding);
+  const std::size_t map = w.begin_u32_length();
+  for (const auto& [key, value] : c.metadata) {
+    w.str(key);
+    w.str(value);
+  }
+  w.end_u32_length(map);
+  w.end_record(rec);
+}
+
+void write_chunk_index_record(ByteWriter& w, const ChunkIndex& c) {
+  const std::size_t rec = w.begin_record(kOpChunkIndex);
+  w.u64(c.message_start_time);
+  w.u64(c.message_end_time);
+  w.u64(c.chunk_start_offset);
+  w.u64(c.chunk_length);
+  const std::size_t map = w.begin_u32_length();
+  for (const auto& [channel, offset] : c.message_index_offsets) {
+    w.u16(channel);
+    w.u64(offset);
+  }
+  w.end_u32_length(map);
+  w.u64(c.message_index_length);
+  w.str(c.compression);
+  w.u64(c.compressed_size);
+  w.u64(c.uncompressed_size);
+  w.end_record(rec);
+}
+}  // namespace
+
 void Writer::write_summary_and_footer() {
   scratch_.clear();
   ByteWriter w(scratch_);
@@ -302,31 +349,14 @@ void Writer::write_summary_and_footer() {
   if (!schemas_.empty()) {
     begin_group(kOpSchema);
     for (const Schema& s : schemas_) {
-      const std::size_t rec = w.begin_record(kOpSchema);
-      w.u16(s.id);
-      w.str(s.name);
-      w.str(s.encoding);
-      w.str(s.data);
-      w.end_record(rec);
+      write_schema_record(w, s);
     }
     end_group();
   }
   if (!channels_.empty()) {
     begin_group(kOpChannel);
     for (const ChannelState& state : channels_) {
-      const Channel& c = state.channel;
-      const std::size_t rec = w.begin_record(kOpChannel);
-      w.u16(c.id);
-      w.u16(c.schema_id);
-      w.str(c.topic);
-      w.str(c.message_encoding);
-      const std::size_t map = w.begin_u32_length();
-      for (const auto& [key, value] : c.metadata) {
-        w.str(key);
-        w.str(value);
-      }
-      w.end_u32_length(map);
-      w.end_record(rec);
+      write_channel_record(w, state.channel);
     }
     end_group();
   }
@@ -357,22 +387,7 @@ void Writer::write_summary_and_footer() {
   if (!chunk_indexes_.empty()) {
     begin_group(kOpChunkIndex);
     for (const ChunkIndex& c : chunk_indexes_) {
-      const std::size_t rec = w.begin_record(kOpChunkIndex);
-      w.u64(c.message_start_time);
-      w.u64(c.message_end_time);
-      w.u64(c.chunk_start_offset);
-      w.u64(c.chunk_length);
-      const std::size_t map = w.begin_u32_length();
-      for (const auto& [channel, offset] : c.message_index_offsets) {
-        w.u16(channel);
-        w.u64(offset);
-      }
-      w.end_u32_length(map);
-      w.u64(c.message_index_length);
-      w.str(c.compression);
-      w.u64(c.compressed_size);
-      w.u64(c.uncompressed_size);
-      w.end_record(rec);
+      write_chunk_index_record(w, c);
     }
     end_group();
   }

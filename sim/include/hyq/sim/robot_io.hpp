@@ -84,10 +84,10 @@ class ImuModel {
   ImuReading measure(const BaseMotion& truth, double dt, NoiseSource& noise);
   const ImuParams& params() const { return params_; }
   /// The biases and orientation error the unit has now (for tests).
-  const Eigen::Vector3d& gyroBias() const { return gyro_bias_; }
-  const Eigen::Vector3d& accelBias() const { return accel_bias_; }
+  const Eigen::Vector3d& gyro_bias() const { return gyro_bias_; }
+  const Eigen::Vector3d& accel_bias() const { return accel_bias_; }
   /// Roll, pitch and yaw error of the unit's orientation filter [rad], world axes.
-  const Eigen::Vector3d& orientationDrift() const { return drift_; }
+  const Eigen::Vector3d& orientation_drift() const { return drift_; }
 
  private:
   ImuParams params_;

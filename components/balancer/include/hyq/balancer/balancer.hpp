@@ -39,7 +39,7 @@ enum class Feedforward : int {
   InverseDynamics = 0,  ///< joint torques realising the virtual forces w (gravity included)
   Paper = 1,            ///< K_B q_ddot_bal + gravity compensation (eq. 20)
 };
-const char* toString(Feedforward f);
+const char* to_string(Feedforward f);
 
 struct BalancerParams {
   /// Closed-loop pole p [1/s] (all four at -p): p = pole_factor / T_c when
@@ -61,7 +61,7 @@ struct BalancerParams {
   MotionVector motion_kd = MotionVector::Constant(20.0);
   /// Velocity estimate: 0 = eqs. (2), (5) for y_p_dot, y_h_dot and least
   /// squares for the rest; > 0 = weighted least squares of the whole measured
-  /// v (weightedVirtualVelocity) with these standard deviations of the base
+  /// v (weighted_virtual_velocity) with these standard deviations of the base
   /// linear velocity [m/s], base angular velocity [rad/s] and joint rates
   /// [rad/s] (noisy encoder rates then count less than the estimator's twist).
   double sigma_base_linear = 0.0, sigma_base_angular = 0.0, sigma_joint_rate = 0.0;
@@ -97,7 +97,7 @@ struct ExternalMomentObserver {
   bool started = false;
   void reset() { L_hat = M_hat = 0.0, started = false; }
   /// A new line, or other feet loaded: L_hat restarts from the next L, M_hat is kept.
-  void restartKeepingMoment() { started = false; }
+  void restart_keeping_moment() { started = false; }
   void update(double L, double gravity_moment, double dt, double bandwidth, double max_moment);
 };
 
@@ -133,7 +133,7 @@ enum class BalancerVerdict : int {
   SolveFailed,
   IkFailed,           ///< q_vip unreachable (beyond the joint limits only: clamped, see q_vip_saturated)
 };
-const char* toString(BalancerVerdict v);
+const char* to_string(BalancerVerdict v);
 
 struct BalancerOutput {
   BalancerVerdict verdict = BalancerVerdict::InvalidInput;
@@ -200,11 +200,11 @@ class Balancer {
 
  private:
   void hold(const BalancerInput& in, BalancerVerdict verdict, BalancerOutput& out);
-  BalancerVerdict supportAndStates(const BalancerInput& in, BalancerOutput& out);
-  BalancerVerdict dynamicsAndLaw(const BalancerInput& in, BalancerOutput& out);
-  BalancerVerdict solveAndReference(const BalancerInput& in, BalancerOutput& out);
+  BalancerVerdict support_and_states(const BalancerInput& in, BalancerOutput& out);
+  BalancerVerdict dynamics_and_law(const BalancerInput& in, BalancerOutput& out);
+  BalancerVerdict solve_and_reference(const BalancerInput& in, BalancerOutput& out);
   void feedforward(const BalancerInput& in, BalancerOutput& out);
-  void impedanceGains(StancePair pair, BalancerOutput& out) const;
+  void impedance_gains(StancePair pair, BalancerOutput& out) const;
   const model::Model& model_;
   BalancerParams params_;
   BalancerWorkspace ws_;

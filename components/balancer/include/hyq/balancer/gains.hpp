@@ -16,12 +16,12 @@ struct FourTermGains {
 
 /// All four closed-loop poles at -p (a3 = 4p, a2 = 6p^2, a1 = 4p^3, a0 = p^4).
 /// Needs T_c2 > 0 and Y1 != 0 (checked by the caller).
-FourTermGains fourTermGains(double p, double T_c2, double Y1);
+FourTermGains four_term_gains(double p, double T_c2, double Y1);
 /// Any desired polynomial s^4 + a3 s^3 + a2 s^2 + a1 s + a0.
-FourTermGains fourTermGainsFromPolynomial(double a3, double a2, double a1, double a0, double T_c2, double Y1);
+FourTermGains four_term_gains_from_polynomial(double a3, double a2, double a1, double a0, double T_c2, double Y1);
 
 /// u = L_dddot (docs/balance_controller.md §2).
-inline double balanceLaw(const FourTermGains& k, double L, double L_dot, double L_ddot, double y_h, double y_c) {
+inline double balance_law(const FourTermGains& k, double L, double L_dot, double L_ddot, double y_h, double y_c) {
   return k.k_DD * L_ddot + k.k_D * L_dot + k.k_L * L + k.k_q * (y_h - y_c);
 }
 

@@ -48,25 +48,25 @@ struct SupportLine {
   double length = 0.0;
 };
 /// up_world: unit vector against gravity.
-SupportLine makeSupportLine(const Eigen::Vector3d& foot_front, const Eigen::Vector3d& foot_hind,
+SupportLine make_support_line(const Eigen::Vector3d& foot_front, const Eigen::Vector3d& foot_hind,
                             const Eigen::Vector3d& up_world = Eigen::Vector3d::UnitZ());
 
 /// Chart coordinates y of configuration q (y_0 = 0): y_p = leg angle, y_h =
 /// (torso angle) - y_p, s, l, pitch, yaw, swing joints. Equal to eqs. 3-4 of
 /// virtual_states.hpp for the feet of `line`.
-VirtualVector virtualCoordinates(const SupportLine& line, StancePair pair, const model::ConfigVector& q);
+VirtualVector virtual_coordinates(const SupportLine& line, StancePair pair, const model::ConfigVector& q);
 /// Trunk pose of the chart (base -> world).
-void trunkPoseFromVirtual(const SupportLine& line, const VirtualVector& y, Eigen::Matrix3d& R, Eigen::Vector3d& o);
+void trunk_pose_from_virtual(const SupportLine& line, const VirtualVector& y, Eigen::Matrix3d& R, Eigen::Vector3d& o);
 
 /// q(y), eq. 21: trunk pose of the chart, stance joints by leg IK of the fixed
 /// feet p_fi(y) in base coordinates (branch of q_branch), swing joints from y.
 /// Returns the first IK failure (Ok if none); q_out is filled in any case.
-model::IkStatus configurationFromVirtual(const model::Model& model, const SupportLine& line, StancePair pair,
+model::IkStatus configuration_from_virtual(const model::Model& model, const SupportLine& line, StancePair pair,
                                          const VirtualVector& y, const model::JointVector& q_branch,
                                          model::ConfigVector& q_out);
 
 enum class MappingStatus : int { Ok = 0, BadLine, TrunkOnLine, SingularStanceLeg };
-const char* toString(MappingStatus s);
+const char* to_string(MappingStatus s);
 
 struct KinematicMapping {
   MappingMatrix G = MappingMatrix::Zero();                 ///< G_j (eq. 6; eqs. 10, 18)
@@ -88,29 +88,29 @@ struct KinematicMapping {
   Eigen::Vector3d trunk_z = Eigen::Vector3d::UnitZ();     ///< z_t, world
 };
 
-/// G_j from the placements and foot Jacobians in `data` (forwardKinematics(q) +
-/// footJacobiansFromKinematics). Stance legs with an inverse condition number
+/// G_j from the placements and foot Jacobians in `data` (forward_kinematics(q) +
+/// foot_jacobians_from_kinematics). Stance legs with an inverse condition number
 /// below min_inverse_condition are refused (no inversion).
-MappingStatus computeMapping(const model::Data& data, const SupportLine& line, StancePair pair,
+MappingStatus compute_mapping(const model::Data& data, const SupportLine& line, StancePair pair,
                              double min_inverse_condition, KinematicMapping& m);
 
 /// g_j for the feet-fixed velocity v = G_j yd. `data` must hold the kinematics
-/// of (q, v) with foot J_dot v (e.g. computeAllTerms(q, G_j yd)). yd_0 is ignored.
-void computeMappingBias(const model::Data& data, const VirtualVector& yd, KinematicMapping& m);
+/// of (q, v) with foot J_dot v (e.g. compute_all_terms(q, G_j yd)). yd_0 is ignored.
+void compute_mapping_bias(const model::Data& data, const VirtualVector& yd, KinematicMapping& m);
 
 /// y_dot of a measured v: y_p_dot and y_h_dot given (eqs. 2, 5), y_0_dot and
 /// y_m_dot by least squares of v - G_p yd_p - G_h yd_h on the other columns
 /// (exact when v keeps the stance feet fixed). No allocation.
-VirtualVector decomposeVelocity(const KinematicMapping& m, const model::TangentVector& v, double yd_p, double yd_h);
+VirtualVector decompose_velocity(const KinematicMapping& m, const model::TangentVector& v, double yd_p, double yd_h);
 /// y_dot of a measured v by WEIGHTED least squares on the feet-fixed columns
 /// 1..12 (y_0_dot = 0): min sum_i w_i (v_i - (G_j y_dot)_i)^2, w_i = 1/sigma_i^2.
 /// With the estimator's base twist more precise than the encoder rates, the
 /// trunk motion then comes from the base twist and the stance joint rates
 /// from the feet-fixed constraint. Exact (weights irrelevant) when v keeps
 /// the stance feet fixed. No allocation.
-VirtualVector weightedVirtualVelocity(const KinematicMapping& m, const model::TangentVector& v,
+VirtualVector weighted_virtual_velocity(const KinematicMapping& m, const model::TangentVector& v,
                                       const model::TangentVector& weights);
 /// All 13 components by least squares of v = G_j yd.
-VirtualVector virtualVelocity(const KinematicMapping& m, const model::TangentVector& v);
+VirtualVector virtual_velocity(const KinematicMapping& m, const model::TangentVector& v);
 
 }  // namespace hyq::balancer

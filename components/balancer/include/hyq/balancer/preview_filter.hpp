@@ -20,6 +20,6 @@ struct PreviewWindow {
 
 /// y_c = z_0. Requires 1 <= count <= kMaxPreviewSamples, dt > 0, T_c > 0
 /// (T_c <= 0 returns y_d[0]).
-double previewFilter(const PreviewWindow& w, double T_c);
+double preview_filter(const PreviewWindow& w, double T_c);
 
 }  // namespace hyq::balancer

@@ -44,9 +44,9 @@ struct StanceLegs {
   model::Leg front, hind;     ///< stance feet 1 and 2
   std::array<model::Leg, 2> swing;  ///< in leg order
 };
-StanceLegs stanceLegs(StancePair pair);
-model::StanceSet stanceSet(StancePair pair);
-const char* toString(StancePair pair);
+StanceLegs stance_legs(StancePair pair);
+model::StanceSet stance_set(StancePair pair);
+const char* to_string(StancePair pair);
 
 inline constexpr int kNumVirtual = 13;
 inline constexpr int kNumMotion = 10;

@@ -32,8 +32,8 @@ struct VirtualDynamics {
   double Y1 = 0.0, Y2 = 0.0;            ///< 0 unless T_c^2 > 0 and G_v != 0
 };
 
-/// `data` must hold computeAllTerms(q, v) for the feet-fixed v = G_j y_dot and
-/// m.g (computeMappingBias) for the same y_dot.
-void computeVirtualDynamics(const model::Data& data, const KinematicMapping& m, double gravity, VirtualDynamics& vd);
+/// `data` must hold compute_all_terms(q, v) for the feet-fixed v = G_j y_dot and
+/// m.g (compute_mapping_bias) for the same y_dot.
+void compute_virtual_dynamics(const model::Data& data, const KinematicMapping& m, double gravity, VirtualDynamics& vd);
 
 }  // namespace hyq::balancer

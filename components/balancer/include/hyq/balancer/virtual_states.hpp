@@ -38,7 +38,7 @@ struct VirtualPendulumState {
 /// p_f1, p_f2: stance feet (front, hind) in base coordinates; v_f1, v_f2 their
 /// velocities relative to the trunk in base coordinates (J_leg q_dot_leg);
 /// up = R^T e_z; omega = base angular velocity, base coordinates.
-VirtualPendulumState computeVirtualStates(const Eigen::Vector3d& p_f1, const Eigen::Vector3d& p_f2,
+VirtualPendulumState compute_virtual_states(const Eigen::Vector3d& p_f1, const Eigen::Vector3d& p_f2,
                                           const Eigen::Vector3d& v_f1, const Eigen::Vector3d& v_f2,
                                           const Eigen::Vector3d& up, const Eigen::Vector3d& omega);
 

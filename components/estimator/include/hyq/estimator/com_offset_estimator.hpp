@@ -21,7 +21,7 @@ struct ComOffsetParams {
 };
 
 /// Empty when usable, else the first problem.
-const char* validateComOffsetParams(const ComOffsetParams& p);
+const char* validate_com_offset_params(const ComOffsetParams& p);
 
 class ComOffsetEstimator {
  public:
@@ -34,9 +34,9 @@ class ComOffsetEstimator {
               const std::array<bool, 4>& contact, const Eigen::Vector3d& com_model_world, const Eigen::Matrix3d& R,
               double speed, double rate, double weight, double dt);
   /// True CoM minus the model's, base frame [m] (z = 0).
-  const Eigen::Vector3d& offsetBase() const { return offset_base_; }
+  const Eigen::Vector3d& offset_base() const { return offset_base_; }
   /// Still time the estimate has averaged over, saturating at 10 time constants [s].
-  double stillTime() const { return still_s_; }
+  double still_time() const { return still_s_; }
   /// Averaged over at least one time constant.
   bool valid() const { return still_s_ >= p_.time_constant_s; }
 

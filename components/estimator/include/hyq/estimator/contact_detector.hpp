@@ -6,7 +6,7 @@
 // ground on the foot in base axes,  M_leg qdd + h_leg = tau_leg + J^T f_b.
 // Ignoring qdd:  f_b = -J^-T (tau_leg - h_leg).  The measured tau is the torque
 // actually applied (feedforward included), h comes from the model's
-// nonLinearEffects at the estimated state.
+// non_linear_effects at the estimated state.
 #include <Eigen/Core>
 
 #include <array>
@@ -19,7 +19,7 @@ namespace hyq::estimator {
 /// from the leg's 3x3 Jacobian, measured torques and bias torques (the leg rows
 /// of h). A damped inverse ((J J^T + lambda^2 I)^-1 J) keeps it bounded near a
 /// singular leg; lambda in m. No allocation.
-Eigen::Vector3d estimateFootForce(const Eigen::Matrix3d& leg_jacobian, const Eigen::Vector3d& tau_leg,
+Eigen::Vector3d estimate_foot_force(const Eigen::Matrix3d& leg_jacobian, const Eigen::Vector3d& tau_leg,
                                   const Eigen::Vector3d& bias_leg, double damping);
 
 /// Per-foot hysteresis on the normal force: on above on_n, off below off_n.

@@ -6,7 +6,7 @@
 //                by the IMU orientation, or by gravity (accelerometer minus the
 //                base acceleration) and the stance footholds (yaw); gyro bias.
 //   contacts     ContactDetector on the estimated ground reaction forces
-//                f_i = -J_i^-T (tau_i - h_i) (model's nonLinearEffects, qdd ignored).
+//                f_i = -J_i^-T (tau_i - h_i) (model's non_linear_effects, qdd ignored).
 //   p, v         LegOdometryFilter (Bloesch 2013 without orientation): IMU
 //                acceleration as input, stance-foot kinematics and leg-odometry
 //                velocity as measurements; accelerometer bias. The foot states
@@ -68,7 +68,7 @@ struct BaseImu {
 /// is noisy (0.017 rad/s at 1 kHz -> 24 rad/s^2), but the position filter
 /// integrates the specific force, and the integral of a difference is the
 /// difference of its ends: the velocity sees only w x r's own noise.
-BaseImu imuAtBase(const EstimatorInput& in, const Eigen::Vector3d* previous_gyro_base, double dt);
+BaseImu imu_at_base(const EstimatorInput& in, const Eigen::Vector3d* previous_gyro_base, double dt);
 
 struct EstimatorOutput {
   int64_t stamp_ns = 0;   ///< of the last accepted input
@@ -110,11 +110,11 @@ enum class RejectReason {
   DtTooLarge,        ///< gap above max_dt_s: the caller should reset()
   BadQuaternion,     ///< the IMU mount, or the IMU orientation when used: | |q| - 1 | > tolerance
 };
-const char* toString(RejectReason reason);
+const char* to_string(RejectReason reason);
 
 class Estimator {
  public:
-  /// Throws std::invalid_argument when validateParams(params) finds a problem
+  /// Throws std::invalid_argument when validate_params(params) finds a problem
   /// (or the model has zero gravity).
   /// model (and its lifetime) is the caller's; params are copied.
   Estimator(const model::Model& model, const EstimatorParams& params);
@@ -129,33 +129,33 @@ class Estimator {
   const EstimatorOutput& output() const { return out_; }
 
   bool initialised() const { return initialised_; }
-  RejectReason lastRejectReason() const { return last_reject_; }
+  RejectReason last_reject_reason() const { return last_reject_; }
   const EstimatorParams& params() const { return params_; }
-  const OrientationFilter& orientationFilter() const { return orientation_; }
-  const LegOdometryFilter& positionFilter() const { return position_; }
+  const OrientationFilter& orientation_filter() const { return orientation_; }
+  const LegOdometryFilter& position_filter() const { return position_; }
   /// Time with >= 2 stance feet since the last reset [s].
-  double stanceTime() const { return stance_time_s_; }
+  double stance_time() const { return stance_time_s_; }
 
  private:
   RejectReason validate(const EstimatorInput& in, double& dt) const;
-  bool imuOrientationUsed(const EstimatorInput& in) const {
+  bool imu_orientation_used(const EstimatorInput& in) const {
     return params_.use_imu_orientation && in.imu_has_orientation;
   }
   /// FK, foot Jacobians, CoM and bias torques at the given base pose and twist
   /// with the measured joints; then foot forces (world axes with R) and the
   /// per-foot kinematic quantities.
-  void computeKinematicsAndForces(const EstimatorInput& in, const Eigen::Vector3d& position,
+  void compute_kinematics_and_forces(const EstimatorInput& in, const Eigen::Vector3d& position,
                                   const Eigen::Matrix3d& R, const Eigen::Vector3d& linear_velocity_world,
                                   const Eigen::Vector3d& angular_velocity_body);
   /// Rolling foot-centre velocities foot_roll_vel_world_ (world) for the base
   /// orientation R and angular velocity omega_body (base frame), with the
-  /// shank rates of the last computeKinematicsAndForces; zero when disabled.
-  void computeRollingVelocities(const Eigen::Matrix3d& R, const Eigen::Vector3d& omega_body);
-  bool rollingCompensated() const { return params_.foot_rolling_compensation && params_.foot_radius > 0.0; }
+  /// shank rates of the last compute_kinematics_and_forces; zero when disabled.
+  void compute_rolling_velocities(const Eigen::Matrix3d& R, const Eigen::Vector3d& omega_body);
+  bool rolling_compensated() const { return params_.foot_rolling_compensation && params_.foot_radius > 0.0; }
   void initialise(const EstimatorInput& in);
-  BaseImu imu_;  ///< this step's IMU sample at the base (imuAtBase)
+  BaseImu imu_;  ///< this step's IMU sample at the base (imu_at_base)
   Eigen::Vector3d previous_gyro_base_ = Eigen::Vector3d::Zero();  ///< the last accepted sample's imu_.gyro
-  void fillOutput(const EstimatorInput& in, const Eigen::Vector3d& angular_velocity_body, double dt);
+  void fill_output(const EstimatorInput& in, const Eigen::Vector3d& angular_velocity_body, double dt);
 
   const model::Model& model_;
   const EstimatorParams params_;
@@ -172,7 +172,7 @@ class Estimator {
   double since_contact_change_s_ = 0.0;  ///< time the contact set has stayed as it is
   RejectReason last_reject_ = RejectReason::None;
 
-  // Per-step workspace (valid after computeKinematicsAndForces).
+  // Per-step workspace (valid after compute_kinematics_and_forces).
   model::ConfigVector q_fk_;
   model::TangentVector v_fk_, zero_accel_;
   Eigen::Matrix3d R_fk_;
@@ -181,7 +181,7 @@ class Estimator {
   FeetVectors foot_rel_vel_base_{}; ///< J_i qd_i: foot velocity relative to the base, base frame
   FeetVectors foot_force_base_{};
   FeetVectors shank_rel_omega_base_{};  ///< lower-leg angular velocity relative to the base (joints), base frame
-  FeetVectors foot_roll_vel_world_{};   ///< rolling velocity of each foot centre, world (computeRollingVelocities)
+  FeetVectors foot_roll_vel_world_{};   ///< rolling velocity of each foot centre, world (compute_rolling_velocities)
   std::array<double, model::kNumLegs> normal_force_{};
   Eigen::Vector3d com_base_ = Eigen::Vector3d::Zero();          ///< CoM in the base frame
   Eigen::Vector3d com_rel_vel_base_ = Eigen::Vector3d::Zero();  ///< CoM velocity from the joints alone, base frame

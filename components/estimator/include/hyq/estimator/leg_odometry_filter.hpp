@@ -31,7 +31,7 @@ class LegOdometryFilter {
  public:
   static constexpr int kStateSize = 21;
   static constexpr int kPos = 0, kVel = 3, kAccelBias = 6, kFeet = 9;
-  static constexpr int footIndex(int leg) { return kFeet + 3 * leg; }
+  static constexpr int foot_index(int leg) { return kFeet + 3 * leg; }
   using StateVector = Eigen::Matrix<double, kStateSize, 1>;
   using Covariance = Eigen::Matrix<double, kStateSize, kStateSize>;
 
@@ -53,30 +53,30 @@ class LegOdometryFilter {
                double dt, const std::array<Eigen::Vector3d, model::kNumLegs>* stance_foot_velocity_world = nullptr);
 
   /// Touch-down: foot state <- p + relative_world, covariance of that sum.
-  void anchorFoot(int leg, const Eigen::Vector3d& relative_world);
+  void anchor_foot(int leg, const Eigen::Vector3d& relative_world);
 
   /// Kinematic measurement of foot leg: relative_world = R p_i^B.
-  void updateFootPosition(int leg, const Eigen::Vector3d& relative_world);
+  void update_foot_position(int leg, const Eigen::Vector3d& relative_world);
   /// Leg-odometry velocity measurement (world).
-  void updateVelocity(const Eigen::Vector3d& velocity_world);
+  void update_velocity(const Eigen::Vector3d& velocity_world);
 
   /// Keep the covariance exactly symmetric (after the updates of a step).
   void symmetrize();
 
   Eigen::Vector3d position() const { return x_.segment<3>(kPos); }
   Eigen::Vector3d velocity() const { return x_.segment<3>(kVel); }
-  Eigen::Vector3d accelBias() const { return x_.segment<3>(kAccelBias); }
-  Eigen::Vector3d foot(int leg) const { return x_.segment<3>(footIndex(leg)); }
+  Eigen::Vector3d accel_bias() const { return x_.segment<3>(kAccelBias); }
+  Eigen::Vector3d foot(int leg) const { return x_.segment<3>(foot_index(leg)); }
   const StateVector& state() const { return x_; }
   const Covariance& covariance() const { return P_; }
   /// Trace of the velocity covariance [m^2/s^2].
-  double velocityVarianceTrace() const { return P_.block<3, 3>(kVel, kVel).trace(); }
+  double velocity_variance_trace() const { return P_.block<3, 3>(kVel, kVel).trace(); }
   /// Trace of the covariance of p - mean of the feet with use[i] [m^2]; 0 feet: +inf.
-  double relativePositionVarianceTrace(const model::StanceSet& use) const;
+  double relative_position_variance_trace(const model::StanceSet& use) const;
 
  private:
   /// x += K innovation, P -= K (P H^T)^T with K = P H^T S^-1.
-  void applyUpdate(const Eigen::Matrix<double, kStateSize, 3>& PHt, const Eigen::Matrix3d& S,
+  void apply_update(const Eigen::Matrix<double, kStateSize, 3>& PHt, const Eigen::Matrix3d& S,
                    const Eigen::Vector3d& innovation);
 
   const EstimatorParams* params_;

@@ -43,7 +43,7 @@ class OrientationFilter {
   void predict(const Eigen::Vector3d& gyro, double dt, bool standing = true);
 
   /// Mahony correction towards a measured orientation (base -> world).
-  void correctWithOrientation(const Eigen::Quaterniond& measured, double dt);
+  void correct_with_orientation(const Eigen::Quaterniond& measured, double dt);
 
   /// Feed the gravity-direction reference (call every step, so its low-pass
   /// stays current) and, if apply, correct the tilt towards it.
@@ -51,7 +51,7 @@ class OrientationFilter {
   /// leg-odometry base velocity, or nullptr with no stance foot (the reference
   /// then follows the accelerometer: no correction). Returns whether a
   /// correction was applied (false when outside gravity_tolerance).
-  bool correctWithGravity(const Eigen::Vector3d& specific_force_body, const Eigen::Vector3d* odometry_velocity_world,
+  bool correct_with_gravity(const Eigen::Vector3d& specific_force_body, const Eigen::Vector3d* odometry_velocity_world,
                           double dt, bool apply);
 
   /// Restart the gravity reference from "no information" (its low-passes at
@@ -59,7 +59,7 @@ class OrientationFilter {
   /// landing above all) steps the leg-odometry velocity without a matching
   /// step in the specific force, and the low-pass would hold that step as a
   /// tilt for several time constants.
-  void restartGravityReference(const Eigen::Vector3d& specific_force_body);
+  void restart_gravity_reference(const Eigen::Vector3d& specific_force_body);
 
   /// Yaw correction towards the stance footholds. The filter keeps its own
   /// footholds: a foot entering stance is placed at p + R_ref feet_base[i],
@@ -74,7 +74,7 @@ class OrientationFilter {
   /// foot_velocity_world (optional): the known velocity of each stance foot
   /// (world; the rolling of the foot centres): a held foothold moves by it
   /// times dt, as the filter's foot states do.
-  bool correctYawWithFootholds(const FeetVectors& feet_base, const Eigen::Vector3d& base_position_world,
+  bool correct_yaw_with_footholds(const FeetVectors& feet_base, const Eigen::Vector3d& base_position_world,
                                const model::StanceSet& stance, double dt, bool apply,
                                const FeetVectors* foot_velocity_world = nullptr);
 
@@ -82,27 +82,27 @@ class OrientationFilter {
   /// (base frame): gyro - bias (before the step's corrections) + the
   /// corrections' rates. The derivative of R p^B uses this one, so the leg
   /// odometry stays consistent with the kinematics while the bias converges.
-  const Eigen::Vector3d& estimateRate() const { return estimate_rate_; }
+  const Eigen::Vector3d& estimate_rate() const { return estimate_rate_; }
 
   const Eigen::Quaterniond& orientation() const { return orientation_; }
   Eigen::Matrix3d rotation() const { return orientation_.toRotationMatrix(); }
-  const Eigen::Vector3d& gyroBias() const { return bias_; }
+  const Eigen::Vector3d& gyro_bias() const { return bias_; }
   /// Whether the alignment (params alignment_s after initialise) is over.
   bool aligned() const { return elapsed_s_ >= params_->alignment_s - 1e-9; }  // 1e-9: a sum of dt
   /// Bias-corrected angular velocity for a gyro sample (base frame).
-  Eigen::Vector3d angularVelocity(const Eigen::Vector3d& gyro) const { return gyro - bias_; }
+  Eigen::Vector3d angular_velocity(const Eigen::Vector3d& gyro) const { return gyro - bias_; }
 
-  /// The filtered gravity direction used by correctWithGravity (world, up,
+  /// The filtered gravity direction used by correct_with_gravity (world, up,
   /// m/s^2); for tests and diagnostics.
-  Eigen::Vector3d filteredGravityReference() const { return force_lpf2_ - accel_lpf2_; }
+  Eigen::Vector3d filtered_gravity_reference() const { return force_lpf2_ - accel_lpf2_; }
 
  private:
   /// R <- R exp([kp e]x dt), b <- b - ki e dt (e in the base frame).
   /// align: the alignment's faster gains apply while it lasts;
   /// learn_only_slow: the bias learns only below bias_learning_max_rate.
-  void applyCorrection(const Eigen::Vector3d& error_body, double kp, double ki, double dt, bool align = true,
+  void apply_correction(const Eigen::Vector3d& error_body, double kp, double ki, double dt, bool align = true,
                        bool learn_only_slow = false);
-  void clampBias();
+  void clamp_bias();
 
   const EstimatorParams* params_;
   Eigen::Vector3d gravity_;
@@ -125,12 +125,12 @@ class OrientationFilter {
 };
 
 /// Rotation vector (axis * angle, angle in [0, pi]) of a unit quaternion.
-Eigen::Vector3d rotationVector(const Eigen::Quaterniond& q);
+Eigen::Vector3d rotation_vector(const Eigen::Quaterniond& q);
 /// Unit quaternion of a rotation vector (exact exponential).
-Eigen::Quaterniond quaternionFromRotationVector(const Eigen::Vector3d& w);
+Eigen::Quaterniond quaternion_from_rotation_vector(const Eigen::Vector3d& w);
 /// Orientation with roll and pitch such that the specific force (accelerometer
 /// at rest: gravity reaction, pointing up) is vertical, and yaw 0
 /// (URDF convention R = Rz(yaw) Ry(pitch) Rx(roll)).
-Eigen::Quaterniond orientationFromGravity(const Eigen::Vector3d& specific_force_body);
+Eigen::Quaterniond orientation_from_gravity(const Eigen::Vector3d& specific_force_body);
 
 }  // namespace hyq::estimator

@@ -157,6 +157,6 @@ struct EstimatorParams {
 
 /// Empty when the parameters are usable, else a static description of the
 /// first problem (negative noise, off >= on, ...).
-const char* validateParams(const EstimatorParams& params);
+const char* validate_params(const EstimatorParams& params);
 
 }  // namespace hyq::estimator

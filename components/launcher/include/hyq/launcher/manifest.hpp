@@ -58,11 +58,11 @@ struct Manifest {
 /// Reads and checks a manifest: every host has at least one process, names are
 /// unique within a host, and no key is left unread. Throws
 /// hyq::runtime::ConfigError naming the file and the key.
-Manifest readManifest(const hyq::runtime::Config& cfg);
+Manifest read_manifest(const hyq::runtime::Config& cfg);
 
 /// The command line of one process of a host: the runtime's common options
 /// (--name, --domain, --profile, --config) and the manifest's own.
-ChildSpec childSpec(const ManifestProcess& p, const ManifestHost& host, int domain, const std::string& bin_dir,
+ChildSpec child_spec(const ManifestProcess& p, const ManifestHost& host, int domain, const std::string& bin_dir,
                     const std::string& config_dir, const std::string& log_dir);
 
 }  // namespace hyq::launcher

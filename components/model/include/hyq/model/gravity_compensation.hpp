@@ -39,7 +39,7 @@ struct GravityCompensation {
 
 /// Fills `out`; uses data (FK, foot Jacobians, g). With no stance foot,
 /// tau = g_joints and residual = the whole gravity wrench.
-void computeGravityCompensation(const Model& model, Data& data, const ConfigVector& q, const StanceSet& stance,
+void compute_gravity_compensation(const Model& model, Data& data, const ConfigVector& q, const StanceSet& stance,
                                 GravityCompensation& out);
 
 }  // namespace hyq::model

@@ -43,14 +43,14 @@ struct LegIkResult {
   const char* message() const;
 };
 
-const char* toString(IkStatus status);
+const char* to_string(IkStatus status);
 /// Human-readable message with details (allocates; not for the hot path).
 std::string describe(const Model& model, Leg leg, const LegIkResult& result);
 
 /// IK with the branch (haa candidate, knee sign) of the current leg angles.
-LegIkResult legInverseKinematics(const Model& model, Leg leg, const Eigen::Vector3d& foot_base,
+LegIkResult leg_inverse_kinematics(const Model& model, Leg leg, const Eigen::Vector3d& foot_base,
                                  const Eigen::Vector3d& q_current);
 /// IK with the branch given by the middle of the joint limits.
-LegIkResult legInverseKinematics(const Model& model, Leg leg, const Eigen::Vector3d& foot_base);
+LegIkResult leg_inverse_kinematics(const Model& model, Leg leg, const Eigen::Vector3d& foot_base);
 
 }  // namespace hyq::model

@@ -26,7 +26,7 @@ class ModelError : public std::runtime_error {
 };
 
 /// Standard gravity (world z up).
-inline Eigen::Vector3d defaultGravity() { return {0.0, 0.0, -9.81}; }
+inline Eigen::Vector3d default_gravity() { return {0.0, 0.0, -9.81}; }
 
 class Model {
  public:
@@ -67,15 +67,15 @@ class Model {
 
   /// Build from a URDF file / XML string. Throws ModelError naming the source
   /// and the problem (unreadable file, malformed XML, missing joints, ...).
-  static Model fromUrdfFile(const std::string& path, const Eigen::Vector3d& gravity = defaultGravity());
-  static Model fromUrdfString(const std::string& xml, const std::string& source_name = "<urdf string>",
-                              const Eigen::Vector3d& gravity = defaultGravity());
+  static Model from_urdf_file(const std::string& path, const Eigen::Vector3d& gravity = default_gravity());
+  static Model from_urdf_string(const std::string& xml, const std::string& source_name = "<urdf string>",
+                              const Eigen::Vector3d& gravity = default_gravity());
   /// A copy with another gravity vector (world frame), e.g. zero for tests.
-  Model withGravity(const Eigen::Vector3d& gravity) const;
+  Model with_gravity(const Eigen::Vector3d& gravity) const;
 
   const std::string& name() const { return name_; }
   const std::string& source() const { return source_; }
-  int numBodies() const { return static_cast<int>(bodies_.size()); }
+  int num_bodies() const { return static_cast<int>(bodies_.size()); }
   const Body& body(int i) const { return bodies_[static_cast<size_t>(i)]; }
   const std::vector<Body>& bodies() const { return bodies_; }
   const Joint& joint(int j) const { return joints_[static_cast<size_t>(j)]; }
@@ -83,22 +83,22 @@ class Model {
   const std::vector<Frame>& frames() const { return frames_; }
   const Frame& frame(int f) const { return frames_[static_cast<size_t>(f)]; }
   /// Frame index of a URDF link name, -1 if none.
-  int frameId(const std::string& link_name) const;
+  int frame_id(const std::string& link_name) const;
   /// Body index of a URDF link name (the body it is part of), -1 if none.
-  int bodyId(const std::string& link_name) const;
+  int body_id(const std::string& link_name) const;
   /// Joint index 0..11 of a URDF joint name, -1 if none.
-  int jointId(const std::string& joint_name) const;
+  int joint_id(const std::string& joint_name) const;
 
   const LegGeometry& leg(Leg l) const { return legs_[static_cast<size_t>(l)]; }
-  int footFrame(Leg l) const { return leg(l).foot_frame; }
-  int footBody(Leg l) const { return leg(l).kfe_body; }
+  int foot_frame(Leg l) const { return leg(l).foot_frame; }
+  int foot_body(Leg l) const { return leg(l).kfe_body; }
 
-  double totalMass() const { return mass_; }
+  double total_mass() const { return mass_; }
   const Eigen::Vector3d& gravity() const { return gravity_; }
-  const JointVector& lowerLimits() const { return lower_; }
-  const JointVector& upperLimits() const { return upper_; }
-  const JointVector& effortLimits() const { return effort_; }
-  const JointVector& velocityLimits() const { return velocity_; }
+  const JointVector& lower_limits() const { return lower_; }
+  const JointVector& upper_limits() const { return upper_; }
+  const JointVector& effort_limits() const { return effort_; }
+  const JointVector& velocity_limits() const { return velocity_; }
   const JointVector& damping() const { return damping_; }
 
  private:
@@ -110,7 +110,7 @@ class Model {
   std::vector<Frame> frames_;
   std::array<LegGeometry, kNumLegs> legs_;
   double mass_ = 0.0;
-  Eigen::Vector3d gravity_ = defaultGravity();
+  Eigen::Vector3d gravity_ = default_gravity();
   JointVector lower_, upper_, effort_, velocity_, damping_;
 };
 

@@ -33,7 +33,7 @@ struct Motion {
   /// Motion cross product  this x m   (RBDA eq. 2.31).
   Motion cross(const Motion& m) const { return {ang.cross(m.lin) + lin.cross(m.ang), ang.cross(m.ang)}; }
   /// Force cross product  this x* f  (RBDA eq. 2.32).
-  inline Force crossForce(const Force& f) const;
+  inline Force cross_force(const Force& f) const;
   double dot(const Force& f) const;
   Vector6d vector() const { Vector6d r; r << lin, ang; return r; }
 };
@@ -50,14 +50,14 @@ struct Force {
   Vector6d vector() const { Vector6d r; r << lin, ang; return r; }
 };
 
-inline Force Motion::crossForce(const Force& f) const {
+inline Force Motion::cross_force(const Force& f) const {
   return {ang.cross(f.lin), ang.cross(f.ang) + lin.cross(f.lin)};
 }
 inline double Motion::dot(const Force& f) const { return lin.dot(f.lin) + ang.dot(f.ang); }
 
 /// Rigid transform = pose of a frame B in a frame A: R = rotation of B in A
 /// (x_A = R x_B + p), p = origin of B in A coordinates. Acting on spatial
-/// vectors: act() maps B coordinates to A coordinates, actInv() the reverse.
+/// vectors: act() maps B coordinates to A coordinates, act_inv() the reverse.
 struct SE3 {
   Eigen::Matrix3d R;
   Eigen::Vector3d p;
@@ -67,20 +67,20 @@ struct SE3 {
   SE3 inverse() const { return {R.transpose(), -(R.transpose() * p)}; }
 
   Eigen::Vector3d act(const Eigen::Vector3d& x) const { return R * x + p; }
-  Eigen::Vector3d actInv(const Eigen::Vector3d& x) const { return R.transpose() * (x - p); }
+  Eigen::Vector3d act_inv(const Eigen::Vector3d& x) const { return R.transpose() * (x - p); }
 
   Motion act(const Motion& m) const {
     const Eigen::Vector3d w = R * m.ang;
     return {R * m.lin + p.cross(w), w};
   }
-  Motion actInv(const Motion& m) const {
+  Motion act_inv(const Motion& m) const {
     return {R.transpose() * (m.lin - p.cross(m.ang)), R.transpose() * m.ang};
   }
   Force act(const Force& f) const {
     const Eigen::Vector3d fl = R * f.lin;
     return {fl, R * f.ang + p.cross(fl)};
   }
-  Force actInv(const Force& f) const {
+  Force act_inv(const Force& f) const {
     return {R.transpose() * f.lin, R.transpose() * (f.ang - p.cross(f.lin))};
   }
 };
@@ -104,7 +104,7 @@ struct Inertia {
   }
   Eigen::Vector3d com() const { return m > 0.0 ? Eigen::Vector3d(h / m) : Eigen::Vector3d::Zero(); }
   /// Rotational inertia about the CoM.
-  Eigen::Matrix3d inertiaAboutCom() const {
+  Eigen::Matrix3d inertia_about_com() const {
     if (m <= 0.0) return Ibar;
     const Eigen::Vector3d c = h / m;
     return Ibar - m * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
@@ -115,7 +115,7 @@ struct Inertia {
   Inertia operator+(const Inertia& o) const { Inertia r = *this; r += o; return r; }
 
   /// This inertia (given in frame B) expressed in frame A, where X = pose of B in A.
-  Inertia transformedBy(const SE3& X) const {
+  Inertia transformed_by(const SE3& X) const {
     Inertia r;
     r.m = m;
     const Eigen::Vector3d hr = X.R * h;

@@ -50,19 +50,21 @@ using StanceSet = std::array<bool, kNumLegs>;
 enum class LegJoint : int { HAA = 0, HFE = 1, KFE = 2 };
 
 /// "lf", "rf", "lh", "rh".
-const char* legName(Leg leg);
+const char* leg_name(Leg leg);
 /// "haa", "hfe", "kfe".
-const char* legJointName(LegJoint joint);
+const char* leg_joint_name(LegJoint joint);
+/// Joint j (0..11) of the joint vector as "lf_haa", ... "rh_kfe".
+std::string short_joint_name(int j);
 /// The URDF's names in the project's order: "lf_haa_joint", ... "rh_kfe_joint"
 /// (the joint vector), and "lf_foot", ... "rh_foot" (the legs).
-std::vector<std::string> urdfJointNames();
-std::vector<std::string> footLinkNames();
+std::vector<std::string> urdf_joint_names();
+std::vector<std::string> foot_link_names();
 
 /// Index 0..11 of a joint in the joint vector.
-constexpr int jointIndex(Leg leg, LegJoint j) { return kJointsPerLeg * static_cast<int>(leg) + static_cast<int>(j); }
+constexpr int joint_index(Leg leg, LegJoint j) { return kJointsPerLeg * static_cast<int>(leg) + static_cast<int>(j); }
 /// Index of joint j (0..11) in q and in v.
-constexpr int qIndexOfJoint(int j) { return 7 + j; }
-constexpr int vIndexOfJoint(int j) { return 6 + j; }
-constexpr int legIndex(Leg leg) { return static_cast<int>(leg); }
+constexpr int q_index_of_joint(int j) { return 7 + j; }
+constexpr int v_index_of_joint(int j) { return 6 + j; }
+constexpr int leg_index(Leg leg) { return static_cast<int>(leg); }
 
 }  // namespace hyq::model

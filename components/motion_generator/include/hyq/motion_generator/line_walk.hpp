@@ -53,7 +53,7 @@ enum class WalkMode : int {
   TouchDown,
   Done,  ///< the final full stance
 };
-const char* toString(WalkMode m);
+const char* to_string(WalkMode m);
 
 struct LineWalkParams {
   double distance_m = 1.0;          ///< the trunk's travel along the line (user-given)
@@ -152,7 +152,7 @@ struct WalkCounters {
 /// where the two lines cross. Clamped to +-max_shift; `clamped` tells when
 /// the cut (or lines within ~1 degree of parallel, where no shift helps) left
 /// the CoM off the new line.
-double alignShift(const Eigen::Vector3d& stance_front, const Eigen::Vector3d& stance_hind,
+double align_shift(const Eigen::Vector3d& stance_front, const Eigen::Vector3d& stance_hind,
                   const Eigen::Vector3d& new_front, const Eigen::Vector3d& new_hind, const Eigen::Vector3d& com,
                   double max_shift, bool* clamped = nullptr);
 
@@ -170,9 +170,9 @@ class LineWalk {
 
  private:
   void events(const WalkInput& in, double dt, double t);
-  void moveAlongLineEvents(const WalkInput& in, double dt, double t);
-  void touchDownEvents(const WalkInput& in, double dt, double t);
-  void writeOutput(const WalkInput& in);
+  void move_along_line_events(const WalkInput& in, double dt, double t);
+  void touch_down_events(const WalkInput& in, double dt, double t);
+  void write_output(const WalkInput& in);
   struct SwingPath {  // foot path of one swing leg: quintic from p0 to p1
     Eigen::Vector3d p0 = Eigen::Vector3d::Zero(), p1 = Eigen::Vector3d::Zero();
     /// the part of p1 - p0 that waits until the foot is off the ground (the lift-off's spread)
@@ -194,19 +194,19 @@ class LineWalk {
   /// turn: the trunk's heading goes to the walk's (+ stance_yaw_rad), else it is held.
   void latch(const WalkInput& in, double lift_m, double spread_m, bool turn);
   /// Chart coordinates (about `line`, the current pair) of the trunk where it is, level, heading world_yaw.
-  hb::VirtualVector levelChart(const WalkInput& in, const hb::SupportLine& line, double world_yaw) const;
+  hb::VirtualVector level_chart(const WalkInput& in, const hb::SupportLine& line, double world_yaw) const;
   /// Chart yaw (about the current pair's line) of the walk's own heading.
-  double walkHeadingYaw(const WalkInput& in) const;
-  void planFootholds(const WalkInput& in);
-  void swingReference(const WalkInput& in, double tau, double duration);
-  bool spreadDone() const;  ///< the lift-off's spread is complete
+  double walk_heading_yaw(const WalkInput& in) const;
+  void plan_footholds(const WalkInput& in);
+  void swing_reference(const WalkInput& in, double tau, double duration);
+  bool spread_done() const;  ///< the lift-off's spread is complete
   /// Swing foot j held in the world at p_base (the measured pose), pressed depth_m below it.
   void hold(int j, const WalkInput& in, const Eigen::Vector3d& p_base, double depth_m = 0.0);
   /// Base-frame point at s in [0, 1] of a path (world paths through the measured pose).
-  Eigen::Vector3d pathPoint(const SwingPath& path, const WalkInput& in, double s) const;
+  Eigen::Vector3d path_point(const SwingPath& path, const WalkInput& in, double s) const;
   /// "balanced" (settled: with the stricter settled_max_* thresholds), held for balanced_hold_s
   bool balanced(const WalkInput& in, double dt, bool settled = false);
-  Eigen::Vector3d toWalkFrame(const Eigen::Vector3d& p_world) const;
+  Eigen::Vector3d to_walk_frame(const Eigen::Vector3d& p_world) const;
 
   const hm::Model& model_;
   hm::Data data_;  ///< preallocated (CoM of the planned posture)

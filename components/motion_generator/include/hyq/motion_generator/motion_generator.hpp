@@ -31,7 +31,7 @@ namespace hb = hyq::balancer;
 namespace hm = hyq::model;
 
 enum class PhaseKind { FullStance, LiftOff, Balance, TouchDown };
-const char* toString(PhaseKind k);
+const char* to_string(PhaseKind k);
 
 struct YhKeypoint {
   double t_s = 0.0;    ///< phase time

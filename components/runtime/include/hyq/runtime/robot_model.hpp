@@ -16,7 +16,7 @@ inline model::Model load_robot_model(const Config& cfg) {
   std::string urdf = cfg.get<std::string>("urdf", "robot/hyq.urdf");
   if (!std::filesystem::path(urdf).is_absolute()) urdf = Process::config_path(urdf);
   try {
-    return model::Model::fromUrdfFile(urdf);
+    return model::Model::from_urdf_file(urdf);
   } catch (const std::exception& e) {
     throw StartupError(e.what());
   }

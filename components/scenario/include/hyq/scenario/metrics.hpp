@@ -160,7 +160,7 @@ class TrackingMetrics {
   void write(Metrics& m) const;
 
  private:
-  void writeSeries(const std::vector<BalancerSample>& sorted, const std::string& suffix, Metrics& m) const;
+  void write_series(const std::vector<BalancerSample>& sorted, const std::string& suffix, Metrics& m) const;
   double fast_max_ns_, lean_ns_;
   std::vector<ReferenceSample> ref_;
   std::vector<BalancerSample> balancer_;
@@ -212,18 +212,18 @@ class WalkMetrics {
   void add_joints(const JointSample& s) { joints_.push_back(s); }
   void write(Metrics& m) const;
   /// Metric-name suffix of a motion mode: FS, LO14, MAL23, LI14, TD14, LO23, MAL14, LI23, TD23, BAL.
-  static const char* modeName(int mode);
+  static const char* mode_name(int mode);
 
  private:
   struct Span {  // from the first lift-off to the final FullStance
     bool walking = false, finished = false;
     std::uint64_t start_ns = 0, end_ns = 0;
   };
-  Span writeTiming(const std::vector<ModeSample>& modes, Metrics& m) const;
-  void writeModePeaks(const std::vector<ModeSample>& modes, const std::vector<BalancerSample>& bal, Metrics& m) const;
-  void writeSwingTouches(const std::vector<ModeSample>& modes, const std::vector<TruthSample>& truth, Metrics& m) const;
-  void writeJointMargins(const std::vector<BalancerSample>& bal, const Span& span, Metrics& m) const;
-  void writeBridgeContacts(const std::vector<TruthSample>& truth, Metrics& m) const;
+  Span write_timing(const std::vector<ModeSample>& modes, Metrics& m) const;
+  void write_mode_peaks(const std::vector<ModeSample>& modes, const std::vector<BalancerSample>& bal, Metrics& m) const;
+  void write_swing_touches(const std::vector<ModeSample>& modes, const std::vector<TruthSample>& truth, Metrics& m) const;
+  void write_joint_margins(const std::vector<BalancerSample>& bal, const Span& span, Metrics& m) const;
+  void write_bridge_contacts(const std::vector<TruthSample>& truth, Metrics& m) const;
   BridgeGeometry bridge_;
   double fall_height_;
   std::vector<TruthSample> truth_;
