@@ -19,6 +19,17 @@ if(CCACHE_PROGRAM)
 endif()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+option(HYQ_WERROR "Warnings are errors (CI builds)" OFF)
+if(HYQ_WERROR)
+  add_compile_options(-Werror)
+endif()
+option(HYQ_BENCHMARKS "Build the benchmarks (test/bench)" ON)
+# HYQ_SANITIZE: "address,undefined" or "thread" (CMakePresets.json, deploy/hyq check).
+set(HYQ_SANITIZE "" CACHE STRING "Sanitizers to build with (-fsanitize=...)")
+if(HYQ_SANITIZE)
+  add_compile_options(-fsanitize=${HYQ_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${HYQ_SANITIZE})
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fastcdr REQUIRED)
