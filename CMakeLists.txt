@@ -52,7 +52,7 @@ set(HYQ_CONFIG_DIR ${CMAKE_CURRENT_SOURCE_DIR}/config)
 # HYQ_SKIP: folders to leave out of this build tree (work in progress).
 set(HYQ_SKIP "" CACHE STRING "Folders (;-list) left out of the build")
 add_subdirectory(idl)
-foreach(dir components/runtime components/launcher components/scenario components/model components/joint_impedance
+foreach(dir components/runtime components/launcher components/scenario components/model components/support_line components/joint_impedance
             components/recorder components/estimator components/balancer
             components/motion_generator sim test)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt AND NOT dir IN_LIST HYQ_SKIP)

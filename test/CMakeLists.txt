@@ -1,6 +1,6 @@
 include(GoogleTest)
 # Each test folder is added when present.
-foreach(dir support unit/runtime unit/recorder unit/model unit/sim unit/joint_impedance
+foreach(dir support unit/runtime unit/recorder unit/model unit/support_line unit/sim unit/joint_impedance
             unit/scenario unit/estimator unit/balancer unit/motion_generator integration
             bench/model bench/sim bench/loop bench/estimator bench/balancer bench)
   if(dir MATCHES "^bench" AND NOT HYQ_BENCHMARKS)

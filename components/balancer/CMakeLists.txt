@@ -1,9 +1,8 @@
-# hyq_balancer: the balance controller's algorithms (paper §III-IV; the
-# balance-controller note): virtual pendulum states, kinematic mapping G_j/g_j,
+# hyq_balancer: the balance controller's algorithms (paper §III-IV;
+# docs/balance_controller.md) on the support line's vocabulary (hyq_support_line): virtual pendulum states, kinematic mapping G_j/g_j,
 # virtual dynamics, four-term gains, preview filter, combined solve (eq. 23).
 # Plain C++17 on Eigen + hyq_model; no DDS, no clock, no I/O, no globals.
 add_library(hyq_balancer
-  src/types.cpp
   src/virtual_states.cpp
   src/kinematic_mapping.cpp
   src/virtual_dynamics.cpp
@@ -14,7 +13,7 @@ add_library(hyq_balancer
   src/balance_cycle.cpp)
 add_library(hyq::balancer ALIAS hyq_balancer)
 target_include_directories(hyq_balancer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(hyq_balancer PUBLIC hyq_model Eigen3::Eigen)
+target_link_libraries(hyq_balancer PUBLIC hyq_support_line hyq_model Eigen3::Eigen)
 target_compile_features(hyq_balancer PUBLIC cxx_std_17)
 
 # process: hyq_balancer (src/balancer_main.cpp) below

@@ -21,22 +21,23 @@ constexpr double kLateStart = 0.3;
 constexpr double kLateClearance = 0.01;
 constexpr double kLateFraction = 0.5;
 
-hb::StancePair other(hb::StancePair p) {
-  return p == hb::StancePair::RF_LH ? hb::StancePair::LF_RH : hb::StancePair::RF_LH;
+hl::StancePair other(hl::StancePair p) {
+  return p == hl::StancePair::RF_LH ? hl::StancePair::LF_RH : hl::StancePair::RF_LH;
 }
 
 bool is_left(hm::Leg leg) { return leg == hm::Leg::LF || leg == hm::Leg::LH; }
 bool is_front(hm::Leg leg) { return leg == hm::Leg::LF || leg == hm::Leg::RF; }
 
-// hyq::msg::MotionMode (idl/MotionCommand.idl). RF_LH stance = the "14" legs swing.
-std::uint8_t paper_mode(WalkMode m, hb::StancePair pair) {
-  const int base = pair == hb::StancePair::RF_LH ? 0 : 4;
+// The paper's mode of a walk mode on a stance pair: RF_LH stance = the "14" legs swing.
+hl::MotionMode paper_mode(WalkMode m, hl::StancePair pair) {
+  using MM = hl::MotionMode;
+  const bool lifts14 = pair == hl::StancePair::RF_LH;
   switch (m) {
-    case WalkMode::LiftOff: return static_cast<std::uint8_t>(base + 1);
-    case WalkMode::MoveAlongLine: return static_cast<std::uint8_t>(base + 2);
-    case WalkMode::LineIntersection: return static_cast<std::uint8_t>(base + 3);
-    case WalkMode::TouchDown: return static_cast<std::uint8_t>(base + 4);
-    default: return 0;
+    case WalkMode::LiftOff: return lifts14 ? MM::LiftOff14 : MM::LiftOff23;
+    case WalkMode::MoveAlongLine: return lifts14 ? MM::MoveAlongLine23 : MM::MoveAlongLine14;
+    case WalkMode::LineIntersection: return lifts14 ? MM::LineIntersection14 : MM::LineIntersection23;
+    case WalkMode::TouchDown: return lifts14 ? MM::TouchDown14 : MM::TouchDown23;
+    default: return MM::FullStance;
   }
 }
 
@@ -107,7 +108,7 @@ LineWalk::LineWalk(const hm::Model& model, const LineWalkParams& params, const M
     throw std::invalid_argument("foot_x_base: the front feet's x must be ahead of the hind feet's");
   if (p_.step_m / 2 >= p_.foot_x_base[0] - p_.foot_x_base[1])
     throw std::invalid_argument("step_m is too long for foot_x_base: front and hind feet would cross");
-  if (preview_.preview_samples < 1 || preview_.preview_samples > hb::kMaxPreviewSamples || !(preview_.preview_dt_s > 0))
+  if (preview_.preview_samples < 1 || preview_.preview_samples > hl::kMaxPreviewSamples || !(preview_.preview_dt_s > 0))
     throw std::invalid_argument("preview: 1 to 128 samples and a positive dt");
   out_.preview.dt = preview_.preview_dt_s;
   out_.preview.count = preview_.preview_samples;
@@ -128,31 +129,31 @@ bool LineWalk::balanced(const WalkInput& in, double dt, bool settled) {
   return now && balanced_for_ >= p_.balanced_hold_s;
 }
 
-hb::VirtualVector LineWalk::level_chart(const WalkInput& in, const hb::SupportLine& line, double world_yaw) const {
+hl::VirtualVector LineWalk::level_chart(const WalkInput& in, const hl::SupportLine& line, double world_yaw) const {
   const hm::ConfigVector q_level = hm::make_configuration(
       in.q.head<3>(), Eigen::Quaterniond(Eigen::AngleAxisd(world_yaw, Eigen::Vector3d::UnitZ())),
       hm::joint_positions(in.q));
-  return hb::virtual_coordinates(line, pair_, q_level);
+  return hl::virtual_coordinates(line, pair_, q_level);
 }
 
 double LineWalk::walk_heading_yaw(const WalkInput& in) const {
-  const hb::StanceLegs legs = hb::stance_legs(pair_);
+  const hl::StanceLegs legs = hl::stance_legs(pair_);
   const auto line =
-      hb::make_support_line(in.feet_world[hm::leg_index(legs.front)], in.feet_world[hm::leg_index(legs.hind)]);
-  return level_chart(in, line, std::atan2(walk_R_(1, 0), walk_R_(0, 0)))[hb::kYm + hb::kMyaw];
+      hl::make_support_line(in.feet_world[hm::leg_index(legs.front)], in.feet_world[hm::leg_index(legs.hind)]);
+  return level_chart(in, line, std::atan2(walk_R_(1, 0), walk_R_(0, 0)))[hl::kYm + hl::kMyaw];
 }
 
 void LineWalk::latch(const WalkInput& in, double lift_m, double spread_m, bool turn) {
-  const hb::StanceLegs legs = hb::stance_legs(pair_);
+  const hl::StanceLegs legs = hl::stance_legs(pair_);
   const auto line =
-      hb::make_support_line(in.feet_world[hm::leg_index(legs.front)], in.feet_world[hm::leg_index(legs.hind)]);
-  const hb::VirtualVector y = hb::virtual_coordinates(line, pair_, in.q);
+      hl::make_support_line(in.feet_world[hm::leg_index(legs.front)], in.feet_world[hm::leg_index(legs.hind)]);
+  const hl::VirtualVector y = hl::virtual_coordinates(line, pair_, in.q);
   const bool first = !y_lift_valid_;
   // the trunk's height and pitch of the first lift-off are the walk's: later
   // lift-offs return to them (no drift from cycle to cycle)
   if (first) {
-    l_nominal_ = y[hb::kYm + hb::kMl];
-    pitch_nominal_ = y[hb::kYm + hb::kMpitch];
+    l_nominal_ = y[hl::kYm + hl::kMl];
+    pitch_nominal_ = y[hl::kYm + hl::kMpitch];
     y_lift_valid_ = true;
   }
   y_lift_ = y;
@@ -170,21 +171,21 @@ void LineWalk::latch(const WalkInput& in, double lift_m, double spread_m, bool t
   if (turn) {
     const double walk_yaw = std::atan2(walk_R_(1, 0), walk_R_(0, 0));
     // RF_LH: the front right and hind left hips move to the line with a positive (left) turn
-    yaw_target = walk_yaw + (pair_ == hb::StancePair::RF_LH ? 1.0 : -1.0) * p_.stance_yaw_rad;
+    yaw_target = walk_yaw + (pair_ == hl::StancePair::RF_LH ? 1.0 : -1.0) * p_.stance_yaw_rad;
   }
   {
-    const hb::VirtualVector y_level = level_chart(in, line, yaw_target);
-    y_h_level_ = y_level[hb::kYh];
-    y_yaw_target_ = y_level[hb::kYm + hb::kMyaw];
+    const hl::VirtualVector y_level = level_chart(in, line, yaw_target);
+    y_h_level_ = y_level[hl::kYh];
+    y_yaw_target_ = y_level[hl::kYm + hl::kMyaw];
   }
   latch_t_ = in.t_s;
-  y_m_from_ = y.tail<hb::kNumMotion>();
+  y_m_from_ = y.tail<hl::kNumMotion>();
   y_m_to_ = y_m_from_;
   // (the turn itself waits for the MoveAlongLine: during the lift-off the
   // swing feet, on base-frame paths, would turn with the trunk while down)
   turn_pending_ = turn;
-  y_m_to_[hb::kMl] = l_nominal_;
-  y_m_to_[hb::kMpitch] = pitch_nominal_;
+  y_m_to_[hl::kMl] = l_nominal_;
+  y_m_to_[hl::kMpitch] = pitch_nominal_;
   surface_z_ = 0.5 * (line.foot_front.z() + line.foot_hind.z());
   const Eigen::Matrix3d& R = R_;
   const Eigen::Vector3d lateral_base = R.transpose() * walk_R_.col(1);
@@ -233,7 +234,7 @@ double align_shift(const Eigen::Vector3d& stance_front, const Eigen::Vector3d& s
 }
 
 void LineWalk::plan_footholds(const WalkInput& in) {
-  const hb::StanceLegs legs = hb::stance_legs(pair_);
+  const hl::StanceLegs legs = hl::stance_legs(pair_);
   const Eigen::Matrix3d& R = R_;
   const Eigen::Vector3d base = in.q.head<3>();
   // along the line: step/2 ahead of the nominal x (base frame), in the walk frame
@@ -346,7 +347,7 @@ void LineWalk::enter(WalkMode m, const WalkInput& in) {
       break;
     case WalkMode::MoveAlongLine: {
       // the stance feet from where they are to foot_x_base - step/2
-      const hb::StanceLegs legs = hb::stance_legs(pair_);
+      const hl::StanceLegs legs = hl::stance_legs(pair_);
       double ahead = 0.0;
       for (const hm::Leg leg : {legs.front, legs.hind}) {
         const Eigen::Vector3d q_leg = hm::joint_positions(in.q).segment<3>(3 * hm::leg_index(leg));
@@ -358,8 +359,8 @@ void LineWalk::enter(WalkMode m, const WalkInput& in) {
       if (remaining - move_ < 0.25 * p_.step_m) move_ = remaining;
       move_duration_ = p_.move_s * std::max(0.5, move_ / p_.step_m);
       y_m_from_ = y_m_to_;
-      y_m_to_[hb::kMs] = y_m_from_[hb::kMs] + move_;
-      if (turn_pending_) y_m_to_[hb::kMyaw] = y_yaw_target_;
+      y_m_to_[hl::kMs] = y_m_from_[hl::kMs] + move_;
+      if (turn_pending_) y_m_to_[hl::kMyaw] = y_yaw_target_;
       turn_pending_ = false;
       reached_ = false;
       break;
@@ -370,7 +371,7 @@ void LineWalk::enter(WalkMode m, const WalkInput& in) {
       // the heading back to the walk's on the way to the footholds: the
       // turn that brought the stance hips to the line takes the landing
       // legs' hips away from it (their HAA would land near the stop)
-      if (p_.hold_heading) y_m_to_[hb::kMyaw] = walk_heading_yaw(in);
+      if (p_.hold_heading) y_m_to_[hl::kMyaw] = walk_heading_yaw(in);
       plan_footholds(in);
       break;
     case WalkMode::TouchDown:
@@ -399,7 +400,7 @@ void LineWalk::enter(WalkMode m, const WalkInput& in) {
 void LineWalk::swing_reference(const WalkInput& in, double tau, double duration) {
   double s, ds, dds;
   quintic(tau, s, ds, dds);
-  const hb::StanceLegs legs = hb::stance_legs(pair_);
+  const hl::StanceLegs legs = hl::stance_legs(pair_);
   const Eigen::Matrix3d& R = R_;
   for (int j = 0; j < 2; ++j) {
     const hm::Leg leg = legs.swing[j];
@@ -443,9 +444,9 @@ void LineWalk::swing_reference(const WalkInput& in, double tau, double duration)
       qd = Jinv * pd;
       qdd = Jinv * pdd;
     }
-    out_.y_m_ref.segment<3>(hb::kMswing + 3 * j) = swing_q_[j];
-    out_.yd_m_ref.segment<3>(hb::kMswing + 3 * j) = qd;
-    out_.ydd_m_ff.segment<3>(hb::kMswing + 3 * j) = qdd;
+    out_.y_m_ref.segment<3>(hl::kMswing + 3 * j) = swing_q_[j];
+    out_.yd_m_ref.segment<3>(hl::kMswing + 3 * j) = qd;
+    out_.ydd_m_ff.segment<3>(hl::kMswing + 3 * j) = qdd;
   }
 }
 
@@ -506,13 +507,13 @@ void LineWalk::events(const WalkInput& in, double dt, double t) {
 
 void LineWalk::move_along_line_events(const WalkInput& in, double dt, double t) {
   if (t >= move_duration_) {
-    const hb::StanceLegs legs = hb::stance_legs(pair_);
+    const hl::StanceLegs legs = hl::stance_legs(pair_);
     const auto line =
-        hb::make_support_line(in.feet_world[hm::leg_index(legs.front)], in.feet_world[hm::leg_index(legs.hind)]);
-    const double s = hb::virtual_coordinates(line, pair_, in.q)[hb::kYm + hb::kMs];
+        hl::make_support_line(in.feet_world[hm::leg_index(legs.front)], in.feet_world[hm::leg_index(legs.hind)]);
+    const double s = hl::virtual_coordinates(line, pair_, in.q)[hl::kYm + hl::kMs];
     // once reached, only the balance wait's timeout applies (a push may
     // take the trunk out of the tolerance again while it waits)
-    reached_ = reached_ || std::abs(s - y_m_to_[hb::kMs]) < p_.position_tolerance_m;
+    reached_ = reached_ || std::abs(s - y_m_to_[hl::kMs]) < p_.position_tolerance_m;
     const bool reached = reached_;
     // and balanced, when asked: the swing feet go to their footholds in
     // the world frame, so a hip swing under way (a push) would be
@@ -533,7 +534,7 @@ void LineWalk::move_along_line_events(const WalkInput& in, double dt, double t) 
 // The swing feet stop where they touch; once both have landed the trunk
 // aligns on four feet (or the next pair lifts off at once).
 void LineWalk::touch_down_events(const WalkInput& in, double dt, double t) {
-  const hb::StanceLegs legs = hb::stance_legs(pair_);
+  const hl::StanceLegs legs = hl::stance_legs(pair_);
   double s, ds, dds;
   quintic(t / p_.touch_down_s, s, ds, dds);
   for (int j = 0; j < 2; ++j) {
@@ -571,17 +572,17 @@ void LineWalk::touch_down_events(const WalkInput& in, double dt, double t) {
     } else if (p_.align_s > 0.0 && landed) {
       // on four feet: the trunk along the stance line to where the new
       // pair's line crosses it (the feet where the estimator has them)
-      const hb::StanceLegs now = hb::stance_legs(pair_), next = hb::stance_legs(other(pair_));
+      const hl::StanceLegs now = hl::stance_legs(pair_), next = hl::stance_legs(other(pair_));
       bool clamped = false;
       const double shift = align_shift(in.feet_world[hm::leg_index(now.front)], in.feet_world[hm::leg_index(now.hind)],
                                       in.feet_world[hm::leg_index(next.front)], in.feet_world[hm::leg_index(next.hind)],
                                       in.com_world, p_.align_max_shift_m, &clamped);
       if (clamped) ++counters_.align_clamped;
       y_m_from_ = y_m_to_;
-      y_m_to_[hb::kMs] += shift;
+      y_m_to_[hl::kMs] += shift;
       // and the trunk's heading back to the walk's: the next lift-off
       // then starts with neither pair's hips turned away from the line
-      if (p_.hold_heading) y_m_to_[hb::kMyaw] = walk_heading_yaw(in);
+      if (p_.hold_heading) y_m_to_[hl::kMyaw] = walk_heading_yaw(in);
       aligning_ = true;
       align_start_ = in.t_s;
     } else {
@@ -613,7 +614,7 @@ void LineWalk::write_output(const WalkInput& in) {
     T = p_.align_s;
     quintic((in.t_s - align_start_) / T, s, ds, dds);
   }
-  const hb::MotionVector delta = y_m_to_ - y_m_from_;
+  const hl::MotionVector delta = y_m_to_ - y_m_from_;
   out_.y_m_ref = y_m_from_ + delta * s;
   out_.yd_m_ref = delta * (ds / T);
   out_.ydd_m_ff = delta * (dds / (T * T));
@@ -625,14 +626,14 @@ void LineWalk::write_output(const WalkInput& in) {
     swing_reference(in, t / p_.touch_down_s, p_.touch_down_s);
   else {
     for (int j = 0; j < 2; ++j) {
-      out_.y_m_ref.segment<3>(hb::kMswing + 3 * j) = swing_q_[j];
-      out_.yd_m_ref.segment<3>(hb::kMswing + 3 * j).setZero();
-      out_.ydd_m_ff.segment<3>(hb::kMswing + 3 * j).setZero();
+      out_.y_m_ref.segment<3>(hl::kMswing + 3 * j) = swing_q_[j];
+      out_.yd_m_ref.segment<3>(hl::kMswing + 3 * j).setZero();
+      out_.ydd_m_ff.segment<3>(hl::kMswing + 3 * j).setZero();
     }
   }
   out_.ik_failed = counters_.ik_failures != ik_before;
-  y_m_to_.segment<6>(hb::kMswing) = out_.y_m_ref.segment<6>(hb::kMswing);
-  y_m_from_.segment<6>(hb::kMswing) = y_m_to_.segment<6>(hb::kMswing);
+  y_m_to_.segment<6>(hl::kMswing) = out_.y_m_ref.segment<6>(hl::kMswing);
+  y_m_from_.segment<6>(hl::kMswing) = y_m_to_.segment<6>(hl::kMswing);
   // y_h: held at its value of the lift-off
   out_.preview.dt = preview_.preview_dt_s;
   out_.preview.count = preview_.preview_samples;
@@ -640,7 +641,7 @@ void LineWalk::write_output(const WalkInput& in) {
   for (int i = 0; i < preview_.preview_samples; ++i) {
     double b, db, ddb;
     quintic((in.t_s - latch_t_ + i * preview_.preview_dt_s) / p_.lift_off_s, b, db, ddb);
-    out_.preview.y_d[i] = y_lift_[hb::kYh] + (y_h_level_ - y_lift_[hb::kYh]) * b;
+    out_.preview.y_d[i] = y_lift_[hl::kYh] + (y_h_level_ - y_lift_[hl::kYh]) * b;
   }
   out_.y_h_ref = out_.preview.y_d[0];
 }

@@ -9,17 +9,17 @@
 namespace hyq::motion_generator {
 namespace {
 
-// hyq::msg::MotionMode values (idl/MotionCommand.idl; the paper's Fig. 3 names:
-// "14" lifts LF and RH, so the stance is RF-LH).
-std::uint8_t paper_mode(PhaseKind k, hb::StancePair pair) {
-  const bool lifts14 = pair == hb::StancePair::RF_LH;
+// The paper's mode of a phase (Fig. 3 names: "14" lifts LF and RH, so the stance is RF-LH).
+hl::MotionMode paper_mode(PhaseKind k, hl::StancePair pair) {
+  using MM = hl::MotionMode;
+  const bool lifts14 = pair == hl::StancePair::RF_LH;
   switch (k) {
-    case PhaseKind::FullStance: return 0;
-    case PhaseKind::LiftOff: return lifts14 ? 1 : 5;
-    case PhaseKind::Balance: return 9;
-    case PhaseKind::TouchDown: return lifts14 ? 4 : 8;
+    case PhaseKind::FullStance: return MM::FullStance;
+    case PhaseKind::LiftOff: return lifts14 ? MM::LiftOff14 : MM::LiftOff23;
+    case PhaseKind::Balance: return MM::Balance;
+    case PhaseKind::TouchDown: return lifts14 ? MM::TouchDown14 : MM::TouchDown23;
   }
-  return 0;
+  return MM::FullStance;
 }
 
 }  // namespace
@@ -37,7 +37,7 @@ const char* to_string(PhaseKind k) {
 MotionGenerator::MotionGenerator(const hm::Model& model, std::vector<Phase> phases, const MotionParams& params)
     : model_(model), phases_(std::move(phases)), params_(params) {
   if (phases_.empty()) throw std::invalid_argument("the motion needs at least one phase");
-  if (params_.preview_samples < 1 || params_.preview_samples > hb::kMaxPreviewSamples || !(params_.preview_dt_s > 0))
+  if (params_.preview_samples < 1 || params_.preview_samples > hl::kMaxPreviewSamples || !(params_.preview_dt_s > 0))
     throw std::invalid_argument("preview: 1 to 128 samples and a positive dt");
   bool lifted = false;
   for (std::size_t k = 0; k < phases_.size(); ++k) {
@@ -87,12 +87,12 @@ void MotionGenerator::enter(std::size_t k, double start_s, const MotionInput& in
     case PhaseKind::FullStance:
       break;
     case PhaseKind::LiftOff: {
-      const hb::StanceLegs legs = hb::stance_legs(ph.pair);
-      const auto line = hb::make_support_line(in.feet_world[hm::leg_index(legs.front)], in.feet_world[hm::leg_index(legs.hind)]);
-      y_lift_ = hb::virtual_coordinates(line, ph.pair, in.q);
-      y_m_from_ = y_lift_.tail<hb::kNumMotion>();
+      const hl::StanceLegs legs = hl::stance_legs(ph.pair);
+      const auto line = hl::make_support_line(in.feet_world[hm::leg_index(legs.front)], in.feet_world[hm::leg_index(legs.hind)]);
+      y_lift_ = hl::virtual_coordinates(line, ph.pair, in.q);
+      y_m_from_ = y_lift_.tail<hl::kNumMotion>();
       y_m_to_ = y_m_from_;
-      y_m_to_[hb::kMl] += ph.trunk_l_offset_m;
+      y_m_to_[hl::kMl] += ph.trunk_l_offset_m;
       const Eigen::Matrix3d R = hm::base_quaternion(in.q).normalized().toRotationMatrix();
       for (int j = 0; j < 2; ++j) {
         const hm::Leg leg = legs.swing[j];
@@ -104,7 +104,7 @@ void MotionGenerator::enter(std::size_t k, double start_s, const MotionInput& in
         const Eigen::Vector3d target = p + R.transpose() * Eigen::Vector3d(0, 0, ph.swing_lift_m - ph.trunk_l_offset_m) +
                                        Eigen::Vector3d(0, side * ph.swing_spread_m, 0);
         const auto ik = hm::leg_inverse_kinematics(model_, leg, target, q_leg);
-        if (ik.ok()) y_m_to_.segment<3>(hb::kMswing + 3 * j) = ik.q;
+        if (ik.ok()) y_m_to_.segment<3>(hl::kMswing + 3 * j) = ik.q;
         else out_.ik_failed = true;
       }
       break;
@@ -114,7 +114,7 @@ void MotionGenerator::enter(std::size_t k, double start_s, const MotionInput& in
       break;
     case PhaseKind::TouchDown:
       y_m_from_ = y_m_to_;
-      y_m_to_.segment<6>(hb::kMswing) = y_lift_.tail<6>();
+      y_m_to_.segment<6>(hl::kMswing) = y_lift_.tail<6>();
       break;
   }
 }
@@ -144,12 +144,12 @@ const MotionOutput& MotionGenerator::step(const MotionInput& in) {
   double s, ds, dds;
   const bool moving = ph.kind == PhaseKind::LiftOff || ph.kind == PhaseKind::TouchDown;
   quintic(moving ? t / ph.duration_s : 1.0, s, ds, dds);
-  const hb::MotionVector delta = y_m_to_ - y_m_from_;
+  const hl::MotionVector delta = y_m_to_ - y_m_from_;
   out_.y_m_ref = y_m_from_ + delta * s;
   out_.yd_m_ref = delta * (ds / ph.duration_s);
   out_.ydd_m_ff = delta * (dds / (ph.duration_s * ph.duration_s));
   // y_h: the latched value plus the balance phase's reference, previewed
-  const double y_h0 = y_lift_[hb::kYh];
+  const double y_h0 = y_lift_[hl::kYh];
   out_.preview.dt = params_.preview_dt_s;
   out_.preview.count = params_.preview_samples;
   for (int i = 0; i < params_.preview_samples; ++i) {

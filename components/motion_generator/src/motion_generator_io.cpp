@@ -8,9 +8,22 @@ namespace hyq::motion_generator::io {
 namespace {
 using hyq::runtime::Config;
 namespace mg = hyq::motion_generator;
-namespace hb = hyq::balancer;
+namespace hl = hyq::support_line;
 namespace hm = hyq::model;
 using hyq::runtime::to_vec3;
+
+// The paper's modes are the IDL's MOTION_* constants, value for value.
+using MM = hl::MotionMode;
+constexpr bool same(MM m, std::uint8_t idl) { return static_cast<std::uint8_t>(m) == idl; }
+static_assert(same(MM::FullStance, hyq::msg::MOTION_FULL_STANCE) && same(MM::LiftOff14, hyq::msg::MOTION_LIFT_OFF_14) &&
+              same(MM::MoveAlongLine23, hyq::msg::MOTION_MOVE_ALONG_LINE_23) &&
+              same(MM::LineIntersection14, hyq::msg::MOTION_LINE_INTERSECTION_14) &&
+              same(MM::TouchDown14, hyq::msg::MOTION_TOUCH_DOWN_14) && same(MM::LiftOff23, hyq::msg::MOTION_LIFT_OFF_23) &&
+              same(MM::MoveAlongLine14, hyq::msg::MOTION_MOVE_ALONG_LINE_14) &&
+              same(MM::LineIntersection23, hyq::msg::MOTION_LINE_INTERSECTION_23) &&
+              same(MM::TouchDown23, hyq::msg::MOTION_TOUCH_DOWN_23) && same(MM::Balance, hyq::msg::MOTION_BALANCE) &&
+              hl::kNumMotionModes == hyq::msg::MOTION_BALANCE + 1,
+              "hyq::support_line::MotionMode and idl/MotionCommand.idl disagree");
 }  // namespace
 
 std::vector<mg::Phase> read_phases(const Config& cfg) {
@@ -27,8 +40,8 @@ std::vector<mg::Phase> read_phases(const Config& cfg) {
     else if (kind == "touch_down") ph.kind = mg::PhaseKind::TouchDown;
     else c.fail("kind", "must be full_stance, lift_off, balance or touch_down");
     const std::string pair = c.get<std::string>("pair", "RF_LH");
-    if (pair == "RF_LH") ph.pair = hb::StancePair::RF_LH;
-    else if (pair == "LF_RH") ph.pair = hb::StancePair::LF_RH;
+    if (pair == "RF_LH") ph.pair = hl::StancePair::RF_LH;
+    else if (pair == "LF_RH") ph.pair = hl::StancePair::LF_RH;
     else c.fail("pair", "must be RF_LH or LF_RH");
     ph.duration_s = c.get<double>("duration_s");
     ph.swing_lift_m = c.get<double>("swing_lift_m", ph.swing_lift_m);
@@ -59,8 +72,8 @@ mg::LineWalkParams read_walk(const Config& cfg) {
   w.distance_m = c.get<double>("distance_m");
   w.step_m = c.get<double>("step_m", w.step_m);
   const std::string pair = c.get<std::string>("first_pair", "RF_LH");
-  if (pair == "RF_LH") w.first_pair = hb::StancePair::RF_LH;
-  else if (pair == "LF_RH") w.first_pair = hb::StancePair::LF_RH;
+  if (pair == "RF_LH") w.first_pair = hl::StancePair::RF_LH;
+  else if (pair == "LF_RH") w.first_pair = hl::StancePair::LF_RH;
   else c.fail("first_pair", "must be RF_LH or LF_RH");
   w.foot_x_base[0] = c.get<double>("foot_x_base.front", w.foot_x_base[0]);
   w.foot_x_base[1] = c.get<double>("foot_x_base.hind", w.foot_x_base[1]);
@@ -122,13 +135,13 @@ void fill_walk_inputs(const hyq::msg::BaseState& bs, const hyq::msg::BalancerSta
 }
 
 void fill_command(const MotionOutput& m, hyq::msg::MotionCommand& cmd) {
-  cmd.mode(m.paper_mode);
+  cmd.mode(static_cast<std::uint8_t>(m.paper_mode));
   cmd.stance_pair(!m.balancing                          ? hyq::msg::STANCE_NONE
-                  : m.pair == hb::StancePair::LF_RH ? hyq::msg::STANCE_LF_RH
+                  : m.pair == hl::StancePair::LF_RH ? hyq::msg::STANCE_LF_RH
                                                     : hyq::msg::STANCE_RF_LH);
   cmd.y_h_preview_dt(m.preview.dt);
   cmd.y_h_preview_len(static_cast<std::uint16_t>(m.balancing ? m.preview.count : 0));
-  for (int i = 0; i < hb::kMaxPreviewSamples; ++i) cmd.y_h_preview()[i] = i < m.preview.count ? m.preview.y_d[i] : 0.0;
+  for (int i = 0; i < hl::kMaxPreviewSamples; ++i) cmd.y_h_preview()[i] = i < m.preview.count ? m.preview.y_d[i] : 0.0;
   hyq::runtime::put(cmd.y_m_ref(), m.y_m_ref);
   hyq::runtime::put(cmd.yd_m_ref(), m.yd_m_ref);
   hyq::runtime::put(cmd.ydd_m_ff(), m.ydd_m_ff);

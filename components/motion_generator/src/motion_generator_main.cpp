@@ -28,13 +28,13 @@ using hyq::runtime::ProcessState;
 namespace topic = hyq::runtime::topic;
 namespace mg = hyq::motion_generator;
 namespace io = hyq::motion_generator::io;
-namespace hb = hyq::balancer;
+namespace hl = hyq::support_line;
 namespace hm = hyq::model;
 
 // "MoveAlongLine RF_LH (travelled 0.400000 m)": the phase, for the status and the log.
 std::string describe(const mg::MotionOutput& m, const mg::LineWalk* walk) {
   return (walk ? std::string(mg::to_string(walk->mode())) : std::string(mg::to_string(m.kind))) +
-         (m.balancing ? std::string(" ") + hb::to_string(m.pair) : "") +
+         (m.balancing ? std::string(" ") + hl::to_string(m.pair) : "") +
          (walk ? " (travelled " + std::to_string(walk->travelled_m()) + " m)" : "");
 }
 

@@ -2,6 +2,7 @@
 
 #include "hyq/balancer/virtual_states.hpp"
 #include "hyq/model/types.hpp"
+#include "hyq/support_line/motion_mode.hpp"
 
 #include <algorithm>
 #include <limits>
@@ -11,6 +12,8 @@
 #include <sstream>
 
 namespace hyq::scenario {
+
+namespace hl = hyq::support_line;
 
 void StandMetrics::add(const TruthSample& s) {
   // a state sent again (a lockstep backend repeats its first until answered) is one stamp
@@ -410,8 +413,8 @@ Verdict evaluate(const Metrics& m, const std::vector<Criterion>& criteria) {
 }
 
 const char* WalkMetrics::mode_name(int mode) {
-  static const char* const names[] = {"FS", "LO14", "MAL23", "LI14", "TD14", "LO23", "MAL14", "LI23", "TD23", "BAL"};
-  return mode >= 0 && mode < 10 ? names[mode] : "unknown";
+  hl::MotionMode m;
+  return hl::motion_mode_from_value(mode, m) ? hl::short_name(m) : "unknown";
 }
 
 void WalkMetrics::write(Metrics& m) const {
@@ -437,15 +440,18 @@ WalkMetrics::Span WalkMetrics::write_timing(const std::vector<ModeSample>& modes
   std::uint64_t steps = 0;
   int previous = -1;
   for (const ModeSample& s : modes) {
-    if (!span.walking && s.mode != 0) {
+    const bool full_stance = s.mode == static_cast<int>(hl::MotionMode::FullStance);
+    if (!span.walking && !full_stance) {
       span.walking = true;
       span.start_ns = s.stamp_ns;
-    } else if (span.walking && !span.finished && s.mode == 0) {
+    } else if (span.walking && !span.finished && full_stance) {
       span.finished = true;
       span.end_ns = s.stamp_ns;
     }
-    // a step: a touch-down (TD14 = 4, TD23 = 8) that ends
-    if ((previous == 4 || previous == 8) && s.mode != previous) ++steps;
+    // a step: a touch-down (TD14, TD23) that ends
+    hl::MotionMode previous_mode;
+    if (hl::motion_mode_from_value(previous, previous_mode) && hl::is_touch_down(previous_mode) && s.mode != previous)
+      ++steps;
     previous = s.mode;
   }
   m["time_s"] = span.finished ? static_cast<double>(span.end_ns - span.start_ns) * 1e-9 : -1.0;
@@ -473,24 +479,27 @@ void WalkMetrics::write_mode_peaks(const std::vector<ModeSample>& modes, const s
 
 void WalkMetrics::write_swing_touches(const std::vector<ModeSample>& modes, const std::vector<TruthSample>& truth,
                                     Metrics& m) const {
-  // swing feet on the ground, per motion mode (samples): in modes 1-4 LF and
-  // RH swing, in 5-8 RF and LH. While moving along the line and towards the
-  // line intersection a swing foot must never touch.
+  // swing feet on the ground, per motion mode of the walk's sequence
+  // (samples): LF and RH swing in the 14 modes, RF and LH in the 23 modes.
+  // While moving along the line and towards the line intersection a swing
+  // foot must never touch.
   std::map<std::string, double> swing_touch;
   double swing_touch_moving = 0;
   std::size_t k = 0;
   int mode = -1;
   for (const TruthSample& t : truth) {
     while (k < modes.size() && modes[k].stamp_ns <= t.stamp_ns) mode = modes[k++].mode;
-    if (mode < 1 || mode > 8) continue;
-    const int a = mode <= 4 ? 0 : 1, b = mode <= 4 ? 3 : 2;
-    double& n = swing_touch[mode_name(mode)];
-    if (t.foot_contact[a] || t.foot_contact[b]) {
+    hl::MotionMode mm;
+    if (!hl::motion_mode_from_value(mode, mm) || !hl::in_walk_sequence(mm)) continue;
+    const hl::StanceLegs legs = hl::stance_legs(hl::stance_pair(mm));
+    double& n = swing_touch[hl::short_name(mm)];
+    if (t.foot_contact[model::leg_index(legs.swing[0])] || t.foot_contact[model::leg_index(legs.swing[1])]) {
       n += 1;
-      if (mode == 2 || mode == 3 || mode == 6 || mode == 7) swing_touch_moving += 1;
+      if (hl::is_moving(mm)) swing_touch_moving += 1;
     }
   }
-  for (int md = 1; md <= 8; ++md) m[std::string("swing_foot_contacts_") + mode_name(md)] = swing_touch[mode_name(md)];
+  for (int md = static_cast<int>(hl::MotionMode::LiftOff14); md <= static_cast<int>(hl::MotionMode::TouchDown23); ++md)
+    m[std::string("swing_foot_contacts_") + mode_name(md)] = swing_touch[mode_name(md)];
   m["swing_foot_contacts_moving"] = swing_touch_moving;
 
 }

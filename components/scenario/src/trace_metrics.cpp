@@ -21,6 +21,9 @@ namespace topic = hyq::runtime::topic;
 using hyq::runtime::to_quaternion;
 using hyq::runtime::to_vec3;
 
+static_assert(BalanceMetrics::kModeBalance == hyq::msg::BALANCER_BALANCE,
+              "BalanceMetrics::kModeBalance is idl/BalancerState.idl's BALANCER_BALANCE");
+
 TruthSample to_sample(const hyq::msg::GroundTruth& gt) {
   TruthSample s;
   s.stamp_ns = gt.header().stamp_ns();

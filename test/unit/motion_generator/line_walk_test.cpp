@@ -10,7 +10,7 @@
 #include <limits>
 #include <vector>
 
-#include "hyq/balancer/kinematic_mapping.hpp"
+#include "hyq/support_line/chart.hpp"
 #include "hyq/motion_generator/line_walk.hpp"
 #include "mg_test_util.hpp"
 
@@ -51,12 +51,12 @@ struct IdealRobot {
   }
   // q(y) of the references: the pendulum coordinates as they are, y_m as commanded
   void follow(const mg::MotionOutput& out) {
-    const hb::StanceLegs legs = hb::stance_legs(out.pair);
-    const auto line = hb::make_support_line(feet[hm::leg_index(legs.front)], feet[hm::leg_index(legs.hind)]);
-    hb::VirtualVector y = hb::virtual_coordinates(line, out.pair, q);
-    y.tail<hb::kNumMotion>() = out.y_m_ref;
+    const hl::StanceLegs legs = hl::stance_legs(out.pair);
+    const auto line = hl::make_support_line(feet[hm::leg_index(legs.front)], feet[hm::leg_index(legs.hind)]);
+    hl::VirtualVector y = hl::virtual_coordinates(line, out.pair, q);
+    y.tail<hl::kNumMotion>() = out.y_m_ref;
     hm::ConfigVector q_new;
-    last_ik = hb::configuration_from_virtual(model(), line, out.pair, y, hm::joint_positions(q), q_new);
+    last_ik = hl::configuration_from_virtual(model(), line, out.pair, y, hm::joint_positions(q), q_new);
     if (last_ik == hm::IkStatus::Ok) q = q_new;
     const std::array<Eigen::Vector3d, 4> before = feet;
     update_feet();
@@ -88,7 +88,7 @@ struct WalkRun {
   Eigen::Vector3d base_start, base_end;
   std::array<Eigen::Vector3d, 4> feet_end{};
   // at the start of each LineIntersection: the stance pair and the trunk's heading (world yaw)
-  std::vector<std::pair<hb::StancePair, double>> headings;
+  std::vector<std::pair<hl::StancePair, double>> headings;
   std::vector<double> headings_touch_down;  // at the start of each TouchDown
   double max_stance_haa_at_intersection = -1e9;  // stance HAA at the start of each LineIntersection
   // during a LineIntersection, a swing foot within 8 cm (along x) of the
@@ -111,12 +111,13 @@ WalkRun walk(const mg::LineWalkParams& params, double max_t = 80.0, bool balance
     if (!contacts)
       for (int f = 0; f < 4; ++f) in.contact[f] = false;
     const mg::MotionOutput& out = w.step(in);
-    if (r.modes.empty() || r.modes.back() != out.paper_mode) r.modes.push_back(out.paper_mode);
+    const int mode = static_cast<int>(out.paper_mode);
+    if (r.modes.empty() || r.modes.back() != mode) r.modes.push_back(mode);
     if (w.mode() == mg::WalkMode::LineIntersection && last_mode != mg::WalkMode::LineIntersection) {
       r.footholds.push_back(w.footholds());
       const Eigen::Matrix3d R = hm::base_quaternion(robot.q).normalized().toRotationMatrix();
       r.headings.emplace_back(w.pair(), std::atan2(R(1, 0), R(0, 0)));
-      const hb::StanceLegs legs = hb::stance_legs(w.pair());
+      const hl::StanceLegs legs = hl::stance_legs(w.pair());
       for (const hm::Leg leg : {legs.front, legs.hind})
         r.max_stance_haa_at_intersection =
             std::max(r.max_stance_haa_at_intersection, hm::joint_positions(robot.q)[3 * hm::leg_index(leg)]);
@@ -130,14 +131,14 @@ WalkRun walk(const mg::LineWalkParams& params, double max_t = 80.0, bool balance
     if (robot.last_ik != hm::IkStatus::Ok) ++r.ik_failures;
     if (w.mode() == mg::WalkMode::LineIntersection || w.mode() == mg::WalkMode::MoveAlongLine) {
       // the surface: where the stance feet stand
-      const hb::StanceLegs legs = hb::stance_legs(w.pair());
+      const hl::StanceLegs legs = hl::stance_legs(w.pair());
       const double surface = 0.5 * (robot.feet[hm::leg_index(legs.front)].z() + robot.feet[hm::leg_index(legs.hind)].z());
       for (const hm::Leg leg : legs.swing)
         r.min_swing_height_above_surface =
             std::min(r.min_swing_height_above_surface, robot.feet[hm::leg_index(leg)].z() - surface);
     }
     if (w.mode() == mg::WalkMode::LineIntersection) {
-      const hb::StanceLegs legs = hb::stance_legs(w.pair());
+      const hl::StanceLegs legs = hl::stance_legs(w.pair());
       for (const hm::Leg leg : legs.swing) {
         const bool front = leg == hm::Leg::LF || leg == hm::Leg::RF;
         const Eigen::Vector3d d = robot.feet[hm::leg_index(leg)] - robot.feet[hm::leg_index(front ? legs.front : legs.hind)];
@@ -258,7 +259,7 @@ TEST(LineWalk, TheTrunkTurnsTowardsEachStancePair) {
   ASSERT_EQ(r1.headings.size(), 3u);
   for (const auto& [pair, yaw] : r0.headings) EXPECT_NEAR(yaw, 0.0, 2e-3);
   for (const auto& [pair, yaw] : r1.headings)
-    EXPECT_NEAR(yaw, (pair == hb::StancePair::RF_LH ? 1.0 : -1.0) * turned.stance_yaw_rad, 2e-3);
+    EXPECT_NEAR(yaw, (pair == hl::StancePair::RF_LH ? 1.0 : -1.0) * turned.stance_yaw_rad, 2e-3);
   // back to the walk's heading for the touch-down
   ASSERT_EQ(r1.headings_touch_down.size(), 3u);
   for (const double yaw : r1.headings_touch_down) EXPECT_NEAR(yaw, 0.0, 2e-3);
@@ -285,7 +286,7 @@ TEST(LineWalk, LiftOffRaisesTheFeetBeforeSpreadingThem) {
   double spread_end = 0;
   for (double t = 0; t < 5 && !checked; t += 0.004) {
     robot.follow(w.step(robot.input(t)));
-    const hb::StanceLegs legs = hb::stance_legs(w.pair());
+    const hl::StanceLegs legs = hl::stance_legs(w.pair());
     if (w.mode() == mg::WalkMode::LiftOff && !lifting) {
       lifting = true;
       for (int j = 0; j < 2; ++j) start[j] = robot.feet[hm::leg_index(legs.swing[j])];
@@ -517,7 +518,7 @@ TEST(LineWalk, EachLiftOffFindsTheComOnTheNewLine) {
     IdealRobot robot;
     mg::LineWalk w(model(), p, {});
     mg::WalkMode last = mg::WalkMode::FullStance;
-    hb::StancePair last_pair = p.first_pair;
+    hl::StancePair last_pair = p.first_pair;
     double worst_d = 0.0;
     int lift_offs = 0;
     for (double t = 0; t < 60 && !(w.mode() == mg::WalkMode::Done && t > 1.0); t += 0.004) {
@@ -525,7 +526,7 @@ TEST(LineWalk, EachLiftOffFindsTheComOnTheNewLine) {
       const mg::MotionOutput& out = w.step(in);
       if (w.mode() == mg::WalkMode::LiftOff && last != mg::WalkMode::LiftOff && lift_offs++ > 0) {
         // the CoM projected onto the old pair's line, against the new pair's line
-        const hb::StanceLegs old_legs = hb::stance_legs(last_pair), new_legs = hb::stance_legs(w.pair());
+        const hl::StanceLegs old_legs = hl::stance_legs(last_pair), new_legs = hl::stance_legs(w.pair());
         const Eigen::Vector3d f0 = in.feet_world[hm::leg_index(old_legs.front)], h0 = in.feet_world[hm::leg_index(old_legs.hind)];
         const Eigen::Vector3d f1 = in.feet_world[hm::leg_index(new_legs.front)], h1 = in.feet_world[hm::leg_index(new_legs.hind)];
         const Eigen::Vector2d a0 = (f0 - h0).head<2>().normalized(), a1 = (f1 - h1).head<2>().normalized();

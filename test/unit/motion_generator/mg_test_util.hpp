@@ -4,7 +4,7 @@
 #include "hyq/model/hyq_model.hpp"
 
 namespace mg = hyq::motion_generator;
-namespace hb = hyq::balancer;
+namespace hl = hyq::support_line;
 namespace hm = hyq::model;
 
 inline const hm::Model& model() {

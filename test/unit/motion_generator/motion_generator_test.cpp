@@ -45,11 +45,11 @@ TEST(MotionGenerator, PhasesFollowTheirDurations) {
   const auto& lift = gen.step(standing(11.0));
   EXPECT_EQ(lift.kind, mg::PhaseKind::LiftOff);
   EXPECT_TRUE(lift.balancing);
-  EXPECT_EQ(lift.paper_mode, 1);  // LiftOff14: lifts LF and RH, stance RF-LH
+  EXPECT_EQ(lift.paper_mode, hl::MotionMode::LiftOff14);  // lifts LF and RH, stance RF-LH
   EXPECT_EQ(gen.step(standing(12.5)).kind, mg::PhaseKind::Balance);
-  EXPECT_EQ(gen.step(standing(12.5)).paper_mode, 9);
+  EXPECT_EQ(gen.step(standing(12.5)).paper_mode, hl::MotionMode::Balance);
   EXPECT_EQ(gen.step(standing(16.2)).kind, mg::PhaseKind::TouchDown);
-  EXPECT_EQ(gen.step(standing(16.2)).paper_mode, 4);
+  EXPECT_EQ(gen.step(standing(16.2)).paper_mode, hl::MotionMode::TouchDown14);
   EXPECT_FALSE(gen.step(standing(17.5)).finished);
   EXPECT_TRUE(gen.step(standing(18.1)).finished);
 }
@@ -58,17 +58,17 @@ TEST(MotionGenerator, LiftOffLatchesThePostureAndRaisesTheSwingFeet) {
   mg::MotionGenerator gen(model(), lift_balance_down(), {});
   gen.step(standing(0.0));
   const auto in = standing(1.0);
-  const hb::VirtualVector y0 = hb::virtual_coordinates(
-      hb::make_support_line(in.feet_world[1], in.feet_world[2]), hb::StancePair::RF_LH, in.q);
+  const hl::VirtualVector y0 = hl::virtual_coordinates(
+      hl::make_support_line(in.feet_world[1], in.feet_world[2]), hl::StancePair::RF_LH, in.q);
   const auto start = gen.step(in);
-  EXPECT_LT((start.y_m_ref - y0.tail<hb::kNumMotion>()).norm(), 1e-9);  // starts where the robot is
+  EXPECT_LT((start.y_m_ref - y0.tail<hl::kNumMotion>()).norm(), 1e-9);  // starts where the robot is
   EXPECT_LT(start.yd_m_ref.norm(), 1e-9);
   const auto end = gen.step(standing(2.0 - 1e-9));
   // the trunk coordinates are held, the swing feet are 10 cm up
-  EXPECT_LT((end.y_m_ref.head<4>() - y0.segment<4>(hb::kYm)).norm(), 1e-6);
+  EXPECT_LT((end.y_m_ref.head<4>() - y0.segment<4>(hl::kYm)).norm(), 1e-6);
   for (int j = 0; j < 2; ++j) {
     const hm::Leg leg = j == 0 ? hm::Leg::LF : hm::Leg::RH;
-    const Eigen::Vector3d lifted = hm::leg_forward_kinematics(model(), leg, end.y_m_ref.segment<3>(hb::kMswing + 3 * j));
+    const Eigen::Vector3d lifted = hm::leg_forward_kinematics(model(), leg, end.y_m_ref.segment<3>(hl::kMswing + 3 * j));
     const Eigen::Vector3d before = hm::leg_forward_kinematics(
         model(), leg, hm::joint_positions(in.q).segment<3>(3 * hm::leg_index(leg)));
     EXPECT_NEAR((lifted - before).z(), 0.1, 1e-6);
@@ -76,9 +76,9 @@ TEST(MotionGenerator, LiftOffLatchesThePostureAndRaisesTheSwingFeet) {
   }
   // halfway the blend moves at its fastest and its rate is the derivative
   const double h = 1e-4;
-  const hb::MotionVector a = gen.step(standing(1.5 - h)).y_m_ref;
-  const hb::MotionVector mid_rate = gen.step(standing(1.5)).yd_m_ref;
-  const hb::MotionVector b = gen.step(standing(1.5 + h)).y_m_ref;
+  const hl::MotionVector a = gen.step(standing(1.5 - h)).y_m_ref;
+  const hl::MotionVector mid_rate = gen.step(standing(1.5)).yd_m_ref;
+  const hl::MotionVector b = gen.step(standing(1.5 + h)).y_m_ref;
   EXPECT_LT((mid_rate - (b - a) / (2 * h)).norm(), 1e-5);
   EXPECT_GT(mid_rate.norm(), 0.1);
 }
@@ -107,8 +107,8 @@ TEST(MotionGenerator, TouchDownBringsTheSwingJointsBack) {
   gen.step(in);
   const auto& down = gen.step(standing(7.0 - 1e-9));
   EXPECT_EQ(down.kind, mg::PhaseKind::TouchDown);
-  EXPECT_LT((down.y_m_ref.segment<3>(hb::kMswing) - hm::joint_positions(in.q).segment<3>(0)).norm(), 1e-6);
-  EXPECT_LT((down.y_m_ref.segment<3>(hb::kMswing + 3) - hm::joint_positions(in.q).segment<3>(9)).norm(), 1e-6);
+  EXPECT_LT((down.y_m_ref.segment<3>(hl::kMswing) - hm::joint_positions(in.q).segment<3>(0)).norm(), 1e-6);
+  EXPECT_LT((down.y_m_ref.segment<3>(hl::kMswing + 3) - hm::joint_positions(in.q).segment<3>(9)).norm(), 1e-6);
 }
 
 TEST(MotionGenerator, InconsistentPhaseListsAreRefused) {
@@ -116,7 +116,7 @@ TEST(MotionGenerator, InconsistentPhaseListsAreRefused) {
   p.erase(p.begin() + 1);  // balance without a lift-off
   EXPECT_THROW(mg::MotionGenerator(model(), p, {}), std::invalid_argument);
   auto q = lift_balance_down();
-  q[2].pair = hb::StancePair::LF_RH;  // balance on the other pair than lifted
+  q[2].pair = hl::StancePair::LF_RH;  // balance on the other pair than lifted
   EXPECT_THROW(mg::MotionGenerator(model(), q, {}), std::invalid_argument);
   auto r = lift_balance_down();
   r.erase(r.begin() + 3);  // full stance with the legs still up

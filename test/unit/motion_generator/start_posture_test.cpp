@@ -8,7 +8,7 @@
 
 #include <string>
 
-#include "hyq/balancer/kinematic_mapping.hpp"
+#include "hyq/support_line/chart.hpp"
 #include "hyq/motion_generator/line_walk.hpp"
 #include "mg_test_util.hpp"
 
@@ -51,7 +51,7 @@ TEST(NinjaWalkStart, FeetOnTheTopJointsWithinLimitsCoMOverTheFirstPairsLine) {
   }
   const std::string first = walk["first_pair"].as<std::string>();
   ASSERT_TRUE(first == "RF_LH" || first == "LF_RH") << first;
-  const hb::StanceLegs legs = hb::stance_legs(first == "RF_LH" ? hb::StancePair::RF_LH : hb::StancePair::LF_RH);
+  const hl::StanceLegs legs = hl::stance_legs(first == "RF_LH" ? hl::StancePair::RF_LH : hl::StancePair::LF_RH);
   const Eigen::Vector2d front = d.foot_pos_world[hm::leg_index(legs.front)].head<2>();
   const Eigen::Vector2d hind = d.foot_pos_world[hm::leg_index(legs.hind)].head<2>();
   const Eigen::Vector2d along = (front - hind).normalized();

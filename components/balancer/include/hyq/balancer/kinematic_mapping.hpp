@@ -1,7 +1,8 @@
 #pragma once
 // Kinematic mapping (paper §IV-B, eqs. 6-19): v = G_j y_dot, v_dot = G_j y_ddot + g_j
 // with the two stance feet fixed, and the configuration-level map q(y) of
-// eq. 21 (leg IK). Coordinates and signs: types.hpp.
+// eq. 21 (leg IK; hyq/support_line/chart.hpp). Coordinates and signs:
+// hyq/support_line/types.hpp.
 //
 // The virtual coordinates are a chart of the feet-fixed configurations around
 // the support line (vbase = [a n z_v] at the pivot m_f, see types.hpp):
@@ -32,38 +33,15 @@
 #include "hyq/model/data.hpp"
 #include "hyq/model/leg_ik.hpp"
 #include "hyq/model/model.hpp"
+#include "hyq/support_line/chart.hpp"
 
 namespace hyq::balancer {
 
-/// The support line of the stance feet and the vbase frame (world).
-struct SupportLine {
-  bool valid = false;
-  Eigen::Vector3d foot_front = Eigen::Vector3d::Zero();  ///< f1
-  Eigen::Vector3d foot_hind = Eigen::Vector3d::Zero();   ///< f2
-  Eigen::Vector3d pivot = Eigen::Vector3d::Zero();       ///< m_f = (f1 + f2) / 2, vbase origin
-  Eigen::Vector3d a = Eigen::Vector3d::UnitX();          ///< unit(f1 - f2)
-  Eigen::Vector3d n = Eigen::Vector3d::UnitY();          ///< unit(up x a), horizontal
-  Eigen::Vector3d z = Eigen::Vector3d::UnitZ();          ///< a x n
-  Eigen::Matrix3d R_v = Eigen::Matrix3d::Identity();     ///< [a n z]: vbase -> world
-  double length = 0.0;
-};
-/// up_world: unit vector against gravity.
-SupportLine make_support_line(const Eigen::Vector3d& foot_front, const Eigen::Vector3d& foot_hind,
-                            const Eigen::Vector3d& up_world = Eigen::Vector3d::UnitZ());
-
-/// Chart coordinates y of configuration q (y_0 = 0): y_p = leg angle, y_h =
-/// (torso angle) - y_p, s, l, pitch, yaw, swing joints. Equal to eqs. 3-4 of
-/// virtual_states.hpp for the feet of `line`.
-VirtualVector virtual_coordinates(const SupportLine& line, StancePair pair, const model::ConfigVector& q);
-/// Trunk pose of the chart (base -> world).
-void trunk_pose_from_virtual(const SupportLine& line, const VirtualVector& y, Eigen::Matrix3d& R, Eigen::Vector3d& o);
-
-/// q(y), eq. 21: trunk pose of the chart, stance joints by leg IK of the fixed
-/// feet p_fi(y) in base coordinates (branch of q_branch), swing joints from y.
-/// Returns the first IK failure (Ok if none); q_out is filled in any case.
-model::IkStatus configuration_from_virtual(const model::Model& model, const SupportLine& line, StancePair pair,
-                                         const VirtualVector& y, const model::JointVector& q_branch,
-                                         model::ConfigVector& q_out);
+using support_line::configuration_from_virtual;
+using support_line::make_support_line;
+using support_line::SupportLine;
+using support_line::trunk_pose_from_virtual;
+using support_line::virtual_coordinates;
 
 enum class MappingStatus : int { Ok = 0, BadLine, TrunkOnLine, SingularStanceLeg };
 const char* to_string(MappingStatus s);

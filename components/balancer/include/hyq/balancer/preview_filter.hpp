@@ -5,18 +5,9 @@
 // Discretely: z_{N-1} = y_d(t_{N-1}) (the last sample is held past the end),
 // z_k = alpha z_{k+1} + (1 - alpha) y_d(t_k), alpha = exp(-dt/T_c); y_c = z_0.
 // Exact for a y_d that is constant over each sample interval [t_k, t_k + dt).
-#include <array>
+#include "hyq/balancer/types.hpp"
 
 namespace hyq::balancer {
-
-inline constexpr int kMaxPreviewSamples = 128;
-
-/// Samples of the desired hip angle y_d at t_k = t_now + k dt, k = 0..count-1.
-struct PreviewWindow {
-  std::array<double, kMaxPreviewSamples> y_d{};
-  int count = 0;      ///< 1..kMaxPreviewSamples (1: no preview, y_c = y_d[0])
-  double dt = 0.004;  ///< [s] > 0
-};
 
 /// y_c = z_0. Requires 1 <= count <= kMaxPreviewSamples, dt > 0, T_c > 0
 /// (T_c <= 0 returns y_d[0]).

@@ -4,7 +4,7 @@
 //   TouchDown14 -> LiftOff23 -> MoveAlongLine14 -> LineIntersection23 ->
 //   TouchDown23 -> LiftOff14 ... -> FullStance
 // ("14" = LF and RH, "23" = RF and LH). Each mode's reference is a motion of
-// the balancer's coordinates y_m (hyq/balancer/types.hpp) that leaves the
+// the balancer's coordinates y_m (hyq/support_line/types.hpp) that leaves the
 // CoM on the support line, i.e. lies in the balance null space:
 //  - LiftOff: the swing feet rise (and move out, to pass the stance feet of
 //    their own end); then wait until balanced (|L|, |L_dot|, |d| small).
@@ -37,9 +37,8 @@
 #include <array>
 #include <cstdint>
 
-#include "hyq/balancer/kinematic_mapping.hpp"
-#include "hyq/balancer/preview_filter.hpp"
-#include "hyq/balancer/types.hpp"
+#include "hyq/support_line/chart.hpp"
+#include "hyq/support_line/types.hpp"
 #include "hyq/model/hyq_model.hpp"
 #include "hyq/motion_generator/motion_generator.hpp"
 
@@ -58,7 +57,7 @@ const char* to_string(WalkMode m);
 struct LineWalkParams {
   double distance_m = 1.0;          ///< the trunk's travel along the line (user-given)
   double step_m = 0.2;              ///< trunk travel of one MoveAlongLine
-  hb::StancePair first_pair = hb::StancePair::RF_LH;  ///< first stance pair (RF_LH: LiftOff14 first)
+  hl::StancePair first_pair = hl::StancePair::RF_LH;  ///< first stance pair (RF_LH: LiftOff14 first)
   std::array<double, 2> foot_x_base{0.3435, -0.3435};  ///< nominal foot x in the base frame: front, hind [m]
   double lateral_offset_m = 0.015;  ///< left feet at +, right feet at - this from the line
   double max_lateral_correction_m = 0.01;  ///< limit of the hind foothold's shift that puts the swing line under the CoM
@@ -162,7 +161,7 @@ class LineWalk {
   LineWalk(const hm::Model& model, const LineWalkParams& params, const MotionParams& preview);
   const MotionOutput& step(const WalkInput& in);
   WalkMode mode() const { return mode_; }
-  hb::StancePair pair() const { return pair_; }
+  hl::StancePair pair() const { return pair_; }
   double travelled_m() const { return travelled_; }
   const WalkCounters& counters() const { return counters_; }
   /// Foothold targets of the current swing feet (world), set on entry to LineIntersection.
@@ -194,7 +193,7 @@ class LineWalk {
   /// turn: the trunk's heading goes to the walk's (+ stance_yaw_rad), else it is held.
   void latch(const WalkInput& in, double lift_m, double spread_m, bool turn);
   /// Chart coordinates (about `line`, the current pair) of the trunk where it is, level, heading world_yaw.
-  hb::VirtualVector level_chart(const WalkInput& in, const hb::SupportLine& line, double world_yaw) const;
+  hl::VirtualVector level_chart(const WalkInput& in, const hl::SupportLine& line, double world_yaw) const;
   /// Chart yaw (about the current pair's line) of the walk's own heading.
   double walk_heading_yaw(const WalkInput& in) const;
   void plan_footholds(const WalkInput& in);
@@ -213,7 +212,7 @@ class LineWalk {
   LineWalkParams p_;
   MotionParams preview_;
   WalkMode mode_ = WalkMode::FullStance;
-  hb::StancePair pair_;
+  hl::StancePair pair_;
   bool started_ = false;
   double mode_start_ = 0.0, last_t_ = 0.0, balanced_for_ = 0.0;
   double travelled_ = 0.0, move_ = 0.0, move_duration_ = 0.0;
@@ -225,7 +224,7 @@ class LineWalk {
   Eigen::Matrix3d walk_R_ = Eigen::Matrix3d::Identity();  ///< walk -> world
   Eigen::Matrix3d R_ = Eigen::Matrix3d::Identity();      ///< the trunk's orientation of this step (base -> world)
   double surface_z_ = 0.0;                                 ///< foot-centre height of the stance feet
-  hb::VirtualVector y_lift_ = hb::VirtualVector::Zero();   ///< latched at lift-off
+  hl::VirtualVector y_lift_ = hl::VirtualVector::Zero();   ///< latched at lift-off
   bool y_lift_valid_ = false;
   double l_nominal_ = 0.0, pitch_nominal_ = 0.0;           ///< of the first lift-off
   double y_h_level_ = 0.0;                                 ///< y_h of a level trunk, at the latch
@@ -234,7 +233,7 @@ class LineWalk {
   bool reached_ = false;                                   ///< MoveAlongLine: the position was reached
   double latch_t_ = 0.0;
   std::array<Eigen::Vector3d, 2> swing_q_{};               ///< swing legs' joint references
-  hb::MotionVector y_m_from_ = hb::MotionVector::Zero(), y_m_to_ = hb::MotionVector::Zero();
+  hl::MotionVector y_m_from_ = hl::MotionVector::Zero(), y_m_to_ = hl::MotionVector::Zero();
   std::array<SwingPath, 2> swing_{};
   std::array<Eigen::Vector3d, 2> foothold_{};
   WalkCounters counters_;

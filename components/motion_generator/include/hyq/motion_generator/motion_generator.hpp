@@ -3,9 +3,9 @@
 // -> LiftOff (a diagonal pair) -> Balance -> TouchDown -> FullStance ...,
 // played from a list of phases. It gives the balancer the references of the
 // motion coordinates y_m (trunk s, l, pitch, yaw and the swing-leg joints,
-// hyq/balancer/types.hpp) and the y_h reference with its preview window.
+// hyq/support_line/types.hpp) and the y_h reference with its preview window.
 //  - LiftOff: on entry the motion coordinates of the measured posture are
-//    latched (the chart of hyq/balancer/kinematic_mapping.hpp); the swing
+//    latched (the chart of hyq/support_line/chart.hpp); the swing
 //    feet rise by `swing_lift_m` (plus `swing_spread_m` outwards) along a
 //    quintic over the phase; the trunk holds its latched coordinates, y_h its
 //    latched value.
@@ -20,14 +20,14 @@
 #include <string>
 #include <vector>
 
-#include "hyq/balancer/kinematic_mapping.hpp"
-#include "hyq/balancer/preview_filter.hpp"
-#include "hyq/balancer/types.hpp"
+#include "hyq/support_line/chart.hpp"
+#include "hyq/support_line/motion_mode.hpp"
+#include "hyq/support_line/types.hpp"
 #include "hyq/model/hyq_model.hpp"
 
 namespace hyq::motion_generator {
 
-namespace hb = hyq::balancer;
+namespace hl = hyq::support_line;
 namespace hm = hyq::model;
 
 enum class PhaseKind { FullStance, LiftOff, Balance, TouchDown };
@@ -40,7 +40,7 @@ struct YhKeypoint {
 
 struct Phase {
   PhaseKind kind = PhaseKind::FullStance;
-  hb::StancePair pair = hb::StancePair::RF_LH;  ///< stance pair (LiftOff, Balance, TouchDown)
+  hl::StancePair pair = hl::StancePair::RF_LH;  ///< stance pair (LiftOff, Balance, TouchDown)
   double duration_s = 1.0;
   double swing_lift_m = 0.10;    ///< LiftOff: swing feet rise (world z)
   double swing_spread_m = 0.0;   ///< LiftOff: and move outwards (away from the body's sagittal plane)
@@ -65,11 +65,11 @@ struct MotionOutput {
   int phase = 0;
   bool finished = false;            ///< past the last phase (its last output is held)
   bool balancing = false;           ///< a stance pair is commanded
-  hb::StancePair pair = hb::StancePair::RF_LH;
-  std::uint8_t paper_mode = 0;      ///< hyq::msg::MotionMode value (paper Fig. 3 names)
-  hb::PreviewWindow preview;
-  hb::MotionVector y_m_ref = hb::MotionVector::Zero(), yd_m_ref = hb::MotionVector::Zero(),
-                   ydd_m_ff = hb::MotionVector::Zero();
+  hl::StancePair pair = hl::StancePair::RF_LH;
+  hl::MotionMode paper_mode = hl::MotionMode::FullStance;  ///< the paper's Fig. 3 name
+  hl::PreviewWindow preview;
+  hl::MotionVector y_m_ref = hl::MotionVector::Zero(), yd_m_ref = hl::MotionVector::Zero(),
+                   ydd_m_ff = hl::MotionVector::Zero();
   double y_h_ref = 0.0;             ///< y_d now
   bool ik_failed = false;
 };
@@ -91,8 +91,8 @@ class MotionGenerator {
   bool started_ = false;
   double phase_start_ = 0.0;
   // latched at the entry of the lift-off (kept through balance and touch-down)
-  hb::VirtualVector y_lift_ = hb::VirtualVector::Zero();
-  hb::MotionVector y_m_from_ = hb::MotionVector::Zero(), y_m_to_ = hb::MotionVector::Zero();
+  hl::VirtualVector y_lift_ = hl::VirtualVector::Zero();
+  hl::MotionVector y_m_from_ = hl::MotionVector::Zero(), y_m_to_ = hl::MotionVector::Zero();
   MotionOutput out_;
 };
 

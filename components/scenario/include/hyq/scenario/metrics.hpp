@@ -46,7 +46,7 @@ struct BalancerSample {
 // BALANCE (mode 3) and ends when it stops doing so.
 class BalanceMetrics {
  public:
-  static constexpr int kModeBalance = 3;
+  static constexpr int kModeBalance = 3;  ///< BALANCER_BALANCE (checked where traces are decoded)
   BalanceMetrics(double settle_s, double fall_height_m) : settle_ns_(settle_s * 1e9), fall_height_(fall_height_m) {}
   void add_truth(const TruthSample& s) { truth_.push_back(s); }
   void add_balancer(const BalancerSample& s) { balancer_.push_back(s); }

@@ -1,6 +1,6 @@
-#include "hyq/balancer/types.hpp"
+#include "hyq/support_line/types.hpp"
 
-namespace hyq::balancer {
+namespace hyq::support_line {
 
 StanceLegs stance_legs(StancePair pair) {
   using model::Leg;
@@ -18,4 +18,4 @@ model::StanceSet stance_set(StancePair pair) {
 
 const char* to_string(StancePair pair) { return pair == StancePair::RF_LH ? "RF_LH" : "LF_RH"; }
 
-}  // namespace hyq::balancer
+}  // namespace hyq::support_line
