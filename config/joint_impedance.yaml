@@ -1,8 +1,9 @@
 # hyq_joint_impedance: the 1 kHz joint-impedance controller.
 urdf: robot/hyq.urdf
 
-# Held with no reference yet (HyQ's home posture) and its gains.
-standing_posture: [-0.2, 0.75, -1.5,  -0.2, 0.75, -1.5,  -0.2, -0.75, 1.5,  -0.2, -0.75, 1.5]
+# Held with no reference yet, and its gains. A posture's name
+# (config/robot/postures.yaml) or 12 joint angles.
+standing_posture: home
 kp_default: [400, 400, 400,  400, 400, 400,  400, 400, 400,  400, 400, 400]   # N m / rad
 kd_default: [12, 12, 12,  12, 12, 12,  12, 12, 12,  12, 12, 12]               # N m s / rad
 

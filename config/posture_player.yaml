@@ -2,7 +2,7 @@
 # (hyq/scenario/posture_script.hpp). This default holds the nominal posture;
 # scenarios give their own scripts (config/posture/).
 urdf: robot/hyq.urdf
-nominal_posture: [-0.2, 0.75, -1.5,  -0.2, 0.75, -1.5,  -0.2, -0.75, 1.5,  -0.2, -0.75, 1.5]
+nominal_posture: home  # config/robot/postures.yaml, or 12 joint angles
 kp: [400, 400, 400,  400, 400, 400,  400, 400, 400,  400, 400, 400]   # N m / rad
 kd: [12, 12, 12,  12, 12, 12,  12, 12, 12,  12, 12, 12]               # N m s / rad
 decimation: 4          # one reference every 4th joint state: 250 Hz, like the balancer

@@ -32,15 +32,7 @@ watchdog:
   timeout_s: 0.010              # no torque command for 10 ms of robot time -> damping only
   damping: 40.0                 # N m s / rad, every joint, while the watchdog holds
 
-world:
-  kind: flat                    # flat | bridge
-  bridge:                       # paper, Fig. 1
-    height: 0.6                 # platform and bridge top above the pit floor, m
-    length: 1.5
-    width: 0.06
-    start_x: 0.0
-    platform_length: 2.0
-    platform_width: 2.0
+world: flat                     # config/world/NAME.yaml (flat, bridge) or a world file; also --world
 
 # Contact settings of the lab's Gazebo model (docs/robot_model.md).
 contact:
@@ -53,10 +45,7 @@ contact:
   # (self_contact_links) and the scenarios count them (self_contacts).
   self_collision: true
 
-initial_posture:                # home posture, standing slightly above flat ground
-  base_position: [0.0, 0.0, 0.62]
-  base_orientation: [1.0, 0.0, 0.0, 0.0]   # w x y z
-  q: [-0.2, 0.75, -1.5,  -0.2, 0.75, -1.5,  -0.2, -0.75, 1.5,  -0.2, -0.75, 1.5]
+initial_posture: {name: home}   # config/robot/postures.yaml; a field given here replaces the posture's
 
 # The robot's imperfections (sim/include/hyq/sim/robot_io.hpp), all seeded
 # by `seed`. Sensor errors are off by default, on with noise.enabled=true;

@@ -6,10 +6,10 @@ target_link_libraries(hyq_scenario_metrics PUBLIC Eigen3::Eigen PRIVATE hyq_bala
 # and the metrics from a trace (TraceMetrics); no DDS endpoints.
 add_library(hyq_scenario_runner STATIC src/scenario_spec.cpp src/trace_metrics.cpp)
 target_include_directories(hyq_scenario_runner PUBLIC include)
-target_link_libraries(hyq_scenario_runner PUBLIC hyq_scenario_metrics hyq_runtime PRIVATE hyq_mcap hyq_msgs)
+target_link_libraries(hyq_scenario_runner PUBLIC hyq_scenario_metrics hyq_runtime PRIVATE hyq_world hyq_mcap hyq_msgs)
 
 add_executable(hyq_scenario src/scenario_main.cpp src/scenario_run.cpp)
-target_link_libraries(hyq_scenario PRIVATE hyq_scenario_runner hyq_runtime hyq_launcher hyq_sim_world hyq_model CLI11::CLI11)
+target_link_libraries(hyq_scenario PRIVATE hyq_scenario_runner hyq_world hyq_runtime hyq_launcher hyq_model CLI11::CLI11)
 
 # Scripted postures (library) and the process that plays them as impedance references.
 add_library(hyq_posture_script STATIC src/posture_script.cpp)

@@ -4,7 +4,7 @@
 # trunk = x, y, z (m), roll, pitch, yaw (rad) in the stance frame (the base
 # frame of the nominal posture), feet offsets in the same frame.
 urdf: robot/hyq.urdf
-nominal_posture: [-0.2, 0.75, -1.5,  -0.2, 0.75, -1.5,  -0.2, -0.75, 1.5,  -0.2, -0.75, 1.5]
+nominal_posture: home
 kp: [400, 400, 400,  400, 400, 400,  400, 400, 400,  400, 400, 400]
 kd: [12, 12, 12,  12, 12, 12,  12, 12, 12,  12, 12, 12]
 decimation: 4

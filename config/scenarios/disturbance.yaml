@@ -9,44 +9,20 @@ mode: lockstep
 duration_s: 492
 seed: 1
 
-initial_posture:
-  base_position: [0.0, 0.0, 0.62]
-  base_orientation: [1.0, 0.0, 0.0, 0.0]
-  q: [-0.2, 0.75, -1.5,  -0.2, 0.75, -1.5,  -0.2, -0.75, 1.5,  -0.2, -0.75, 1.5]
+initial_posture: home            # config/robot/postures.yaml
 
-# The control path first when the cores are busy (nice, and SCHED_FIFO rt_priority;
-# best effort, realtime runs only), all of it on CPU 1 and the recorder on CPU 0:
-# a stall of the machine then stops the whole loop at once, and the simulator's
-# schedule slips instead of the controllers falling behind it.
+# Each process scheduled as config/scheduling.yaml says.
 processes:
   - executable: hyq_recorder
-    nice: 5
-    rt_priority: 20
-    cpus: [0]
   - executable: hyq_joint_impedance
-    nice: -10
-    rt_priority: 60
-    cpus: [1]
     config: joint_impedance.yaml
   - executable: hyq_estimator
-    nice: -5
-    rt_priority: 50
-    cpus: [1]
     config: estimator.yaml
   - executable: hyq_balancer
-    nice: -5
-    rt_priority: 50
-    cpus: [1]
     config: balancer.yaml
   - executable: hyq_motion_generator
-    nice: -5
-    rt_priority: 40
-    cpus: [1]
     config: motion/disturbance.yaml
   - executable: hyq_sim
-    nice: -10
-    rt_priority: 60
-    cpus: [1]
     config: sim.yaml
 
 timeline:

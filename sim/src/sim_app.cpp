@@ -88,7 +88,7 @@ SimApp::SimApp(hyq::runtime::Process& p, const SimSetup& setup, SimBackend& back
   gt_.header().session_id(session_);
   const auto& sp = setup.backend.sim;
   p.log().info("{} mode, world '{}', dt {} s x {} substeps, session {:016x}, seed {}",
-               setup.lockstep ? "lockstep" : "realtime", setup.world_kind, sp.dt, sp.substeps, session_, setup.seed);
+               setup.lockstep ? "lockstep" : "realtime", setup.world, sp.dt, sp.substeps, session_, setup.seed);
 }
 
 int SimApp::run() { return setup_.lockstep ? run_lockstep() : run_realtime(); }

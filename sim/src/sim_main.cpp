@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
         auto* rt = app.add_flag("--realtime", cli.realtime, "Steps paced at the wall-clock control rate");
         ls->excludes(rt);
         app.add_option("--seed", cli.seed, "Seed of the sensor noise");
-        app.add_option("--world", cli.world, "flat or bridge");
+        app.add_option("--world", cli.world, "a world of config/world/ (flat, bridge) or a world file");
       },
       [&](hyq::runtime::Process& p) {
         const hyq::sim::SimSetup setup = hyq::sim::read_sim_setup(p.config(), cli);

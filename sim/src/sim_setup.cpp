@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "hyq/model/types.hpp"
+#include "hyq/runtime/posture.hpp"
 #include "hyq/runtime/process.hpp"
 
 namespace hyq::sim {
@@ -27,16 +28,12 @@ Eigen::Vector3d vector3(const Config& c, const std::string& key, const Eigen::Ve
   return Eigen::Vector3d(v[0], v[1], v[2]);
 }
 
-Posture read_posture(const Config& c, const std::string& key) {
+Posture sim_posture(const Config& c, const std::string& key) {
+  const hyq::runtime::Posture named = hyq::runtime::read_posture(c, key);
   Posture p;
-  const auto pos = c.get_vector(key + ".base_position", 3);
-  const auto ori = c.get_vector(key + ".base_orientation", 4, {1, 0, 0, 0});
-  const auto q = c.get_vector(key + ".q", 12);
-  p.base_position = Eigen::Vector3d(pos[0], pos[1], pos[2]);
-  p.base_orientation = Eigen::Quaterniond(ori[0], ori[1], ori[2], ori[3]);
-  if (p.base_orientation.norm() < 1e-6) c.fail(key + ".base_orientation", "is not a rotation");
-  p.base_orientation.normalize();
-  p.q = Eigen::Map<const Eigen::VectorXd>(q.data(), 12);
+  p.base_position = named.base_position;
+  p.base_orientation = named.base_orientation;
+  p.q = named.q;
   return p;
 }
 
@@ -55,7 +52,7 @@ RobotDescription read_robot(const Config& cfg) {
   }
 }
 
-SimParams read_physics(const Config& cfg, const std::string& world_kind) {
+SimParams read_physics(const Config& cfg, const std::string& world) {
   SimParams sp;
   sp.dt = cfg.get<double>("control_period_s", 0.001);
   sp.substeps = cfg.get<int>("physics_substeps", 1);
@@ -69,14 +66,7 @@ SimParams read_physics(const Config& cfg, const std::string& world_kind) {
   sp.leg = read_contact(cfg, "contact.lowerleg", {1.0, 1e6, 100});
   sp.body = read_contact(cfg, "contact.other", {1.5, 1e6, 100});
   sp.self_collision = cfg.get<bool>("contact.self_collision", true);
-  if (world_kind == "bridge") sp.world.kind = WorldParams::Kind::bridge;
-  else if (world_kind != "flat") cfg.fail("world.kind", "must be flat or bridge");
-  sp.world.height = cfg.get<double>("world.bridge.height", sp.world.height);
-  sp.world.bridge_length = cfg.get<double>("world.bridge.length", sp.world.bridge_length);
-  sp.world.bridge_width = cfg.get<double>("world.bridge.width", sp.world.bridge_width);
-  sp.world.bridge_start_x = cfg.get<double>("world.bridge.start_x", sp.world.bridge_start_x);
-  sp.world.platform_length = cfg.get<double>("world.bridge.platform_length", sp.world.platform_length);
-  sp.world.platform_width = cfg.get<double>("world.bridge.platform_width", sp.world.platform_width);
+  sp.world = read_world(world);
   return sp;
 }
 
@@ -130,9 +120,9 @@ SimSetup read_sim_setup(const Config& cfg, const SimCommandLine& cli) {
   SimSetup s;
   s.robot = read_robot(cfg);
   // (the file's value is read, and so checked, even when the command line's wins)
-  const std::string configured_world = cfg.get<std::string>("world.kind", "flat");
-  s.world_kind = cli.world.empty() ? configured_world : cli.world;
-  s.backend.sim = read_physics(cfg, s.world_kind);
+  const std::string configured_world = cfg.get<std::string>("world", "flat");
+  s.world = cli.world.empty() ? configured_world : cli.world;
+  s.backend.sim = read_physics(cfg, s.world);
 
   // --- modes and safety
   s.lockstep = cfg.get<std::string>("mode", "lockstep") == "lockstep";
@@ -166,7 +156,7 @@ SimSetup read_sim_setup(const Config& cfg, const SimCommandLine& cli) {
   s.model_error.payload_position = vector3(cfg, "model_error.payload_position", Eigen::Vector3d::Zero());
   s.model_error.link_mass_error = cfg.get<double>("model_error.link_mass_error", 0.0);
   read_imperfections(cfg, s.backend);
-  s.initial = read_posture(cfg, "initial_posture");
+  s.initial = sim_posture(cfg, "initial_posture");
   return s;
 }
 

@@ -23,7 +23,7 @@ struct SimSetup {
   ModelErrorParams model_error;   // how the simulated robot differs from it
   BackendParams backend;
   Posture initial;
-  std::string world_kind;
+  std::string world;              // its name or file (config/world/)
   std::uint64_t seed = 1;
   bool lockstep = true;
   double lockstep_timeout_s = 0.5;   // wall time for the answer to a state

@@ -11,6 +11,7 @@
 
 #include "hyq/joint_impedance/joint_impedance.hpp"
 #include "hyq/model/hyq_model.hpp"
+#include "hyq/runtime/posture.hpp"
 #include "hyq/runtime/process.hpp"
 #include "hyq/runtime/eigen_msg.hpp"
 #include "hyq/runtime/robot_model.hpp"
@@ -49,7 +50,7 @@ hyq::joint_impedance::Params read_params(const hyq::runtime::Config& cfg, const 
   params.limits.lower = model.lower_limits();
   params.limits.upper = model.upper_limits();
   params.limits.effort = model.effort_limits();
-  params.q_stand = vec12(cfg, "standing_posture");
+  params.q_stand = hyq::runtime::read_joint_posture(cfg, "standing_posture");
   params.kp_default = vec12(cfg, "kp_default");
   params.kd_default = vec12(cfg, "kd_default");
   params.kp_max = cfg.get<double>("kp_max", params.kp_max);

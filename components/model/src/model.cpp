@@ -98,6 +98,7 @@ struct ModelBuilder {
   static std::vector<int> canonical_order(const Tree& tree, const std::string& source);
   static Model::Joint joint_from_urdf(const urdf::Joint& uj, int body, const std::string& source);
   static void compute_leg_geometry(Model& m, const std::string& source);
+  static void read_foot_radii(Model& m, const urdf::ModelInterface& u);
 };
 
 ModelBuilder::Tree ModelBuilder::walk_tree(const urdf::ModelInterface& u, const std::string& source) {
@@ -245,7 +246,19 @@ Model ModelBuilder::build(const urdf::ModelInterface& u, const std::string& sour
     m.damping_[j] = jt.damping;
   }
   compute_leg_geometry(m, source);
+  read_foot_radii(m, u);
   return m;
+}
+
+void ModelBuilder::read_foot_radii(Model& m, const urdf::ModelInterface& u) {
+  for (Leg leg : kAllLegs) {
+    const urdf::LinkConstSharedPtr link = u.getLink(std::string(leg_name(leg)) + "_foot");
+    if (!link) continue;
+    for (const urdf::CollisionSharedPtr& c : link->collision_array)
+      if (c && c->geometry && c->geometry->type == urdf::Geometry::SPHERE)
+        m.legs_[static_cast<size_t>(leg_index(leg))].foot_radius =
+            static_cast<const urdf::Sphere&>(*c->geometry).radius;
+  }
 }
 
 void ModelBuilder::compute_leg_geometry(Model& m, const std::string& source) {

@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "hyq/model/hyq_model.hpp"
+#include "hyq/runtime/posture.hpp"
 #include "hyq/runtime/process.hpp"
 #include "hyq/runtime/robot_model.hpp"
 #include "hyq/runtime/step_loop.hpp"
@@ -76,7 +77,7 @@ int run(Process& p) {
   const auto& cfg = p.config();
   auto& log = p.log();
   const std::optional<hyq::model::Model> model = hyq::runtime::load_robot_model(cfg);
-  const Vec12 q_nominal = vec12(cfg, "nominal_posture");
+  const Vec12 q_nominal = hyq::runtime::read_joint_posture(cfg, "nominal_posture");
   const Vec12 kp = vec12(cfg, "kp"), kd = vec12(cfg, "kd");
   const int decimation = cfg.get<int>("decimation", 4);
   if (decimation < 1) cfg.fail("decimation", "must be at least 1");

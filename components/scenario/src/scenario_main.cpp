@@ -16,7 +16,7 @@
 #include "hyq/runtime/process.hpp"
 #include "hyq/scenario/scenario_spec.hpp"
 #include "hyq/scenario/trace_metrics.hpp"
-#include "hyq/sim/robot_description.hpp"
+#include "hyq/sim/world.hpp"
 #include "scenario_run.hpp"
 
 namespace {
@@ -41,27 +41,26 @@ double standing_height(const std::string& urdf, const std::vector<double>& q) {
   const auto model = hyq::model::Model::from_urdf_file(urdf);
   hyq::model::Data data(model);
   const hyq::model::JointVector joints = Eigen::Map<const hyq::model::JointVector>(q.data());
-  hyq::model::forward_kinematics(model, data,
-                                hyq::model::make_configuration(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), joints));
+  hyq::model::forward_kinematics(
+      model, data, hyq::model::make_configuration(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), joints));
   hyq::model::update_frame_placements(model, data);
-  const auto robot =
-      hyq::sim::RobotDescription::from_urdf_file(urdf, hyq::model::urdf_joint_names(), hyq::model::foot_link_names());
   double lowest = 1e9;
-  for (int f = 0; f < 4; ++f) lowest = std::min(lowest, data.foot_pos_world[f].z() - robot.feet[f].radius);
+  for (hyq::model::Leg leg : hyq::model::kAllLegs)
+    lowest = std::min(lowest, data.foot_pos_world[hyq::model::leg_index(leg)].z() - model.foot_radius(leg));
   return -lowest;
 }
 
-// The walk's bridge: the simulator's own world settings, as it will see them.
-sc::BridgeGeometry bridge_of(const sc::ScenarioSpec& spec) {
+// The walk's bridge: the world file the simulator is given (--world), and
+// the feet of the URDF.
+sc::BridgeGeometry bridge_of(const sc::ScenarioSpec& spec, const std::string& urdf) {
   sc::BridgeGeometry bridge;
-  const sc::ProcessEntry* sim = spec.find("hyq_sim");
-  if (!spec.metrics.kinds.count("walk") || !sim || sim->config.empty()) return bridge;
-  hyq::runtime::Config cfg = hyq::runtime::Config::load(sim->config);
-  for (const auto& assignment : sim->sets) cfg.apply_override(assignment);
-  bridge.start_x = cfg.get<double>("world.bridge.start_x");
-  bridge.length = cfg.get<double>("world.bridge.length");
-  bridge.width = cfg.get<double>("world.bridge.width");
-  bridge.height = cfg.get<double>("world.bridge.height");
+  if (!spec.metrics.kinds.count("walk")) return bridge;
+  const hyq::sim::WorldParams world = hyq::sim::read_world(spec.world);
+  bridge.start_x = world.bridge_start_x;
+  bridge.length = world.bridge_length;
+  bridge.width = world.bridge_width;
+  bridge.height = world.height;
+  bridge.foot_radius = hyq::model::Model::from_urdf_file(urdf).foot_radius(hyq::model::Leg::LF);
   return bridge;
 }
 
@@ -99,7 +98,7 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
 
   // --- metrics, from the ground truth (and the estimates) in the trace
   const std::string urdf = Process::config_path("robot/hyq.urdf");
-  sc::TraceMetrics trace_metrics(spec.metrics, bridge_of(spec), joint_limits(spec, urdf));
+  sc::TraceMetrics trace_metrics(spec.metrics, bridge_of(spec, urdf), joint_limits(spec, urdf));
   const fs::path trace = out_dir / "trace.mcap";
   if (!fs::exists(trace)) {
     failure = "no trace was written (the scenario needs hyq_recorder)";

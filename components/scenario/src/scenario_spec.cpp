@@ -4,8 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
+#include "hyq/runtime/posture.hpp"
 #include "hyq/runtime/process.hpp"
+#include "hyq/sim/world.hpp"
 
 namespace hyq::scenario {
 
@@ -25,11 +28,44 @@ std::set<std::string> read_kinds(const Config& sc, const std::string& world) {
       kinds.insert(k);
     }
   }
-  if (kinds.count("walk") && world != "bridge") sc.fail("metrics.kinds", "walk needs world: bridge");
+  if (kinds.count("walk") && hyq::sim::read_world(world).kind != hyq::sim::WorldParams::Kind::bridge)
+    sc.fail("metrics.kinds", "walk needs a bridge world (world: bridge)");
   return kinds;
 }
 
+struct Scheduling {
+  int nice = 0, rt_priority = 0;
+  std::vector<int> cpus;
+};
+
+// nice, rt_priority and cpus of `n`, each defaulting to `d`'s.
+Scheduling read_scheduling(const Config& n, const Scheduling& d) {
+  Scheduling s;
+  s.nice = n.get<int>("nice", d.nice);
+  s.rt_priority = n.get<int>("rt_priority", d.rt_priority);
+  if (n.has("rt_priority") && (s.rt_priority < 1 || s.rt_priority > 99))
+    n.fail("rt_priority", "must be a SCHED_FIFO priority in 1..99");
+  s.cpus = n.get<std::vector<int>>("cpus", d.cpus);
+  for (const int cpu : s.cpus)
+    if (cpu < 0 || cpu >= CPU_SETSIZE) n.fail("cpus", "CPU " + std::to_string(cpu) + " out of range");
+  return s;
+}
+
+// config/scheduling.yaml: each executable's scheduling unless a scenario says otherwise.
+std::map<std::string, Scheduling> read_default_scheduling() {
+  const Config file = Config::load(hyq::runtime::Process::config_path("scheduling.yaml"));
+  std::map<std::string, Scheduling> out;
+  for (const auto& entry : file.root()) {
+    const std::string executable = entry.first.as<std::string>();
+    out[executable] = read_scheduling(file.child(executable), Scheduling{});
+  }
+  const std::vector<std::string> unused = file.unused_keys();
+  if (!unused.empty()) file.fail(unused.front(), "is not a scheduling key (nice, rt_priority, cpus)");
+  return out;
+}
+
 std::vector<ProcessEntry> read_processes(const Config& sc) {
+  const std::map<std::string, Scheduling> defaults = read_default_scheduling();
   std::vector<ProcessEntry> entries;
   const YAML::Node procs = sc.node("processes");
   if (!procs || !procs.IsSequence() || procs.size() == 0) sc.fail("processes", "must be a list of processes");
@@ -39,15 +75,11 @@ std::vector<ProcessEntry> read_processes(const Config& sc) {
     e.executable = n.get<std::string>("executable");
     e.key = n.get<std::string>("name", e.executable);
     if (n.has("config")) e.config = hyq::runtime::Process::config_path(n.get<std::string>("config"));
-    e.nice = n.get<int>("nice", 0);
-    if (n.has("rt_priority")) {
-      e.rt_priority = n.get<int>("rt_priority");
-      if (e.rt_priority < 1 || e.rt_priority > 99) n.fail("rt_priority", "must be a SCHED_FIFO priority in 1..99");
-    }
-    for (const int cpu : n.get<std::vector<int>>("cpus", {})) {
-      if (cpu < 0 || cpu >= CPU_SETSIZE) n.fail("cpus", "CPU " + std::to_string(cpu) + " out of range");
-      e.cpus.push_back(cpu);
-    }
+    const auto d = defaults.find(e.executable);
+    const Scheduling s = read_scheduling(n, d == defaults.end() ? Scheduling{} : d->second);
+    e.nice = s.nice;
+    e.rt_priority = s.rt_priority;
+    e.cpus = s.cpus;
     if (n.has("set")) {
       const YAML::Node set = n.get<YAML::Node>("set");
       if (!set.IsMap()) n.fail("set", "must be a mapping");
@@ -202,7 +234,8 @@ ScenarioSpec read_scenario(const Config& sc, const std::string& file_stem, const
   s.processes = read_processes(sc);
   if (sc.has("initial_posture")) {
     s.initial_posture = sc.get<YAML::Node>("initial_posture");
-    if (s.initial_posture["q"]) s.initial_q = s.initial_posture["q"].as<std::vector<double>>();
+    const hyq::runtime::Posture posture = hyq::runtime::read_posture(sc, "initial_posture");
+    s.initial_q = std::vector<double>(posture.q.data(), posture.q.data() + posture.q.size());
   }
   read_timeline(sc, s);
   return s;

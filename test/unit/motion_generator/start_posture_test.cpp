@@ -26,8 +26,9 @@ TEST(NinjaWalkStart, FeetOnTheTopJointsWithinLimitsCoMOverTheFirstPairsLine) {
   const YAML::Node scenario = YAML::LoadFile(HYQ_TEST_CONFIG_DIR "/scenarios/ninja_walk.yaml");
   const YAML::Node walk = YAML::LoadFile(HYQ_TEST_CONFIG_DIR "/motion/ninja_walk.yaml")["walk"];
   // the platforms' top, as the simulator builds the bridge world
-  const double top_z = YAML::LoadFile(HYQ_TEST_CONFIG_DIR "/sim.yaml")["world"]["bridge"]["height"].as<double>();
-  const YAML::Node posture = scenario["initial_posture"];
+  const double top_z = YAML::LoadFile(HYQ_TEST_CONFIG_DIR "/world/bridge.yaml")["height"].as<double>();
+  ASSERT_EQ(scenario["initial_posture"].as<std::string>(), "bridge_start");
+  const YAML::Node posture = YAML::LoadFile(HYQ_TEST_CONFIG_DIR "/robot/postures.yaml")["bridge_start"];
   const Eigen::Vector3d base = vector_of<3>(posture["base_position"]);
   const Eigen::Vector4d wxyz = vector_of<4>(posture["base_orientation"]);
   const hm::JointVector joints = vector_of<12>(posture["q"]);
@@ -44,7 +45,7 @@ TEST(NinjaWalkStart, FeetOnTheTopJointsWithinLimitsCoMOverTheFirstPairsLine) {
   hm::center_of_mass_from_kinematics(model(), d, false);
   // feet centres one foot radius (the URDF's foot sphere) above the top,
   // dropped from at most 1 mm
-  const double foot_radius = 0.02175;
+  const double foot_radius = model().foot_radius(hm::Leg::LF);
   for (int f = 0; f < 4; ++f) {
     EXPECT_GE(d.foot_pos_world[f].z(), top_z + foot_radius - 1e-4) << "foot " << f;
     EXPECT_LE(d.foot_pos_world[f].z(), top_z + foot_radius + 1e-3) << "foot " << f;

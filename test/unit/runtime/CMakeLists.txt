@@ -9,6 +9,7 @@ add_executable(hyq_runtime_tests
   step_loop_test.cpp
   qos_files_test.cpp
   status_test.cpp
-  validate_test.cpp)
-target_link_libraries(hyq_runtime_tests PRIVATE hyq_runtime hyq_msgs GTest::gmock GTest::gtest_main)
+  validate_test.cpp
+  posture_test.cpp)
+target_link_libraries(hyq_runtime_tests PRIVATE hyq_runtime hyq_model hyq_msgs GTest::gmock GTest::gtest_main)
 gtest_discover_tests(hyq_runtime_tests TEST_PREFIX "runtime." DISCOVERY_TIMEOUT 60)

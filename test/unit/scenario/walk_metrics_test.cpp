@@ -23,6 +23,7 @@ sc::BridgeGeometry bridge() {
   b.length = 1.5;
   b.width = 0.06;
   b.height = 0.6;
+  b.foot_radius = 0.02175;  // HyQ's
   return b;
 }
 

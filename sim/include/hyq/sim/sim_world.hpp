@@ -12,24 +12,14 @@
 
 #include "hyq/sim/robot_description.hpp"
 
+#include "hyq/sim/world.hpp"
+
 namespace hyq::sim {
 
 struct ContactParams {
   double mu = 1.0;     // Coulomb friction
   double kp = 1e6;     // contact stiffness, N/m
   double kd = 100.0;   // contact damping, N s/m
-};
-
-struct WorldParams {
-  enum class Kind { flat, bridge } kind = Kind::flat;
-  // bridge world (paper, Fig. 1): start platform, bridge over a pit, far platform;
-  // platform tops and bridge top at `height`; the pit floor at z = 0.
-  double height = 0.6;
-  double bridge_length = 1.5;
-  double bridge_width = 0.06;
-  double bridge_start_x = 0.0;     // x of the bridge's start edge
-  double platform_length = 2.0;
-  double platform_width = 2.0;
 };
 
 struct SimParams {

@@ -57,6 +57,7 @@ class Model {
     int haa_body = -1, hfe_body = -1, kfe_body = -1, foot_frame = -1;
     SE3 haa, hfe, kfe;            ///< joint placements (haa in the base frame)
     Eigen::Vector3d foot;         ///< foot point (foot frame origin) in the lower-leg frame
+    double foot_radius = 0.0;     ///< of the foot link's collision sphere (0: the URDF gives none)
     bool ik_supported = false;    ///< geometry fits the analytic IK (z axes, HAA _|_ HFE || KFE)
     Eigen::Vector2d e2{0.0, 0.0}; ///< HFE axis in the HAA (hip) frame, xy (z component is 0)
     double d = 0.0;               ///< constant offset of the foot along the HFE axis
@@ -92,6 +93,8 @@ class Model {
   const LegGeometry& leg(Leg l) const { return legs_[static_cast<size_t>(l)]; }
   int foot_frame(Leg l) const { return leg(l).foot_frame; }
   int foot_body(Leg l) const { return leg(l).kfe_body; }
+  /// The foot's collision sphere radius (the foot point is its centre).
+  double foot_radius(Leg l) const { return leg(l).foot_radius; }
 
   double total_mass() const { return mass_; }
   const Eigen::Vector3d& gravity() const { return gravity_; }

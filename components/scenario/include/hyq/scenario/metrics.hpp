@@ -178,7 +178,7 @@ class TrackingMetrics {
 // newest motion command not after it.
 struct BridgeGeometry {
   double start_x = 0.0, length = 1.5, width = 0.06, height = 0.6;  ///< m; the bridge along +x centred on y = 0
-  double foot_radius = 0.02175;
+  double foot_radius = 0.0;  ///< the URDF's foot sphere
 };
 
 struct ModeSample {

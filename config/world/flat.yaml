@@ -1,0 +1,2 @@
+# Flat ground at z = 0.
+kind: flat
