@@ -17,7 +17,7 @@ hosts:
       - executable: hyq_joint_impedance
         nice: -10
         rt_priority: 60
-        set: {standing_posture: [0.3309, 0.9152, -1.3624, 0.3208, 0.5659, -1.4225, 0.3309, -0.9152, 1.3624, 0.3208, -0.5659, 1.4225]}
+        set: {standing_posture: bridge_start}
       - executable: hyq_estimator
         nice: -5
         rt_priority: 50
@@ -34,9 +34,6 @@ hosts:
         args: [--realtime, --world, bridge]
         set:
           start_paused: true          # until hyq_sim_control resumes it, everything being up
-          initial_posture:
-            base_position: [-0.4735, 0.0032, 1.1905]
-            base_orientation: [1.0, 0.0, 0.0, 0.0]
-            q: [0.3309, 0.9152, -1.3624, 0.3208, 0.5659, -1.4225, 0.3309, -0.9152, 1.3624, 0.3208, -0.5659, 1.4225]
+          initial_posture: bridge_start   # config/robot/postures.yaml
       - executable: hyq_sim_control  # ends once it has resumed the simulator
         args: [resume, --wait-for, "hyq_recorder,hyq_joint_impedance,hyq_estimator,hyq_balancer,hyq_motion_generator,hyq_sim"]

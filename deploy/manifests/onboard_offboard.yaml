@@ -23,7 +23,7 @@ hosts:
     profile: hyq.udp
     processes:
       - executable: hyq_joint_impedance
-        set: {standing_posture: [0.3309, 0.9152, -1.3624, 0.3208, 0.5659, -1.4225, 0.3309, -0.9152, 1.3624, 0.3208, -0.5659, 1.4225]}
+        set: {standing_posture: bridge_start}
         nice: -10
         rt_priority: 60
       - executable: hyq_estimator
@@ -33,10 +33,7 @@ hosts:
         args: [--realtime, --world, bridge]
         set:
           start_paused: true          # until hyq_sim_control resumes it, everything being up
-          initial_posture:
-            base_position: [-0.4735, 0.0032, 1.1905]
-            base_orientation: [1.0, 0.0, 0.0, 0.0]
-            q: [0.3309, 0.9152, -1.3624, 0.3208, 0.5659, -1.4225, 0.3309, -0.9152, 1.3624, 0.3208, -0.5659, 1.4225]
+          initial_posture: bridge_start   # config/robot/postures.yaml
         nice: -10
         rt_priority: 60
   offboard:
