@@ -109,8 +109,7 @@ struct Builder {
         add_link(*child, b, origin);
         continue;
       }
-      if (j.type != urdf::Joint::REVOLUTE)
-        fail("joint '" + j.name + "': only revolute and fixed joints are simulated");
+      if (j.type != urdf::Joint::REVOLUTE) fail("joint '" + j.name + "': only revolute and fixed joints are simulated");
       const auto it = joint_index.find(j.name);
       if (it == joint_index.end()) fail("revolute joint '" + j.name + "' is not in the simulator's joint list");
       if (!j.limits) fail("joint '" + j.name + "' has no <limit>");
@@ -138,8 +137,7 @@ struct Builder {
 
 }  // namespace
 
-RobotDescription RobotDescription::from_urdf_file(const std::string& path,
-                                                  const std::vector<std::string>& joint_order,
+RobotDescription RobotDescription::from_urdf_file(const std::string& path, const std::vector<std::string>& joint_order,
                                                   const std::vector<std::string>& foot_links) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open the file");

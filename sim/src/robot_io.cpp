@@ -117,7 +117,9 @@ void TorqueSensorModel::measure(const Eigen::VectorXd& tau, NoiseSource& noise, 
 // --- actuators ---------------------------------------------------------------
 
 ActuatorModel::ActuatorModel(const ActuatorParams& params, Eigen::VectorXd effort, Eigen::VectorXd velocity)
-    : params_(params), effort_(std::move(effort)), velocity_(std::move(velocity)),
+    : params_(params),
+      effort_(std::move(effort)),
+      velocity_(std::move(velocity)),
       lagged_(Eigen::VectorXd::Zero(effort_.size())) {
   if (params.bandwidth_hz < 0) throw std::invalid_argument("actuator bandwidth must not be negative");
   if (velocity_.size() != effort_.size()) throw std::invalid_argument("effort and velocity limits differ in size");

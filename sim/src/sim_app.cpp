@@ -1,8 +1,8 @@
 #include "sim_app.hpp"
 
-#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <spdlog/spdlog.h>
 #include <time.h>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 
 #include <cmath>
 #include <random>
@@ -77,7 +77,7 @@ SimApp::SimApp(hyq::runtime::Process& p, const SimSetup& setup, SimBackend& back
   c_follower_holds_ = st.add_counter("follower_holds");
   c_follower_timeouts_ = st.add_counter("follower_timeouts");
   c_gap_ = st.add_counter("longest_command_gap_ns");
-  c_wall_ = st.add_counter("stepping_wall_ns");      // wall time from the first step to the last
+  c_wall_ = st.add_counter("stepping_wall_ns");       // wall time from the first step to the last
   c_overruns_ = st.add_counter("realtime_overruns");  // the realtime schedule slipped
   js_.header().session_id(session_);
   imu_.header().session_id(session_);
@@ -117,8 +117,10 @@ void SimApp::publish() {
   put(js_.tau(), m.tau);
   imu_.header().stamp_ns(stamp);
   imu_.has_orientation(m.imu.has_orientation);
-  if (m.imu.has_orientation) put(imu_.orientation(), m.imu.orientation);
-  else imu_.orientation() = {1, 0, 0, 0};
+  if (m.imu.has_orientation)
+    put(imu_.orientation(), m.imu.orientation);
+  else
+    imu_.orientation() = {1, 0, 0, 0};
   put(imu_.angular_velocity(), m.imu.angular_velocity);
   put(imu_.linear_acceleration(), m.imu.linear_acceleration);
 
@@ -205,8 +207,8 @@ void SimApp::handle_disturbance(const hyq::msg::Disturbance& d) {
   }
   st.increment(c_dist_);
   const std::uint64_t start = d.start_ns() == 0 ? backend_.time_ns() : d.start_ns();
-  p_.log().info("disturbance on '{}': force ({:.1f}, {:.1f}, {:.1f}) N from t = {:.3f} s for {:.3f} s", link,
-                force.x(), force.y(), force.z(), start * 1e-9, d.duration_ns() * 1e-9);
+  p_.log().info("disturbance on '{}': force ({:.1f}, {:.1f}, {:.1f}) N from t = {:.3f} s for {:.3f} s", link, force.x(),
+                force.y(), force.z(), start * 1e-9, d.duration_ns() * 1e-9);
 }
 
 void SimApp::handle_events() {
@@ -229,7 +231,8 @@ void SimApp::step() {
       st.set_state(ProcessState::running, setup_.lockstep ? "lockstep" : "realtime");
       p_.log().info("torque commands at t = {:.3f} s: control resumed", t);
       break;
-    case SimBackend::Watchdog::unchanged: break;
+    case SimBackend::Watchdog::unchanged:
+      break;
   }
   st.set(c_gap_, backend_.longest_command_gap_ns());
   st.set(c_steps_, backend_.steps());
@@ -252,10 +255,11 @@ bool SimApp::finish_if_done() {
   st.set_state(ProcessState::waiting, "finished");
   p_.publish_status();
   if (setup_.lockstep)
-    p_.log().info("stopped stepping at t = {:.3f} s ({} steps) after {:.2f} s wall (real-time factor {:.1f}); "
-                  "round trip state -> command median {:.0f} us, p99 {:.0f} us",
-                  t_ns * 1e-9, st.counter(c_steps_), wall_s, t_ns * 1e-9 / wall_s, round_trip_->percentile(0.5),
-                  round_trip_->percentile(0.99));
+    p_.log().info(
+        "stopped stepping at t = {:.3f} s ({} steps) after {:.2f} s wall (real-time factor {:.1f}); "
+        "round trip state -> command median {:.0f} us, p99 {:.0f} us",
+        t_ns * 1e-9, st.counter(c_steps_), wall_s, t_ns * 1e-9 / wall_s, round_trip_->percentile(0.5),
+        round_trip_->percentile(0.99));
   else
     p_.log().info("stopped stepping at t = {:.3f} s ({} steps) after {:.2f} s wall; {} steps without their command",
                   t_ns * 1e-9, st.counter(c_steps_), wall_s, st.counter(c_missed_));
@@ -399,8 +403,10 @@ void SimApp::lockstep_tick() {
   if (!cycling_) {
     start_cycle();
   } else if (was_paused) {
-    if (answered_while_paused_) advance_or_hold();
-    else arm_deadline();
+    if (answered_while_paused_)
+      advance_or_hold();
+    else
+      arm_deadline();
     answered_while_paused_ = false;
   } else if (held_) {
     release_hold();
@@ -458,8 +464,8 @@ const hyq::runtime::LockstepFollowers::Follower* SimApp::follower_behind() {
     hyq::runtime::LockstepFollowers::Key key{};
     const auto& handle = info.publication_handle.value;
     for (std::size_t i = 0; i < key.size(); ++i) key[i] = handle[i];
-    followers_.report(key, progress_.name().to_string(), progress_.header().session_id(),
-                      progress_.header().stamp_ns(), wall_ns());
+    followers_.report(key, progress_.name().to_string(), progress_.header().session_id(), progress_.header().stamp_ns(),
+                      wall_ns());
   }
   return followers_.behind(backend_.time_ns(), session_, follower_lag_ns_);
 }

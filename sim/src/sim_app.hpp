@@ -85,23 +85,23 @@ class SimApp {
   bool world_reset_pending_ = false;  // a reset came: the lockstep cycle restarts from it
   std::optional<std::uint64_t> last_cmd_stamp_;
   std::uint64_t wall_first_step_ = 0;
-  std::uint64_t published_at_utc_ = 0;  // system clock, as DDS stamps receptions
+  std::uint64_t published_at_utc_ = 0;                          // system clock, as DDS stamps receptions
   std::unique_ptr<hyq::runtime::LatencyHistogram> round_trip_;  // state out -> its command in
 
   // lockstep: everything below, and the backend, under step_mutex_
   std::mutex step_mutex_;
-  bool degraded_ = false;             // after a miss: short waits
-  std::uint64_t awaiting_ = 0;        // stamp of the published state whose answer is due
-  bool cycling_ = false;              // states are out and answers expected
+  bool degraded_ = false;       // after a miss: short waits
+  std::uint64_t awaiting_ = 0;  // stamp of the published state whose answer is due
+  bool cycling_ = false;        // states are out and answers expected
   bool answered_while_paused_ = false;
-  std::uint64_t deadline_ = 0;        // wall time the answer is due by
+  std::uint64_t deadline_ = 0;  // wall time the answer is due by
   hyq::runtime::LockstepFollowers followers_;
   hyq::msg::LockstepProgress progress_;
   std::uint64_t follower_lag_ns_, follower_timeout_ns_;
-  bool held_ = false;                 // answered, but a follower is behind
+  bool held_ = false;  // answered, but a follower is behind
   bool hold_logged_ = false;
-  std::uint64_t held_since_ = 0;      // wall time
-  std::string held_for_;              // the follower the hold began for
+  std::uint64_t held_since_ = 0;  // wall time
+  std::string held_for_;          // the follower the hold began for
 };
 
 }  // namespace hyq::sim

@@ -73,8 +73,10 @@ SimBackend::Watchdog SimBackend::step() {
     damping_ = false;
     change = Watchdog::resumed;
   }
-  if (damping_) tau_wanted_ = -params_.watchdog_damping * world_.state().qd;
-  else tau_wanted_ = due->tau;
+  if (damping_)
+    tau_wanted_ = -params_.watchdog_damping * world_.state().qd;
+  else
+    tau_wanted_ = due->tau;
   actuators_.apply(tau_wanted_, world_.state().qd, params_.sim.dt, tau_applied_);
   for (auto it = pushes_.begin(); it != pushes_.end();) {
     if (t_ns_ >= it->end_ns) {

@@ -142,8 +142,7 @@ SimSetup read_sim_setup(const Config& cfg, const SimCommandLine& cli) {
     cfg.fail("lockstep.follower_lag_s", "must be at least two progress periods (0.1 s)");
   if (!(s.follower_timeout_s > 0.0 && s.follower_timeout_s <= 3600.0))
     cfg.fail("lockstep.follower_timeout_s", "must be in (0, 3600] s");
-  s.backend.watchdog_ns =
-      static_cast<std::uint64_t>(std::llround(cfg.get<double>("watchdog.timeout_s", 0.010) * 1e9));
+  s.backend.watchdog_ns = static_cast<std::uint64_t>(std::llround(cfg.get<double>("watchdog.timeout_s", 0.010) * 1e9));
   s.backend.watchdog_damping = cfg.get<double>("watchdog.damping", 40.0);
   const double stop_after_s = cfg.get<double>("stop_after_s", 0.0);
   s.stop_after_ns = stop_after_s > 0 ? static_cast<std::uint64_t>(std::llround(stop_after_s * 1e9)) : 0;

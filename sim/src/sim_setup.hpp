@@ -19,18 +19,18 @@ struct SimCommandLine {
 };
 
 struct SimSetup {
-  RobotDescription robot;         // as the URDF gives it
-  ModelErrorParams model_error;   // how the simulated robot differs from it
+  RobotDescription robot;        // as the URDF gives it
+  ModelErrorParams model_error;  // how the simulated robot differs from it
   BackendParams backend;
   Posture initial;
-  std::string world;              // its name or file (config/world/)
+  std::string world;  // its name or file (config/world/)
   std::uint64_t seed = 1;
   bool lockstep = true;
-  double lockstep_timeout_s = 0.5;   // wall time for the answer to a state
-  double degraded_timeout_s = 0.001; // ... after a missed one
-  double follower_lag_s = 0.5;       // robot time a follower may be behind
-  double follower_timeout_s = 5.0;   // wall time without a report: gone
-  std::uint64_t stop_after_ns = 0;   // 0: never
+  double lockstep_timeout_s = 0.5;    // wall time for the answer to a state
+  double degraded_timeout_s = 0.001;  // ... after a missed one
+  double follower_lag_s = 0.5;        // robot time a follower may be behind
+  double follower_timeout_s = 5.0;    // wall time without a report: gone
+  std::uint64_t stop_after_ns = 0;    // 0: never
   bool start_paused = false;
 };
 

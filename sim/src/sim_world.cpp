@@ -3,9 +3,9 @@
 #include <ode/ode.h>
 
 #include <algorithm>
-#include <utility>
 #include <mutex>
 #include <stdexcept>
+#include <utility>
 
 namespace hyq::sim {
 
@@ -68,7 +68,7 @@ struct SimWorld::Impl {
   std::vector<dBodyID> bodies;
   std::vector<dJointID> joints;
   std::vector<dGeomID> geoms;
-  std::vector<GeomTag> tags;   // stable storage for geom user data
+  std::vector<GeomTag> tags;  // stable storage for geom user data
   GeomTag world_tag;
   ContactParams world_contact;
   // foot contact feedback of the current substep
@@ -79,7 +79,7 @@ struct SimWorld::Impl {
   std::uint32_t non_foot_bodies = 0;
   std::array<bool, 4> foot_touch{};
   bool self_collision = true;
-  std::vector<int> limb;    // per body: the trunk's child it hangs from (-1: the trunk)
+  std::vector<int> limb;  // per body: the trunk's child it hangs from (-1: the trunk)
   std::uint32_t self_bodies = 0;
 
   bool may_touch(const GeomTag& t1, const GeomTag& t2) const {
@@ -97,9 +97,7 @@ struct SimWorld::Impl {
     c.surface.soft_cfm = 1.0 / (h * p.kp + p.kd);
   }
 
-  static void near_callback(void* data, dGeomID o1, dGeomID o2) {
-    static_cast<Impl*>(data)->collide(o1, o2);
-  }
+  static void near_callback(void* data, dGeomID o1, dGeomID o2) { static_cast<Impl*>(data)->collide(o1, o2); }
 
   void collide(dGeomID o1, dGeomID o2) {
     const auto* t1 = static_cast<const GeomTag*>(dGeomGetData(o1));
@@ -159,7 +157,8 @@ SimWorld::SimWorld(RobotDescription robot, const SimParams& params)
   if (robot_.feet.size() != 4) throw std::invalid_argument("the simulator needs four feet");
   if (params_.substeps < 1) throw std::invalid_argument("substeps must be at least 1");
   if (params_.self_collision && !ode_collides_cylinders())
-    throw std::invalid_argument("self_collision needs ODE built with libccd (leg against leg is cylinder against cylinder)");
+    throw std::invalid_argument(
+        "self_collision needs ODE built with libccd (leg against leg is cylinder against cylinder)");
   Impl& w = *impl_;
   w.h = params_.dt / params_.substeps;
   w.world = dWorldCreate();
@@ -217,9 +216,15 @@ SimWorld::SimWorld(RobotDescription robot, const SimParams& params)
     for (const Shape& s : body.shapes) {
       dGeomID g = nullptr;
       switch (s.kind) {
-        case Shape::Kind::box: g = dCreateBox(w.space, s.size.x(), s.size.y(), s.size.z()); break;
-        case Shape::Kind::cylinder: g = dCreateCylinder(w.space, s.size.x(), s.size.y()); break;
-        case Shape::Kind::sphere: g = dCreateSphere(w.space, s.size.x()); break;
+        case Shape::Kind::box:
+          g = dCreateBox(w.space, s.size.x(), s.size.y(), s.size.z());
+          break;
+        case Shape::Kind::cylinder:
+          g = dCreateCylinder(w.space, s.size.x(), s.size.y());
+          break;
+        case Shape::Kind::sphere:
+          g = dCreateSphere(w.space, s.size.x());
+          break;
       }
       dGeomSetBody(g, b);
       const Eigen::Vector3d off = s.in_body.translation() - body.com;
@@ -336,8 +341,7 @@ void SimWorld::step(const Eigen::VectorXd& tau) {
       dJointAddHingeTorque(w.joints[i], t);
     }
     for (const auto& pw : pending_) {
-      dBodyAddForceAtPos(w.bodies[pw.body], pw.force.x(), pw.force.y(), pw.force.z(), pw.at.x(), pw.at.y(),
-                         pw.at.z());
+      dBodyAddForceAtPos(w.bodies[pw.body], pw.force.x(), pw.force.y(), pw.force.z(), pw.at.x(), pw.at.y(), pw.at.z());
       dBodyAddTorque(w.bodies[pw.body], pw.torque.x(), pw.torque.y(), pw.torque.z());
     }
     w.n_feedback = 0;

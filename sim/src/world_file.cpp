@@ -10,8 +10,8 @@ using hyq::runtime::Config;
 using hyq::runtime::ConfigError;
 
 std::string world_file(const std::string& name_or_path) {
-  const bool is_path = name_or_path.find('/') != std::string::npos ||
-                       std::filesystem::path(name_or_path).extension() == ".yaml";
+  const bool is_path =
+      name_or_path.find('/') != std::string::npos || std::filesystem::path(name_or_path).extension() == ".yaml";
   const std::string relative = is_path ? name_or_path : "world/" + name_or_path + ".yaml";
   if (std::filesystem::path(relative).is_absolute()) return relative;
   return hyq::runtime::Process::config_path(relative);
@@ -20,8 +20,7 @@ std::string world_file(const std::string& name_or_path) {
 WorldParams read_world(const std::string& name_or_path) {
   if (name_or_path.empty()) throw ConfigError("world: no world named");
   const std::string path = world_file(name_or_path);
-  if (!std::filesystem::exists(path))
-    throw ConfigError(path + ": no such world file (world '" + name_or_path + "')");
+  if (!std::filesystem::exists(path)) throw ConfigError(path + ": no such world file (world '" + name_or_path + "')");
   const Config cfg = Config::load(path);
   WorldParams w;
   const std::string kind = cfg.get<std::string>("kind");

@@ -48,16 +48,17 @@ void expect_one_line_error(const Case& c) {
   const auto& lines = e.lines;
   ASSERT_TRUE(info.exited) << c.exe << " kept running";
   EXPECT_NE(info.code, 0);
-  ASSERT_EQ(lines.size(), 1u) << c.exe << " printed:\n" << [&] {
-    std::string all;
-    for (const auto& l : lines) all += l + "\n";
-    return all;
-  }();
+  ASSERT_EQ(lines.size(), 1u) << c.exe << " printed:\n"
+                              << [&] {
+                                   std::string all;
+                                   for (const auto& l : lines) all += l + "\n";
+                                   return all;
+                                 }();
   EXPECT_NE(lines[0].find(c.file), std::string::npos) << lines[0];
   EXPECT_NE(lines[0].find("error"), std::string::npos) << lines[0];
 }
 
-const char* kProcesses[] = {"hyq_sim",      "hyq_joint_impedance", "hyq_recorder",      "hyq_estimator",
+const char* kProcesses[] = {"hyq_sim",      "hyq_joint_impedance",  "hyq_recorder",      "hyq_estimator",
                             "hyq_balancer", "hyq_motion_generator", "hyq_posture_player"};
 
 TEST(BadInput, MalformedYamlStopsEveryProcess) {
@@ -86,13 +87,14 @@ TEST(BadInput, MalformedUrdfStopsTheProcessesThatLoadIt) {
 }
 
 TEST(BadInput, MalformedQosProfileStopsEveryProcess) {
-  const std::string xml = write_file("bad.xml", "<?xml version=\"1.0\"?><dds><profiles><participant profile_name=\"x\">");
+  const std::string xml =
+      write_file("bad.xml", "<?xml version=\"1.0\"?><dds><profiles><participant profile_name=\"x\">");
   for (const char* exe : kProcesses) expect_one_line_error({exe, xml, {"--qos-file", xml}});
   // a valid file without the profiles the process needs
-  const std::string empty = write_file(
-      "empty.xml",
-      "<?xml version=\"1.0\"?><dds xmlns=\"http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles\"><profiles>"
-      "<participant profile_name=\"hyq\"><rtps/></participant></profiles></dds>");
+  const std::string empty =
+      write_file("empty.xml",
+                 "<?xml version=\"1.0\"?><dds xmlns=\"http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles\"><profiles>"
+                 "<participant profile_name=\"hyq\"><rtps/></participant></profiles></dds>");
   expect_one_line_error({"hyq_sim", empty, {"--qos-file", empty}});
 }
 
@@ -102,14 +104,16 @@ TEST(BadInput, MalformedQosProfileStopsEveryProcess) {
 // naming the file: an unreachable posture script, a phase list that lifts
 // twice, estimator thresholds the wrong way round.
 TEST(BadInput, UnusableComponentConfigurationsNameTheFile) {
-  const std::string script = write_file("unreachable.yaml",
-      "nominal_posture: [-0.2, 0.75, -1.5, -0.2, 0.75, -1.5, -0.2, -0.75, 1.5, -0.2, -0.75, 1.5]\n"
-      "kp: [400, 400, 400, 400, 400, 400, 400, 400, 400, 400, 400, 400]\n"
-      "kd: [12, 12, 12, 12, 12, 12, 12, 12, 12, 12, 12, 12]\n"
-      "keyframes:\n  - {t: 0.0}\n  - {t: 1.0, trunk: [0, 0, 0.5, 0, 0, 0]}\n");
+  const std::string script =
+      write_file("unreachable.yaml",
+                 "nominal_posture: [-0.2, 0.75, -1.5, -0.2, 0.75, -1.5, -0.2, -0.75, 1.5, -0.2, -0.75, 1.5]\n"
+                 "kp: [400, 400, 400, 400, 400, 400, 400, 400, 400, 400, 400, 400]\n"
+                 "kd: [12, 12, 12, 12, 12, 12, 12, 12, 12, 12, 12, 12]\n"
+                 "keyframes:\n  - {t: 0.0}\n  - {t: 1.0, trunk: [0, 0, 0.5, 0, 0, 0]}\n");
   expect_one_line_error({"hyq_posture_player", script, {"--config", script}});
   const std::string phases = write_file("phases.yaml",
-      "phases:\n  - {kind: lift_off, pair: RF_LH, duration_s: 1.0}\n  - {kind: lift_off, pair: RF_LH, duration_s: 1.0}\n");
+                                        "phases:\n  - {kind: lift_off, pair: RF_LH, duration_s: 1.0}\n  - {kind: "
+                                        "lift_off, pair: RF_LH, duration_s: 1.0}\n");
   expect_one_line_error({"hyq_motion_generator", phases, {"--config", phases}});
   const std::string est = write_file("estimator_bad.yaml", "contact: {force_on_n: 10.0, force_off_n: 40.0}\n");
   expect_one_line_error({"hyq_estimator", est, {"--config", est}});
@@ -120,7 +124,8 @@ TEST(BadInput, UnusableComponentConfigurationsNameTheFile) {
 // in the file or given with --set; it is never ignored in silence.
 TEST(BadInput, AKeyTheProcessDoesNotReadStopsItNamingTheFileAndTheKey) {
   for (const char* exe : kProcesses) {
-    const auto [info, lines] = run_to_exit(std::string("bad-key-") + exe, exe, {"--set", "no_such_section.no_such_key=1"});
+    const auto [info, lines] =
+        run_to_exit(std::string("bad-key-") + exe, exe, {"--set", "no_such_section.no_such_key=1"});
     ASSERT_TRUE(info.exited) << exe << " kept running";
     EXPECT_EQ(info.code, 2) << exe;
     ASSERT_EQ(lines.size(), 1u) << exe;

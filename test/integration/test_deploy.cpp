@@ -25,9 +25,7 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-std::string shipped(const std::string& name) {
-  return (fs::path(HYQ_SOURCE_DIR) / "deploy/manifests" / name).string();
-}
+std::string shipped(const std::string& name) { return (fs::path(HYQ_SOURCE_DIR) / "deploy/manifests" / name).string(); }
 
 std::string read_text(const std::string& path) {
   std::ifstream in(path);
@@ -136,7 +134,8 @@ TEST(Discovery, ABadPeerOrServerAddressStopsAProcessAtStart) {
     // the last: Fast DDS's own variable would override --peers
     const bool env = k == cases.size();
     const auto& [args, message] =
-        env ? std::pair<std::vector<std::string>, std::string>{{"--peers", "10.0.0.1"}, "ROS_DISCOVERY_SERVER=10.9.9.9:11811 is set"}
+        env ? std::pair<std::vector<std::string>, std::string>{{"--peers", "10.0.0.1"},
+                                                               "ROS_DISCOVERY_SERVER=10.9.9.9:11811 is set"}
             : cases[k];
     hyq::launcher::ProcessGroup group;
     hyq::launcher::ChildSpec spec;
@@ -191,9 +190,11 @@ TEST(Launch, AMissingExecutableStopsItBeforeAnythingStarts) {
   const fs::path dir = fs::temp_directory_path() / ("hyq-launch-exe-" + std::to_string(getpid()));
   fs::create_directories(dir);
   const std::string manifest = write_file(
-      dir / "m.yaml", "hosts:\n  a:\n    processes:\n      - {executable: hyq_recorder}\n      - {executable: hyq_no_such}\n");
+      dir / "m.yaml",
+      "hosts:\n  a:\n    processes:\n      - {executable: hyq_recorder}\n      - {executable: hyq_no_such}\n");
   hyq::launcher::ProcessGroup group;
-  const auto i = group.start(launch({manifest, "--host", "a", "--log-dir", (dir / "logs").string()}, dir / "launch.log"));
+  const auto i =
+      group.start(launch({manifest, "--host", "a", "--log-dir", (dir / "logs").string()}, dir / "launch.log"));
   const auto info = group.wait(i, 20s);
   ASSERT_TRUE(info.exited);
   EXPECT_EQ(info.code, 2);
@@ -205,10 +206,10 @@ TEST(Launch, AMissingExecutableStopsItBeforeAnythingStarts) {
 TEST(Launch, ListGivesCommandLinesAShellReadsBackWordForWord) {
   const fs::path dir = fs::temp_directory_path() / ("hyq-launch-list-" + std::to_string(getpid()));
   fs::create_directories(dir);
-  const std::string manifest = write_file(
-      dir / "m.yaml",
-      "hosts:\n  a:\n    processes:\n      - {executable: hyq_recorder, args: [-o, \"it's a trace.mcap\"],"
-      " set: {note: {a: [1, 2]}}}\n");
+  const std::string manifest =
+      write_file(dir / "m.yaml",
+                 "hosts:\n  a:\n    processes:\n      - {executable: hyq_recorder, args: [-o, \"it's a trace.mcap\"],"
+                 " set: {note: {a: [1, 2]}}}\n");
   const std::string out = (dir / "list.txt").string();
   ASSERT_EQ(std::system((hyq::test::bin("hyq_launch") + " " + manifest + " --list --domain 7 > " + out).c_str()), 0);
   std::ifstream in(out);
@@ -223,8 +224,17 @@ TEST(Launch, ListGivesCommandLinesAShellReadsBackWordForWord) {
   std::ifstream w(words);
   std::vector<std::string> got;
   for (std::string l; std::getline(w, l);) got.push_back(l);
-  const std::vector<std::string> want{hyq::test::bin("hyq_recorder"), "--name", "hyq_recorder", "--domain", "7",
-                                      "--profile", "hyq", "-o", "it's a trace.mcap", "--set", "note={a: [1, 2]}"};
+  const std::vector<std::string> want{hyq::test::bin("hyq_recorder"),
+                                      "--name",
+                                      "hyq_recorder",
+                                      "--domain",
+                                      "7",
+                                      "--profile",
+                                      "hyq",
+                                      "-o",
+                                      "it's a trace.mcap",
+                                      "--set",
+                                      "note={a: [1, 2]}"};
   EXPECT_EQ(got, want);
   fs::remove_all(dir);
 }
@@ -271,7 +281,8 @@ class TwoHosts : public ::testing::Test {
     ns_ = {"hyq-on-" + id, "hyq-off-" + id};
     router_ = "hyq-rt-" + id;
     veth_ = {"hqa" + id, "hqb" + id};
-    for (const auto& n : {ns_[0], ns_[1], router_}) sh("ip netns del " + n);  // a stale one of a killed run with this pid
+    for (const auto& n : {ns_[0], ns_[1], router_})
+      sh("ip netns del " + n);  // a stale one of a killed run with this pid
     if (sh("ip netns add " + ns_[0]) != 0) GTEST_SKIP() << "ip netns add failed (no iproute2, or not permitted)";
     made_.push_back(ns_[0]);
     for (const auto& n : routed_ ? std::vector<std::string>{ns_[1], router_} : std::vector<std::string>{ns_[1]}) {
@@ -283,11 +294,14 @@ class TwoHosts : public ::testing::Test {
       if (routed_) {
         // host k on subnet k + 1, the router at .1 of each
         const std::string r = "hqr" + std::to_string(k) + id;
-        ASSERT_EQ(sh("ip link add " + veth_[k] + " netns " + ns_[k] + " type veth peer name " + r + " netns " + router_), 0);
+        ASSERT_EQ(
+            sh("ip link add " + veth_[k] + " netns " + ns_[k] + " type veth peer name " + r + " netns " + router_), 0);
         ASSERT_EQ(sh("ip -n " + router_ + " addr add " + subnet(k) + "1/24 dev " + r), 0);
         ASSERT_EQ(sh("ip -n " + router_ + " link set " + r + " up"), 0);
       } else if (k == 0) {
-        ASSERT_EQ(sh("ip link add " + veth_[0] + " netns " + ns_[0] + " type veth peer name " + veth_[1] + " netns " + ns_[1]), 0);
+        ASSERT_EQ(sh("ip link add " + veth_[0] + " netns " + ns_[0] + " type veth peer name " + veth_[1] + " netns " +
+                     ns_[1]),
+                  0);
       }
       ASSERT_EQ(sh(n + "addr add " + address(k) + "/24 dev " + veth_[k]), 0);
       ASSERT_EQ(sh(n + "link set " + veth_[k] + " up"), 0);
@@ -388,7 +402,8 @@ void TwoHosts::walk_across(const std::string& extra) {
   // following the offboard balancer's references
   const std::string mg_log = (dir / "offboard" / "hyq_motion_generator.log").string();
   bool walking = false;
-  for (const auto until = std::chrono::steady_clock::now() + 60s; !walking && std::chrono::steady_clock::now() < until;) {
+  for (const auto until = std::chrono::steady_clock::now() + 60s;
+       !walking && std::chrono::steady_clock::now() < until;) {
     std::this_thread::sleep_for(200ms);
     walking = read_text(mg_log).find("move_along_line") != std::string::npos;
   }
@@ -412,14 +427,16 @@ void TwoHosts::walk_across(const std::string& extra) {
   // the offboard hyq_sim_control resumed the onboard simulator once all were up
   EXPECT_THAT(read_text((dir / "offboard" / "hyq_sim_control.log").string()), ::testing::HasSubstr("sent resume"));
   // every process of both hosts ended cleanly (hyq_launch: 1 otherwise)
-  for (int k = 0; k < 2; ++k) EXPECT_EQ(group.info(host[k]).code, 0) << names[k] << ": " << read_text((dir / (std::string(names[k]) + ".log")).string());
+  for (int k = 0; k < 2; ++k)
+    EXPECT_EQ(group.info(host[k]).code, 0)
+        << names[k] << ": " << read_text((dir / (std::string(names[k]) + ".log")).string());
 
   // the offboard trace holds the onboard topics
   ASSERT_TRUE(fs::exists(trace));
   hyq::mcap::Reader reader(trace.string());
   std::map<std::string, std::size_t> count;
   reader.read_messages([&](const hyq::mcap::MessageView& m) { ++count[m.channel->topic]; });
-  EXPECT_GT(count["hyq/robot/joint_state"], 2000u);    // onboard, 1 kHz
+  EXPECT_GT(count["hyq/robot/joint_state"], 2000u);     // onboard, 1 kHz
   EXPECT_GT(count["hyq/robot/torque_command"], 2000u);  // onboard, 1 kHz
   EXPECT_GT(count["hyq/estimator/base_state"], 2000u);  // onboard
   EXPECT_GT(count["hyq/motion/command"], 500u);         // offboard, 250 Hz
@@ -458,8 +475,8 @@ TEST_F(TwoHostsBehindARouter, UnicastPeersOrADiscoveryServerJoinThem) {
     };
     sim = with_common(sim);
     const std::size_t sim_index = group.start(in_namespace(0, "sim", sim, dir / (tag + "-sim.log")));
-    std::vector<std::string> control = {hyq::test::bin("hyq_sim_control"), "resume", "--wait-for", "hyq_sim",
-                                        "--timeout", joined ? "30" : "5"};
+    std::vector<std::string> control = {
+        hyq::test::bin("hyq_sim_control"), "resume", "--wait-for", "hyq_sim", "--timeout", joined ? "30" : "5"};
     control = with_common(control);
     const std::size_t c = group.start(in_namespace(1, "control", control, dir / (tag + "-control.log")));
     const auto ended = group.wait(c, 40s);

@@ -28,7 +28,8 @@ TEST(SimIo, DisturbanceOnTheTrunkChangesTheMomentumByItsImpulse) {
   auto writer = sys.dds().make_writer<hyq::msg::DisturbancePubSubType>(topic::disturbance);
   sys.start("hyq_sim", "sim", kHighUp);
   hyq::msg::GroundTruth gt;
-  ASSERT_TRUE(System::wait_until([&] { return gt_reader.take_latest(gt) && gt.header().stamp_ns() > 100'000'000; }, 20s));
+  ASSERT_TRUE(
+      System::wait_until([&] { return gt_reader.take_latest(gt) && gt.header().stamp_ns() > 100'000'000; }, 20s));
   ASSERT_TRUE(System::wait_until([&] { return writer.matched() >= 1; }, 10s));
   const std::uint64_t start = gt.header().stamp_ns() + 200'000'000;  // 0.2 s ahead
   const double mass = 84.756, force = 100.0, duration = 0.2;
@@ -63,8 +64,9 @@ TEST(SimIo, SensorNoiseAndBiasAreAsConfigured) {
   hyq::runtime::Reader<hyq::msg::JointStatePubSubType> js_reader{
       sys.dds().reader_for<hyq::msg::JointStatePubSubType>(topic::joint_state, "record.reader")};
   std::vector<std::string> args = kHighUp;
-  args.insert(args.end(), {"--set", "noise={enabled: true, gyro_std: 0.002, gyro_bias: [0.01, -0.02, 0.0], "
-                                    "encoder_q_std: 0.001, accel_std: 0.0, accel_bias: [0, 0, 0]}",
+  args.insert(args.end(), {"--set",
+                           "noise={enabled: true, gyro_std: 0.002, gyro_bias: [0.01, -0.02, 0.0], "
+                           "encoder_q_std: 0.001, accel_std: 0.0, accel_bias: [0, 0, 0]}",
                            "--seed", "3"});
   sys.start("hyq_sim", "sim", args);
   std::vector<double> gx, gy, q0;
@@ -107,7 +109,8 @@ TEST(SimIo, PauseStopsRobotTimeAndResetRestoresThePosture) {
   auto ctl = sys.dds().make_writer<hyq::msg::SimControlPubSubType>(topic::sim_control);
   sys.start("hyq_sim", "sim", kHighUp);
   hyq::msg::GroundTruth gt;
-  ASSERT_TRUE(System::wait_until([&] { return gt_reader.take_latest(gt) && gt.header().stamp_ns() > 300'000'000; }, 20s));
+  ASSERT_TRUE(
+      System::wait_until([&] { return gt_reader.take_latest(gt) && gt.header().stamp_ns() > 300'000'000; }, 20s));
   ASSERT_TRUE(System::wait_until([&] { return ctl.matched() >= 1; }, 10s));
   hyq::msg::SimControl c;
   c.command(hyq::msg::SIM_PAUSE);

@@ -6,8 +6,8 @@
 #include <hyq/msgs/JointStatePubSubTypes.h>
 #include <hyq/msgs/TorqueCommandPubSubTypes.h>
 
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <mutex>
 
 #include "harness.hpp"
@@ -98,7 +98,8 @@ TEST(System, RobotStands) {
   EXPECT_GT(w.trunk_height(), kStandingHeight);
   EXPECT_FALSE(w.gt.non_foot_contact());
   for (int f = 0; f < 4; ++f) EXPECT_TRUE(w.gt.foot_contact()[f]) << "foot " << f;
-  for (std::size_t i = 0; i < sys.group().size(); ++i) EXPECT_EQ(sys.group().stop(i).code, 0) << sys.group().spec(i).name;
+  for (std::size_t i = 0; i < sys.group().size(); ++i)
+    EXPECT_EQ(sys.group().stop(i).code, 0) << sys.group().spec(i).name;
 }
 
 TEST(System, WatchdogDampsWhenTheImpedanceDiesAndARestartedOneResumes) {
@@ -119,7 +120,12 @@ TEST(System, WatchdogDampsWhenTheImpedanceDiesAndARestartedOneResumes) {
   // once in CI; see docs/deployment.md, "Participant profiles".)
   sys.group().signal(imp, SIGTERM);
   ASSERT_TRUE(sys.group().wait(imp, 10s).exited);
-  ASSERT_TRUE(System::wait_until([&] { w.poll(); return w.first_damping_stamp != 0; }, 10s))
+  ASSERT_TRUE(System::wait_until(
+      [&] {
+        w.poll();
+        return w.first_damping_stamp != 0;
+      },
+      10s))
       << "the simulator never reported damping";
   // The last command drives one period; damping must follow within 10 ms of
   // robot time without commands.
@@ -131,7 +137,12 @@ TEST(System, WatchdogDampsWhenTheImpedanceDiesAndARestartedOneResumes) {
   // A new impedance: the simulator, left running, resumes control.
   const std::uint64_t restart_time = w.robot_time();
   sys.start("hyq_joint_impedance", "impedance_2");
-  ASSERT_TRUE(System::wait_until([&] { w.poll(); return w.last_torque_mode_stamp > restart_time; }, 20s))
+  ASSERT_TRUE(System::wait_until(
+      [&] {
+        w.poll();
+        return w.last_torque_mode_stamp > restart_time;
+      },
+      20s))
       << "control did not resume";
   const std::uint64_t resumed = w.last_torque_mode_stamp;
   ASSERT_TRUE(System::wait_until([&] { return w.robot_time() > resumed + 3'000'000'000ull; }, 30s));
@@ -155,7 +166,12 @@ TEST(System, StrongerImpedanceTakesOverWithoutAGap) {
   const std::uint64_t missed_before = status.counter("sim", "torque_commands_missed");
 
   sys.start("hyq_joint_impedance", "impedance_strong", {"--strength", "20"});
-  ASSERT_TRUE(System::wait_until([&] { w.poll(); return w.writer_changes > changes_before; }, 20s))
+  ASSERT_TRUE(System::wait_until(
+      [&] {
+        w.poll();
+        return w.writer_changes > changes_before;
+      },
+      20s))
       << "the stronger impedance never took over";
   const std::uint64_t takeover = w.writer_change_stamp;
   ASSERT_TRUE(System::wait_until([&] { return w.robot_time() > takeover + 1'000'000'000ull; }, 10s));

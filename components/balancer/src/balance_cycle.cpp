@@ -36,7 +36,8 @@ void BalanceCycle::reset() {
 }
 
 void BalanceCycle::set_mode(CycleMode mode, std::optional<StancePair> pair, BalancerVerdict verdict, bool usable) {
-  const bool balance_family = mode == CycleMode::balance || mode == CycleMode::lift_off || mode == CycleMode::touch_down;
+  const bool balance_family =
+      mode == CycleMode::balance || mode == CycleMode::lift_off || mode == CycleMode::touch_down;
   cycle_.mode_changed = mode != mode_ || (balance_family && pair != last_pair_) ||
                         (mode == CycleMode::refused && verdict != last_verdict_) ||
                         (mode == CycleMode::full_stance && usable != last_usable_);
@@ -47,9 +48,8 @@ void BalanceCycle::set_mode(CycleMode mode, std::optional<StancePair> pair, Bala
   cycle_.mode = mode;
 }
 
-const CycleOutput& BalanceCycle::step(std::uint64_t stamp_ns, const model::JointVector& q,
-                                      const model::JointVector& qd, const CycleBaseState& base,
-                                      const CycleCommand& command) {
+const CycleOutput& BalanceCycle::step(std::uint64_t stamp_ns, const model::JointVector& q, const model::JointVector& qd,
+                                      const CycleBaseState& base, const CycleCommand& command) {
   CycleOutput& c = cycle_;
   c.mode_changed = false;
   c.base_state_usable = base.usable;
@@ -85,9 +85,10 @@ const CycleOutput& BalanceCycle::step(std::uint64_t stamp_ns, const model::Joint
     in_.yd_m_ref = command.yd_m_ref;
     in_.ydd_m_ff = command.ydd_m_ff;
     // the observer restarts after a pause longer than a few periods
-    in_.dt_s = last_balance_stamp_ && stamp_ns > *last_balance_stamp_ && stamp_ns - *last_balance_stamp_ <= 3 * period_ns_
-                   ? static_cast<double>(stamp_ns - *last_balance_stamp_) * 1e-9
-                   : 0.0;
+    in_.dt_s =
+        last_balance_stamp_ && stamp_ns > *last_balance_stamp_ && stamp_ns - *last_balance_stamp_ <= 3 * period_ns_
+            ? static_cast<double>(stamp_ns - *last_balance_stamp_) * 1e-9
+            : 0.0;
     last_balance_stamp_ = stamp_ns;
     const BalancerVerdict verdict = balancer_.step(in_, out_);
     c.balancer = &out_;
@@ -111,8 +112,8 @@ const CycleOutput& BalanceCycle::step(std::uint64_t stamp_ns, const model::Joint
     // full stance: hold the posture of the entry into it, weight on four feet
     if (mode_ != CycleMode::full_stance) q_hold_ = q;
     c.q_des = q_hold_;
-    model::compute_gravity_compensation(model_, data_, model::make_configuration(Eigen::Vector3d::Zero(), orientation, c.q_des),
-                                      c.stance, gc_);
+    model::compute_gravity_compensation(
+        model_, data_, model::make_configuration(Eigen::Vector3d::Zero(), orientation, c.q_des), c.stance, gc_);
     c.tau_ff = gc_.tau;
     set_mode(CycleMode::full_stance, std::nullopt, BalancerVerdict::Ok, base.usable);
   }
@@ -123,13 +124,18 @@ const CycleOutput& BalanceCycle::step(std::uint64_t stamp_ns, const model::Joint
 
 std::string describe(const CycleOutput& out) {
   switch (out.mode) {
-    case CycleMode::idle: return "idle";
+    case CycleMode::idle:
+      return "idle";
     case CycleMode::full_stance:
       return out.base_state_usable ? "full stance" : "full stance (no converged base state yet)";
-    case CycleMode::refused: return std::string("refused: ") + to_string(out.verdict);
-    case CycleMode::lift_off: return std::string("lifting off, balancing on ") + to_string(*out.pair);
-    case CycleMode::touch_down: return std::string("touching down, balancing on ") + to_string(*out.pair);
-    case CycleMode::balance: return std::string("balancing on ") + to_string(*out.pair);
+    case CycleMode::refused:
+      return std::string("refused: ") + to_string(out.verdict);
+    case CycleMode::lift_off:
+      return std::string("lifting off, balancing on ") + to_string(*out.pair);
+    case CycleMode::touch_down:
+      return std::string("touching down, balancing on ") + to_string(*out.pair);
+    case CycleMode::balance:
+      return std::string("balancing on ") + to_string(*out.pair);
   }
   return "";
 }

@@ -6,7 +6,7 @@
 namespace hyq::balancer {
 
 bool solve_balance(const VirtualMatrix& Hv, const VirtualVector& Cv, double L_dddot, const MotionVector& ydd_m,
-                  double gravity, BalanceSolution& out, double min_abs_det) {
+                   double gravity, BalanceSolution& out, double min_abs_det) {
   out.ok = false;
   out.tau0 = -L_dddot / gravity;
   const double a00 = Hv(kY0, kYp), a01 = Hv(kY0, kYh);

@@ -37,15 +37,24 @@ const char* to_string(Feedforward f) { return f == Feedforward::Paper ? "paper" 
 
 const char* to_string(BalancerVerdict v) {
   switch (v) {
-    case BalancerVerdict::Ok: return "ok";
-    case BalancerVerdict::InvalidInput: return "invalid input";
-    case BalancerVerdict::FeetTooClose: return "stance feet too close (or support line vertical)";
-    case BalancerVerdict::TrunkOnLine: return "trunk origin on the support line";
-    case BalancerVerdict::SingularStanceLeg: return "stance leg near a singularity";
-    case BalancerVerdict::TcNotPositive: return "T_c^2 not positive: posture cannot balance";
-    case BalancerVerdict::GvTooSmall: return "|G_v| too small: hip cannot move the CoM across the line";
-    case BalancerVerdict::SolveFailed: return "balance solve singular";
-    case BalancerVerdict::IkFailed: return "q_vip: stance leg IK failed";
+    case BalancerVerdict::Ok:
+      return "ok";
+    case BalancerVerdict::InvalidInput:
+      return "invalid input";
+    case BalancerVerdict::FeetTooClose:
+      return "stance feet too close (or support line vertical)";
+    case BalancerVerdict::TrunkOnLine:
+      return "trunk origin on the support line";
+    case BalancerVerdict::SingularStanceLeg:
+      return "stance leg near a singularity";
+    case BalancerVerdict::TcNotPositive:
+      return "T_c^2 not positive: posture cannot balance";
+    case BalancerVerdict::GvTooSmall:
+      return "|G_v| too small: hip cannot move the CoM across the line";
+    case BalancerVerdict::SolveFailed:
+      return "balance solve singular";
+    case BalancerVerdict::IkFailed:
+      return "q_vip: stance leg IK failed";
   }
   return "unknown";
 }
@@ -77,7 +86,8 @@ void Balancer::hold(const BalancerInput& in, BalancerVerdict verdict, BalancerOu
   out.q_vip = in.q;
   const double qn = in.base_orientation.norm();
   const Eigen::Quaterniond quat = qn > 1e-9 ? in.base_orientation : Eigen::Quaterniond::Identity();
-  ws_.q = model::make_configuration(in.base_position.allFinite() ? in.base_position : Eigen::Vector3d::Zero(), quat, in.q);
+  ws_.q =
+      model::make_configuration(in.base_position.allFinite() ? in.base_position : Eigen::Vector3d::Zero(), quat, in.q);
   const StancePair pair = (in.stance == StancePair::LF_RH) ? StancePair::LF_RH : StancePair::RF_LH;
   model::compute_gravity_compensation(model_, ws_.data, ws_.q, stance_set(pair), ws_.gravity_compensation);
   out.tau_ff = ws_.gravity_compensation.tau;
@@ -128,7 +138,7 @@ BalancerVerdict Balancer::support_and_states(const BalancerInput& in, BalancerOu
   const Eigen::Vector3d v_f1 = data.J_foot_base[k1].middleCols<3>(c1) * ws_.v_measured.segment<3>(c1);
   const Eigen::Vector3d v_f2 = data.J_foot_base[k2].middleCols<3>(c2) * ws_.v_measured.segment<3>(c2);
   ws_.states = compute_virtual_states(data.foot_pos_base[k1], data.foot_pos_base[k2], v_f1, v_f2,
-                                    R.transpose() * up_world, in.base_angular_velocity);
+                                      R.transpose() * up_world, in.base_angular_velocity);
   const VirtualPendulumState& st = ws_.states;
   if (!st.valid) {
     return BalancerVerdict::TrunkOnLine;
@@ -143,8 +153,8 @@ BalancerVerdict Balancer::support_and_states(const BalancerInput& in, BalancerOu
   const MappingStatus ms = compute_mapping(data, line, in.stance, params_.min_leg_inverse_condition, km);
   if (ms != MappingStatus::Ok) {
     return ms == MappingStatus::SingularStanceLeg ? BalancerVerdict::SingularStanceLeg
-           : ms == MappingStatus::BadLine        ? BalancerVerdict::FeetTooClose
-                                                 : BalancerVerdict::TrunkOnLine;
+           : ms == MappingStatus::BadLine         ? BalancerVerdict::FeetTooClose
+                                                  : BalancerVerdict::TrunkOnLine;
   }
   ws_.y = virtual_coordinates(line, in.stance, ws_.q);
   ws_.y[kYp] = st.y_p;  // eqs. (3)-(4); equal to the chart's
@@ -299,8 +309,10 @@ void Balancer::feedforward(const BalancerInput& in, BalancerOutput& out) {
   out.foot_force[0] = lambda.head<3>();
   out.foot_force[1] = lambda.tail<3>();
   out.tau_inverse_dynamics = tau_full.tail<model::kNumJoints>();
-  out.tau_inverse_dynamics.noalias() -= data.J_foot_world[k1].rightCols<model::kNumJoints>().transpose() * lambda.head<3>();
-  out.tau_inverse_dynamics.noalias() -= data.J_foot_world[k2].rightCols<model::kNumJoints>().transpose() * lambda.tail<3>();
+  out.tau_inverse_dynamics.noalias() -=
+      data.J_foot_world[k1].rightCols<model::kNumJoints>().transpose() * lambda.head<3>();
+  out.tau_inverse_dynamics.noalias() -=
+      data.J_foot_world[k2].rightCols<model::kNumJoints>().transpose() * lambda.tail<3>();
 
   // 8b. The paper's feedforward: K_B q_ddot_bal + gravity compensation (eq. 20).
   model::compute_gravity_compensation(model_, data, ws_.q, stance_set(in.stance), ws_.gravity_compensation);

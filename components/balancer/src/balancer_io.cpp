@@ -28,9 +28,12 @@ hb::BalancerParams read_params(const Config& cfg) {
   p.min_foot_distance = cfg.get<double>("refuse.min_foot_distance", p.min_foot_distance);
   p.min_leg_inverse_condition = cfg.get<double>("refuse.min_leg_inverse_condition", p.min_leg_inverse_condition);
   const std::string ff = cfg.get<std::string>("feedforward", "inverse_dynamics");
-  if (ff == "inverse_dynamics") p.feedforward = hb::Feedforward::InverseDynamics;
-  else if (ff == "paper") p.feedforward = hb::Feedforward::Paper;
-  else cfg.fail("feedforward", "must be inverse_dynamics or paper");
+  if (ff == "inverse_dynamics")
+    p.feedforward = hb::Feedforward::InverseDynamics;
+  else if (ff == "paper")
+    p.feedforward = hb::Feedforward::Paper;
+  else
+    cfg.fail("feedforward", "must be inverse_dynamics or paper");
   p.kp_stance = vec3(cfg, "gains.kp_stance", p.kp_stance);
   p.kd_stance = vec3(cfg, "gains.kd_stance", p.kd_stance);
   p.kp_swing = vec3(cfg, "gains.kp_swing", p.kp_swing);
@@ -94,8 +97,10 @@ hb::CycleBaseState to_base_state(const hyq::msg::BaseState& bs, bool usable) {
 hb::CycleCommand to_cycle_command(const Command& c) {
   hb::CycleCommand out;
   out.present = true;
-  if (c.stance_pair == hyq::msg::STANCE_LF_RH) out.pair = hb::StancePair::LF_RH;
-  else if (c.stance_pair == hyq::msg::STANCE_RF_LH) out.pair = hb::StancePair::RF_LH;
+  if (c.stance_pair == hyq::msg::STANCE_LF_RH)
+    out.pair = hb::StancePair::LF_RH;
+  else if (c.stance_pair == hyq::msg::STANCE_RF_LH)
+    out.pair = hb::StancePair::RF_LH;
   const bool lifting = c.mode == hyq::msg::MOTION_LIFT_OFF_14 || c.mode == hyq::msg::MOTION_LIFT_OFF_23;
   const bool landing = c.mode == hyq::msg::MOTION_TOUCH_DOWN_14 || c.mode == hyq::msg::MOTION_TOUCH_DOWN_23;
   out.phase = lifting ? hb::MotionPhase::lift_off : landing ? hb::MotionPhase::touch_down : hb::MotionPhase::other;
@@ -108,19 +113,25 @@ hb::CycleCommand to_cycle_command(const Command& c) {
 
 std::uint8_t to_msg_mode(hb::CycleMode m) {
   switch (m) {
-    case hb::CycleMode::idle: return hyq::msg::BALANCER_IDLE;
-    case hb::CycleMode::full_stance: return hyq::msg::BALANCER_FULL_STANCE;
-    case hb::CycleMode::balance: return hyq::msg::BALANCER_BALANCE;
-    case hb::CycleMode::lift_off: return hyq::msg::BALANCER_LIFT_OFF;
-    case hb::CycleMode::touch_down: return hyq::msg::BALANCER_TOUCH_DOWN;
-    case hb::CycleMode::refused: return hyq::msg::BALANCER_REFUSED;
+    case hb::CycleMode::idle:
+      return hyq::msg::BALANCER_IDLE;
+    case hb::CycleMode::full_stance:
+      return hyq::msg::BALANCER_FULL_STANCE;
+    case hb::CycleMode::balance:
+      return hyq::msg::BALANCER_BALANCE;
+    case hb::CycleMode::lift_off:
+      return hyq::msg::BALANCER_LIFT_OFF;
+    case hb::CycleMode::touch_down:
+      return hyq::msg::BALANCER_TOUCH_DOWN;
+    case hb::CycleMode::refused:
+      return hyq::msg::BALANCER_REFUSED;
   }
   return hyq::msg::BALANCER_IDLE;
 }
 
 void fill_state(const hb::CycleOutput& c, hyq::msg::BalancerState& state) {
   state.mode(to_msg_mode(c.mode));
-  state.stance_pair(!c.balancing                          ? hyq::msg::STANCE_NONE
+  state.stance_pair(!c.balancing                       ? hyq::msg::STANCE_NONE
                     : *c.pair == hb::StancePair::LF_RH ? hyq::msg::STANCE_LF_RH
                                                        : hyq::msg::STANCE_RF_LH);
   const hb::BalancerOutput* out = c.balancer;

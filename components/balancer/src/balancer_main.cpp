@@ -21,8 +21,8 @@
 #include "balancer_io.hpp"
 #include "hyq/balancer/balance_cycle.hpp"
 #include "hyq/model/hyq_model.hpp"
-#include "hyq/runtime/process.hpp"
 #include "hyq/runtime/eigen_msg.hpp"
+#include "hyq/runtime/process.hpp"
 #include "hyq/runtime/robot_model.hpp"
 #include "hyq/runtime/step_loop.hpp"
 
@@ -60,9 +60,9 @@ int run(Process& p) {
   struct Counters {
     hyq::runtime::StatusBoard::CounterId refused, saturated, q_saturated, bad_js, bad_mc, no_bs, unconverged, repeated;
   };
-  const auto count = st.add_counters<Counters>({
-      "refused_steps", "tau_ff_saturated_steps", "q_vip_saturated_steps", "rejected_joint_state",
-      "rejected_motion_command", "missing_base_state", "estimator_not_converged", "repeated_references"});
+  const auto count = st.add_counters<Counters>({"refused_steps", "tau_ff_saturated_steps", "q_vip_saturated_steps",
+                                                "rejected_joint_state", "rejected_motion_command", "missing_base_state",
+                                                "estimator_not_converged", "repeated_references"});
   st.set_state(ProcessState::waiting, "waiting for joint states");
 
   // Each step: the base state of its stamp and the motion command due then.
@@ -102,11 +102,13 @@ int run(Process& p) {
       const bool have_bs = base_state.has();
       const hyq::msg::BaseState& bs = base_state.latest();
       const bool fresh = have_bs && bs.header().stamp_ns() + max_base_state_age_ns >= stamp;
-      if (!fresh) st.increment(count.no_bs);
-      else if (!bs.converged()) st.increment(count.unconverged);
+      if (!fresh)
+        st.increment(count.no_bs);
+      else if (!bs.converged())
+        st.increment(count.unconverged);
 
-      const hb::CycleOutput& c =
-          cycle.step(stamp, q, rate_filter.enabled() ? qd_filtered : qd, to_base_state(bs, fresh && bs.converged()), command);
+      const hb::CycleOutput& c = cycle.step(stamp, q, rate_filter.enabled() ? qd_filtered : qd,
+                                            to_base_state(bs, fresh && bs.converged()), command);
       if (c.repeat_last) {
         // balancing, but no fresh base state (a stalled estimator): the last
         // reference again, re-stamped, rather than a posture of another mode

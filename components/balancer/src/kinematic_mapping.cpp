@@ -27,16 +27,20 @@ inline int first_joint_of(model::Leg leg) { return model::joint_index(leg, model
 
 const char* to_string(MappingStatus s) {
   switch (s) {
-    case MappingStatus::Ok: return "ok";
-    case MappingStatus::BadLine: return "stance feet too close or support line vertical";
-    case MappingStatus::TrunkOnLine: return "trunk origin on the support line or trunk z along it";
-    case MappingStatus::SingularStanceLeg: return "stance leg Jacobian near singular";
+    case MappingStatus::Ok:
+      return "ok";
+    case MappingStatus::BadLine:
+      return "stance feet too close or support line vertical";
+    case MappingStatus::TrunkOnLine:
+      return "trunk origin on the support line or trunk z along it";
+    case MappingStatus::SingularStanceLeg:
+      return "stance leg Jacobian near singular";
   }
   return "unknown";
 }
 
 MappingStatus compute_mapping(const model::Data& data, const SupportLine& line, StancePair pair,
-                             double min_inverse_condition, KinematicMapping& m) {
+                              double min_inverse_condition, KinematicMapping& m) {
   m.line = line;
   m.legs = stance_legs(pair);
   if (!line.valid) return MappingStatus::BadLine;
@@ -69,16 +73,17 @@ MappingStatus compute_mapping(const model::Data& data, const SupportLine& line, 
   const Eigen::Vector3d a_b = Rt * a;
   MappingMatrix& G = m.G;
   G.setZero();
-  G.block<3, 1>(0, kY0) = Rt * line.n;                       // fictitious prismatic
-  G.block<3, 1>(0, kYp) = Rt * a.cross(r);                   // pivot: rotation about the line
-  G.block<3, 1>(3, kYp) = a_b;                               //   (eqs. 7-9: S_p)
-  G.block<3, 1>(3, kYh) = a_b;                               // hip: S_h through the trunk origin
+  G.block<3, 1>(0, kY0) = Rt * line.n;      // fictitious prismatic
+  G.block<3, 1>(0, kYp) = Rt * a.cross(r);  // pivot: rotation about the line
+  G.block<3, 1>(3, kYp) = a_b;              //   (eqs. 7-9: S_p)
+  G.block<3, 1>(3, kYh) = a_b;              // hip: S_h through the trunk origin
   G.block<3, 1>(0, kYm + kMs) = a_b;
   G.block<3, 1>(0, kYm + kMl) = Rt * m.l_hat;
   G.block<3, 1>(3, kYm + kMpitch) = Rt * m.pitch_axis;
   G.block<3, 1>(3, kYm + kMyaw) = Eigen::Vector3d::UnitZ();
   for (int k = 0; k < 2; ++k)
-    for (int j = 0; j < 3; ++j) G(model::v_index_of_joint(first_joint_of(m.legs.swing[k]) + j), kYm + kMswing + 3 * k + j) = 1.0;
+    for (int j = 0; j < 3; ++j)
+      G(model::v_index_of_joint(first_joint_of(m.legs.swing[k]) + j), kYm + kMswing + 3 * k + j) = 1.0;
   // Stance legs, eqs. (12)-(18): q_dot_i = J_i^-1 G_fi v_t, G_fi v_t = -(v_o + omega x p_fi).
   for (int i = 0; i < 2; ++i) {
     const int row = model::v_index_of_joint(first_joint_of(stance[i]));
@@ -97,8 +102,8 @@ void compute_mapping_bias(const model::Data& data, const VirtualVector& yd, Kine
   const double pitch_dot = yd[kYm + kMpitch], yaw_dot = yd[kYm + kMyaw], l_dot = yd[kYm + kMl];
   // Chart second derivatives at y_ddot = 0 (world), eqs. (9), (11): g_t.
   const Eigen::Vector3d o_dd = 2.0 * l_dot * yd_p * m.l_perp - m.l * yd_p * yd_p * m.l_hat;
-  const Eigen::Vector3d w_d = psi_dot * pitch_dot * a.cross(m.pitch_axis) +
-                              yaw_dot * (a * psi_dot + m.pitch_axis * pitch_dot).cross(m.trunk_z);
+  const Eigen::Vector3d w_d =
+      psi_dot * pitch_dot * a.cross(m.pitch_axis) + yaw_dot * (a * psi_dot + m.pitch_axis * pitch_dot).cross(m.trunk_z);
   Eigen::Matrix<double, 6, 1> vb = m.G.topRightCorner<6, kNumVirtual - 1>() * yd.tail<kNumVirtual - 1>();
   const Eigen::Matrix3d Rt = m.R.transpose();
   model::TangentVector& g = m.g;
@@ -133,7 +138,7 @@ VirtualVector decompose_velocity(const KinematicMapping& m, const model::Tangent
 }
 
 VirtualVector weighted_virtual_velocity(const KinematicMapping& m, const model::TangentVector& v,
-                                      const model::TangentVector& weights) {
+                                        const model::TangentVector& weights) {
   constexpr int kCols = kNumVirtual - 1;
   const Eigen::Matrix<double, model::kNv, kCols> A = m.G.rightCols<kCols>();
   const Eigen::Matrix<double, kCols, model::kNv> AtW = A.transpose() * weights.asDiagonal();

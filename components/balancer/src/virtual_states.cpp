@@ -7,8 +7,8 @@
 namespace hyq::balancer {
 
 VirtualPendulumState compute_virtual_states(const Eigen::Vector3d& p_f1, const Eigen::Vector3d& p_f2,
-                                          const Eigen::Vector3d& v_f1, const Eigen::Vector3d& v_f2,
-                                          const Eigen::Vector3d& up, const Eigen::Vector3d& omega) {
+                                            const Eigen::Vector3d& v_f1, const Eigen::Vector3d& v_f2,
+                                            const Eigen::Vector3d& up, const Eigen::Vector3d& omega) {
   VirtualPendulumState s;
   const Eigen::Vector3d delta = p_f1 - p_f2;
   s.phi_t = std::atan2(delta.y(), delta.x());  // eq. (1)
@@ -40,8 +40,8 @@ VirtualPendulumState compute_virtual_states(const Eigen::Vector3d& p_f1, const E
   const double vy = y_dot.dot(p) + y.dot(p_dot), vz = z_dot.dot(p) + z.dot(p_dot);
   const double r2 = py * py + pz * pz;
   if (!(r2 > 1e-12)) return s;
-  s.y_h = std::atan2(-py, -pz);                // eq. (4)
-  s.yd_h = (pz * vy - py * vz) / r2;           // eq. (5)
+  s.y_h = std::atan2(-py, -pz);       // eq. (4)
+  s.yd_h = (pz * vy - py * vz) / r2;  // eq. (5)
 
   // eqs. (3), (2): torso angle about the line from the up vector.
   const Eigen::Vector3d up_dot = up.cross(omega);  // d/dt (R^T e_z)
@@ -50,9 +50,9 @@ VirtualPendulumState compute_virtual_states(const Eigen::Vector3d& p_f1, const E
   const double uy_dot = y_dot.dot(up) + y.dot(up_dot), uz_dot = z_dot.dot(up) + z.dot(up_dot);
   const double u2 = uy * uy + uz * uz;
   if (!(u2 > 1e-12)) return s;
-  s.psi = std::atan2(uy, uz);                  // eq. (3)
+  s.psi = std::atan2(uy, uz);                    // eq. (3)
   s.psi_dot = (uz * uy_dot - uy * uz_dot) / u2;  // eq. (2), exact
-  s.psi_dot_eq2 = a.dot(omega);                // eq. (2) as printed: (E omega)_x
+  s.psi_dot_eq2 = a.dot(omega);                  // eq. (2) as printed: (E omega)_x
   s.y_p = s.psi - s.y_h;
   s.yd_p = s.psi_dot - s.yd_h;
   s.valid = true;

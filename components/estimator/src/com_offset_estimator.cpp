@@ -10,7 +10,8 @@ const char* validate_com_offset_params(const ComOffsetParams& p) {
   if (!(p.time_constant_s > 0.0)) return "com_offset.time_constant_s must be > 0";
   if (!(p.max_speed_mps > 0.0)) return "com_offset.max_speed_mps must be > 0";
   if (!(p.max_rate_rps > 0.0)) return "com_offset.max_rate_rps must be > 0";
-  if (!(p.min_load_fraction > 0.0 && p.min_load_fraction <= 1.0)) return "com_offset.min_load_fraction must be in (0, 1]";
+  if (!(p.min_load_fraction > 0.0 && p.min_load_fraction <= 1.0))
+    return "com_offset.min_load_fraction must be in (0, 1]";
   if (!(p.max_offset_m > 0.0)) return "com_offset.max_offset_m must be > 0";
   return "";
 }
@@ -36,8 +37,8 @@ void ComOffsetEstimator::update(const std::array<Eigen::Vector3d, 4>& feet_world
   }
   if (feet < 3 || fz < p_.min_load_fraction * weight) return;
   const Eigen::Vector2d cop = moment / fz;
-  Eigen::Vector3d measured = R.transpose() * Eigen::Vector3d(cop.x() - com_model_world.x(),
-                                                             cop.y() - com_model_world.y(), 0.0);
+  Eigen::Vector3d measured =
+      R.transpose() * Eigen::Vector3d(cop.x() - com_model_world.x(), cop.y() - com_model_world.y(), 0.0);
   measured.z() = 0.0;
   for (int k = 0; k < 2; ++k) measured[k] = std::clamp(measured[k], -p_.max_offset_m, p_.max_offset_m);
   // the mean of the still moments so far until one time constant, then a low-pass

@@ -6,7 +6,7 @@
 namespace hyq::estimator {
 
 Eigen::Vector3d estimate_foot_force(const Eigen::Matrix3d& leg_jacobian, const Eigen::Vector3d& tau_leg,
-                                  const Eigen::Vector3d& bias_leg, double damping) {
+                                    const Eigen::Vector3d& bias_leg, double damping) {
   // J^T f = -(tau - h): the damped least-squares solution
   // f = J (J^T J + lambda^2 I)^-1 (-(tau - h)), equal to J^-T (...) when J is regular.
   Eigen::Matrix3d JtJ = leg_jacobian.transpose() * leg_jacobian;

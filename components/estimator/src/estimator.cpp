@@ -5,8 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "hyq/model/kinematics.hpp"
 #include "hyq/model/dynamics.hpp"
+#include "hyq/model/kinematics.hpp"
 
 namespace hyq::estimator {
 
@@ -64,11 +64,16 @@ const char* validate_params(const EstimatorParams& p) {
 
 const char* to_string(RejectReason reason) {
   switch (reason) {
-    case RejectReason::None: return "none";
-    case RejectReason::NonFinite: return "NaN or Inf in the input";
-    case RejectReason::NonPositiveDt: return "stamp not after the previous one";
-    case RejectReason::DtTooLarge: return "gap since the previous sample above max_dt_s";
-    case RejectReason::BadQuaternion: return "IMU orientation is not a unit quaternion";
+    case RejectReason::None:
+      return "none";
+    case RejectReason::NonFinite:
+      return "NaN or Inf in the input";
+    case RejectReason::NonPositiveDt:
+      return "stamp not after the previous one";
+    case RejectReason::DtTooLarge:
+      return "gap since the previous sample above max_dt_s";
+    case RejectReason::BadQuaternion:
+      return "IMU orientation is not a unit quaternion";
   }
   return "?";
 }
@@ -152,8 +157,8 @@ RejectReason Estimator::validate(const EstimatorInput& in, double& dt) const {
 }
 
 void Estimator::compute_kinematics_and_forces(const EstimatorInput& in, const Eigen::Vector3d& position,
-                                           const Eigen::Matrix3d& R, const Eigen::Vector3d& linear_velocity_world,
-                                           const Eigen::Vector3d& angular_velocity_body) {
+                                              const Eigen::Matrix3d& R, const Eigen::Vector3d& linear_velocity_world,
+                                              const Eigen::Vector3d& angular_velocity_body) {
   const Eigen::Quaterniond quat(R);
   q_fk_.head<3>() = position;
   q_fk_.segment<4>(3) << quat.w(), quat.x(), quat.y(), quat.z();
@@ -179,10 +184,10 @@ void Estimator::compute_kinematics_and_forces(const EstimatorInput& in, const Ei
     foot_rel_vel_base_[i].noalias() = J * in.qd.segment<3>(model::kJointsPerLeg * i);
     Eigen::Vector3d tau_leg = in.tau.segment<3>(model::kJointsPerLeg * i);
     if (params_.subtract_joint_damping)
-      tau_leg -= model_.damping().segment<3>(model::kJointsPerLeg * i).cwiseProduct(
-          in.qd.segment<3>(model::kJointsPerLeg * i));
-    foot_force_base_[i] =
-        estimate_foot_force(J, tau_leg, data_.nle.segment<3>(col), params_.leg_jacobian_damping);
+      tau_leg -= model_.damping()
+                     .segment<3>(model::kJointsPerLeg * i)
+                     .cwiseProduct(in.qd.segment<3>(model::kJointsPerLeg * i));
+    foot_force_base_[i] = estimate_foot_force(J, tau_leg, data_.nle.segment<3>(col), params_.leg_jacobian_damping);
     normal_force_[i] = up.dot(R_fk_ * foot_force_base_[i]);
     // Angular velocity of the lower leg (the foot sphere is fixed to it)
     // relative to the base: the joint axes (world) times their rates, along
@@ -200,8 +205,7 @@ void Estimator::compute_kinematics_and_forces(const EstimatorInput& in, const Ei
   // joint columns of J_com give R * that), so that the CoM can be moved to the
   // final pose and twist of the step without another kinematics pass.
   com_base_.noalias() = R_fk_.transpose() * (data_.com - p_fk_);
-  com_rel_vel_base_.noalias() =
-      R_fk_.transpose() * (data_.J_com.rightCols<model::kNumJoints>() * in.qd);
+  com_rel_vel_base_.noalias() = R_fk_.transpose() * (data_.J_com.rightCols<model::kNumJoints>() * in.qd);
 }
 
 void Estimator::compute_rolling_velocities(const Eigen::Matrix3d& R, const Eigen::Vector3d& omega_body) {
@@ -219,8 +223,7 @@ void Estimator::compute_rolling_velocities(const Eigen::Matrix3d& R, const Eigen
 
 void Estimator::initialise(const EstimatorInput& in) {
   // Orientation: the IMU's, or roll/pitch from gravity with yaw 0.
-  const Eigen::Quaterniond q0 =
-      imu_orientation_used(in) ? imu_.orientation : orientation_from_gravity(imu_.accel);
+  const Eigen::Quaterniond q0 = imu_orientation_used(in) ? imu_.orientation : orientation_from_gravity(imu_.accel);
   orientation_.initialise(q0, params_.initial_gyro_bias, imu_.accel);
   const Eigen::Matrix3d R0 = q0.toRotationMatrix();
   const Eigen::Vector3d omega = orientation_.angular_velocity(imu_.gyro);
@@ -284,18 +287,18 @@ StepVerdict Estimator::step(const EstimatorInput& in) {
   for (int i = 0; i < model::kNumLegs; ++i) {
     if (!contact[i]) continue;
     ++n_stance;
-    odometry_velocity += foot_roll_vel_world_[i] -
-                         R_predicted * (foot_rel_vel_base_[i] + omega_predicted.cross(foot_base_[i]));
+    odometry_velocity +=
+        foot_roll_vel_world_[i] - R_predicted * (foot_rel_vel_base_[i] + omega_predicted.cross(foot_base_[i]));
   }
   if (n_stance > 0) odometry_velocity /= n_stance;
   since_contact_change_s_ = contact == previous ? since_contact_change_s_ + dt : 0.0;
   if (contact != previous && params_.gravity_settle_s > 0.0) orientation_.restart_gravity_reference(imu_.accel);
   const bool gravity_settled = since_contact_change_s_ >= params_.gravity_settle_s - 1e-9;  // 1e-9: a sum of dt
   orientation_.correct_with_gravity(imu_.accel, n_stance > 0 ? &odometry_velocity : nullptr, dt,
-                                  !use_imu && gravity_settled);
+                                    !use_imu && gravity_settled);
   if (use_imu) orientation_.correct_with_orientation(imu_.orientation, dt);
   orientation_.correct_yaw_with_footholds(foot_base_, position_.position(), contact, dt, !use_imu,
-                                       rolling_compensated() ? &foot_roll_vel_world_ : nullptr);
+                                          rolling_compensated() ? &foot_roll_vel_world_ : nullptr);
   const Eigen::Matrix3d R = used_rotation();
   const Eigen::Vector3d omega = orientation_.angular_velocity(imu_.gyro);
   // The rate of the estimated orientation (not gyro - bias alone: while the
@@ -317,7 +320,7 @@ StepVerdict Estimator::step(const EstimatorInput& in) {
     }
     // Foot centre velocity v + R (w x p^B + J qd) = its rolling velocity.
     position_.update_velocity(foot_roll_vel_world_[i] -
-                             R * (foot_rel_vel_base_[i] + omega_odometry.cross(foot_base_[i])));
+                              R * (foot_rel_vel_base_[i] + omega_odometry.cross(foot_base_[i])));
   }
   position_.symmetrize();
 
@@ -329,8 +332,7 @@ StepVerdict Estimator::step(const EstimatorInput& in) {
 
 void Estimator::fill_output(const EstimatorInput& in, const Eigen::Vector3d& omega, double dt) {
   const bool copy_imu = imu_orientation_used(in) && params_.copy_imu_orientation;
-  const Eigen::Quaterniond orientation =
-      copy_imu ? imu_.orientation : orientation_.orientation();
+  const Eigen::Quaterniond orientation = copy_imu ? imu_.orientation : orientation_.orientation();
   const Eigen::Matrix3d R = orientation.toRotationMatrix();
   const Eigen::Vector3d p = position_.position();
   const Eigen::Vector3d v = position_.velocity();

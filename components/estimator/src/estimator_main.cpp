@@ -7,19 +7,19 @@
 #include <hyq/msgs/JointStatePubSubTypes.h>
 #include <spdlog/spdlog.h>
 
-#include <filesystem>
 #include <array>
-#include <vector>
+#include <filesystem>
 #include <mutex>
 #include <optional>
+#include <vector>
 
+#include "estimator_io.hpp"
 #include "hyq/estimator/estimator.hpp"
 #include "hyq/model/hyq_model.hpp"
 #include "hyq/runtime/process.hpp"
 #include "hyq/runtime/robot_model.hpp"
 #include "hyq/runtime/stamp_pairing.hpp"
 #include "hyq/runtime/step_loop.hpp"
-#include "estimator_io.hpp"
 
 namespace {
 
@@ -39,7 +39,8 @@ int run(Process& p) {
   p.reject_unused_config();  // every key is read by now, before any endpoint exists
   hyq::runtime::Reader<hyq::msg::JointStatePubSubType> js_reader{
       p.reader_for<hyq::msg::JointStatePubSubType>(topic::joint_state, "stream.reader")};
-  hyq::runtime::Reader<hyq::msg::ImuPubSubType> imu_reader{p.reader_for<hyq::msg::ImuPubSubType>(topic::imu, "stream.reader")};
+  hyq::runtime::Reader<hyq::msg::ImuPubSubType> imu_reader{
+      p.reader_for<hyq::msg::ImuPubSubType>(topic::imu, "stream.reader")};
   auto writer = p.make_writer<hyq::msg::BaseStatePubSubType>(topic::base_state);
 
   auto& st = p.status();
@@ -47,8 +48,8 @@ int run(Process& p) {
   struct Counters {
     hyq::runtime::StatusBoard::CounterId rejected, unpaired, resets, converged, gaps, repeats;
   };
-  const auto count = st.add_counters<Counters>({
-      "rejected_input", "unpaired_samples", "session_changes", "converged", "stream_gaps", "repeated_samples"});
+  const auto count = st.add_counters<Counters>(
+      {"rejected_input", "unpaired_samples", "session_changes", "converged", "stream_gaps", "repeated_samples"});
   bool have_stepped = false;
   std::uint64_t last_stepped = 0;
   st.set_state(ProcessState::waiting, "waiting for joint states and IMU");

@@ -72,7 +72,7 @@ void LegOdometryFilter::predict(const Eigen::Matrix3d& R, const Eigen::Vector3d&
 }
 
 void LegOdometryFilter::apply_update(const Eigen::Matrix<double, kStateSize, 3>& PHt, const Eigen::Matrix3d& S,
-                                    const Eigen::Vector3d& innovation) {
+                                     const Eigen::Vector3d& innovation) {
   const Eigen::Matrix<double, kStateSize, 3> K = PHt * S.inverse();
   x_.noalias() += K * innovation;
   P_.noalias() -= K * PHt.transpose();

@@ -56,8 +56,8 @@ void OrientationFilter::predict(const Eigen::Vector3d& gyro, double dt, bool sta
   orientation_ = (orientation_ * quaternion_from_rotation_vector(estimate_rate_ * dt)).normalized();
 }
 
-void OrientationFilter::apply_correction(const Eigen::Vector3d& error_body, double kp, double ki, double dt,
-                                        bool align, bool learn_only_slow) {
+void OrientationFilter::apply_correction(const Eigen::Vector3d& error_body, double kp, double ki, double dt, bool align,
+                                         bool learn_only_slow) {
   if (align && !aligned()) {
     // Alignment: s^2 + kp s + ki with its roots scaled by f (kp f, ki f^2):
     // f times faster, the same damping (the gravity loop's low-pass aside).
@@ -92,7 +92,7 @@ void OrientationFilter::restart_gravity_reference(const Eigen::Vector3d& specifi
 }
 
 bool OrientationFilter::correct_with_gravity(const Eigen::Vector3d& specific_force_body,
-                                           const Eigen::Vector3d* odometry_velocity_world, double dt, bool apply) {
+                                             const Eigen::Vector3d* odometry_velocity_world, double dt, bool apply) {
   // The accelerometer measures f = R^T (a - g). With the base acceleration a
   // known (derivative of the leg-odometry velocity), f_world - a = -g is the
   // pure "up" direction; both terms go through the same low-pass so that
@@ -143,14 +143,14 @@ bool OrientationFilter::correct_with_gravity(const Eigen::Vector3d& specific_for
   // loop, five times the gains leave it under-damped, and the encoders'
   // differenced rates in the odometry acceleration then tilt it by degrees.
   apply_correction(orientation_.conjugate() * error_world, params_->orientation_kp, params_->orientation_ki, dt,
-                  /*align=*/false, /*learn_only_slow=*/true);
+                   /*align=*/false, /*learn_only_slow=*/true);
   return true;
 }
 
 bool OrientationFilter::correct_yaw_with_footholds(const FeetVectors& feet_base,
-                                                const Eigen::Vector3d& base_position_world,
-                                                const model::StanceSet& stance, double dt, bool apply,
-                                                const FeetVectors* foot_velocity_world) {
+                                                   const Eigen::Vector3d& base_position_world,
+                                                   const model::StanceSet& stance, double dt, bool apply,
+                                                   const FeetVectors* foot_velocity_world) {
   // 1. The settled footholds (a foot that left stance is released; a held
   //    one moves with its known velocity, the running mean of a settling one
   //    as a whole).
@@ -224,7 +224,7 @@ bool OrientationFilter::correct_yaw_with_footholds(const FeetVectors& feet_base,
   }
   if (!have_error || !apply) return false;
   apply_correction(yaw_error_body, params_->foothold_yaw_kp, params_->foothold_yaw_ki, dt, /*align=*/true,
-                  /*learn_only_slow=*/true);
+                   /*learn_only_slow=*/true);
   return true;
 }
 

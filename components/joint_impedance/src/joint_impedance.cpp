@@ -7,22 +7,32 @@ namespace hyq::joint_impedance {
 
 const char* to_string(Verdict v) {
   switch (v) {
-    case Verdict::ok: return "ok";
-    case Verdict::not_finite: return "not finite";
-    case Verdict::out_of_range: return "out of range";
-    case Verdict::stale: return "stale";
-    case Verdict::wrong_session: return "wrong session";
+    case Verdict::ok:
+      return "ok";
+    case Verdict::not_finite:
+      return "not finite";
+    case Verdict::out_of_range:
+      return "out of range";
+    case Verdict::stale:
+      return "stale";
+    case Verdict::wrong_session:
+      return "wrong session";
   }
   return "?";
 }
 
 const char* to_string(Source s) {
   switch (s) {
-    case Source::standing: return "standing posture";
-    case Source::reference: return "reference";
-    case Source::hold_last: return "holding the last reference";
-    case Source::fallback_ramp: return "returning to the standing posture";
-    case Source::hold_measured: return "holding the measured posture";
+    case Source::standing:
+      return "standing posture";
+    case Source::reference:
+      return "reference";
+    case Source::hold_last:
+      return "holding the last reference";
+    case Source::fallback_ramp:
+      return "returning to the standing posture";
+    case Source::hold_measured:
+      return "holding the measured posture";
   }
   return "?";
 }
@@ -30,8 +40,7 @@ const char* to_string(Source s) {
 JointImpedance::JointImpedance(const Params& params) : p_(params) {}
 
 Verdict JointImpedance::check(const Reference& r, std::uint64_t now_ns, std::uint64_t session_id) const {
-  if (!r.q_des.allFinite() || !r.qd_des.allFinite() || !r.tau_ff.allFinite() || !r.kp.allFinite() ||
-      !r.kd.allFinite())
+  if (!r.q_des.allFinite() || !r.qd_des.allFinite() || !r.tau_ff.allFinite() || !r.kp.allFinite() || !r.kd.allFinite())
     return Verdict::not_finite;
   if ((r.q_des.array() < p_.limits.lower.array() - p_.q_margin).any() ||
       (r.q_des.array() > p_.limits.upper.array() + p_.q_margin).any() ||
@@ -54,8 +63,8 @@ Verdict JointImpedance::offer(const Reference& ref, std::uint64_t now_ns, std::u
   return v;
 }
 
-const Vec12& JointImpedance::step(std::uint64_t stamp_ns, std::uint64_t session_id, const Vec12& q,
-                                  const Vec12& qd, const Vec12& gravity_ff) {
+const Vec12& JointImpedance::step(std::uint64_t stamp_ns, std::uint64_t session_id, const Vec12& q, const Vec12& qd,
+                                  const Vec12& gravity_ff) {
   // A new backend session (a swapped robot): forget the reference and hold
   // where the robot is until a reference of the new session arrives.
   if (has_session_ && session_id != session_) {
@@ -120,4 +129,3 @@ const Vec12& JointImpedance::step(std::uint64_t stamp_ns, std::uint64_t session_
 }
 
 }  // namespace hyq::joint_impedance
-

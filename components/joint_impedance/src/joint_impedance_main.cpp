@@ -11,9 +11,9 @@
 
 #include "hyq/joint_impedance/joint_impedance.hpp"
 #include "hyq/model/hyq_model.hpp"
+#include "hyq/runtime/eigen_msg.hpp"
 #include "hyq/runtime/posture.hpp"
 #include "hyq/runtime/process.hpp"
-#include "hyq/runtime/eigen_msg.hpp"
 #include "hyq/runtime/robot_model.hpp"
 #include "hyq/runtime/step_loop.hpp"
 #include "hyq/runtime/validate.hpp"
@@ -106,9 +106,8 @@ int run(Process& p) {
   struct Counters {
     hyq::runtime::StatusBoard::CounterId nan, range, stale, session, bad_state, refs;
   };
-  const auto count = st.add_counters<Counters>({
-      "rejected_nan", "rejected_out_of_range", "rejected_stale", "rejected_session", "rejected_joint_state",
-      "references"});
+  const auto count = st.add_counters<Counters>({"rejected_nan", "rejected_out_of_range", "rejected_stale",
+                                                "rejected_session", "rejected_joint_state", "references"});
 
   hyq::runtime::Reader<hyq::msg::JointStatePubSubType> js_reader{
       p.reader_for<hyq::msg::JointStatePubSubType>(topic::joint_state)};
@@ -146,10 +145,18 @@ int run(Process& p) {
             st.increment(count.refs);
             stance = due.stance;
             break;
-          case V::not_finite: st.increment(count.nan); break;
-          case V::out_of_range: st.increment(count.range); break;
-          case V::stale: st.increment(count.stale); break;
-          case V::wrong_session: st.increment(count.session); break;
+          case V::not_finite:
+            st.increment(count.nan);
+            break;
+          case V::out_of_range:
+            st.increment(count.range);
+            break;
+          case V::stale:
+            st.increment(count.stale);
+            break;
+          case V::wrong_session:
+            st.increment(count.session);
+            break;
         }
       }
       Vec12 gravity_ff = Vec12::Zero();
@@ -178,6 +185,4 @@ int run(Process& p) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  return hyq::runtime::run_process("hyq_joint_impedance", argc, argv, {}, run);
-}
+int main(int argc, char** argv) { return hyq::runtime::run_process("hyq_joint_impedance", argc, argv, {}, run); }

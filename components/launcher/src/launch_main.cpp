@@ -149,7 +149,8 @@ int main(int argc, char** argv) {
         const auto& info = group.info(i);
         any_failed |= info.code != 0;
         std::cerr << "hyq_launch: " << group.spec(i).name << " ended"
-                  << (info.signal ? " by signal " + std::to_string(info.signal) : " with status " + std::to_string(info.code))
+                  << (info.signal ? " by signal " + std::to_string(info.signal)
+                                  : " with status " + std::to_string(info.code))
                   << "; the others go on" << std::endl;
       }
     }

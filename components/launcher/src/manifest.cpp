@@ -34,7 +34,8 @@ ManifestProcess read_process(const hyq::runtime::Config& c) {
     if (!a.IsScalar() || a.Tag() == "~" || a.Scalar() == "~" || a.Scalar().empty())
       c.fail("args", "must be a list of non-empty strings");
     for (const char* own : {"--name", "--domain", "--profile", "--config"})
-      if (a.Scalar() == own) c.fail("args", std::string("must not give ") + own + ": hyq_launch passes it (name, domain, profile, config)");
+      if (a.Scalar() == own)
+        c.fail("args", std::string("must not give ") + own + ": hyq_launch passes it (name, domain, profile, config)");
     if (a.Scalar() == "--discovery-server" || a.Scalar() == "--peers")
       c.fail("args", "must not give " + a.Scalar() + ": hyq_launch passes the manifest's discovery");
     p.args.push_back(a.Scalar());
@@ -73,7 +74,8 @@ Manifest read_manifest(const hyq::runtime::Config& cfg) {
   std::set<std::string> all_names;  // instance names are status keys on the one domain
   for (const auto& kv : hosts.root()) {
     const std::string host_name = kv.first.IsScalar() ? kv.first.Scalar() : "";
-    if (!plain_name(host_name)) cfg.fail("hosts", "host names must be letters, digits, '_' and '-' ('" + host_name + "')");
+    if (!plain_name(host_name))
+      cfg.fail("hosts", "host names must be letters, digits, '_' and '-' ('" + host_name + "')");
     const hyq::runtime::Config h = hosts.child(host_name);
     ManifestHost host;
     host.profile = h.get<std::string>("profile", host.profile);
@@ -128,7 +130,7 @@ Manifest read_manifest(const hyq::runtime::Config& cfg) {
 }
 
 ChildSpec child_spec(const ManifestProcess& p, const ManifestHost& host, int domain, const std::string& bin_dir,
-                    const std::string& config_dir, const std::string& log_dir) {
+                     const std::string& config_dir, const std::string& log_dir) {
   ChildSpec spec;
   spec.name = p.name;
   const std::filesystem::path exe(p.executable);

@@ -16,15 +16,15 @@ ConfigVector neutral_configuration() {
 JointVector home_joint_positions() {
   JointVector j;
   //    haa   hfe    kfe
-  j << -0.2, 0.75, -1.5,   // lf
-       -0.2, 0.75, -1.5,   // rf
-       -0.2, -0.75, 1.5,   // lh
-       -0.2, -0.75, 1.5;   // rh
+  j << -0.2, 0.75, -1.5,  // lf
+      -0.2, 0.75, -1.5,   // rf
+      -0.2, -0.75, 1.5,   // lh
+      -0.2, -0.75, 1.5;   // rh
   return j;
 }
 
 ConfigVector make_configuration(const Eigen::Vector3d& position, const Eigen::Quaterniond& orientation,
-                               const JointVector& joints) {
+                                const JointVector& joints) {
   ConfigVector q;
   const Eigen::Quaterniond o = orientation.normalized();
   q.head<3>() = position;

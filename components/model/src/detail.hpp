@@ -20,9 +20,12 @@ inline void joint_rotation(const Model::Body& b, double angle, Eigen::Matrix3d& 
     const Eigen::Vector3d& a = b.axis;
     Eigen::Matrix3d Rot = (1.0 - c) * a * a.transpose();
     Rot.diagonal().array() += c;
-    Rot(0, 1) -= s * a.z(); Rot(1, 0) += s * a.z();
-    Rot(0, 2) += s * a.y(); Rot(2, 0) -= s * a.y();
-    Rot(1, 2) -= s * a.x(); Rot(2, 1) += s * a.x();
+    Rot(0, 1) -= s * a.z();
+    Rot(1, 0) += s * a.z();
+    Rot(0, 2) += s * a.y();
+    Rot(2, 0) -= s * a.y();
+    Rot(1, 2) -= s * a.x();
+    Rot(2, 1) += s * a.x();
     R.noalias() = P * Rot;
   }
 }

@@ -9,7 +9,7 @@
 namespace hyq::model {
 
 void rnea_from_kinematics(const Model& model, Data& data, const TangentVector& v, const TangentVector& a,
-                        TangentVector& tau) {
+                          TangentVector& tau) {
   // RNEA (RBDA Table 5.1) in body coordinates; gravity enters as the
   // fictitious base acceleration -g (RBDA sec. 5.3). The base is a 6-dof
   // joint with S = identity, so its "torque" is the body-0 force.
@@ -118,8 +118,7 @@ const TangentVector& rnea(const Model& model, Data& data, const ConfigVector& q,
   return data.tau;
 }
 
-const TangentVector& non_linear_effects(const Model& model, Data& data, const ConfigVector& q,
-                                      const TangentVector& v) {
+const TangentVector& non_linear_effects(const Model& model, Data& data, const ConfigVector& q, const TangentVector& v) {
   detail::placements(model, data, q);
   rnea_from_kinematics(model, data, v, TangentVector::Zero(), data.nle);
   return data.nle;
@@ -136,7 +135,7 @@ JointVector joint_gravity_torques(const Model& model, Data& data, const ConfigVe
 }
 
 const TangentVector& forward_dynamics(const Model& model, Data& data, const ConfigVector& q, const TangentVector& v,
-                                     const TangentVector& tau) {
+                                      const TangentVector& tau) {
   detail::placements(model, data, q);
   crba_from_kinematics(model, data);
   rnea_from_kinematics(model, data, v, TangentVector::Zero(), data.nle);

@@ -10,7 +10,7 @@
 namespace hyq::model {
 
 void compute_gravity_compensation(const Model& model, Data& data, const ConfigVector& q, const StanceSet& stance,
-                                GravityCompensation& out) {
+                                  GravityCompensation& out) {
   forward_kinematics(model, data, q);
   foot_jacobians_from_kinematics(model, data, false);
   gravity_from_kinematics(model, data);
@@ -23,8 +23,10 @@ void compute_gravity_compensation(const Model& model, Data& data, const ConfigVe
       p_ref += data.foot_pos_world[k];
       ++n;
     }
-  if (n > 0) p_ref /= n;
-  else p_ref = base.p;
+  if (n > 0)
+    p_ref /= n;
+  else
+    p_ref = base.p;
   out.num_stance = n;
   out.reference_point = p_ref;
 

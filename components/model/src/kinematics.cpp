@@ -205,7 +205,8 @@ void momentum_from_kinematics(const Model& model, Data& data) {
   // h = sum_i  oXi* (I_i v_i)   (spatial momentum about the world origin)
   Force h = Force::Zero();
   const int nb = model.num_bodies();
-  for (int i = 0; i < nb; ++i) h += data.oMi[static_cast<size_t>(i)].act(model.body(i).inertia * data.v[static_cast<size_t>(i)]);
+  for (int i = 0; i < nb; ++i)
+    h += data.oMi[static_cast<size_t>(i)].act(model.body(i).inertia * data.v[static_cast<size_t>(i)]);
   data.h_world = h;
 }
 
@@ -224,7 +225,7 @@ SpatialMomentum momentum_about_point(const Data& data, const Eigen::Vector3d& po
 SpatialMomentum centroidal_momentum(const Data& data) { return momentum_about_point(data, data.com); }
 
 double angular_momentum_about_axis(const Data& data, const Eigen::Vector3d& point_world,
-                                const Eigen::Vector3d& direction_world) {
+                                   const Eigen::Vector3d& direction_world) {
   return direction_world.normalized().dot(momentum_about_point(data, point_world).angular);
 }
 

@@ -20,7 +20,7 @@ inline bool inside(double x, double lo, double hi) { return x >= lo - 1e-12 && x
 
 /// Steps 2-3 for a given q_haa (given with its cosine and sine).
 LegIkResult solve_knee_and_hip(const Model::LegGeometry& g, const Eigen::Vector3d& t, double q1, double c1, double s1,
-                            double knee_sign, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+                               double knee_sign, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
   LegIkResult r;
   r.q[0] = q1;
   const Eigen::Vector3d u(c1 * t.x() + s1 * t.y(), -s1 * t.x() + c1 * t.y(), t.z());  // Rz(-q1) t
@@ -57,11 +57,16 @@ LegIkResult solve_knee_and_hip(const Model::LegGeometry& g, const Eigen::Vector3
 
 const char* to_string(IkStatus status) {
   switch (status) {
-    case IkStatus::Ok: return "ok";
-    case IkStatus::Unreachable: return "foot target unreachable (outside the leg's workspace)";
-    case IkStatus::OutOfLimits: return "foot target reachable only outside the joint limits";
-    case IkStatus::NotSupported: return "leg geometry not supported by the analytic inverse kinematics";
-    case IkStatus::InvalidInput: return "invalid input (NaN or Inf)";
+    case IkStatus::Ok:
+      return "ok";
+    case IkStatus::Unreachable:
+      return "foot target unreachable (outside the leg's workspace)";
+    case IkStatus::OutOfLimits:
+      return "foot target reachable only outside the joint limits";
+    case IkStatus::NotSupported:
+      return "leg geometry not supported by the analytic inverse kinematics";
+    case IkStatus::InvalidInput:
+      return "invalid input (NaN or Inf)";
   }
   return "unknown";
 }
@@ -80,7 +85,7 @@ std::string describe(const Model& model, Leg leg, const LegIkResult& r) {
 }
 
 LegIkResult leg_inverse_kinematics(const Model& model, Leg leg, const Eigen::Vector3d& foot_base,
-                                 const Eigen::Vector3d& q_current) {
+                                   const Eigen::Vector3d& q_current) {
   LegIkResult r;
   if (!foot_base.allFinite() || !q_current.allFinite()) {
     r.status = IkStatus::InvalidInput;

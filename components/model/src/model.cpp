@@ -19,19 +19,26 @@ namespace hyq::model {
 
 const char* leg_name(Leg leg) {
   switch (leg) {
-    case Leg::LF: return "lf";
-    case Leg::RF: return "rf";
-    case Leg::LH: return "lh";
-    case Leg::RH: return "rh";
+    case Leg::LF:
+      return "lf";
+    case Leg::RF:
+      return "rf";
+    case Leg::LH:
+      return "lh";
+    case Leg::RH:
+      return "rh";
   }
   return "?";
 }
 
 const char* leg_joint_name(LegJoint joint) {
   switch (joint) {
-    case LegJoint::HAA: return "haa";
-    case LegJoint::HFE: return "hfe";
-    case LegJoint::KFE: return "kfe";
+    case LegJoint::HAA:
+      return "haa";
+    case LegJoint::HFE:
+      return "hfe";
+    case LegJoint::KFE:
+      return "kfe";
   }
   return "?";
 }
@@ -92,8 +99,7 @@ struct ModelBuilder {
     std::vector<Model::Frame> frames;
     std::vector<urdf::JointConstSharedPtr> body_joint;  ///< URDF joint of each body (null for the root)
   };
-  static Model build(const urdf::ModelInterface& urdf_model, const std::string& source,
-                     const Eigen::Vector3d& gravity);
+  static Model build(const urdf::ModelInterface& urdf_model, const std::string& source, const Eigen::Vector3d& gravity);
   static Tree walk_tree(const urdf::ModelInterface& u, const std::string& source);
   static std::vector<int> canonical_order(const Tree& tree, const std::string& source);
   static Model::Joint joint_from_urdf(const urdf::Joint& uj, int body, const std::string& source);
@@ -111,7 +117,7 @@ ModelBuilder::Tree ModelBuilder::walk_tree(const urdf::ModelInterface& u, const 
   tree.body_joint.push_back(nullptr);
 
   std::function<void(const urdf::Link&, int, const SE3&)> visit = [&](const urdf::Link& link, int body,
-                                                                       const SE3& placement) {
+                                                                      const SE3& placement) {
     tree.frames.push_back({link.name, body, placement});
     if (link.inertial) {
       const urdf::Inertial& in = *link.inertial;
@@ -224,7 +230,8 @@ Model ModelBuilder::build(const urdf::ModelInterface& u, const std::string& sour
     if (b > 0) {
       body.parent = new_index[static_cast<size_t>(body.parent)];
       body.joint = nbi - 1;
-      m.joints_[static_cast<size_t>(body.joint)] = joint_from_urdf(*tree.body_joint[static_cast<size_t>(b)], nbi, source);
+      m.joints_[static_cast<size_t>(body.joint)] =
+          joint_from_urdf(*tree.body_joint[static_cast<size_t>(b)], nbi, source);
     }
     m.bodies_[static_cast<size_t>(nbi)] = body;
   }

@@ -55,8 +55,8 @@ std::string str(const std::string& x) {
 
 void print_info(const hm::Model& model, const std::string& path) {
   hm::Data data(model);
-  hm::ConfigVector q = hm::make_configuration(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(),
-                                             hm::home_joint_positions());
+  hm::ConfigVector q =
+      hm::make_configuration(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), hm::home_joint_positions());
   hm::compute_center_of_mass(model, data, q);
   std::printf("model: %s (%s)\n", model.name().c_str(), path.c_str());
   std::printf("bodies: %d, joints: %d, nq: %d, nv: %d\n", model.num_bodies(), hm::kNumJoints, hm::kNq, hm::kNv);
@@ -72,8 +72,8 @@ void print_info(const hm::Model& model, const std::string& path) {
   }
 }
 
-void print_eval(const hm::Model& model, const std::string& path, const hm::ConfigVector& q,
-               const hm::TangentVector& v, bool json) {
+void print_eval(const hm::Model& model, const std::string& path, const hm::ConfigVector& q, const hm::TangentVector& v,
+                bool json) {
   hm::Data data(model);
   hm::compute_all_terms(model, data, q, v);
   hm::update_frame_placements(model, data);
@@ -96,9 +96,11 @@ void print_eval(const hm::Model& model, const std::string& path, const hm::Confi
   std::ostringstream o;
   o << "{\n";
   o << "  \"urdf\": " << str(path) << ",\n";
-  o << "  \"conventions\": " << str("q = [p_world(3), quaternion w x y z (4), 12 joints]; v = [base linear "
-                                    "velocity (base frame), base angular velocity (base frame), 12 joint rates]; "
-                                    "matrices row-major as arrays of rows") << ",\n";
+  o << "  \"conventions\": "
+    << str("q = [p_world(3), quaternion w x y z (4), 12 joints]; v = [base linear "
+           "velocity (base frame), base angular velocity (base frame), 12 joint rates]; "
+           "matrices row-major as arrays of rows")
+    << ",\n";
   o << "  \"q\": " << vec(q) << ",\n";
   o << "  \"v\": " << vec(v) << ",\n";
   o << "  \"mass\": " << num(model.total_mass()) << ",\n";
@@ -112,8 +114,7 @@ void print_eval(const hm::Model& model, const std::string& path, const hm::Confi
       << ", \"rotation_world\": " << mat(F.R) << ", \"position_base\": " << vec(data.foot_pos_base[k])
       << ", \"velocity_world\": " << vec(data.foot_vel_world[k])
       << ", \"jacobian_world\": " << mat(data.J_foot_world[k]) << ", \"jacobian_base\": " << mat(data.J_foot_base[k])
-      << ", \"jdot_v_world\": " << vec(data.foot_Jdot_v_world[k]) << "}" << (k + 1 < hm::kNumLegs ? "," : "")
-      << "\n";
+      << ", \"jdot_v_world\": " << vec(data.foot_Jdot_v_world[k]) << "}" << (k + 1 < hm::kNumLegs ? "," : "") << "\n";
   }
   o << "  },\n";
   o << "  \"com\": {\"position\": " << vec(data.com) << ", \"velocity\": " << vec(data.com_vel)
@@ -142,8 +143,8 @@ int print_ik(const hm::Model& model, const std::vector<double>& base, const std:
     const Eigen::Vector3d foot_base = R.transpose() * (foot_world - p);
     const hm::LegIkResult r = hm::leg_inverse_kinematics(model, leg, foot_base, q.segment<3>(3 * f));
     q.segment<3>(3 * f) = r.q;
-    std::printf("%s: %s  q = [%.4f, %.4f, %.4f]\n", hm::leg_name(leg), r.ok() ? "ok" : hm::describe(model, leg, r).c_str(),
-                r.q[0], r.q[1], r.q[2]);
+    std::printf("%s: %s  q = [%.4f, %.4f, %.4f]\n", hm::leg_name(leg),
+                r.ok() ? "ok" : hm::describe(model, leg, r).c_str(), r.q[0], r.q[1], r.q[2]);
     ok = ok && r.ok();
   }
   std::printf("q: [");
@@ -172,11 +173,14 @@ int main(int argc, char** argv) {
                    "18 numbers: base linear velocity [m/s] and angular velocity [rad/s], both in the BASE frame, "
                    "then 12 joint rates [rad/s] (default: zero)")
       ->expected(18);
-  eval->add_flag("--json", json, "print JSON: base and feet poses, CoM, H, bias vector C(q,v)v+g, foot Jacobians, "
-                                 "angular momentum about the base origin (world axes)");
+  eval->add_flag("--json", json,
+                 "print JSON: base and feet poses, CoM, H, bias vector C(q,v)v+g, foot Jacobians, "
+                 "angular momentum about the base origin (world axes)");
   CLI::App* ik = app.add_subcommand("ik", "joint angles putting the feet at world positions, for a base pose");
   std::vector<double> ik_base, ik_feet;
-  ik->add_option("--base", ik_base, "6 numbers: base position x y z [m], roll pitch yaw [rad]")->expected(6)->required();
+  ik->add_option("--base", ik_base, "6 numbers: base position x y z [m], roll pitch yaw [rad]")
+      ->expected(6)
+      ->required();
   ik->add_option("--feet", ik_feet, "12 numbers: foot sphere centres lf, rf, lh, rh (x y z each, world, m)")
       ->expected(12)
       ->required();

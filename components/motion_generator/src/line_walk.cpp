@@ -33,21 +33,30 @@ hl::MotionMode paper_mode(WalkMode m, hl::StancePair pair) {
   using MM = hl::MotionMode;
   const bool lifts14 = pair == hl::StancePair::RF_LH;
   switch (m) {
-    case WalkMode::LiftOff: return lifts14 ? MM::LiftOff14 : MM::LiftOff23;
-    case WalkMode::MoveAlongLine: return lifts14 ? MM::MoveAlongLine23 : MM::MoveAlongLine14;
-    case WalkMode::LineIntersection: return lifts14 ? MM::LineIntersection14 : MM::LineIntersection23;
-    case WalkMode::TouchDown: return lifts14 ? MM::TouchDown14 : MM::TouchDown23;
-    default: return MM::FullStance;
+    case WalkMode::LiftOff:
+      return lifts14 ? MM::LiftOff14 : MM::LiftOff23;
+    case WalkMode::MoveAlongLine:
+      return lifts14 ? MM::MoveAlongLine23 : MM::MoveAlongLine14;
+    case WalkMode::LineIntersection:
+      return lifts14 ? MM::LineIntersection14 : MM::LineIntersection23;
+    case WalkMode::TouchDown:
+      return lifts14 ? MM::TouchDown14 : MM::TouchDown23;
+    default:
+      return MM::FullStance;
   }
 }
 
 PhaseKind phase_kind(WalkMode m) {
   switch (m) {
-    case WalkMode::LiftOff: return PhaseKind::LiftOff;
+    case WalkMode::LiftOff:
+      return PhaseKind::LiftOff;
     case WalkMode::MoveAlongLine:
-    case WalkMode::LineIntersection: return PhaseKind::Balance;
-    case WalkMode::TouchDown: return PhaseKind::TouchDown;
-    default: return PhaseKind::FullStance;
+    case WalkMode::LineIntersection:
+      return PhaseKind::Balance;
+    case WalkMode::TouchDown:
+      return PhaseKind::TouchDown;
+    default:
+      return PhaseKind::FullStance;
   }
 }
 
@@ -55,12 +64,18 @@ PhaseKind phase_kind(WalkMode m) {
 
 const char* to_string(WalkMode m) {
   switch (m) {
-    case WalkMode::FullStance: return "full_stance";
-    case WalkMode::LiftOff: return "lift_off";
-    case WalkMode::MoveAlongLine: return "move_along_line";
-    case WalkMode::LineIntersection: return "line_intersection";
-    case WalkMode::TouchDown: return "touch_down";
-    case WalkMode::Done: return "done";
+    case WalkMode::FullStance:
+      return "full_stance";
+    case WalkMode::LiftOff:
+      return "lift_off";
+    case WalkMode::MoveAlongLine:
+      return "move_along_line";
+    case WalkMode::LineIntersection:
+      return "line_intersection";
+    case WalkMode::TouchDown:
+      return "touch_down";
+    case WalkMode::Done:
+      return "done";
   }
   return "?";
 }
@@ -101,7 +116,8 @@ LineWalk::LineWalk(const hm::Model& model, const LineWalkParams& params, const M
   non_negative(p_.max_foothold_offset_m, "max_foothold_offset_m");
   non_negative(p_.min_stagger_m, "min_stagger_m");
   if (p_.spread_when_clear && p_.spread_m > 0.0 && !(p_.lift_m > kLateClearance))
-    throw std::invalid_argument("lift_off.lift_m must exceed 1 cm when the feet spread (the spread waits for that clearance)");
+    throw std::invalid_argument(
+        "lift_off.lift_m must exceed 1 cm when the feet spread (the spread waits for that clearance)");
   positive(p_.position_tolerance_m, "position_tolerance_m");
   non_negative(p_.position_timeout_s, "position_timeout_s");
   if (!(p_.foot_x_base[0] > p_.foot_x_base[1]))
@@ -130,9 +146,9 @@ bool LineWalk::balanced(const WalkInput& in, double dt, bool settled) {
 }
 
 hl::VirtualVector LineWalk::level_chart(const WalkInput& in, const hl::SupportLine& line, double world_yaw) const {
-  const hm::ConfigVector q_level = hm::make_configuration(
-      in.q.head<3>(), Eigen::Quaterniond(Eigen::AngleAxisd(world_yaw, Eigen::Vector3d::UnitZ())),
-      hm::joint_positions(in.q));
+  const hm::ConfigVector q_level =
+      hm::make_configuration(in.q.head<3>(), Eigen::Quaterniond(Eigen::AngleAxisd(world_yaw, Eigen::Vector3d::UnitZ())),
+                             hm::joint_positions(in.q));
   return hl::virtual_coordinates(line, pair_, q_level);
 }
 
@@ -211,15 +227,15 @@ void LineWalk::latch(const WalkInput& in, double lift_m, double spread_m, bool t
 }
 
 double align_shift(const Eigen::Vector3d& stance_front, const Eigen::Vector3d& stance_hind,
-                  const Eigen::Vector3d& new_front, const Eigen::Vector3d& new_hind, const Eigen::Vector3d& com,
-                  double max_shift, bool* clamped) {
+                   const Eigen::Vector3d& new_front, const Eigen::Vector3d& new_hind, const Eigen::Vector3d& com,
+                   double max_shift, bool* clamped) {
   const Eigen::Vector2d h0 = stance_hind.head<2>(), h1 = new_hind.head<2>();
   const Eigen::Vector2d a0 = (stance_front.head<2>() - h0).normalized();
   const Eigen::Vector2d a1 = (new_front.head<2>() - h1).normalized();
-  const Eigen::Vector2d n1(-a1.y(), a1.x());  // up x a1
+  const Eigen::Vector2d n1(-a1.y(), a1.x());                       // up x a1
   const Eigen::Vector2d p = h0 + a0 * a0.dot(com.head<2>() - h0);  // the CoM on the stance line
-  const double d = n1.dot(p - h1);  // its distance across the new line
-  const double k = a0.dot(n1);      // that distance's change per metre along the stance line
+  const double d = n1.dot(p - h1);                                 // its distance across the new line
+  const double k = a0.dot(n1);  // that distance's change per metre along the stance line
   double shift = 0.0;
   bool cut = false;
   if (std::abs(k) < 0.02) {
@@ -265,7 +281,8 @@ void LineWalk::plan_footholds(const WalkInput& in) {
   hm::compute_center_of_mass(model_, data_, in.q);
   const Eigen::Vector3d com_now = data_.com;
   hm::compute_center_of_mass(model_, data_, q_there);
-  const Eigen::Vector3d a = (in.feet_world[hm::leg_index(legs.front)] - in.feet_world[hm::leg_index(legs.hind)]).normalized();
+  const Eigen::Vector3d a =
+      (in.feet_world[hm::leg_index(legs.front)] - in.feet_world[hm::leg_index(legs.hind)]).normalized();
   const Eigen::Vector3d c = to_walk_frame(in.com_world + a * a.dot(data_.com - com_now));
   // The front foothold stays at its place on the walk's line and the hind one
   // moves (within max_lateral_correction_m) to put the line under the CoM:
@@ -299,7 +316,6 @@ void LineWalk::plan_footholds(const WalkInput& in) {
     swing_[j].frozen = false;
   }
 }
-
 
 bool LineWalk::spread_done() const {
   for (const SwingPath& path : swing_)
@@ -420,15 +436,18 @@ void LineWalk::swing_reference(const WalkInput& in, double tau, double duration)
     }
     // a foot on the ground is held where it is in the world, whatever the
     // trunk does (the paper's kinematic adjustment): it is not dragged along
-    const Eigen::Vector3d p = path.frozen ? Eigen::Vector3d(R.transpose() * (path.p_world - in.q.head<3>()))
-                                          : path_point(path, in, s);
+    const Eigen::Vector3d p =
+        path.frozen ? Eigen::Vector3d(R.transpose() * (path.p_world - in.q.head<3>())) : path_point(path, in, s);
     const auto ik = hm::leg_inverse_kinematics(model_, leg, p, swing_q_[j]);
-    if (ik.ok()) swing_q_[j] = ik.q;
-    else ++counters_.ik_failures;
+    if (ik.ok())
+      swing_q_[j] = ik.q;
+    else
+      ++counters_.ik_failures;
     // the path's own rate and acceleration, in the base frame
     Eigen::Vector3d pd = Eigen::Vector3d::Zero(), pdd = Eigen::Vector3d::Zero();
     if (!path.frozen) {
-      const Eigen::Vector3d d_all = path.world ? Eigen::Vector3d(R.transpose() * (path.p1 - path.p0)) : path.p1 - path.p0;
+      const Eigen::Vector3d d_all =
+          path.world ? Eigen::Vector3d(R.transpose() * (path.p1 - path.p0)) : path.p1 - path.p0;
       const Eigen::Vector3d d_late = path.world ? Eigen::Vector3d(R.transpose() * path.late) : path.late;
       const Eigen::Vector3d d_across = path.world ? Eigen::Vector3d(R.transpose() * path.across) : path.across;
       // p = p0 + (d - late - across) s(tau) + late g(t) + across s(tau)^3
@@ -574,9 +593,10 @@ void LineWalk::touch_down_events(const WalkInput& in, double dt, double t) {
       // pair's line crosses it (the feet where the estimator has them)
       const hl::StanceLegs now = hl::stance_legs(pair_), next = hl::stance_legs(other(pair_));
       bool clamped = false;
-      const double shift = align_shift(in.feet_world[hm::leg_index(now.front)], in.feet_world[hm::leg_index(now.hind)],
-                                      in.feet_world[hm::leg_index(next.front)], in.feet_world[hm::leg_index(next.hind)],
-                                      in.com_world, p_.align_max_shift_m, &clamped);
+      const double shift =
+          align_shift(in.feet_world[hm::leg_index(now.front)], in.feet_world[hm::leg_index(now.hind)],
+                      in.feet_world[hm::leg_index(next.front)], in.feet_world[hm::leg_index(next.hind)], in.com_world,
+                      p_.align_max_shift_m, &clamped);
       if (clamped) ++counters_.align_clamped;
       y_m_from_ = y_m_to_;
       y_m_to_[hl::kMs] += shift;
@@ -620,8 +640,10 @@ void LineWalk::write_output(const WalkInput& in) {
   out_.ydd_m_ff = delta * (dds / (T * T));
   // swing legs: along their paths (LiftOff, LineIntersection, TouchDown), else held
   const std::uint32_t ik_before = counters_.ik_failures;
-  if (mode_ == WalkMode::LiftOff) swing_reference(in, t / p_.lift_off_s, p_.lift_off_s);
-  else if (mode_ == WalkMode::LineIntersection) swing_reference(in, t / p_.intersection_s, p_.intersection_s);
+  if (mode_ == WalkMode::LiftOff)
+    swing_reference(in, t / p_.lift_off_s, p_.lift_off_s);
+  else if (mode_ == WalkMode::LineIntersection)
+    swing_reference(in, t / p_.intersection_s, p_.intersection_s);
   else if (mode_ == WalkMode::TouchDown || mode_ == WalkMode::FullStance || mode_ == WalkMode::Done)
     swing_reference(in, t / p_.touch_down_s, p_.touch_down_s);
   else {
@@ -645,6 +667,5 @@ void LineWalk::write_output(const WalkInput& in) {
   }
   out_.y_h_ref = out_.preview.y_d[0];
 }
-
 
 }  // namespace hyq::motion_generator

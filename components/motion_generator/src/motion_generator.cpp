@@ -14,10 +14,14 @@ hl::MotionMode paper_mode(PhaseKind k, hl::StancePair pair) {
   using MM = hl::MotionMode;
   const bool lifts14 = pair == hl::StancePair::RF_LH;
   switch (k) {
-    case PhaseKind::FullStance: return MM::FullStance;
-    case PhaseKind::LiftOff: return lifts14 ? MM::LiftOff14 : MM::LiftOff23;
-    case PhaseKind::Balance: return MM::Balance;
-    case PhaseKind::TouchDown: return lifts14 ? MM::TouchDown14 : MM::TouchDown23;
+    case PhaseKind::FullStance:
+      return MM::FullStance;
+    case PhaseKind::LiftOff:
+      return lifts14 ? MM::LiftOff14 : MM::LiftOff23;
+    case PhaseKind::Balance:
+      return MM::Balance;
+    case PhaseKind::TouchDown:
+      return lifts14 ? MM::TouchDown14 : MM::TouchDown23;
   }
   return MM::FullStance;
 }
@@ -26,10 +30,14 @@ hl::MotionMode paper_mode(PhaseKind k, hl::StancePair pair) {
 
 const char* to_string(PhaseKind k) {
   switch (k) {
-    case PhaseKind::FullStance: return "full_stance";
-    case PhaseKind::LiftOff: return "lift_off";
-    case PhaseKind::Balance: return "balance";
-    case PhaseKind::TouchDown: return "touch_down";
+    case PhaseKind::FullStance:
+      return "full_stance";
+    case PhaseKind::LiftOff:
+      return "lift_off";
+    case PhaseKind::Balance:
+      return "balance";
+    case PhaseKind::TouchDown:
+      return "touch_down";
   }
   return "?";
 }
@@ -45,11 +53,13 @@ MotionGenerator::MotionGenerator(const hm::Model& model, std::vector<Phase> phas
     const std::string where = "phase " + std::to_string(k) + " (" + to_string(ph.kind) + ")";
     if (!(ph.duration_s > 0)) throw std::invalid_argument(where + ": duration must be positive");
     for (std::size_t i = 1; i < ph.y_h.size(); ++i)
-      if (!(ph.y_h[i].t_s > ph.y_h[i - 1].t_s)) throw std::invalid_argument(where + ": y_h keypoint times must increase");
+      if (!(ph.y_h[i].t_s > ph.y_h[i - 1].t_s))
+        throw std::invalid_argument(where + ": y_h keypoint times must increase");
     if ((ph.kind == PhaseKind::Balance || ph.kind == PhaseKind::TouchDown) &&
         (!lifted || ph.pair != phases_[k - 1].pair))
       throw std::invalid_argument(where + ": must follow a lift-off (or balance) on the same pair");
-    if (ph.kind == PhaseKind::LiftOff && lifted) throw std::invalid_argument(where + ": already lifted; touch down first");
+    if (ph.kind == PhaseKind::LiftOff && lifted)
+      throw std::invalid_argument(where + ": already lifted; touch down first");
     if (ph.kind == PhaseKind::LiftOff) lifted = true;
     if (ph.kind == PhaseKind::TouchDown) lifted = false;
     if (ph.kind == PhaseKind::FullStance && lifted) throw std::invalid_argument(where + ": touch down first");
@@ -88,7 +98,8 @@ void MotionGenerator::enter(std::size_t k, double start_s, const MotionInput& in
       break;
     case PhaseKind::LiftOff: {
       const hl::StanceLegs legs = hl::stance_legs(ph.pair);
-      const auto line = hl::make_support_line(in.feet_world[hm::leg_index(legs.front)], in.feet_world[hm::leg_index(legs.hind)]);
+      const auto line =
+          hl::make_support_line(in.feet_world[hm::leg_index(legs.front)], in.feet_world[hm::leg_index(legs.hind)]);
       y_lift_ = hl::virtual_coordinates(line, ph.pair, in.q);
       y_m_from_ = y_lift_.tail<hl::kNumMotion>();
       y_m_to_ = y_m_from_;
@@ -101,11 +112,14 @@ void MotionGenerator::enter(std::size_t k, double start_s, const MotionInput& in
         const double side = p.y() >= 0 ? 1.0 : -1.0;
         // the lift is above the ground: a trunk lowered by the phase takes the
         // feet up with it in the base frame
-        const Eigen::Vector3d target = p + R.transpose() * Eigen::Vector3d(0, 0, ph.swing_lift_m - ph.trunk_l_offset_m) +
+        const Eigen::Vector3d target = p +
+                                       R.transpose() * Eigen::Vector3d(0, 0, ph.swing_lift_m - ph.trunk_l_offset_m) +
                                        Eigen::Vector3d(0, side * ph.swing_spread_m, 0);
         const auto ik = hm::leg_inverse_kinematics(model_, leg, target, q_leg);
-        if (ik.ok()) y_m_to_.segment<3>(hl::kMswing + 3 * j) = ik.q;
-        else out_.ik_failed = true;
+        if (ik.ok())
+          y_m_to_.segment<3>(hl::kMswing + 3 * j) = ik.q;
+        else
+          out_.ik_failed = true;
       }
       break;
     }

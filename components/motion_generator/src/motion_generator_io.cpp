@@ -16,13 +16,14 @@ using hyq::runtime::to_vec3;
 using MM = hl::MotionMode;
 constexpr bool same(MM m, std::uint8_t idl) { return static_cast<std::uint8_t>(m) == idl; }
 static_assert(same(MM::FullStance, hyq::msg::MOTION_FULL_STANCE) && same(MM::LiftOff14, hyq::msg::MOTION_LIFT_OFF_14) &&
-              same(MM::MoveAlongLine23, hyq::msg::MOTION_MOVE_ALONG_LINE_23) &&
-              same(MM::LineIntersection14, hyq::msg::MOTION_LINE_INTERSECTION_14) &&
-              same(MM::TouchDown14, hyq::msg::MOTION_TOUCH_DOWN_14) && same(MM::LiftOff23, hyq::msg::MOTION_LIFT_OFF_23) &&
-              same(MM::MoveAlongLine14, hyq::msg::MOTION_MOVE_ALONG_LINE_14) &&
-              same(MM::LineIntersection23, hyq::msg::MOTION_LINE_INTERSECTION_23) &&
-              same(MM::TouchDown23, hyq::msg::MOTION_TOUCH_DOWN_23) && same(MM::Balance, hyq::msg::MOTION_BALANCE) &&
-              hl::kNumMotionModes == hyq::msg::MOTION_BALANCE + 1,
+                  same(MM::MoveAlongLine23, hyq::msg::MOTION_MOVE_ALONG_LINE_23) &&
+                  same(MM::LineIntersection14, hyq::msg::MOTION_LINE_INTERSECTION_14) &&
+                  same(MM::TouchDown14, hyq::msg::MOTION_TOUCH_DOWN_14) &&
+                  same(MM::LiftOff23, hyq::msg::MOTION_LIFT_OFF_23) &&
+                  same(MM::MoveAlongLine14, hyq::msg::MOTION_MOVE_ALONG_LINE_14) &&
+                  same(MM::LineIntersection23, hyq::msg::MOTION_LINE_INTERSECTION_23) &&
+                  same(MM::TouchDown23, hyq::msg::MOTION_TOUCH_DOWN_23) &&
+                  same(MM::Balance, hyq::msg::MOTION_BALANCE) && hl::kNumMotionModes == hyq::msg::MOTION_BALANCE + 1,
               "hyq::support_line::MotionMode and idl/MotionCommand.idl disagree");
 }  // namespace
 
@@ -34,15 +35,23 @@ std::vector<mg::Phase> read_phases(const Config& cfg) {
     const Config c = cfg.child("phases[" + std::to_string(i) + "]");
     mg::Phase ph;
     const std::string kind = c.get<std::string>("kind");
-    if (kind == "full_stance") ph.kind = mg::PhaseKind::FullStance;
-    else if (kind == "lift_off") ph.kind = mg::PhaseKind::LiftOff;
-    else if (kind == "balance") ph.kind = mg::PhaseKind::Balance;
-    else if (kind == "touch_down") ph.kind = mg::PhaseKind::TouchDown;
-    else c.fail("kind", "must be full_stance, lift_off, balance or touch_down");
+    if (kind == "full_stance")
+      ph.kind = mg::PhaseKind::FullStance;
+    else if (kind == "lift_off")
+      ph.kind = mg::PhaseKind::LiftOff;
+    else if (kind == "balance")
+      ph.kind = mg::PhaseKind::Balance;
+    else if (kind == "touch_down")
+      ph.kind = mg::PhaseKind::TouchDown;
+    else
+      c.fail("kind", "must be full_stance, lift_off, balance or touch_down");
     const std::string pair = c.get<std::string>("pair", "RF_LH");
-    if (pair == "RF_LH") ph.pair = hl::StancePair::RF_LH;
-    else if (pair == "LF_RH") ph.pair = hl::StancePair::LF_RH;
-    else c.fail("pair", "must be RF_LH or LF_RH");
+    if (pair == "RF_LH")
+      ph.pair = hl::StancePair::RF_LH;
+    else if (pair == "LF_RH")
+      ph.pair = hl::StancePair::LF_RH;
+    else
+      c.fail("pair", "must be RF_LH or LF_RH");
     ph.duration_s = c.get<double>("duration_s");
     ph.swing_lift_m = c.get<double>("swing_lift_m", ph.swing_lift_m);
     ph.swing_spread_m = c.get<double>("swing_spread_m", ph.swing_spread_m);
@@ -72,15 +81,19 @@ mg::LineWalkParams read_walk(const Config& cfg) {
   w.distance_m = c.get<double>("distance_m");
   w.step_m = c.get<double>("step_m", w.step_m);
   const std::string pair = c.get<std::string>("first_pair", "RF_LH");
-  if (pair == "RF_LH") w.first_pair = hl::StancePair::RF_LH;
-  else if (pair == "LF_RH") w.first_pair = hl::StancePair::LF_RH;
-  else c.fail("first_pair", "must be RF_LH or LF_RH");
+  if (pair == "RF_LH")
+    w.first_pair = hl::StancePair::RF_LH;
+  else if (pair == "LF_RH")
+    w.first_pair = hl::StancePair::LF_RH;
+  else
+    c.fail("first_pair", "must be RF_LH or LF_RH");
   w.foot_x_base[0] = c.get<double>("foot_x_base.front", w.foot_x_base[0]);
   w.foot_x_base[1] = c.get<double>("foot_x_base.hind", w.foot_x_base[1]);
   w.lateral_offset_m = c.get<double>("lateral_offset_m", w.lateral_offset_m);
   w.max_lateral_correction_m = c.get<double>("max_lateral_correction_m", w.max_lateral_correction_m);
   w.max_foothold_offset_m = c.get<double>("max_foothold_offset_m", w.max_foothold_offset_m);
-  if (!(w.max_foothold_offset_m >= w.lateral_offset_m)) c.fail("max_foothold_offset_m", "must be at least lateral_offset_m");
+  if (!(w.max_foothold_offset_m >= w.lateral_offset_m))
+    c.fail("max_foothold_offset_m", "must be at least lateral_offset_m");
   w.min_stagger_m = c.get<double>("min_stagger_m", w.min_stagger_m);
   w.full_stance_s = c.get<double>("full_stance.duration_s", w.full_stance_s);
   w.hold_depth_m = c.get<double>("full_stance.hold_depth_m", w.hold_depth_m);
@@ -117,7 +130,7 @@ mg::LineWalkParams read_walk(const Config& cfg) {
 
 void fill_posture(const hyq::msg::BaseState& bs, const hyq::msg::JointState& js, MotionInput& in) {
   in.q = hm::make_configuration(to_vec3(bs.position()), hyq::runtime::to_quaternion(bs.orientation()),
-                               hyq::runtime::to_vector<12>(js.q()));
+                                hyq::runtime::to_vector<12>(js.q()));
   for (std::size_t f = 0; f < 4; ++f) in.feet_world[f] = to_vec3(bs.feet_position_world(), 3 * f);
 }
 
@@ -136,7 +149,7 @@ void fill_walk_inputs(const hyq::msg::BaseState& bs, const hyq::msg::BalancerSta
 
 void fill_command(const MotionOutput& m, hyq::msg::MotionCommand& cmd) {
   cmd.mode(static_cast<std::uint8_t>(m.paper_mode));
-  cmd.stance_pair(!m.balancing                          ? hyq::msg::STANCE_NONE
+  cmd.stance_pair(!m.balancing                      ? hyq::msg::STANCE_NONE
                   : m.pair == hl::StancePair::LF_RH ? hyq::msg::STANCE_LF_RH
                                                     : hyq::msg::STANCE_RF_LH);
   cmd.y_h_preview_dt(m.preview.dt);

@@ -40,8 +40,8 @@ std::string describe(const mg::MotionOutput& m, const mg::LineWalk* walk) {
 
 void log_footholds(spdlog::logger& log, const mg::LineWalk& walk) {
   const auto& f = walk.footholds();
-  log.info("footholds (world): ({:.4f}, {:.4f}, {:.4f}) ({:.4f}, {:.4f}, {:.4f})", f[0].x(), f[0].y(), f[0].z(), f[1].x(),
-           f[1].y(), f[1].z());
+  log.info("footholds (world): ({:.4f}, {:.4f}, {:.4f}) ({:.4f}, {:.4f}, {:.4f})", f[0].x(), f[0].y(), f[0].z(),
+           f[1].x(), f[1].y(), f[1].z());
 }
 
 int run(Process& p) {
@@ -56,8 +56,10 @@ int run(Process& p) {
   std::optional<mg::LineWalk> walk;
   if (cfg.has("walk") == cfg.has("phases")) cfg.fail("walk", "give either `phases` or `walk`");
   try {
-    if (cfg.has("walk")) walk.emplace(*model, io::read_walk(cfg), params);
-    else gen.emplace(*model, io::read_phases(cfg), params);
+    if (cfg.has("walk"))
+      walk.emplace(*model, io::read_walk(cfg), params);
+    else
+      gen.emplace(*model, io::read_phases(cfg), params);
   } catch (const std::invalid_argument& e) {
     throw hyq::runtime::StartupError(cfg.origin() + ": " + e.what());
   }
@@ -70,11 +72,12 @@ int run(Process& p) {
   auto writer = p.make_writer<hyq::msg::MotionCommandPubSubType>(topic::motion_command);
   auto& st = p.status();
   struct Counters {
-    hyq::runtime::StatusBoard::CounterId mismatch, ik, phase, walk_steps, walk_timeouts, walk_align_clamped, repeated, early_dropped;
+    hyq::runtime::StatusBoard::CounterId mismatch, ik, phase, walk_steps, walk_timeouts, walk_align_clamped, repeated,
+        early_dropped;
   };
-  const auto count = st.add_counters<Counters>({
-      "state_stamp_mismatch", "ik_failures", "phase", "walk_steps", "walk_event_timeouts", "walk_align_clamped",
-      "repeated_commands", "early_inputs_dropped"});
+  const auto count =
+      st.add_counters<Counters>({"state_stamp_mismatch", "ik_failures", "phase", "walk_steps", "walk_event_timeouts",
+                                 "walk_align_clamped", "repeated_commands", "early_inputs_dropped"});
   st.set_state(ProcessState::waiting, "waiting for the balancer");
 
   // Each balancer state is answered with the base and joint states of its
@@ -83,9 +86,9 @@ int run(Process& p) {
   // states of the balancer's next step may already be here: they wait.
   hyq::runtime::StepLoop loop(p, lockstep_wait_s);
   hyq::runtime::StampedInput<hyq::msg::BaseStatePubSubType> base_state("base state", p, topic::base_state,
-                                                                        count.early_dropped);
+                                                                       count.early_dropped);
   hyq::runtime::StampedInput<hyq::msg::JointStatePubSubType> joint_state("joint state", p, topic::joint_state,
-                                                                          count.early_dropped);
+                                                                         count.early_dropped);
   loop.add(base_state);
   loop.add(joint_state);
 

@@ -2,8 +2,8 @@
 // A DDS type support that keeps a sample as the bytes that travelled (CDR,
 // encapsulation header included) under the name, size bound and key kind of
 // the real generated type: the recorder stores payloads without decoding.
-#include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/rtps/common/SerializedPayload.h>
+#include <fastdds/dds/topic/TopicDataType.hpp>
 
 #include <cstdint>
 #include <cstring>

@@ -11,8 +11,8 @@
 #include <hyq/msgs/SimControlPubSubTypes.h>
 #include <hyq/msgs/StatusPubSubTypes.h>
 #include <hyq/msgs/TorqueCommandPubSubTypes.h>
-#include <hyq/msgs/idl_schemas.hpp>
 #include <spdlog/spdlog.h>
+#include <hyq/msgs/idl_schemas.hpp>
 
 #include <algorithm>
 #include <cstring>
@@ -44,8 +44,9 @@ std::unique_ptr<dds::TopicDataType> make_type(std::string_view type_name) {
 
 }  // namespace
 
-TraceRecorder::TraceRecorder(hyq::runtime::Process& p, const std::string& output, const hyq::mcap::WriterOptions& options,
-                             std::chrono::nanoseconds delivery_hold, std::int64_t delivery_fresh_ns)
+TraceRecorder::TraceRecorder(hyq::runtime::Process& p, const std::string& output,
+                             const hyq::mcap::WriterOptions& options, std::chrono::nanoseconds delivery_hold,
+                             std::int64_t delivery_fresh_ns)
     : p_(p), output_(output), writer_(options), hold_(delivery_hold), fresh_ns_(delivery_fresh_ns) {
   if (const auto dir = std::filesystem::path(output).parent_path(); !dir.empty())
     std::filesystem::create_directories(dir);
@@ -81,11 +82,12 @@ void TraceRecorder::add_channel(const hyq::runtime::TopicInfo& topic) {
   dds::TypeSupport type(own_topic ? static_cast<dds::TopicDataType*>(real.release()) : new RawType(std::move(real)));
   const std::string suffix = topic.family == "event" || topic.family == "truth" ? "reader" : "record.reader";
   ch.topic = &topic;
-  ch.from_backend = topic.name == hyq::runtime::topic::joint_state.name || topic.name == hyq::runtime::topic::imu.name ||
-                    topic.name == hyq::runtime::topic::ground_truth.name;
+  ch.from_backend = topic.name == hyq::runtime::topic::joint_state.name ||
+                    topic.name == hyq::runtime::topic::imu.name || topic.name == hyq::runtime::topic::ground_truth.name;
   ch.reader = p_.create_reader(topic, type, suffix);
   const auto schema = writer_.add_schema(topic.type_name, "omgidl", idl);
-  ch.channel_id = writer_.add_channel(topic.name, "cdr", schema, {{"qos_profile", std::string(topic.family) + "." + suffix}});
+  ch.channel_id =
+      writer_.add_channel(topic.name, "cdr", schema, {{"qos_profile", std::string(topic.family) + "." + suffix}});
   channels_.push_back(std::move(ch));
 }
 

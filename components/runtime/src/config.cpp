@@ -38,8 +38,7 @@ YAML::Node lookup(const YAML::Node& node, const std::vector<std::string>& parts,
   return lookup(next, parts, i + 1);
 }
 
-void assign(YAML::Node node, const std::vector<std::string>& parts, std::size_t i,
-            const YAML::Node& value) {
+void assign(YAML::Node node, const std::vector<std::string>& parts, std::size_t i, const YAML::Node& value) {
   if (i + 1 == parts.size()) {
     node[parts[i]] = value;
     return;
@@ -74,8 +73,7 @@ YAML::Node merge_yaml(const YAML::Node& base, const YAML::Node& over) {
     }
     return out;
   }
-  if (base.IsSequence() && over.IsSequence() && base.size() > 0 && over.size() > 0 && keyed(base) &&
-      keyed(over)) {
+  if (base.IsSequence() && over.IsSequence() && base.size() > 0 && over.size() > 0 && keyed(base) && keyed(over)) {
     YAML::Node out = YAML::Clone(base);
     for (const auto& entry : over) {
       bool paired = false;
@@ -144,8 +142,8 @@ Config Config::from_string(const std::string& text, const std::string& origin) {
   try {
     c.root_ = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw ConfigError(origin + ": invalid YAML at line " + std::to_string(e.mark.line + 1) +
-                      ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
+    throw ConfigError(origin + ": invalid YAML at line " + std::to_string(e.mark.line + 1) + ", column " +
+                      std::to_string(e.mark.column + 1) + ": " + e.msg);
   }
   if (!c.root_ || c.root_.IsNull()) c.root_ = YAML::Node(YAML::NodeType::Map);
   if (!c.root_.IsMap()) throw ConfigError(origin + ": the top level must be a mapping");
@@ -154,8 +152,7 @@ Config Config::from_string(const std::string& text, const std::string& origin) {
 
 void Config::apply_override(const std::string& assignment) {
   const auto eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw ConfigError("--set " + assignment + ": expected KEY=VALUE");
+  if (eq == std::string::npos || eq == 0) throw ConfigError("--set " + assignment + ": expected KEY=VALUE");
   const std::string key = assignment.substr(0, eq);
   YAML::Node value;
   try {
@@ -166,7 +163,8 @@ void Config::apply_override(const std::string& assignment) {
   const std::vector<std::string> parts = split_key(key);
   for (const auto& part : parts)
     if (part.empty() || part.find_first_of("[]") != std::string::npos)
-      throw ConfigError("--set " + assignment + ": a key of names only (a list element cannot be set: give the whole list)");
+      throw ConfigError("--set " + assignment +
+                        ": a key of names only (a list element cannot be set: give the whole list)");
   assign(root_, parts, 0, value);
   overrides_.push_back(prefixed(key));
 }
@@ -187,9 +185,7 @@ YAML::Node Config::node(const std::string& key) const {
   return find(key);
 }
 
-YAML::Node Config::find(const std::string& key) const {
-  return lookup(root_, split_key(key), 0);
-}
+YAML::Node Config::find(const std::string& key) const { return lookup(root_, split_key(key), 0); }
 
 YAML::Node Config::use(const std::string& key) const {
   used_->insert(prefixed(key));
@@ -244,9 +240,7 @@ std::vector<std::string> Config::unused_keys() const {
   return out;
 }
 
-std::string Config::prefixed(const std::string& key) const {
-  return prefix_.empty() ? key : prefix_ + "." + key;
-}
+std::string Config::prefixed(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
 
 void Config::fail(const std::string& key, const std::string& problem) const {
   throw ConfigError(origin_ + ": key '" + prefixed(key) + "' " + problem);
@@ -255,8 +249,7 @@ void Config::fail(const std::string& key, const std::string& problem) const {
 std::vector<double> Config::get_vector(const std::string& key, std::size_t size) const {
   YAML::Node node = use(key);
   if (!node) fail(key, "missing");
-  if (!node.IsSequence() || node.size() != size)
-    fail(key, "must be a list of " + std::to_string(size) + " numbers");
+  if (!node.IsSequence() || node.size() != size) fail(key, "must be a list of " + std::to_string(size) + " numbers");
   std::vector<double> out;
   out.reserve(size);
   for (const auto& item : node) {

@@ -10,11 +10,12 @@ namespace {
 Posture posture_of(const Config& c, const std::string& key, const Posture* base = nullptr) {
   Posture p;
   const auto v3 = [](const Eigen::Vector3d& v) { return std::vector<double>{v.x(), v.y(), v.z()}; };
-  const auto pos = base ? c.get_vector(key + ".base_position", 3, v3(base->base_position))
-                        : c.get_vector(key + ".base_position", 3);
+  const auto pos =
+      base ? c.get_vector(key + ".base_position", 3, v3(base->base_position)) : c.get_vector(key + ".base_position", 3);
   const Eigen::Quaterniond o = base ? base->base_orientation : Eigen::Quaterniond::Identity();
   const auto ori = c.get_vector(key + ".base_orientation", 4, {o.w(), o.x(), o.y(), o.z()});
-  const std::vector<double> q_base = base ? std::vector<double>(base->q.data(), base->q.data() + 12) : std::vector<double>{};
+  const std::vector<double> q_base =
+      base ? std::vector<double>(base->q.data(), base->q.data() + 12) : std::vector<double>{};
   const auto q = base ? c.get_vector(key + ".q", 12, q_base) : c.get_vector(key + ".q", 12);
   p.base_position = Eigen::Vector3d(pos[0], pos[1], pos[2]);
   p.base_orientation = Eigen::Quaterniond(ori[0], ori[1], ori[2], ori[3]);
@@ -35,7 +36,8 @@ Posture named_posture(const Config& cfg, const std::string& key, const std::stri
   }
   const Posture p = posture_of(postures, name);
   for (const std::string& unused : postures.unused_keys())
-    if (unused.rfind(name + ".", 0) == 0) postures.fail(unused, "is not a posture's key (base_position, base_orientation, q)");
+    if (unused.rfind(name + ".", 0) == 0)
+      postures.fail(unused, "is not a posture's key (base_position, base_orientation, q)");
   return p;
 }
 

@@ -2,21 +2,21 @@
 
 #include "hyq/runtime/lockstep_followers.hpp"
 
+#include <arpa/inet.h>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastrtps/utils/IPLocator.h>
+#include <hyq/msgs/LockstepProgressPubSubTypes.h>
+#include <hyq/msgs/StatusPubSubTypes.h>
+#include <pthread.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/log/Log.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
-#include <fastdds/rtps/attributes/ServerAttributes.h>
-#include <fastrtps/utils/IPLocator.h>
-#include <hyq/msgs/LockstepProgressPubSubTypes.h>
-#include <hyq/msgs/StatusPubSubTypes.h>
-#include <arpa/inet.h>
-#include <pthread.h>
-#include <spdlog/sinks/stdout_color_sinks.h>
-#include <spdlog/spdlog.h>
-#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <csignal>
@@ -50,8 +50,7 @@ class SpdlogConsumer : public dds::LogConsumer {
     const auto level = entry.kind == dds::Log::Kind::Error     ? spdlog::level::err
                        : entry.kind == dds::Log::Kind::Warning ? spdlog::level::warn
                                                                : spdlog::level::debug;
-    log_->log(level, "fastdds [{}] {}", entry.context.category ? entry.context.category : "",
-              entry.message);
+    log_->log(level, "fastdds [{}] {}", entry.context.category ? entry.context.category : "", entry.message);
   }
 
  private:
@@ -89,8 +88,7 @@ std::string hostname() {
 }  // namespace
 
 std::string Process::config_path(const std::string& relative) {
-  if (const char* dir = std::getenv("HYQ_CONFIG_DIR"))
-    return (std::filesystem::path(dir) / relative).string();
+  if (const char* dir = std::getenv("HYQ_CONFIG_DIR")) return (std::filesystem::path(dir) / relative).string();
   return (std::filesystem::path(HYQ_CONFIG_DIR) / relative).string();
 }
 
@@ -211,14 +209,16 @@ dds::DataWriter* Process::create_writer(const TopicInfo& topic, dds::TypeSupport
   const std::string profile = std::string(topic.family) + ".writer";
   dds::DataWriterQos qos;
   if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
-    throw StartupError(qos_file_ + ": no data_writer profile '" + profile + "' (topic " + std::string(topic.name) + ")");
+    throw StartupError(qos_file_ + ": no data_writer profile '" + profile + "' (topic " + std::string(topic.name) +
+                       ")");
   if (qos.ownership().kind == dds::EXCLUSIVE_OWNERSHIP_QOS) {
     // --strength, else dds.ownership_strength (read in the constructor)
     if (cli_.strength) qos.ownership_strength().value = *cli_.strength;
     status_.set_ownership_strength(qos.ownership_strength().value);
   }
   dds::DataWriter* w = publisher_->create_datawriter(topic_for(topic, type), qos);
-  if (!w) throw StartupError(qos_file_ + ": profile '" + profile + "' cannot make a writer for " + std::string(topic.name));
+  if (!w)
+    throw StartupError(qos_file_ + ": profile '" + profile + "' cannot make a writer for " + std::string(topic.name));
   std::lock_guard<std::mutex> lock(endpoints_mutex_);
   endpoints_.push_back({std::string(topic.name), w, nullptr});
   return w;
@@ -229,9 +229,11 @@ dds::DataReader* Process::create_reader(const TopicInfo& topic, dds::TypeSupport
   const std::string profile = std::string(topic.family) + "." + reader_suffix;
   dds::DataReaderQos qos;
   if (subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
-    throw StartupError(qos_file_ + ": no data_reader profile '" + profile + "' (topic " + std::string(topic.name) + ")");
+    throw StartupError(qos_file_ + ": no data_reader profile '" + profile + "' (topic " + std::string(topic.name) +
+                       ")");
   dds::DataReader* r = subscriber_->create_datareader(topic_for(topic, type), qos);
-  if (!r) throw StartupError(qos_file_ + ": profile '" + profile + "' cannot make a reader for " + std::string(topic.name));
+  if (!r)
+    throw StartupError(qos_file_ + ": profile '" + profile + "' cannot make a reader for " + std::string(topic.name));
   std::lock_guard<std::mutex> lock(endpoints_mutex_);
   endpoints_.push_back({std::string(topic.name), nullptr, r});
   return r;
@@ -267,14 +269,22 @@ void Process::report_progress(std::uint64_t stamp_ns, std::uint64_t session_id) 
 namespace {
 const char* qos_policy_name(dds::QosPolicyId_t id) {
   switch (id) {
-    case dds::DURABILITY_QOS_POLICY_ID: return "DURABILITY";
-    case dds::DEADLINE_QOS_POLICY_ID: return "DEADLINE";
-    case dds::OWNERSHIP_QOS_POLICY_ID: return "OWNERSHIP";
-    case dds::LIVELINESS_QOS_POLICY_ID: return "LIVELINESS";
-    case dds::RELIABILITY_QOS_POLICY_ID: return "RELIABILITY";
-    case dds::DESTINATIONORDER_QOS_POLICY_ID: return "DESTINATION_ORDER";
-    case dds::DATAREPRESENTATION_QOS_POLICY_ID: return "DATA_REPRESENTATION";
-    default: return "other";
+    case dds::DURABILITY_QOS_POLICY_ID:
+      return "DURABILITY";
+    case dds::DEADLINE_QOS_POLICY_ID:
+      return "DEADLINE";
+    case dds::OWNERSHIP_QOS_POLICY_ID:
+      return "OWNERSHIP";
+    case dds::LIVELINESS_QOS_POLICY_ID:
+      return "LIVELINESS";
+    case dds::RELIABILITY_QOS_POLICY_ID:
+      return "RELIABILITY";
+    case dds::DESTINATIONORDER_QOS_POLICY_ID:
+      return "DESTINATION_ORDER";
+    case dds::DATAREPRESENTATION_QOS_POLICY_ID:
+      return "DATA_REPRESENTATION";
+    default:
+      return "other";
   }
 }
 }  // namespace
@@ -297,10 +307,11 @@ void Process::check_qos_matches() {
     }
     if (count <= e.incompatible_seen) continue;
     e.incompatible_seen = count;
-    log_->warn("{} {}: a remote {} has incompatible QoS (policy {}, {} so far) and is not connected; "
-               "do all processes use the same QoS file ({})?",
-               e.topic, e.writer ? "writer" : "reader", e.writer ? "reader" : "writer",
-               qos_policy_name(policy), count, qos_file_);
+    log_->warn(
+        "{} {}: a remote {} has incompatible QoS (policy {}, {} so far) and is not connected; "
+        "do all processes use the same QoS file ({})?",
+        e.topic, e.writer ? "writer" : "reader", e.writer ? "reader" : "writer", qos_policy_name(policy), count,
+        qos_file_);
   }
 }
 
@@ -374,7 +385,8 @@ void Process::apply_discovery(dds::DomainParticipantQos& pqos) {
                        " is set: Fast DDS would mix those servers into this participant's discovery; unset it");
   if (!cli_.discovery_listen.empty()) {
     rtps::RemoteServerList_t listen;
-    if (!server_list(cli_.discovery_listen) || !rtps::load_environment_server_info(cli_.discovery_listen, listen) || listen.size() != 1)
+    if (!server_list(cli_.discovery_listen) || !rtps::load_environment_server_info(cli_.discovery_listen, listen) ||
+        listen.size() != 1)
       throw StartupError("--listen " + cli_.discovery_listen + ": not an IPv4 ADDRESS:PORT");
     if (!rtps::get_server_client_default_guidPrefix(cli_.discovery_server_id, pqos.wire_protocol().prefix))
       throw StartupError("--id " + std::to_string(cli_.discovery_server_id) + ": must be 0..255");
@@ -417,10 +429,8 @@ void Process::apply_discovery(dds::DomainParticipantQos& pqos) {
   }
 }
 
-int run_process(const std::string& kind, int argc, char** argv,
-                const std::function<void(CLI::App&)>& add_options,
-                const std::function<int(Process&)>& body,
-                const std::function<void(CommandLine&)>& adjust) {
+int run_process(const std::string& kind, int argc, char** argv, const std::function<void(CLI::App&)>& add_options,
+                const std::function<int(Process&)>& body, const std::function<void(CommandLine&)>& adjust) {
   CLI::App app{kind + " — a process of the HyQ line-walking system"};
   CommandLine cli;
   app.add_option("--config", cli.config_path, "YAML configuration file (default: config/<name>.yaml)");
@@ -433,7 +443,8 @@ int run_process(const std::string& kind, int argc, char** argv,
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
   app.add_option("--name", cli.name, "Instance name in status and logs (default: the process kind)");
   app.add_option("--strength", cli.strength, "Ownership strength of this instance's writers");
-  app.add_option("--peers", cli.peers, "Discover by unicast to these hosts, ADDR,ADDR... (default: dds.peers; none: multicast)");
+  app.add_option("--peers", cli.peers,
+                 "Discover by unicast to these hosts, ADDR,ADDR... (default: dds.peers; none: multicast)");
   app.add_option("--discovery-server", cli.discovery_servers,
                  "Discover through Fast DDS discovery servers, ADDR:PORT[;ADDR:PORT...] (default: "
                  "dds.discovery_server; none: multicast)");

@@ -10,11 +10,16 @@ namespace hyq::runtime {
 
 const char* to_string(ProcessState s) {
   switch (s) {
-    case ProcessState::starting: return "starting";
-    case ProcessState::waiting: return "waiting";
-    case ProcessState::running: return "running";
-    case ProcessState::degraded: return "degraded";
-    case ProcessState::stopping: return "stopping";
+    case ProcessState::starting:
+      return "starting";
+    case ProcessState::waiting:
+      return "waiting";
+    case ProcessState::running:
+      return "running";
+    case ProcessState::degraded:
+      return "degraded";
+    case ProcessState::stopping:
+      return "stopping";
   }
   return "?";
 }

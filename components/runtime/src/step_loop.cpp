@@ -7,7 +7,8 @@ namespace hyq::runtime {
 StepLoop::StepLoop(StatusBoard& status, spdlog::logger& log, double lockstep_wait_s, std::uint64_t period_ns)
     : status_(status),
       log_(log),
-      lockstep_wait_(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(lockstep_wait_s))),
+      lockstep_wait_(
+          std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(lockstep_wait_s))),
       lockstep_wait_s_(lockstep_wait_s),
       period_ns_(period_ns),
       c_steps_(status.add_counter("steps")),

@@ -5,11 +5,11 @@
 #include "hyq/support_line/motion_mode.hpp"
 
 #include <algorithm>
-#include <limits>
 #include <cmath>
-#include <unordered_map>
 #include <cstdio>
+#include <limits>
 #include <sstream>
+#include <unordered_map>
 
 namespace hyq::scenario {
 
@@ -63,7 +63,8 @@ void EstimatorMetrics::write(Metrics& m) const {
     }
     const TruthSample& t = truth_[it->second];
     if (!e.converged) ++unconverged;
-    const double angle = Eigen::AngleAxisd(e.orientation.normalized().conjugate() * t.base_orientation.normalized()).angle();
+    const double angle =
+        Eigen::AngleAxisd(e.orientation.normalized().conjugate() * t.base_orientation.normalized()).angle();
     const double a = std::min(angle, 2 * M_PI - angle);
     ori2 += a * a;
     ori_max = std::max(ori_max, a);
@@ -102,11 +103,13 @@ void BalanceMetrics::write(Metrics& m) const {
   // Walk the ground truth in stamp order; the balancer state in force at a
   // truth stamp is the newest one not after it.
   std::vector<BalancerSample> bal = balancer_;
-  std::sort(bal.begin(), bal.end(), [](const BalancerSample& a, const BalancerSample& b) { return a.stamp_ns < b.stamp_ns; });
+  std::sort(bal.begin(), bal.end(),
+            [](const BalancerSample& a, const BalancerSample& b) { return a.stamp_ns < b.stamp_ns; });
   std::vector<const TruthSample*> truth;
   truth.reserve(truth_.size());
   for (const auto& t : truth_) truth.push_back(&t);
-  std::sort(truth.begin(), truth.end(), [](const TruthSample* a, const TruthSample* b) { return a->stamp_ns < b->stamp_ns; });
+  std::sort(truth.begin(), truth.end(),
+            [](const TruthSample* a, const TruthSample* b) { return a->stamp_ns < b->stamp_ns; });
   std::size_t j = 0;
   const BalancerSample* current = nullptr;
   std::uint64_t stretch_start = 0, last_stamp = 0;
@@ -181,10 +184,12 @@ void DisturbanceMetrics::write(Metrics& m) const {
   // swing-foot contacts: from the stance pair in force at each truth stamp
   {
     std::vector<BalancerSample> bal = balancer_;
-    std::sort(bal.begin(), bal.end(), [](const BalancerSample& a, const BalancerSample& b) { return a.stamp_ns < b.stamp_ns; });
+    std::sort(bal.begin(), bal.end(),
+              [](const BalancerSample& a, const BalancerSample& b) { return a.stamp_ns < b.stamp_ns; });
     std::vector<const TruthSample*> truth;
     for (const auto& t : truth_) truth.push_back(&t);
-    std::sort(truth.begin(), truth.end(), [](const TruthSample* a, const TruthSample* b) { return a->stamp_ns < b->stamp_ns; });
+    std::sort(truth.begin(), truth.end(),
+              [](const TruthSample* a, const TruthSample* b) { return a->stamp_ns < b->stamp_ns; });
     std::size_t j = 0;
     const BalancerSample* cur = nullptr;
     for (const TruthSample* t : truth) {
@@ -227,8 +232,8 @@ bool true_virtual_states(const TruthSample& t, int stance_pair, double& y_h, dou
   const Eigen::Matrix3d Rt = t.base_orientation.normalized().toRotationMatrix().transpose();
   const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
   const auto s = balancer::compute_virtual_states(Rt * (t.feet_position[front] - t.base_position),
-                                                Rt * (t.feet_position[hind] - t.base_position), zero, zero,
-                                                Rt * Eigen::Vector3d::UnitZ(), zero);
+                                                  Rt * (t.feet_position[hind] - t.base_position), zero, zero,
+                                                  Rt * Eigen::Vector3d::UnitZ(), zero);
   if (!s.valid) return false;
   y_h = s.y_h;
   y_p = s.y_p;
@@ -239,7 +244,8 @@ bool true_virtual_states(const TruthSample& t, int stance_pair, double& y_h, dou
 
 void TrackingMetrics::write(Metrics& m) const {
   std::vector<BalancerSample> bal = balancer_;
-  std::sort(bal.begin(), bal.end(), [](const BalancerSample& a, const BalancerSample& b) { return a.stamp_ns < b.stamp_ns; });
+  std::sort(bal.begin(), bal.end(),
+            [](const BalancerSample& a, const BalancerSample& b) { return a.stamp_ns < b.stamp_ns; });
   if (truth_.empty()) {
     write_series(bal, "", m);
     return;
@@ -247,7 +253,8 @@ void TrackingMetrics::write(Metrics& m) const {
   write_series(bal, "_estimated", m);
   // the same samples with the true y_h and y_p (a sample without a truth at its stamp is left out)
   std::vector<TruthSample> truth = truth_;
-  std::sort(truth.begin(), truth.end(), [](const TruthSample& a, const TruthSample& b) { return a.stamp_ns < b.stamp_ns; });
+  std::sort(truth.begin(), truth.end(),
+            [](const TruthSample& a, const TruthSample& b) { return a.stamp_ns < b.stamp_ns; });
   std::vector<BalancerSample> real;
   real.reserve(bal.size());
   double y_h_error = 0;
@@ -266,9 +273,10 @@ void TrackingMetrics::write(Metrics& m) const {
 }
 
 void TrackingMetrics::write_series(const std::vector<BalancerSample>& bal, const std::string& suffix,
-                                  Metrics& m) const {
+                                   Metrics& m) const {
   std::vector<ReferenceSample> ref = ref_;
-  std::sort(ref.begin(), ref.end(), [](const ReferenceSample& a, const ReferenceSample& b) { return a.stamp_ns < b.stamp_ns; });
+  std::sort(ref.begin(), ref.end(),
+            [](const ReferenceSample& a, const ReferenceSample& b) { return a.stamp_ns < b.stamp_ns; });
   // y_d at each balancer stamp: the newest reference not after it
   std::vector<double> y_d(bal.size(), 0.0);
   std::vector<bool> active(bal.size(), false);
@@ -289,7 +297,10 @@ void TrackingMetrics::write_series(const std::vector<BalancerSample>& bal, const
       ++n;
     }
   // ramps: maximal stretches of consecutive samples where y_d changes
-  struct Ramp { std::size_t start, end; double from, to; };
+  struct Ramp {
+    std::size_t start, end;
+    double from, to;
+  };
   std::vector<Ramp> ramps;
   constexpr double kEps = 1e-9;
   for (std::size_t i = 1; i < bal.size(); ++i) {
@@ -320,11 +331,14 @@ void TrackingMetrics::write_series(const std::vector<BalancerSample>& bal, const
     const std::size_t next = r + 1 < ramps.size() ? ramps[r + 1].start : bal.size();
     while (hold_end + 1 < next && active[hold_end + 1]) ++hold_end;
     double excursion = 0;
-    for (std::size_t i = rp.end; i <= hold_end; ++i) excursion = std::max(excursion, (bal[i].y_h - rp.to) * (D > 0 ? 1 : -1));
+    for (std::size_t i = rp.end; i <= hold_end; ++i)
+      excursion = std::max(excursion, (bal[i].y_h - rp.to) * (D > 0 ? 1 : -1));
     const double pct = 100.0 * excursion / std::fabs(D);
     const bool fast = static_cast<double>(bal[rp.end].stamp_ns - bal[rp.start].stamp_ns) <= fast_max_ns_;
-    if (fast) over_fast = std::max(over_fast, pct), ++n_fast;
-    else over_slow = std::max(over_slow, pct), ++n_slow;
+    if (fast)
+      over_fast = std::max(over_fast, pct), ++n_fast;
+    else
+      over_slow = std::max(over_slow, pct), ++n_slow;
     // leaning in anticipation: y_p over the window before the ramp moves the
     // way it has moved by the end of the hold
     std::size_t before = rp.start;
@@ -462,7 +476,7 @@ WalkMetrics::Span WalkMetrics::write_timing(const std::vector<ModeSample>& modes
 }
 
 void WalkMetrics::write_mode_peaks(const std::vector<ModeSample>& modes, const std::vector<BalancerSample>& bal,
-                                 Metrics& m) const {
+                                   Metrics& m) const {
   // the largest |L_dot| per motion mode
   std::map<std::string, double> peak;
   std::size_t k = 0;
@@ -474,11 +488,10 @@ void WalkMetrics::write_mode_peaks(const std::vector<ModeSample>& modes, const s
     p = std::max(p, std::abs(b.L_dot));
   }
   for (const auto& [name, v] : peak) m["max_abs_L_dot_" + name] = v;
-
 }
 
 void WalkMetrics::write_swing_touches(const std::vector<ModeSample>& modes, const std::vector<TruthSample>& truth,
-                                    Metrics& m) const {
+                                      Metrics& m) const {
   // swing feet on the ground, per motion mode of the walk's sequence
   // (samples): LF and RH swing in the 14 modes, RF and LH in the 23 modes.
   // While moving along the line and towards the line intersection a swing
@@ -501,7 +514,6 @@ void WalkMetrics::write_swing_touches(const std::vector<ModeSample>& modes, cons
   for (int md = static_cast<int>(hl::MotionMode::LiftOff14); md <= static_cast<int>(hl::MotionMode::TouchDown23); ++md)
     m[std::string("swing_foot_contacts_") + mode_name(md)] = swing_touch[mode_name(md)];
   m["swing_foot_contacts_moving"] = swing_touch_moving;
-
 }
 
 void WalkMetrics::write_joint_margins(const std::vector<BalancerSample>& bal, const Span& span, Metrics& m) const {
@@ -540,7 +552,6 @@ void WalkMetrics::write_joint_margins(const std::vector<BalancerSample>& bal, co
       m["stance_joint_limit_margin_at_s"] = static_cast<double>(least_at) * 1e-9;
     }
   }
-
 }
 
 void WalkMetrics::write_bridge_contacts(const std::vector<TruthSample>& truth, Metrics& m) const {

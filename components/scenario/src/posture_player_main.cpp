@@ -43,7 +43,8 @@ std::vector<hyq::scenario::PostureKeyframe> read_keyframes(const Config& cfg) {
     const auto trunk = k.get_vector("trunk", 6, std::vector<double>(6, 0.0));
     kf.trunk = Eigen::Map<const hyq::scenario::Vector6d>(trunk.data());
     for (int f = 0; f < 4; ++f) {
-      const auto off = k.get_vector(std::string("feet.") + hyq::model::leg_name(static_cast<hyq::model::Leg>(f)), 3, {0, 0, 0});
+      const auto off =
+          k.get_vector(std::string("feet.") + hyq::model::leg_name(static_cast<hyq::model::Leg>(f)), 3, {0, 0, 0});
       kf.foot_offset[f] = Eigen::Vector3d(off[0], off[1], off[2]);
     }
     const auto stance = k.get<std::vector<bool>>("stance", {true, true, true, true});

@@ -28,8 +28,8 @@ PostureScript::PostureScript(const model::Model& model, const model::JointVector
       throw std::invalid_argument("sway: needs end_s > start_s, frequency_hz > 0, ramp_s >= 0");
 
   // The stance frame: the nominal posture's base frame, feet where it puts them.
-  model::forward_kinematics(model_, data_,
-                           model::make_configuration(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), q_nominal_));
+  model::forward_kinematics(
+      model_, data_, model::make_configuration(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), q_nominal_));
   model::update_frame_placements(model_, data_);
   for (int f = 0; f < 4; ++f) feet_nominal_[f] = data_.foot_pos_base[f];
 
@@ -120,8 +120,8 @@ const PostureSample& PostureScript::evaluate(double t) {
   // at the start of its lift and starts again once it is down
   const std::size_t k = segment(t);
   for (int f = 0; f < 4; ++f)
-    sample_.stance[f] = keyframes_[k].stance[f] && (k + 1 >= keyframes_.size() || t < keyframes_.front().t_s ||
-                                                    keyframes_[k + 1].stance[f]);
+    sample_.stance[f] = keyframes_[k].stance[f] &&
+                        (k + 1 >= keyframes_.size() || t < keyframes_.front().t_s || keyframes_[k + 1].stance[f]);
   const Eigen::Matrix3d R = model::rpy_to_rotation(sample_.trunk.tail<3>());
   model::compute_gravity_compensation(
       model_, data_, model::make_configuration(sample_.trunk.head<3>(), Eigen::Quaterniond(R), q), sample_.stance, gc_);

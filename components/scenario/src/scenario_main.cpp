@@ -120,8 +120,10 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
   m["wall_time_s"] = outcome.wall_s;
   m["completed"] = outcome.finished;
   sc::add_run_metrics(spec, outcome, sim_time, m);
-  if (spec.metrics.target_trunk_height_m) m["target_trunk_height_m"] = *spec.metrics.target_trunk_height_m;
-  else if (spec.initial_q) m["target_trunk_height_m"] = standing_height(urdf, *spec.initial_q);
+  if (spec.metrics.target_trunk_height_m)
+    m["target_trunk_height_m"] = *spec.metrics.target_trunk_height_m;
+  else if (spec.initial_q)
+    m["target_trunk_height_m"] = standing_height(urdf, *spec.initial_q);
   if (m.count("target_trunk_height_m"))
     m["trunk_height_error_m"] =
         std::fabs(std::get<double>(m["trunk_height_mean_m"]) - std::get<double>(m["target_trunk_height_m"]));

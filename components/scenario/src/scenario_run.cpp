@@ -46,7 +46,8 @@ hyq::launcher::ChildSpec child_spec(const ProcessEntry& e, const ScenarioSpec& s
   if (e.executable == "hyq_sim") {
     c.args.push_back(realtime ? "--realtime" : "--lockstep");
     c.args.insert(c.args.end(), {"--seed", std::to_string(spec.seed), "--world", spec.world});
-    c.args.insert(c.args.end(), {"--set", "start_paused=true", "--set", "stop_after_s=" + std::to_string(spec.duration_s)});
+    c.args.insert(c.args.end(),
+                  {"--set", "start_paused=true", "--set", "stop_after_s=" + std::to_string(spec.duration_s)});
     if (spec.initial_posture)
       c.args.insert(c.args.end(), {"--set", "initial_posture=" + hyq::runtime::to_flow_yaml(spec.initial_posture)});
   }
@@ -78,7 +79,8 @@ class Run {
         dist_writer_(p.make_writer<hyq::msg::DisturbancePubSubType>(topic::disturbance)) {}
 
   RunOutcome go(bool quiet) {
-    for (const ProcessEntry& e : spec_.processes) index_[e.key] = group_.start(child_spec(e, spec_, p_.domain(), out_dir_));
+    for (const ProcessEntry& e : spec_.processes)
+      index_[e.key] = group_.start(child_spec(e, spec_, p_.domain(), out_dir_));
     sim_name_ = spec_.find("hyq_sim")->key;
     if (const auto* rec = spec_.find("hyq_recorder")) recorder_name_ = rec->key;
     if (const std::string why = wait_until_up(); !why.empty()) return fail_early(why);
@@ -274,8 +276,10 @@ void write_plots(const ScenarioSpec& spec, const fs::path& out_dir, std::vector<
     const fs::path log = out_dir / "logs" / ("plot_" + fig + ".log");
     const std::string cmd = "/usr/bin/python3 '" + plot + "' '" + fig + "' '" + trace.string() + "' '" + png.string() +
                             "' > '" + log.string() + "' 2>&1";
-    if (std::system(cmd.c_str()) == 0 && fs::exists(png)) written.push_back(png.string());
-    else problems.push_back(fig + ": see " + log.string());
+    if (std::system(cmd.c_str()) == 0 && fs::exists(png))
+      written.push_back(png.string());
+    else
+      problems.push_back(fig + ": see " + log.string());
   }
 }
 

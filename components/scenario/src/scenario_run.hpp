@@ -18,9 +18,9 @@
 namespace hyq::scenario {
 
 struct RunOutcome {
-  int early_exit = 0;          // non-zero: the run never started (the runner's exit status)
-  bool finished = false;       // the simulator reached the scenario's duration
-  std::string failure;         // empty: none
+  int early_exit = 0;     // non-zero: the run never started (the runner's exit status)
+  bool finished = false;  // the simulator reached the scenario's duration
+  std::string failure;    // empty: none
   double wall_s = 0.0;
   std::vector<std::string> exit_problems;            // processes that did not exit 0
   std::map<std::string, hyq::msg::Status> statuses;  // the last status of each process, by name

@@ -24,7 +24,8 @@ std::set<std::string> read_kinds(const Config& sc, const std::string& world) {
     kinds.clear();
     for (const auto& k : sc.get<std::vector<std::string>>("metrics.kinds")) {
       if (k != "stand" && k != "estimator" && k != "balance" && k != "disturbance" && k != "tracking" && k != "walk")
-        sc.fail("metrics.kinds", "unknown kind '" + k + "' (known: stand, estimator, balance, disturbance, tracking, walk)");
+        sc.fail("metrics.kinds",
+                "unknown kind '" + k + "' (known: stand, estimator, balance, disturbance, tracking, walk)");
       kinds.insert(k);
     }
   }
@@ -83,13 +84,16 @@ std::vector<ProcessEntry> read_processes(const Config& sc) {
     if (n.has("set")) {
       const YAML::Node set = n.get<YAML::Node>("set");
       if (!set.IsMap()) n.fail("set", "must be a mapping");
-      for (const auto& kv : set) e.sets.push_back(kv.first.as<std::string>() + "=" + hyq::runtime::to_flow_yaml(kv.second));
+      for (const auto& kv : set)
+        e.sets.push_back(kv.first.as<std::string>() + "=" + hyq::runtime::to_flow_yaml(kv.second));
     }
     entries.push_back(e);
   }
   // The recorder first, so it hears everything; the robot backend last.
   std::stable_sort(entries.begin(), entries.end(), [](const ProcessEntry& a, const ProcessEntry& b) {
-    auto rank = [](const ProcessEntry& e) { return e.executable == "hyq_recorder" ? 0 : e.executable == "hyq_sim" ? 2 : 1; };
+    auto rank = [](const ProcessEntry& e) {
+      return e.executable == "hyq_recorder" ? 0 : e.executable == "hyq_sim" ? 2 : 1;
+    };
     return rank(a) < rank(b);
   });
   bool has_sim = false;
@@ -162,9 +166,12 @@ void read_timeline(const Config& sc, ScenarioSpec& spec) {
   for (std::size_t i = 0; i < timeline.size(); ++i) {
     const std::string where = "timeline[" + std::to_string(i) + "]";
     const Config ev = sc.child(where);
-    if (ev.has("disturbance")) spec.timeline.push_back(read_disturbance(sc, where, draws, i, spec.drawn));
-    else if (ev.has("force_ramp")) read_force_ramp(sc, where, spec);
-    else sc.fail(where, "unknown event (known: disturbance, force_ramp)");
+    if (ev.has("disturbance"))
+      spec.timeline.push_back(read_disturbance(sc, where, draws, i, spec.drawn));
+    else if (ev.has("force_ramp"))
+      read_force_ramp(sc, where, spec);
+    else
+      sc.fail(where, "unknown event (known: disturbance, force_ramp)");
   }
 }
 
@@ -190,13 +197,18 @@ std::vector<Criterion> read_criteria(const Config& sc, const std::string& mode) 
     if (v.IsNull()) continue;
     Criterion c;
     if (v.IsMap()) {
-      if (v["max"]) c = {key, "max", v["max"].as<double>()};
-      else if (v["min"]) c = {key, "min", v["min"].as<double>()};
-      else sc.fail("pass." + key, "needs max or min");
+      if (v["max"])
+        c = {key, "max", v["max"].as<double>()};
+      else if (v["min"])
+        c = {key, "min", v["min"].as<double>()};
+      else
+        sc.fail("pass." + key, "needs max or min");
     } else {
       bool b;
-      if (YAML::convert<bool>::decode(v, b)) c = {key, "equals", b};
-      else c = {key, "equals", v.as<double>()};
+      if (YAML::convert<bool>::decode(v, b))
+        c = {key, "equals", b};
+      else
+        c = {key, "equals", v.as<double>()};
     }
     criteria.push_back(c);
   }
@@ -227,7 +239,8 @@ ScenarioSpec read_scenario(const Config& sc, const std::string& file_stem, const
   m.fast_ramp_max_s = sc.get<double>("metrics.fast_ramp_max_s", m.fast_ramp_max_s);
   m.lean_window_s = sc.get<double>("metrics.lean_window_s", m.lean_window_s);
   m.balance_settle_s = sc.get<double>("metrics.balance_settle_s", m.balance_settle_s);
-  if (sc.has("metrics.target_trunk_height_m")) m.target_trunk_height_m = sc.get<double>("metrics.target_trunk_height_m");
+  if (sc.has("metrics.target_trunk_height_m"))
+    m.target_trunk_height_m = sc.get<double>("metrics.target_trunk_height_m");
   s.plots = sc.get<std::vector<std::string>>("plots", {});
   s.discovery_settle_ms = sc.get<int>("discovery_settle_ms", s.discovery_settle_ms);
   s.criteria = read_criteria(sc, s.mode);

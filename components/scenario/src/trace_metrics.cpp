@@ -165,7 +165,8 @@ void TraceMetrics::Impl::read(const std::string& path) {
       &ids);
 }
 
-TraceMetrics::TraceMetrics(const MetricsPlan& plan, const BridgeGeometry& bridge, const std::optional<JointLimits>& limits)
+TraceMetrics::TraceMetrics(const MetricsPlan& plan, const BridgeGeometry& bridge,
+                           const std::optional<JointLimits>& limits)
     : impl_(std::make_unique<Impl>(plan, bridge, limits)) {}
 TraceMetrics::~TraceMetrics() = default;
 

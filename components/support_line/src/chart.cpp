@@ -24,7 +24,7 @@ inline int first_joint_of(model::Leg leg) { return model::joint_index(leg, model
 }  // namespace
 
 SupportLine make_support_line(const Eigen::Vector3d& foot_front, const Eigen::Vector3d& foot_hind,
-                            const Eigen::Vector3d& up_world) {
+                              const Eigen::Vector3d& up_world) {
   SupportLine l;
   l.foot_front = foot_front;
   l.foot_hind = foot_hind;
@@ -76,8 +76,8 @@ void trunk_pose_from_virtual(const SupportLine& line, const VirtualVector& y, Ei
 }
 
 model::IkStatus configuration_from_virtual(const model::Model& model, const SupportLine& line, StancePair pair,
-                                         const VirtualVector& y, const model::JointVector& q_branch,
-                                         model::ConfigVector& q_out) {
+                                           const VirtualVector& y, const model::JointVector& q_branch,
+                                           model::ConfigVector& q_out) {
   Eigen::Matrix3d R;
   Eigen::Vector3d o;
   trunk_pose_from_virtual(line, y, R, o);

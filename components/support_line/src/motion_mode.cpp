@@ -4,16 +4,26 @@ namespace hyq::support_line {
 
 const char* short_name(MotionMode mode) {
   switch (mode) {
-    case MotionMode::FullStance: return "FS";
-    case MotionMode::LiftOff14: return "LO14";
-    case MotionMode::MoveAlongLine23: return "MAL23";
-    case MotionMode::LineIntersection14: return "LI14";
-    case MotionMode::TouchDown14: return "TD14";
-    case MotionMode::LiftOff23: return "LO23";
-    case MotionMode::MoveAlongLine14: return "MAL14";
-    case MotionMode::LineIntersection23: return "LI23";
-    case MotionMode::TouchDown23: return "TD23";
-    case MotionMode::Balance: return "BAL";
+    case MotionMode::FullStance:
+      return "FS";
+    case MotionMode::LiftOff14:
+      return "LO14";
+    case MotionMode::MoveAlongLine23:
+      return "MAL23";
+    case MotionMode::LineIntersection14:
+      return "LI14";
+    case MotionMode::TouchDown14:
+      return "TD14";
+    case MotionMode::LiftOff23:
+      return "LO23";
+    case MotionMode::MoveAlongLine14:
+      return "MAL14";
+    case MotionMode::LineIntersection23:
+      return "LI23";
+    case MotionMode::TouchDown23:
+      return "TD23";
+    case MotionMode::Balance:
+      return "BAL";
   }
   return "unknown";
 }

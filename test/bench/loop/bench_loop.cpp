@@ -11,8 +11,8 @@
 
 #include <chrono>
 #include <condition_variable>
-#include <mutex>
 #include <memory>
+#include <mutex>
 #include <thread>
 
 #include "hyq/launcher/process_group.hpp"
@@ -30,8 +30,8 @@ void BM_LoopRoundTrip(benchmark::State& state) {
   spec.name = "impedance";
   spec.executable = hyq::launcher::bin_dir() + "/hyq_joint_impedance";
   // 0: the real-time profiles (config/dds/hyq_qos.xml), 1: the lockstep ones
-  const std::string qos_file = hyq::runtime::Process::config_path(
-      state.range(0) == 0 ? "dds/hyq_qos.xml" : "dds/hyq_qos_lockstep.xml");
+  const std::string qos_file =
+      hyq::runtime::Process::config_path(state.range(0) == 0 ? "dds/hyq_qos.xml" : "dds/hyq_qos_lockstep.xml");
   state.SetLabel(state.range(0) == 0 ? "hyq_qos.xml" : "hyq_qos_lockstep.xml");
   // Fast DDS keeps the first file's profiles for the whole process (a second
   // file of the same names does not replace them): one file per run.
@@ -90,8 +90,10 @@ void BM_LoopRoundTrip(benchmark::State& state) {
       if (cmd.header().stamp_ns() == stamp) answered = true;
     if (!answered || remaining <= 0) return;
     if (timing) hist->add(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t_sent).count());
-    if (--remaining > 0) send();
-    else done_cv.notify_one();
+    if (--remaining > 0)
+      send();
+    else
+      done_cv.notify_one();
   });
   auto run = [&](std::int64_t n, bool time_it) {
     std::unique_lock<std::mutex> lock(mutex);
@@ -100,7 +102,8 @@ void BM_LoopRoundTrip(benchmark::State& state) {
     send();
     // a lost sample would stall the ping-pong: resend after 200 ms
     while (remaining > 0)
-      if (!done_cv.wait_for(lock, std::chrono::milliseconds(200), [&] { return remaining <= 0; }) && remaining > 0) send();
+      if (!done_cv.wait_for(lock, std::chrono::milliseconds(200), [&] { return remaining <= 0; }) && remaining > 0)
+        send();
   };
   run(500, false);  // warm
   for (auto _ : state) run(1, true);

@@ -33,7 +33,12 @@ void BM_SimStep(benchmark::State& state) {
     benchmark::DoNotOptimize(world.state().q.data());
   }
 }
-BENCHMARK(BM_SimStep)->ArgNames({"quickstep", "substeps"})->Args({0, 1})->Args({1, 1})->Args({0, 2})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SimStep)
+    ->ArgNames({"quickstep", "substeps"})
+    ->Args({0, 1})
+    ->Args({1, 1})
+    ->Args({0, 2})
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

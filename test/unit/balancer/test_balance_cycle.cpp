@@ -53,11 +53,13 @@ TEST_F(BalanceCycleTest, WithoutACommandItHoldsThePostureOfTheEntryIntoFullStanc
 }
 
 TEST_F(BalanceCycleTest, ABalanceCommandWaitsForAUsableBaseState) {
-  const auto& a = cycle.step(0, joints(), hm::JointVector::Zero(), base_of(q, false), balance_on(hb::StancePair::RF_LH, q));
+  const auto& a =
+      cycle.step(0, joints(), hm::JointVector::Zero(), base_of(q, false), balance_on(hb::StancePair::RF_LH, q));
   EXPECT_EQ(a.mode, CycleMode::full_stance);
   EXPECT_FALSE(a.repeat_last);
   EXPECT_EQ(hb::describe(a), "full stance (no converged base state yet)");
-  const auto& b = cycle.step(4 * kMs, joints(), hm::JointVector::Zero(), base_of(q, true), balance_on(hb::StancePair::RF_LH, q));
+  const auto& b =
+      cycle.step(4 * kMs, joints(), hm::JointVector::Zero(), base_of(q, true), balance_on(hb::StancePair::RF_LH, q));
   EXPECT_EQ(b.mode, CycleMode::balance);
   EXPECT_TRUE(b.mode_changed);
   EXPECT_TRUE(b.valid);
@@ -68,10 +70,12 @@ TEST_F(BalanceCycleTest, ABalanceCommandWaitsForAUsableBaseState) {
 
 TEST_F(BalanceCycleTest, ABaseStateLostWhileBalancingRepeatsTheLastReference) {
   cycle.step(0, joints(), hm::JointVector::Zero(), base_of(q, true), balance_on(hb::StancePair::RF_LH, q));
-  const auto& a = cycle.step(4 * kMs, joints(), hm::JointVector::Zero(), base_of(q, false), balance_on(hb::StancePair::RF_LH, q));
+  const auto& a =
+      cycle.step(4 * kMs, joints(), hm::JointVector::Zero(), base_of(q, false), balance_on(hb::StancePair::RF_LH, q));
   EXPECT_TRUE(a.repeat_last);
   cycle.reset();  // a new backend: nothing balanced in it yet
-  const auto& b = cycle.step(8 * kMs, joints(), hm::JointVector::Zero(), base_of(q, false), balance_on(hb::StancePair::RF_LH, q));
+  const auto& b =
+      cycle.step(8 * kMs, joints(), hm::JointVector::Zero(), base_of(q, false), balance_on(hb::StancePair::RF_LH, q));
   EXPECT_FALSE(b.repeat_last);
   EXPECT_EQ(b.mode, CycleMode::full_stance);
   EXPECT_TRUE(b.mode_changed);

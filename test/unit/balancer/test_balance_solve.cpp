@@ -51,7 +51,7 @@ TEST(BalanceSolve, SatisfiesPivotRowAndRequestedJerk) {
     hb::BalanceSolution sol;
     ASSERT_TRUE(hb::solve_balance(vd.Hv, vd.Cv, L3, ydd_m, vd.gravity, sol));
     const double mg = vd.mass * vd.gravity;
-    EXPECT_NEAR(vd.Hv.row(hb::kYp).dot(sol.ydd) + vd.Cv[hb::kYp], 0.0, 1e-9 * mg);  // passive pivot
+    EXPECT_NEAR(vd.Hv.row(hb::kYp).dot(sol.ydd) + vd.Cv[hb::kYp], 0.0, 1e-9 * mg);            // passive pivot
     EXPECT_NEAR(-mg * (vd.J_d.dot(sol.ydd) + vd.Jd_dot_yd), L3, 1e-9 * (mg + std::abs(L3)));  // L''' = -m g d''
     EXPECT_NEAR(sol.w[hb::kY0], -L3 / vd.gravity, 1e-9 * mg);
     EXPECT_NEAR(sol.w[hb::kYp], 0.0, 1e-9 * mg);
@@ -98,7 +98,8 @@ TEST(BalanceSolve, InverseDynamicsTorquesRealiseTheSolution) {
     Eigen::Matrix<double, 6, 1> lambda;
     const hm::TangentVector vdot =
         btest::constrained_forward_dynamics(m, d, pair, f.q, f.v, out.tau_inverse_dynamics, nullptr, 0, 0, &lambda);
-    EXPECT_LT(btest::rel_err(vdot, bal.workspace().vdot), 1e-8) << vdot.transpose() << "\n" << bal.workspace().vdot.transpose();
+    EXPECT_LT(btest::rel_err(vdot, bal.workspace().vdot), 1e-8) << vdot.transpose() << "\n"
+                                                                << bal.workspace().vdot.transpose();
     EXPECT_LT((lambda.head<3>() - out.foot_force[0]).norm(), 1e-7 * m.total_mass());
     EXPECT_LT((lambda.tail<3>() - out.foot_force[1]).norm(), 1e-7 * m.total_mass());
     // No squeeze along the line in the split.

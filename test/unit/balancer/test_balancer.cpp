@@ -27,7 +27,7 @@ hm::ConfigVector rotate_about_line(const hm::ConfigVector& q, const hb::SupportL
   const Eigen::Matrix3d Q = Eigen::AngleAxisd(beta, line.a).toRotationMatrix();
   const Eigen::Matrix3d R = hm::base_quaternion(q).normalized().toRotationMatrix();
   return hm::make_configuration(line.pivot + Q * (q.head<3>() - line.pivot), Eigen::Quaterniond(Q * R),
-                               q.tail<hm::kNumJoints>());
+                                q.tail<hm::kNumJoints>());
 }
 
 }  // namespace
@@ -87,7 +87,8 @@ TEST(Balancer, FeedforwardStaysWithinTheEffortLimits) {
   // them whole) and the step says so; a standing posture is not clamped.
   const hm::Model& m = hyq_model();
   const hb::StancePair pair = hb::StancePair::RF_LH;
-  const hm::ConfigVector q0 = btest::stance_configuration(pair, btest::balanced_lean(pair, 0.0), 0.0);  // at rest, d = 0
+  const hm::ConfigVector q0 =
+      btest::stance_configuration(pair, btest::balanced_lean(pair, 0.0), 0.0);  // at rest, d = 0
   hb::Balancer bal(m, hb::BalancerParams{});
   hb::BalancerOutput out;
   ASSERT_EQ(bal.step(hold_input(q0, pair), out), hb::BalancerVerdict::Ok);
@@ -238,8 +239,14 @@ TEST(Balancer, FeedforwardChoiceAndPoleFactor) {
   hm::compute_gravity_compensation(m, d, q, hb::stance_set(pair), gc);
   const hb::StanceLegs l = hb::stance_legs(pair);
   const int js = 3 * hm::leg_index(l.front), jw = 3 * hm::leg_index(l.swing[1]);
-  EXPECT_LT((out.tau_paper.segment<3>(js) - (p.kb_stance.cwiseProduct(out.qdd_bal.segment<3>(js)) + gc.tau.segment<3>(js))).norm(), 1e-9);
-  EXPECT_LT((out.tau_paper.segment<3>(jw) - (p.kb_swing.cwiseProduct(out.qdd_bal.segment<3>(jw)) + gc.tau.segment<3>(jw))).norm(), 1e-9);
+  EXPECT_LT(
+      (out.tau_paper.segment<3>(js) - (p.kb_stance.cwiseProduct(out.qdd_bal.segment<3>(js)) + gc.tau.segment<3>(js)))
+          .norm(),
+      1e-9);
+  EXPECT_LT(
+      (out.tau_paper.segment<3>(jw) - (p.kb_swing.cwiseProduct(out.qdd_bal.segment<3>(jw)) + gc.tau.segment<3>(jw)))
+          .norm(),
+      1e-9);
 }
 
 TEST(Balancer, InverseDynamicsIsGravityCompensationWhenBalancedAtRest) {
@@ -314,8 +321,7 @@ TEST(Balancer, TheMomentEstimateIsHeldWhileOtherFeetAreLoaded) {
   // the other feet down: held however L goes
   hb::BalancerInput loaded_moving = pushed, loaded_still = in;
   loaded_moving.other_feet_loaded = loaded_still.other_feet_loaded = true;
-  for (int k = 0; k < 50; ++k)
-    ASSERT_EQ(b.step(k % 2 ? loaded_moving : loaded_still, out), hb::BalancerVerdict::Ok);
+  for (int k = 0; k < 50; ++k) ASSERT_EQ(b.step(k % 2 ? loaded_moving : loaded_still, out), hb::BalancerVerdict::Ok);
   EXPECT_DOUBLE_EQ(out.external_moment, M);
   // off again: the estimate moves (L_hat restarts from the measured L)
   for (int k = 0; k < 5; ++k) ASSERT_EQ(b.step(pushed, out), hb::BalancerVerdict::Ok);

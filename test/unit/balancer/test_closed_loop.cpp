@@ -9,13 +9,13 @@ namespace {
 
 struct LoopConfig {
   hb::StancePair pair = hb::StancePair::RF_LH;
-  double lean = 0.02;          ///< initial y_p offset [rad]
-  double push = 0.0;           ///< initial y_p rate [rad/s] (rigid rotation about the line)
-  double y_h_ref = 0.0;        ///< hip reference after t_step (before: the initial y_h)
+  double lean = 0.02;    ///< initial y_p offset [rad]
+  double push = 0.0;     ///< initial y_p rate [rad/s] (rigid rotation about the line)
+  double y_h_ref = 0.0;  ///< hip reference after t_step (before: the initial y_h)
   double t_step = 0.0;
   bool preview = false;
-  bool impedance_pd = false;   ///< add Kp (q_vip - q) + Kd (q_dot_vip - q_dot) at 1 kHz
-  int balancer_every = 4;      ///< 250 Hz balancer, 1 kHz dynamics
+  bool impedance_pd = false;  ///< add Kp (q_vip - q) + Kd (q_dot_vip - q_dot) at 1 kHz
+  int balancer_every = 4;     ///< 250 Hz balancer, 1 kHz dynamics
   double duration = 3.0;
   hb::BalancerParams params;
 };
@@ -75,11 +75,13 @@ LoopResult run_loop(const LoopConfig& c) {
       r.min_y_h = std::min(r.min_y_h, out.y_h);
       r.max_y_h = std::max(r.max_y_h, out.y_h);
       if (c.t_step > 0 && std::abs(t - c.t_step) < 0.5 * dt * c.balancer_every) r.y_h_at_step = out.y_h;
-      if (c.t_step > 0 && std::abs(t - (c.t_step - 0.2)) < 0.5 * dt * c.balancer_every) r.d_before_step = out.com_distance;
+      if (c.t_step > 0 && std::abs(t - (c.t_step - 0.2)) < 0.5 * dt * c.balancer_every)
+        r.d_before_step = out.com_distance;
     }
     hm::JointVector tau = out.tau_ff;
     if (c.impedance_pd)
-      tau += out.kp.cwiseProduct(out.q_vip - q.tail<hm::kNumJoints>()) + out.kd.cwiseProduct(out.qd_vip - v.tail<hm::kNumJoints>());
+      tau += out.kp.cwiseProduct(out.q_vip - q.tail<hm::kNumJoints>()) +
+             out.kd.cwiseProduct(out.qd_vip - v.tail<hm::kNumJoints>());
     r.max_abs_tau = std::max(r.max_abs_tau, tau.cwiseAbs().maxCoeff());
     // RK4 with tau held over the step; feet held by a stiff Baumgarte constraint.
     const auto acc = [&](const hm::ConfigVector& qs, const hm::TangentVector& vs) {
@@ -112,7 +114,7 @@ LoopResult run_loop(const LoopConfig& c) {
 void expect_balanced(const LoopResult& r, double y_h_ref) {
   ASSERT_TRUE(r.ok) << hb::to_string(r.verdict) << " at t = " << r.t_fail;
   EXPECT_LT(std::abs(r.last.L), 1e-3);
-  EXPECT_LT(std::abs(r.last.L_dot), 0.05);        // = m g |d|: |d| < 0.06 mm
+  EXPECT_LT(std::abs(r.last.L_dot), 0.05);  // = m g |d|: |d| < 0.06 mm
   EXPECT_LT(std::abs(r.last.com_distance), 1e-4);
   EXPECT_NEAR(r.last.y_h, y_h_ref, 1e-3);
   EXPECT_LT(r.max_foot_drift, 1e-4);
@@ -130,8 +132,10 @@ TEST(ClosedLoop, RegulatesInitialLeanInverseDynamics) {
       const LoopResult r = run_loop(c);
       expect_balanced(r, 0.0);
       EXPECT_LT(r.max_abs_d, 0.02);
-      std::printf("[ info ] %s lean 0.02, p = %.0f/T_c: max |d| %.4f m, max |L| %.3f, max |tau| %.0f N m, final d %.2e m, L %.2e\n",
-                  hb::to_string(pair), factor, r.max_abs_d, r.max_abs_L, r.max_abs_tau, r.last.com_distance, r.last.L);
+      std::printf(
+          "[ info ] %s lean 0.02, p = %.0f/T_c: max |d| %.4f m, max |L| %.3f, max |tau| %.0f N m, final d %.2e m, L "
+          "%.2e\n",
+          hb::to_string(pair), factor, r.max_abs_d, r.max_abs_L, r.max_abs_tau, r.last.com_distance, r.last.L);
     }
   }
 }
@@ -150,7 +154,8 @@ TEST(ClosedLoop, RecoversFromAPush) {
   LoopConfig c;
   c.lean = 0.0;
   c.push = 0.15;  // rad/s about the line
-  c.params.pole_factor = 2.0;  // the configured poles: at 3/T_c the recovery needs more than the 150 N m the joints have
+  c.params.pole_factor =
+      2.0;  // the configured poles: at 3/T_c the recovery needs more than the 150 N m the joints have
   c.duration = 4.0;
   const LoopResult r = run_loop(c);
   expect_balanced(r, 0.0);
@@ -169,10 +174,10 @@ TEST(ClosedLoop, HipStepWithPreviewLeansFirst) {
   c.params.pole_factor = 3.0;
   const LoopResult r = run_loop(c);
   expect_balanced(r, 0.05);
-  EXPECT_GT(std::abs(r.d_before_step), 5e-4);   // the CoM leans before the step ...
-  EXPECT_LT(std::abs(r.y_h_at_step), 0.002);    // ... while the hip waits for it
-  EXPECT_GT(r.min_y_h, -0.001);                 // no wrong-way hip motion
-  EXPECT_LT(r.max_y_h, 0.05 * 1.2);             // overshoot (16 % in the linear plant at p T_c = 3)
+  EXPECT_GT(std::abs(r.d_before_step), 5e-4);  // the CoM leans before the step ...
+  EXPECT_LT(std::abs(r.y_h_at_step), 0.002);   // ... while the hip waits for it
+  EXPECT_GT(r.min_y_h, -0.001);                // no wrong-way hip motion
+  EXPECT_LT(r.max_y_h, 0.05 * 1.2);            // overshoot (16 % in the linear plant at p T_c = 3)
   std::printf("[ info ] hip step 0.05 with preview: d 0.2 s before %.4f m, y_h at the step %.4f, min %.4f, max %.4f\n",
               r.d_before_step, r.y_h_at_step, r.min_y_h, r.max_y_h);
 }

@@ -1,5 +1,5 @@
-// Four-term gains (docs/balance_controller.md §2), preview filter (docs/balance_controller.md §3), and the whole loop on
-// the linear 2-DoF plant of docs/balance_controller.md §1.
+// Four-term gains (docs/balance_controller.md §2), preview filter (docs/balance_controller.md §3), and the whole loop
+// on the linear 2-DoF plant of docs/balance_controller.md §1.
 #include <complex>
 
 #include "test_util.hpp"
@@ -26,9 +26,7 @@ Mat4 closed_loop(const hb::FourTermGains& k, double Y1, double Y2) {
   return A;
 }
 
-Vec4 plant_rate(const Vec4& x, double u, const Plant& p) {
-  return Vec4(x[1], x[2], u, p.Y1() * x[0] + p.Y2() * x[2]);
-}
+Vec4 plant_rate(const Vec4& x, double u, const Plant& p) { return Vec4(x[1], x[2], u, p.Y1() * x[0] + p.Y2() * x[2]); }
 
 /// RK4 of the plant with the four-term law; y_c(t) given.
 template <typename YC>
@@ -111,8 +109,8 @@ TEST(LinearPlantLoop, StepWithoutPreviewGoesTheWrongWayFirst) {
   const auto traj = simulate(p, pole, Vec4::Zero(), 6.0, 0.001, [](double t) { return t >= 1.0 ? 0.1 : 0.0; });
   double lo = 0.0;
   for (const Vec4& x : traj) lo = std::min(lo, x[3]);
-  EXPECT_LT(lo, -0.005);                          // non-minimum phase (zero at +1/T_c)
-  EXPECT_NEAR(traj.back()[3], 0.1, 1e-6);         // unit DC gain
+  EXPECT_LT(lo, -0.005);                   // non-minimum phase (zero at +1/T_c)
+  EXPECT_NEAR(traj.back()[3], 0.1, 1e-6);  // unit DC gain
   EXPECT_NEAR(traj.back()[0], 0.0, 1e-6);
 }
 

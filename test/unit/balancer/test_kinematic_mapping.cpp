@@ -28,13 +28,14 @@ MapFixture setup_at(const hm::ConfigVector& q, hb::StancePair pair) {
 
 hm::ConfigVector q_of_y(const MapFixture& s, hb::StancePair pair, const hb::VirtualVector& y) {
   hm::ConfigVector q;
-  EXPECT_EQ(hb::configuration_from_virtual(hyq_model(), s.line, pair, y, s.q.tail<hm::kNumJoints>(), q), hm::IkStatus::Ok);
+  EXPECT_EQ(hb::configuration_from_virtual(hyq_model(), s.line, pair, y, s.q.tail<hm::kNumJoints>(), q),
+            hm::IkStatus::Ok);
   return q;
 }
 
 /// G_j and g_j at configuration q for velocity yd (g_j from the model with v = G_j yd).
 void mapping_with_bias(const hm::ConfigVector& q, const hb::SupportLine& line, hb::StancePair pair,
-                     const hb::VirtualVector& yd, hb::KinematicMapping& km) {
+                       const hb::VirtualVector& yd, hb::KinematicMapping& km) {
   const hm::Model& m = hyq_model();
   hm::Data d(m);
   hm::forward_kinematics(m, d, q);
@@ -133,7 +134,7 @@ TEST(KinematicMapping, StanceFeetFixedAndFullRank) {
     for (hm::Leg leg : {l.front, l.hind}) {
       const Eigen::Matrix<double, 3, hb::kNumVirtual> JG = d.J_foot_world[hm::leg_index(leg)] * s.km.G;
       EXPECT_LT(JG.rightCols<hb::kNumVirtual - 1>().norm(), 1e-12);  // columns 1..12 keep the feet
-      EXPECT_LT((JG.col(hb::kY0) - s.line.n).norm(), 1e-12);        // y_0 moves them across the line
+      EXPECT_LT((JG.col(hb::kY0) - s.line.n).norm(), 1e-12);         // y_0 moves them across the line
     }
     // G_j S_p = 0: the pivot column moves no joint.
     EXPECT_LT(s.km.G.col(hb::kYp).tail<hm::kNumJoints>().norm(), 1e-12);
@@ -200,10 +201,11 @@ TEST(KinematicMapping, StatesRatesMatchDecomposition) {
     hm::compute_foot_jacobians(m, d, s.q, v);
     const hb::StanceLegs l = hb::stance_legs(pair);
     const int k1 = hm::leg_index(l.front), k2 = hm::leg_index(l.hind);
-    const hb::VirtualPendulumState st = hb::compute_virtual_states(
-        d.foot_pos_base[k1], d.foot_pos_base[k2], d.J_foot_base[k1].rightCols<hm::kNumJoints>() * v.tail<hm::kNumJoints>(),
-        d.J_foot_base[k2].rightCols<hm::kNumJoints>() * v.tail<hm::kNumJoints>(), d.oMi[0].R.transpose().col(2),
-        v.segment<3>(3));
+    const hb::VirtualPendulumState st =
+        hb::compute_virtual_states(d.foot_pos_base[k1], d.foot_pos_base[k2],
+                                   d.J_foot_base[k1].rightCols<hm::kNumJoints>() * v.tail<hm::kNumJoints>(),
+                                   d.J_foot_base[k2].rightCols<hm::kNumJoints>() * v.tail<hm::kNumJoints>(),
+                                   d.oMi[0].R.transpose().col(2), v.segment<3>(3));
     EXPECT_NEAR(st.yd_p, yd[hb::kYp], 1e-10);
     EXPECT_NEAR(st.yd_h, yd[hb::kYh], 1e-10);
   }

@@ -61,7 +61,7 @@ inline hb::SupportLine line_of(const hm::ConfigVector& q, hb::StancePair pair) {
 /// A stance configuration with the feet of home_stance and chosen virtual
 /// coordinates (y_p, y_h) plus offsets of the motion coordinates.
 inline hm::ConfigVector stance_configuration(hb::StancePair pair, double y_p, double y_h,
-                                            const hb::MotionVector& dy_m = hb::MotionVector::Zero()) {
+                                             const hb::MotionVector& dy_m = hb::MotionVector::Zero()) {
   const hm::Model& m = hyq_model();
   const hm::ConfigVector q0 = home_stance(pair);
   const hb::SupportLine line = line_of(q0, pair);
@@ -159,10 +159,10 @@ inline void stance_jacobian(const hm::Data& d, hb::StancePair pair, Eigen::Matri
 ///   H vdot + C = [0; tau] + Jc^T lambda,  Jc vdot + Jcdot v = -kp (p - p0) - kd Jc v.
 /// Returns vdot; lambda (front, hind, world) in *lambda if given.
 inline hm::TangentVector constrained_forward_dynamics(const hm::Model& m, hm::Data& d, hb::StancePair pair,
-                                                    const hm::ConfigVector& q, const hm::TangentVector& v,
-                                                    const hm::JointVector& tau, const Eigen::Vector3d* feet0 = nullptr,
-                                                    double kp = 0.0, double kd = 0.0,
-                                                    Eigen::Matrix<double, 6, 1>* lambda = nullptr) {
+                                                      const hm::ConfigVector& q, const hm::TangentVector& v,
+                                                      const hm::JointVector& tau,
+                                                      const Eigen::Vector3d* feet0 = nullptr, double kp = 0.0,
+                                                      double kd = 0.0, Eigen::Matrix<double, 6, 1>* lambda = nullptr) {
   hm::compute_all_terms(m, d, q, v);
   Eigen::MatrixXd Jc;
   Eigen::VectorXd Jcdv;

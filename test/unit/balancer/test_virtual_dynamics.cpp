@@ -132,8 +132,10 @@ TEST(VirtualDynamics, StandingPostureNumbers) {
     EXPECT_NEAR(s.vd.J_d[hb::kYp], -h_com, 1e-12);  // J_dp = -(CoM height over the line)
     EXPECT_GT(s.vd.G_v, 1e-3);
     EXPECT_NEAR(s.vd.L, 0.0, 1e-12);
-    std::printf("[ info ] %s: m %.2f kg, CoM height %.3f m, d %.4f m, T_c %.4f s, G_v %.4f m/rad, H_pp %.2f, H_ph %.3f, J_dh %.4f\n",
-                hb::to_string(pair), s.vd.mass, h_com, s.vd.d, s.vd.T_c, s.vd.G_v, s.vd.Hv(1, 1), s.vd.Hv(1, 2),
-                s.vd.J_d[hb::kYh]);
+    std::printf(
+        "[ info ] %s: m %.2f kg, CoM height %.3f m, d %.4f m, T_c %.4f s, G_v %.4f m/rad, H_pp %.2f, H_ph %.3f, J_dh "
+        "%.4f\n",
+        hb::to_string(pair), s.vd.mass, h_com, s.vd.d, s.vd.T_c, s.vd.G_v, s.vd.Hv(1, 1), s.vd.Hv(1, 2),
+        s.vd.J_d[hb::kYh]);
   }
 }

@@ -17,7 +17,7 @@ hb::VirtualPendulumState states_of(const hm::ConfigVector& q, const hm::TangentV
   const Eigen::Vector3d v2 = d.J_foot_base[k2].middleCols<3>(c2) * v.segment<3>(c2);
   const Eigen::Matrix3d R = d.oMi[0].R;
   return hb::compute_virtual_states(d.foot_pos_base[k1], d.foot_pos_base[k2], v1, v2, R.transpose().col(2),
-                                  v.segment<3>(3));
+                                    v.segment<3>(3));
 }
 
 /// The robot rotated rigidly by beta about the support line.
@@ -30,7 +30,7 @@ hm::ConfigVector rotate_about_line(const hm::ConfigVector& q, const hb::SupportL
 
 /// Trunk pose changed to (R, o) with the stance feet kept by leg IK.
 hm::ConfigVector with_trunk_pose(const hm::ConfigVector& q, hb::StancePair pair, const Eigen::Matrix3d& R,
-                               const Eigen::Vector3d& o) {
+                                 const Eigen::Vector3d& o) {
   const hm::Model& m = hyq_model();
   hm::Data d(m);
   hm::forward_kinematics(m, d, q);
@@ -100,7 +100,8 @@ TEST(VirtualStates, KnownHipAngle) {
     const Eigen::Matrix3d R0 = hm::base_quaternion(q0).toRotationMatrix();
     for (double beta : {-0.15, 0.04, 0.2}) {
       const Eigen::Matrix3d R = Eigen::AngleAxisd(beta, line.a).toRotationMatrix() * R0;
-      const hb::VirtualPendulumState s = states_of(with_trunk_pose(q0, pair, R, q0.head<3>()), hm::TangentVector::Zero(), pair);
+      const hb::VirtualPendulumState s =
+          states_of(with_trunk_pose(q0, pair, R, q0.head<3>()), hm::TangentVector::Zero(), pair);
       EXPECT_NEAR(s.y_h, beta, 1e-10);
       EXPECT_NEAR(s.y_p, 0.0, 1e-10);
     }
@@ -116,8 +117,8 @@ TEST(VirtualStates, SidewaysShiftGivesEq4) {
   const double h = line.z.dot(q0.head<3>() - line.pivot);
   for (double delta : {-0.06, 0.03}) {
     const Eigen::Vector3d o = q0.head<3>() + delta * line.n;
-    const hb::VirtualPendulumState s =
-        states_of(with_trunk_pose(q0, pair, hm::base_quaternion(q0).toRotationMatrix(), o), hm::TangentVector::Zero(), pair);
+    const hb::VirtualPendulumState s = states_of(
+        with_trunk_pose(q0, pair, hm::base_quaternion(q0).toRotationMatrix(), o), hm::TangentVector::Zero(), pair);
     EXPECT_NEAR(s.pivot_vtorso.y(), -delta, 1e-10);
     EXPECT_NEAR(s.pivot_vtorso.z(), -h, 1e-10);
     EXPECT_NEAR(s.y_h, std::atan(delta / h), 1e-10);

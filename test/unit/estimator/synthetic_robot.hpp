@@ -64,11 +64,11 @@ struct FootSwing {
 
 struct Config {
   double dt = 0.001;
-  Eigen::Vector3d position_amplitude{0.03, 0.025, 0.015};  // m
-  Eigen::Vector3d position_frequency{0.4, 0.3, 0.5};       // Hz
-  Eigen::Vector3d rpy_amplitude{0.03, 0.025, 0.04};        // rad
-  Eigen::Vector3d rpy_frequency{0.35, 0.45, 0.25};         // Hz
-  Eigen::Vector3d rpy_offset = Eigen::Vector3d::Zero();     // rad, constant
+  Eigen::Vector3d position_amplitude{0.03, 0.025, 0.015};       // m
+  Eigen::Vector3d position_frequency{0.4, 0.3, 0.5};            // Hz
+  Eigen::Vector3d rpy_amplitude{0.03, 0.025, 0.04};             // rad
+  Eigen::Vector3d rpy_frequency{0.35, 0.45, 0.25};              // Hz
+  Eigen::Vector3d rpy_offset = Eigen::Vector3d::Zero();         // rad, constant
   Eigen::Vector3d constant_velocity = Eigen::Vector3d::Zero();  // m/s, world
   /// The base stands still (at rest, no acceleration) until this time [s].
   double start_delay_s = 0.0;
@@ -191,7 +191,8 @@ class SyntheticRobot {
       q.segment<3>(3 * i) = ik.q;
       J[i] = hm::leg_jacobian(model_, leg, ik.q).J;
     }
-    if (cfg_.foot_rolling && cfg_.foot_radius > 0.0) rolling_foot_velocities(q, R, omega, pd, pb, J, tr.stance, foot_vel);
+    if (cfg_.foot_rolling && cfg_.foot_radius > 0.0)
+      rolling_foot_velocities(q, R, omega, pd, pb, J, tr.stance, foot_vel);
     for (int i = 0; i < hm::kNumLegs; ++i) {
       const Eigen::Vector3d pb_dot = R.transpose() * (foot_vel[i] - pd) - omega.cross(pb[i]);
       qd.segment<3>(3 * i) = J[i].inverse() * pb_dot;
@@ -273,12 +274,12 @@ class SyntheticRobot {
   /// leg's angular Jacobian, base frame) with qd_leg = J^-1 (R^T (c_dot - pd)
   /// - omega x p^B): linear in c_dot, solved exactly.
   void rolling_foot_velocities(const hm::JointVector& q, const Eigen::Matrix3d& R, const Eigen::Vector3d& omega,
-                             const Eigen::Vector3d& pd, const std::array<Eigen::Vector3d, hm::kNumLegs>& pb,
-                             const std::array<Eigen::Matrix3d, hm::kNumLegs>& J, const hm::StanceSet& stance,
-                             std::array<Eigen::Vector3d, hm::kNumLegs>& foot_vel) {
+                               const Eigen::Vector3d& pd, const std::array<Eigen::Vector3d, hm::kNumLegs>& pb,
+                               const std::array<Eigen::Matrix3d, hm::kNumLegs>& J, const hm::StanceSet& stance,
+                               std::array<Eigen::Vector3d, hm::kNumLegs>& foot_vel) {
     // Joint axes in the base frame: FK with the base at the identity.
     hm::forward_kinematics(model_, data_,
-                          hm::make_configuration(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), q));
+                           hm::make_configuration(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), q));
     Eigen::Matrix3d ez_cross;
     ez_cross << 0, -1, 0, 1, 0, 0, 0, 0, 0;  // [e_z]x
     for (int i = 0; i < hm::kNumLegs; ++i) {

@@ -64,7 +64,8 @@ TEST(ComOffsetEstimator, LearnsOnlyStandingStillOnThreeFeetOrMore) {
   const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
   e.update(s.feet, s.forces, s.contact, com_model, I, 0.1, 0.0, kWeight, 0.001);  // moving
   e.update(s.feet, s.forces, s.contact, com_model, I, 0.0, 0.5, kWeight, 0.001);  // turning
-  e.update(s.feet, s.forces, s.contact, com_model, I, 0.0, 0.0, 2.0 * kWeight, 0.001);  // the feet carry half the weight
+  e.update(s.feet, s.forces, s.contact, com_model, I, 0.0, 0.0, 2.0 * kWeight,
+           0.001);  // the feet carry half the weight
   Stand two = s;
   two.contact = {false, true, true, false};  // a diagonal pair: the CoP is on the line, not under the CoM
   e.update(two.feet, two.forces, two.contact, com_model, I, 0.0, 0.0, kWeight, 0.001);
@@ -91,8 +92,8 @@ TEST(ComOffsetEstimator, ABadForceReadingIsClamped) {
   ComOffsetEstimator e{ComOffsetParams{}};
   Stand s = stand_over(Eigen::Vector2d(0.0, 0.0));
   s.forces[0].z() += 5.0 * kWeight;  // a wild load cell: the CoP at the lf foot
-  e.update(s.feet, s.forces, s.contact, Eigen::Vector3d(0.0, 0.0, 0.6), Eigen::Matrix3d::Identity(), 0.0, 0.0,
-           kWeight, 0.001);
+  e.update(s.feet, s.forces, s.contact, Eigen::Vector3d(0.0, 0.0, 0.6), Eigen::Matrix3d::Identity(), 0.0, 0.0, kWeight,
+           0.001);
   EXPECT_LE(e.offset_base().cwiseAbs().maxCoeff(), ComOffsetParams{}.max_offset_m + 1e-15);
 }
 

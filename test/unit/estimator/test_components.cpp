@@ -253,10 +253,12 @@ TEST(OrientationFilter, AccelerationCompensationKeepsTheTiltDuringSway) {
       const Eigen::Vector3d a(0.0, A * w * w * std::sin(w * t), 0.0), v(0.0, -A * w * std::cos(w * t), 0.0);
       f.predict(Eigen::Vector3d::Zero(), 0.001);
       f.correct_with_gravity(a - g, &v, 0.001, true);
-      if (t > 2.0) worst[compensate] = std::max(worst[compensate], synth::angle_between(f.orientation(), Eigen::Quaterniond::Identity()));
+      if (t > 2.0)
+        worst[compensate] =
+            std::max(worst[compensate], synth::angle_between(f.orientation(), Eigen::Quaterniond::Identity()));
     }
   }
-  EXPECT_LT(worst[1], 1e-3);                // < 0.06 deg
+  EXPECT_LT(worst[1], 1e-3);  // < 0.06 deg
   EXPECT_GT(worst[0], 5.0 * worst[1]);
 }
 
@@ -388,8 +390,10 @@ TEST(LegOdometryFilter, CovarianceStaysConsistent) {
         kf.anchor_foot(i, random_vector(rng, 0.5));
         const int f = he::LegOdometryFilter::foot_index(i);
         const auto& P = kf.covariance();
-        EXPECT_LT((P.block<3, 3>(f, f) - P.block<3, 3>(0, 0) -
-                   std::pow(p.kinematics_noise, 2) * Eigen::Matrix3d::Identity()).norm(), 1e-15);
+        EXPECT_LT(
+            (P.block<3, 3>(f, f) - P.block<3, 3>(0, 0) - std::pow(p.kinematics_noise, 2) * Eigen::Matrix3d::Identity())
+                .norm(),
+            1e-15);
         EXPECT_LT((P.block<3, 3>(f, 3) - P.block<3, 3>(0, 3)).norm(), 1e-15);
       } else {
         kf.update_foot_position(i, kf.foot(i) - kf.position() + random_vector(rng, 0.003));

@@ -549,11 +549,11 @@ TEST(Reject, BadStampsAndQuaternions) {
     he::RejectReason reason;
   };
   const Case cases[] = {
-      {last, 1.0, true, he::RejectReason::NonPositiveDt},                                 // same stamp
-      {last - 1000000, 1.0, true, he::RejectReason::NonPositiveDt},                       // back in time
-      {last + static_cast<int64_t>(0.051e9), 1.0, true, he::RejectReason::DtTooLarge},    // > max_dt_s
-      {in.stamp_ns, 1.0 + 2e-3, true, he::RejectReason::BadQuaternion},                   // not unit
-      {in.stamp_ns, 0.0, true, he::RejectReason::BadQuaternion},                          // zero
+      {last, 1.0, true, he::RejectReason::NonPositiveDt},                               // same stamp
+      {last - 1000000, 1.0, true, he::RejectReason::NonPositiveDt},                     // back in time
+      {last + static_cast<int64_t>(0.051e9), 1.0, true, he::RejectReason::DtTooLarge},  // > max_dt_s
+      {in.stamp_ns, 1.0 + 2e-3, true, he::RejectReason::BadQuaternion},                 // not unit
+      {in.stamp_ns, 0.0, true, he::RejectReason::BadQuaternion},                        // zero
   };
   for (const Case& c : cases) {
     he::EstimatorInput bad = in;

@@ -67,8 +67,8 @@ ShiftErrors run_shift(const std::vector<synth::Sample>& samples, bool compensati
 
 std::ostream& operator<<(std::ostream& os, const ShiftErrors& e) {
   return os << "position error max " << e.position_max * 1e3 << " mm (xy " << e.position_xy_max * 1e3
-            << " mm), velocity rms " << e.velocity_rms << " m/s, feet max " << e.feet_max * 1e3
-            << " mm, rolled up to " << e.rolled_max * 1e3 << " mm";
+            << " mm), velocity rms " << e.velocity_rms << " m/s, feet max " << e.feet_max * 1e3 << " mm, rolled up to "
+            << e.rolled_max * 1e3 << " mm";
 }
 
 // ------------------------------------------------------- synthetic robot
@@ -183,17 +183,18 @@ TEST(FootRolling, TrunkShiftWithNoise) {
     still.seed = seed;
     const std::vector<synth::Sample> s0 = generate(still, 10.5);
     const ShiftErrors still_on = run_shift(s0, true), still_off = run_shift(s0, false);
-    for (const Eigen::Vector3d& amplitude : {Eigen::Vector3d(0.05, 0.0, 0.0), Eigen::Vector3d(0.0, 0.05, 0.0),
-                                             Eigen::Vector3d(0.05, 0.03, 0.0)}) {
+    for (const Eigen::Vector3d& amplitude :
+         {Eigen::Vector3d(0.05, 0.0, 0.0), Eigen::Vector3d(0.0, 0.05, 0.0), Eigen::Vector3d(0.05, 0.03, 0.0)}) {
       SCOPED_TRACE(testing::Message() << "seed " << seed << ", shift " << 2 * amplitude.transpose());
       synth::Config c = shift_config(amplitude, true);
       c.seed = seed;
       const std::vector<synth::Sample> s = generate(c, 10.5);
       const ShiftErrors on = run_shift(s, true), off = run_shift(s, false);
       const double rolling_on = max_xy_difference(on, still_on), rolling_off = max_xy_difference(off, still_off);
-      std::cout << "seed " << seed << ", shift " << 2 * amplitude.transpose() << " m (still: " << still_on.position_xy_max * 1e3
-                << " mm xy):\n  compensated:   " << on << ", of it rolling " << rolling_on * 1e3
-                << " mm\n  uncompensated: " << off << ", of it rolling " << rolling_off * 1e3 << " mm\n";
+      std::cout << "seed " << seed << ", shift " << 2 * amplitude.transpose()
+                << " m (still: " << still_on.position_xy_max * 1e3 << " mm xy):\n  compensated:   " << on
+                << ", of it rolling " << rolling_on * 1e3 << " mm\n  uncompensated: " << off << ", of it rolling "
+                << rolling_off * 1e3 << " mm\n";
       if (seed == 1) {
         EXPECT_LT(on.position_xy_max, 2e-3);
         EXPECT_GT(off.position_xy_max, 3e-3);

@@ -94,7 +94,7 @@ TEST(JointImpedanceLaw, StandingPostureUsesDefaultGainsAndGravity) {
   const ji::Params p = hyq_params();
   JointImpedance c(p);
   Vec12 q = p.q_stand, qd = Vec12::Zero(), g = Vec12::Constant(3.0);
-  q[4] = 0.70;   // 0.05 below q_stand
+  q[4] = 0.70;  // 0.05 below q_stand
   qd[4] = -0.5;
   const Vec12& tau = c.step(0, kSession, q, qd, g);
   EXPECT_EQ(c.source(), Source::standing);
@@ -407,9 +407,9 @@ TEST(JointImpedanceSources, GravityIsAddedOnlyWhenNoReferenceDrives) {
   EXPECT_EQ(src_ref, Source::reference);
   EXPECT_NEAR(d_ref.cwiseAbs().maxCoeff(), 0.0, 1e-12);  // the reference brings its own feedforward
 
-  for (const auto& [t, with_ref, src] : {std::make_tuple(5 * kMs, false, Source::standing),
-                                         std::make_tuple(100 * kMs, true, Source::hold_last),
-                                         std::make_tuple(900 * kMs, true, Source::fallback_ramp)}) {
+  for (const auto& [t, with_ref, src] :
+       {std::make_tuple(5 * kMs, false, Source::standing), std::make_tuple(100 * kMs, true, Source::hold_last),
+        std::make_tuple(900 * kMs, true, Source::fallback_ramp)}) {
     const auto [s, d] = tau_diff(t, with_ref);
     EXPECT_EQ(s, src);
     EXPECT_NEAR((d - g).cwiseAbs().maxCoeff(), 0.0, 1e-12) << ji::to_string(s);
@@ -442,7 +442,7 @@ TEST(ReferenceSchedule, TheNextReferenceIsDueOnePeriodLater) {
   EXPECT_FALSE(s.awaiting(50'000'000));  // nothing seen: nothing expected
   s.push(stamped(8'000'000));
   EXPECT_FALSE(s.awaiting(12'000'000));
-  EXPECT_TRUE(s.awaiting(13'000'000));   // 12 ms + 1 ms delay
+  EXPECT_TRUE(s.awaiting(13'000'000));  // 12 ms + 1 ms delay
   EXPECT_EQ(s.expected_stamp(), 12'000'000u);
   s.push(stamped(12'000'000));
   EXPECT_FALSE(s.awaiting(13'000'000));
@@ -453,16 +453,16 @@ TEST(ReferenceSchedule, TheNextReferenceIsDueOnePeriodLater) {
 
 TEST(ReferenceSchedule, AnAnnouncedFirstReferenceIsAwaitedBeforeAnyHasArrived) {
   hyq::joint_impedance::ReferenceSchedule s(1'000'000, 4'000'000);
-  s.expect(0);                           // the producer answers the state at t = 0
-  EXPECT_FALSE(s.awaiting(0));           // not due yet: the state at 0 goes on without it
-  EXPECT_TRUE(s.awaiting(1'000'000));    // due at 0 + 1 ms delay
+  s.expect(0);                         // the producer answers the state at t = 0
+  EXPECT_FALSE(s.awaiting(0));         // not due yet: the state at 0 goes on without it
+  EXPECT_TRUE(s.awaiting(1'000'000));  // due at 0 + 1 ms delay
   EXPECT_EQ(s.expected_stamp(), 0u);
   s.push(stamped(0));
   EXPECT_FALSE(s.awaiting(4'000'000));
-  EXPECT_TRUE(s.awaiting(5'000'000));    // then one per period, as after any arrival
-  s.expect(0);                           // an announcement behind what arrived changes nothing
+  EXPECT_TRUE(s.awaiting(5'000'000));  // then one per period, as after any arrival
+  s.expect(0);                         // an announcement behind what arrived changes nothing
   EXPECT_EQ(s.expected_stamp(), 4'000'000u);
-  s.reset();                             // a new session: nothing expected until announced again
+  s.reset();  // a new session: nothing expected until announced again
   EXPECT_FALSE(s.awaiting(50'000'000));
 }
 

@@ -68,7 +68,7 @@ hm::Matrix6d crm(const hm::Vector6d& V) {  // V x   ([lin; ang])
   return X;
 }
 hm::Matrix6d crf(const hm::Vector6d& V) { return -crm(V).transpose(); }  // V x*
-hm::Matrix6d crf_bar(const hm::Vector6d& h) {  // X m = m x* h
+hm::Matrix6d crf_bar(const hm::Vector6d& h) {                            // X m = m x* h
   hm::Matrix6d X = hm::Matrix6d::Zero();
   X.topRightCorner<3, 3>() = -hm::skew(h.head<3>());
   X.bottomLeftCorner<3, 3>() = -hm::skew(h.head<3>());

@@ -78,9 +78,8 @@ TEST(GravityCompensation, FourFeetRandomPostures) {
   for (int n = 0; n < 20; ++n) {
     hm::ConfigVector q = home_config();
     q.tail<hm::kNumJoints>() += 0.3 * testutil::random_velocity(rng).tail<hm::kNumJoints>();
-    const Eigen::Quaterniond tilt(Eigen::AngleAxisd(0.2, Eigen::Vector3d(testutil::uniform(rng, -1, 1),
-                                                                          testutil::uniform(rng, -1, 1), 0.3)
-                                                             .normalized()));
+    const Eigen::Quaterniond tilt(Eigen::AngleAxisd(
+        0.2, Eigen::Vector3d(testutil::uniform(rng, -1, 1), testutil::uniform(rng, -1, 1), 0.3).normalized()));
     q.segment<4>(3) << tilt.w(), tilt.x(), tilt.y(), tilt.z();
     expect_static(hyq_model(), q, {true, true, true, true});
   }

@@ -68,8 +68,7 @@ TEST(Kinematics, FootJdotVMatchesFiniteDifferences) {
       EXPECT_LT(rel_err(d.foot_vel_world[k], fd_along(pos, q, v, 1e-6)), kTol);
       EXPECT_LT(rel_err(d.foot_vel_base[k], d.oMi[0].R.transpose() * d.foot_vel_world[k]), 1e-12);
       const double h = 1e-4;
-      const Eigen::VectorXd acc =
-          (pos(hm::integrate(q, v, h)) - 2.0 * pos(q) + pos(hm::integrate(q, v, -h))) / (h * h);
+      const Eigen::VectorXd acc = (pos(hm::integrate(q, v, h)) - 2.0 * pos(q) + pos(hm::integrate(q, v, -h))) / (h * h);
       EXPECT_LT(rel_err(d.foot_Jdot_v_world[k], acc), 1e-5);
     }
   }

@@ -85,7 +85,8 @@ TEST(LegIk, OutOfLimitTargets) {
         // Keep the knee on the URDF's side so the geometric solution is q itself.
         if (joint == 2 && (q[2] > 0) != (mid[2] > 0)) continue;
         const hm::LegIkResult r = hm::leg_inverse_kinematics(m, leg, hm::leg_forward_kinematics(m, leg, q), mid);
-        ASSERT_EQ(r.status, hm::IkStatus::OutOfLimits) << hm::leg_name(leg) << " joint " << joint << " q " << q.transpose();
+        ASSERT_EQ(r.status, hm::IkStatus::OutOfLimits)
+            << hm::leg_name(leg) << " joint " << joint << " q " << q.transpose();
         EXPECT_EQ(r.joint, joint);
         EXPECT_LT((r.q - q).norm(), 1e-9);
         const std::string msg = hm::describe(m, leg, r);

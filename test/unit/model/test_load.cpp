@@ -19,9 +19,12 @@ struct Published {
 Published published_limits(hm::Leg leg, hm::LegJoint j) {
   const bool front = leg == hm::Leg::LF || leg == hm::Leg::RF;
   switch (j) {
-    case hm::LegJoint::HAA: return {-70 * kDeg, 25 * kDeg};
-    case hm::LegJoint::HFE: return front ? Published{-50 * kDeg, 70 * kDeg} : Published{-70 * kDeg, 50 * kDeg};
-    case hm::LegJoint::KFE: return front ? Published{-140 * kDeg, -20 * kDeg} : Published{20 * kDeg, 140 * kDeg};
+    case hm::LegJoint::HAA:
+      return {-70 * kDeg, 25 * kDeg};
+    case hm::LegJoint::HFE:
+      return front ? Published{-50 * kDeg, 70 * kDeg} : Published{-70 * kDeg, 50 * kDeg};
+    case hm::LegJoint::KFE:
+      return front ? Published{-140 * kDeg, -20 * kDeg} : Published{20 * kDeg, 140 * kDeg};
   }
   return {0, 0};
 }
@@ -35,7 +38,8 @@ hm::ConfigVector home_config() {
 }
 
 std::string replace_all(std::string s, const std::string& from, const std::string& to) {
-  for (size_t pos = 0; (pos = s.find(from, pos)) != std::string::npos; pos += to.size()) s.replace(pos, from.size(), to);
+  for (size_t pos = 0; (pos = s.find(from, pos)) != std::string::npos; pos += to.size())
+    s.replace(pos, from.size(), to);
   return s;
 }
 
@@ -223,6 +227,7 @@ TEST(Configuration, RpyRoundTripAndIntegrate) {
   const hm::ConfigVector b = hm::integrate(q, v, 0.7);
   EXPECT_LT((a.head<3>() - b.head<3>()).norm(), 1e-12);
   EXPECT_LT(hm::base_quaternion(a).angularDistance(hm::base_quaternion(b)), 1e-12);
-  const Eigen::MatrixXd qdot = testutil::fd_along([](const hm::ConfigVector& x) { return Eigen::VectorXd(x); }, q, v, 1e-6);
+  const Eigen::MatrixXd qdot =
+      testutil::fd_along([](const hm::ConfigVector& x) { return Eigen::VectorXd(x); }, q, v, 1e-6);
   EXPECT_LT(testutil::rel_err(qdot, hm::configuration_derivative(q, v)), 1e-8);
 }

@@ -83,6 +83,4 @@ TEST(Tool, MalformedUrdfExitsNonZeroWithOneLine) {
   EXPECT_NE(missing.out.find("/nonexistent.urdf"), std::string::npos);
 }
 
-TEST(Tool, EvalRejectsWrongArity) {
-  EXPECT_NE(run("--urdf " HYQ_TEST_URDF " eval --q 1 2 3").status, 0);
-}
+TEST(Tool, EvalRejectsWrongArity) { EXPECT_NE(run("--urdf " HYQ_TEST_URDF " eval --q 1 2 3").status, 0); }

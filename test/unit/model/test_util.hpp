@@ -34,7 +34,8 @@ inline double uniform(std::mt19937& rng, double lo, double hi) {
 /// Joint angles uniformly inside the limits (shrunk by `margin` rad).
 inline hm::JointVector random_joints(std::mt19937& rng, const hm::Model& m, double margin = 0.0) {
   hm::JointVector j;
-  for (int i = 0; i < hm::kNumJoints; ++i) j[i] = uniform(rng, m.lower_limits()[i] + margin, m.upper_limits()[i] - margin);
+  for (int i = 0; i < hm::kNumJoints; ++i)
+    j[i] = uniform(rng, m.lower_limits()[i] + margin, m.upper_limits()[i] - margin);
   return j;
 }
 
@@ -106,8 +107,8 @@ inline BodyPoses body_poses(const hm::Model& m, const hm::ConfigVector& q) {
 /// Per-body world CoM velocity and angular velocity for velocity v, by central
 /// finite differences of the body poses along integrate(q, v, t).
 inline void fd_body_velocities(const hm::Model& m, const hm::ConfigVector& q, const hm::TangentVector& v,
-                             std::vector<Eigen::Vector3d>& cdot, std::vector<Eigen::Vector3d>& omega,
-                             double h = 1e-6) {
+                               std::vector<Eigen::Vector3d>& cdot, std::vector<Eigen::Vector3d>& omega,
+                               double h = 1e-6) {
   const BodyPoses p = body_poses(m, hm::integrate(q, v, h));
   const BodyPoses n = body_poses(m, hm::integrate(q, v, -h));
   const BodyPoses c = body_poses(m, q);

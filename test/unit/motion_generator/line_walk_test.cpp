@@ -10,8 +10,8 @@
 #include <limits>
 #include <vector>
 
-#include "hyq/support_line/chart.hpp"
 #include "hyq/motion_generator/line_walk.hpp"
+#include "hyq/support_line/chart.hpp"
 #include "mg_test_util.hpp"
 
 namespace {
@@ -77,7 +77,7 @@ mg::LineWalkParams walk_params(double distance) {
 }
 
 struct WalkRun {
-  std::vector<int> modes;                       // paper modes, each change
+  std::vector<int> modes;  // paper modes, each change
   std::vector<std::array<Eigen::Vector3d, 2>> footholds;
   double min_swing_height_above_surface = 1e9;  // outside TouchDown and FullStance
   double t_end = 0;
@@ -89,7 +89,7 @@ struct WalkRun {
   std::array<Eigen::Vector3d, 4> feet_end{};
   // at the start of each LineIntersection: the stance pair and the trunk's heading (world yaw)
   std::vector<std::pair<hl::StancePair, double>> headings;
-  std::vector<double> headings_touch_down;  // at the start of each TouchDown
+  std::vector<double> headings_touch_down;       // at the start of each TouchDown
   double max_stance_haa_at_intersection = -1e9;  // stance HAA at the start of each LineIntersection
   // during a LineIntersection, a swing foot within 8 cm (along x) of the
   // stance foot of its end and less than 8 cm above it: their smallest
@@ -132,7 +132,8 @@ WalkRun walk(const mg::LineWalkParams& params, double max_t = 80.0, bool balance
     if (w.mode() == mg::WalkMode::LineIntersection || w.mode() == mg::WalkMode::MoveAlongLine) {
       // the surface: where the stance feet stand
       const hl::StanceLegs legs = hl::stance_legs(w.pair());
-      const double surface = 0.5 * (robot.feet[hm::leg_index(legs.front)].z() + robot.feet[hm::leg_index(legs.hind)].z());
+      const double surface =
+          0.5 * (robot.feet[hm::leg_index(legs.front)].z() + robot.feet[hm::leg_index(legs.hind)].z());
       for (const hm::Leg leg : legs.swing)
         r.min_swing_height_above_surface =
             std::min(r.min_swing_height_above_surface, robot.feet[hm::leg_index(leg)].z() - surface);
@@ -141,7 +142,8 @@ WalkRun walk(const mg::LineWalkParams& params, double max_t = 80.0, bool balance
       const hl::StanceLegs legs = hl::stance_legs(w.pair());
       for (const hm::Leg leg : legs.swing) {
         const bool front = leg == hm::Leg::LF || leg == hm::Leg::RF;
-        const Eigen::Vector3d d = robot.feet[hm::leg_index(leg)] - robot.feet[hm::leg_index(front ? legs.front : legs.hind)];
+        const Eigen::Vector3d d =
+            robot.feet[hm::leg_index(leg)] - robot.feet[hm::leg_index(front ? legs.front : legs.hind)];
         if (std::abs(d.x()) < 0.08 && d.z() < 0.08) r.min_pass_gap = std::min(r.min_pass_gap, std::abs(d.y()));
       }
     }
@@ -242,7 +244,8 @@ TEST(LineWalk, FootholdsStayWithinTheirLargestOffset) {
   const WalkRun r = walk(p);
   ASSERT_EQ(r.footholds.size(), 5u);
   for (const auto& pair : r.footholds)
-    for (const auto& f : pair) EXPECT_LE(std::abs(f.y()), p.lateral_offset_m + 1e-5);  // the walk's origin: the feet's mean
+    for (const auto& f : pair)
+      EXPECT_LE(std::abs(f.y()), p.lateral_offset_m + 1e-5);  // the walk's origin: the feet's mean
   EXPECT_EQ(r.final_mode, mg::WalkMode::Done);
 }
 
@@ -274,35 +277,35 @@ TEST(LineWalk, TheTrunkTurnsTowardsEachStancePair) {
 // carries load slides over the bridge's edge.
 TEST(LineWalk, LiftOffRaisesTheFeetBeforeSpreadingThem) {
   for (const double yaw : {0.0, 0.05}) {  // the heading's turn must not drag them either
-  SCOPED_TRACE(yaw);
-  mg::LineWalkParams p = walk_params(0.2);
-  p.hold_heading = true;
-  p.stance_yaw_rad = yaw;
-  p.spread_when_clear = true;
-  IdealRobot robot;
-  mg::LineWalk w(model(), p, {});
-  std::array<Eigen::Vector3d, 2> start{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
-  bool lifting = false, checked = false;
-  double spread_end = 0;
-  for (double t = 0; t < 5 && !checked; t += 0.004) {
-    robot.follow(w.step(robot.input(t)));
-    const hl::StanceLegs legs = hl::stance_legs(w.pair());
-    if (w.mode() == mg::WalkMode::LiftOff && !lifting) {
-      lifting = true;
-      for (int j = 0; j < 2; ++j) start[j] = robot.feet[hm::leg_index(legs.swing[j])];
-    }
-    if (!lifting) continue;
-    for (int j = 0; j < 2; ++j) {
-      const Eigen::Vector3d d = robot.feet[hm::leg_index(legs.swing[j])] - start[j];
-      if (d.z() < 0.01) {
-        EXPECT_LT(std::abs(d.y()), 0.002) << "t " << t;  // not out before it is 1 cm up
+    SCOPED_TRACE(yaw);
+    mg::LineWalkParams p = walk_params(0.2);
+    p.hold_heading = true;
+    p.stance_yaw_rad = yaw;
+    p.spread_when_clear = true;
+    IdealRobot robot;
+    mg::LineWalk w(model(), p, {});
+    std::array<Eigen::Vector3d, 2> start{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+    bool lifting = false, checked = false;
+    double spread_end = 0;
+    for (double t = 0; t < 5 && !checked; t += 0.004) {
+      robot.follow(w.step(robot.input(t)));
+      const hl::StanceLegs legs = hl::stance_legs(w.pair());
+      if (w.mode() == mg::WalkMode::LiftOff && !lifting) {
+        lifting = true;
+        for (int j = 0; j < 2; ++j) start[j] = robot.feet[hm::leg_index(legs.swing[j])];
       }
-      spread_end = std::max(spread_end, std::abs(d.y()));
+      if (!lifting) continue;
+      for (int j = 0; j < 2; ++j) {
+        const Eigen::Vector3d d = robot.feet[hm::leg_index(legs.swing[j])] - start[j];
+        if (d.z() < 0.01) {
+          EXPECT_LT(std::abs(d.y()), 0.002) << "t " << t;  // not out before it is 1 cm up
+        }
+        spread_end = std::max(spread_end, std::abs(d.y()));
+      }
+      if (w.mode() != mg::WalkMode::LiftOff) checked = true;
     }
-    if (w.mode() != mg::WalkMode::LiftOff) checked = true;
-  }
-  ASSERT_TRUE(checked);
-  EXPECT_NEAR(spread_end, p.spread_m, 0.005);
+    ASSERT_TRUE(checked);
+    EXPECT_NEAR(spread_end, p.spread_m, 0.005);
   }
 }
 
@@ -385,7 +388,7 @@ struct UnbalancedRun {
   double t_from = -1, t_until = -1;
 };
 UnbalancedRun run_unbalanced_from(mg::LineWalk& w, mg::WalkMode from, mg::WalkMode until, int n, double max_t,
-                                double pushed_moment = 0.0) {
+                                  double pushed_moment = 0.0) {
   IdealRobot robot;
   UnbalancedRun r;
   int entries = 0;
@@ -393,8 +396,10 @@ UnbalancedRun run_unbalanced_from(mg::LineWalk& w, mg::WalkMode from, mg::WalkMo
   for (double t = 0; t < max_t && r.t_until < 0; t += 0.004) {
     mg::WalkInput in = robot.input(t);
     if (r.t_from >= 0) {
-      if (pushed_moment != 0.0) in.external_moment = pushed_moment;
-      else in.L = 5.0;
+      if (pushed_moment != 0.0)
+        in.external_moment = pushed_moment;
+      else
+        in.L = 5.0;
     }
     robot.follow(w.step(in));
     if (w.mode() == from && r.t_from < 0) r.t_from = t;
@@ -527,8 +532,10 @@ TEST(LineWalk, EachLiftOffFindsTheComOnTheNewLine) {
       if (w.mode() == mg::WalkMode::LiftOff && last != mg::WalkMode::LiftOff && lift_offs++ > 0) {
         // the CoM projected onto the old pair's line, against the new pair's line
         const hl::StanceLegs old_legs = hl::stance_legs(last_pair), new_legs = hl::stance_legs(w.pair());
-        const Eigen::Vector3d f0 = in.feet_world[hm::leg_index(old_legs.front)], h0 = in.feet_world[hm::leg_index(old_legs.hind)];
-        const Eigen::Vector3d f1 = in.feet_world[hm::leg_index(new_legs.front)], h1 = in.feet_world[hm::leg_index(new_legs.hind)];
+        const Eigen::Vector3d f0 = in.feet_world[hm::leg_index(old_legs.front)],
+                              h0 = in.feet_world[hm::leg_index(old_legs.hind)];
+        const Eigen::Vector3d f1 = in.feet_world[hm::leg_index(new_legs.front)],
+                              h1 = in.feet_world[hm::leg_index(new_legs.hind)];
         const Eigen::Vector2d a0 = (f0 - h0).head<2>().normalized(), a1 = (f1 - h1).head<2>().normalized();
         const Eigen::Vector2d c = h0.head<2>() + a0 * a0.dot((in.com_world - h0).head<2>());
         const double d = a1.x() * (c.y() - h1.y()) - a1.y() * (c.x() - h1.x());

@@ -58,8 +58,8 @@ TEST(MotionGenerator, LiftOffLatchesThePostureAndRaisesTheSwingFeet) {
   mg::MotionGenerator gen(model(), lift_balance_down(), {});
   gen.step(standing(0.0));
   const auto in = standing(1.0);
-  const hl::VirtualVector y0 = hl::virtual_coordinates(
-      hl::make_support_line(in.feet_world[1], in.feet_world[2]), hl::StancePair::RF_LH, in.q);
+  const hl::VirtualVector y0 =
+      hl::virtual_coordinates(hl::make_support_line(in.feet_world[1], in.feet_world[2]), hl::StancePair::RF_LH, in.q);
   const auto start = gen.step(in);
   EXPECT_LT((start.y_m_ref - y0.tail<hl::kNumMotion>()).norm(), 1e-9);  // starts where the robot is
   EXPECT_LT(start.yd_m_ref.norm(), 1e-9);
@@ -68,9 +68,10 @@ TEST(MotionGenerator, LiftOffLatchesThePostureAndRaisesTheSwingFeet) {
   EXPECT_LT((end.y_m_ref.head<4>() - y0.segment<4>(hl::kYm)).norm(), 1e-6);
   for (int j = 0; j < 2; ++j) {
     const hm::Leg leg = j == 0 ? hm::Leg::LF : hm::Leg::RH;
-    const Eigen::Vector3d lifted = hm::leg_forward_kinematics(model(), leg, end.y_m_ref.segment<3>(hl::kMswing + 3 * j));
-    const Eigen::Vector3d before = hm::leg_forward_kinematics(
-        model(), leg, hm::joint_positions(in.q).segment<3>(3 * hm::leg_index(leg)));
+    const Eigen::Vector3d lifted =
+        hm::leg_forward_kinematics(model(), leg, end.y_m_ref.segment<3>(hl::kMswing + 3 * j));
+    const Eigen::Vector3d before =
+        hm::leg_forward_kinematics(model(), leg, hm::joint_positions(in.q).segment<3>(3 * hm::leg_index(leg)));
     EXPECT_NEAR((lifted - before).z(), 0.1, 1e-6);
     EXPECT_NEAR((lifted - before).head<2>().norm(), 0.0, 1e-6);
   }
@@ -94,9 +95,9 @@ TEST(MotionGenerator, BalanceReferenceIsPreviewedAheadOfTime) {
   const auto& out = gen.step(standing(2.5));
   EXPECT_NEAR(out.y_h_ref, y_h0, 1e-12);
   EXPECT_EQ(out.preview.count, 100);
-  EXPECT_NEAR(out.preview.y_d[50], y_h0 + 0.0, 1e-12);        // phase time 1.0
-  EXPECT_NEAR(out.preview.y_d[75], y_h0 + 0.025, 1e-9);       // 1.25: a quarter up the ramp
-  EXPECT_NEAR(out.preview.y_d[99], y_h0 + 0.049, 1e-9);       // 1.49
+  EXPECT_NEAR(out.preview.y_d[50], y_h0 + 0.0, 1e-12);   // phase time 1.0
+  EXPECT_NEAR(out.preview.y_d[75], y_h0 + 0.025, 1e-9);  // 1.25: a quarter up the ramp
+  EXPECT_NEAR(out.preview.y_d[99], y_h0 + 0.049, 1e-9);  // 1.49
   EXPECT_NEAR(gen.y_h_reference(gen.phases()[2], 3.0), 0.1, 1e-12);
 }
 

@@ -8,8 +8,8 @@
 
 #include <string>
 
-#include "hyq/support_line/chart.hpp"
 #include "hyq/motion_generator/line_walk.hpp"
+#include "hyq/support_line/chart.hpp"
 #include "mg_test_util.hpp"
 
 namespace {

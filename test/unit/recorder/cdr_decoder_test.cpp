@@ -38,9 +38,7 @@ Decoded decode(const char* type_name, const std::vector<std::uint8_t>& payload) 
 }
 
 // Mode-like members are enums or octets (the project uses both forms).
-std::int64_t integer_of(const Value& v) {
-  return v.kind() == Value::Kind::kEnum ? v.enum_value() : v.as_int();
-}
+std::int64_t integer_of(const Value& v) { return v.kind() == Value::Kind::kEnum ? v.enum_value() : v.as_int(); }
 void expect_enumerator(const Value& v, std::int64_t value, const char* name) {
   EXPECT_EQ(integer_of(v), value);
   if (v.kind() == Value::Kind::kEnum) {
@@ -109,8 +107,7 @@ TEST(CdrDecoder, StatusFromDdsSerializer) {
 
 TEST(CdrDecoder, MotionCommandFromDdsSerializer) {
   const hyq::msg::MotionCommand msg = hyq::test::make_motion_command();
-  const Decoded d = decode("hyq::msg::MotionCommand",
-                           hyq::test::serialize_dds<hyq::msg::MotionCommandPubSubType>(msg));
+  const Decoded d = decode("hyq::msg::MotionCommand", hyq::test::serialize_dds<hyq::msg::MotionCommandPubSubType>(msg));
   const Value& v = d.value;
   expect_header(v["header"], msg.header());
   expect_enumerator(v["mode"], static_cast<std::int64_t>(hyq::msg::MOTION_TOUCH_DOWN_23), "MOTION_TOUCH_DOWN_23");

@@ -44,11 +44,16 @@ std::vector<std::uint8_t> serialize_cdr(const Message& msg, eprosima::fastcdr::C
 // the extremes.
 inline double test_double(int i) {
   switch (i % 7) {
-    case 0: return -0.0;
-    case 1: return std::numeric_limits<double>::denorm_min() * (i + 1);
-    case 2: return std::numeric_limits<double>::max() / (i + 1);
-    case 3: return -std::numeric_limits<double>::min() * (i + 1);
-    default: return std::sin(i + 0.1) * std::pow(10.0, i % 5) + 1.0 / 3.0;
+    case 0:
+      return -0.0;
+    case 1:
+      return std::numeric_limits<double>::denorm_min() * (i + 1);
+    case 2:
+      return std::numeric_limits<double>::max() / (i + 1);
+    case 3:
+      return -std::numeric_limits<double>::min() * (i + 1);
+    default:
+      return std::sin(i + 0.1) * std::pow(10.0, i % 5) + 1.0 / 3.0;
   }
 }
 

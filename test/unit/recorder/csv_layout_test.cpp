@@ -12,8 +12,8 @@
 
 namespace {
 
-using hyq::idl::CsvLayout;
 using hyq::idl::csv_escape;
+using hyq::idl::CsvLayout;
 using hyq::idl::decode_cdr;
 using hyq::idl::parse_idl;
 
@@ -104,10 +104,9 @@ TEST(CsvLayout, UnboundedSequencesMultiDimArraysAndFormats) {
     };)");
   const auto& root = *schema.find_struct("S");
   const CsvLayout layout(root);
-  EXPECT_EQ(layout.columns(),
-            (std::vector<std::string>{"flag", "f", "letter", "o", "i8", "mode", "bad", "m[0][0]", "m[0][1]",
-                                      "m[1][0]", "m[1][1]", "samples", "points", "two.size", "two[0].x",
-                                      "two[0].y", "two[1].x", "two[1].y"}));
+  EXPECT_EQ(layout.columns(), (std::vector<std::string>{"flag", "f", "letter", "o", "i8", "mode", "bad", "m[0][0]",
+                                                        "m[0][1]", "m[1][0]", "m[1][1]", "samples", "points",
+                                                        "two.size", "two[0].x", "two[0].y", "two[1].x", "two[1].y"}));
 
   using hyq::idl::Primitive;
   using hyq::idl::Value;
@@ -119,8 +118,8 @@ TEST(CsvLayout, UnboundedSequencesMultiDimArraysAndFormats) {
   const auto* mode = schema.find_enum("Mode");
   const Value v = Value::make_struct(
       &root, {Value::make_bool(true), Value::make_float(0.1f, Primitive::kFloat32),
-              Value::make_int('A', Primitive::kChar), Value::make_uint(255, Primitive::kOctet), Value::make_int(-128, Primitive::kInt8),
-              Value::make_enum(1, mode), Value::make_enum(7, mode),
+              Value::make_int('A', Primitive::kChar), Value::make_uint(255, Primitive::kOctet),
+              Value::make_int(-128, Primitive::kInt8), Value::make_enum(1, mode), Value::make_enum(7, mode),
               list({list({Value::make_float(1, Primitive::kFloat64), Value::make_float(2, Primitive::kFloat64)}),
                     list({Value::make_float(3, Primitive::kFloat64), Value::make_float(0.1, Primitive::kFloat64)})}),
               list({Value::make_float(0.5, Primitive::kFloat64), Value::make_float(-2, Primitive::kFloat64)}),

@@ -16,9 +16,9 @@ using hyq::idl::Type;
 using ::testing::HasSubstr;
 
 const char* const kTopicTypes[] = {
-    "hyq::msg::JointState",    "hyq::msg::Imu",           "hyq::msg::TorqueCommand", "hyq::msg::BaseState",
+    "hyq::msg::JointState",         "hyq::msg::Imu",           "hyq::msg::TorqueCommand", "hyq::msg::BaseState",
     "hyq::msg::ImpedanceReference", "hyq::msg::BalancerState", "hyq::msg::MotionCommand", "hyq::msg::GroundTruth",
-    "hyq::msg::Disturbance",   "hyq::msg::SimControl",    "hyq::msg::Status",
+    "hyq::msg::Disturbance",        "hyq::msg::SimControl",    "hyq::msg::Status",
 };
 
 const hyq::idl::Member& member(const StructDef& s, const char* name) {
@@ -138,13 +138,11 @@ TEST(IdlParser, PrimitiveSpellings) {
     };)");
   const StructDef& p = *schema.find_struct("P");
   const std::pair<const char*, Primitive> expected[] = {
-      {"b", Primitive::kBool},     {"o", Primitive::kOctet},     {"c", Primitive::kChar},
-      {"s", Primitive::kInt16},    {"us", Primitive::kUInt16},   {"l", Primitive::kInt32},
-      {"ul", Primitive::kUInt32},  {"ll", Primitive::kInt64},    {"ull", Primitive::kUInt64},
-      {"f", Primitive::kFloat32},  {"d", Primitive::kFloat64},   {"i8", Primitive::kInt8},
-      {"u8", Primitive::kOctet},   {"i16", Primitive::kInt16},   {"u16", Primitive::kUInt16},
-      {"i32", Primitive::kInt32},  {"u32", Primitive::kUInt32},  {"i64", Primitive::kInt64},
-      {"u64", Primitive::kUInt64},
+      {"b", Primitive::kBool},     {"o", Primitive::kOctet},   {"c", Primitive::kChar},     {"s", Primitive::kInt16},
+      {"us", Primitive::kUInt16},  {"l", Primitive::kInt32},   {"ul", Primitive::kUInt32},  {"ll", Primitive::kInt64},
+      {"ull", Primitive::kUInt64}, {"f", Primitive::kFloat32}, {"d", Primitive::kFloat64},  {"i8", Primitive::kInt8},
+      {"u8", Primitive::kOctet},   {"i16", Primitive::kInt16}, {"u16", Primitive::kUInt16}, {"i32", Primitive::kInt32},
+      {"u32", Primitive::kUInt32}, {"i64", Primitive::kInt64}, {"u64", Primitive::kUInt64},
   };
   for (const auto& [name, prim] : expected) EXPECT_TRUE(is_primitive(member(p, name).type, prim)) << name;
   EXPECT_EQ(member(p, "str").type.kind, Type::Kind::kString);

@@ -93,9 +93,7 @@ TEST(McapPartFile, KilledWriterLeavesOnlyPart) {
   hyq::test::TempDir dir;
   const std::string path = dir.file("killed.mcap");
   // The child writes several chunks, then dies without close().
-  EXPECT_EXIT(
-      write_trace(path, 5000, [] { std::raise(SIGKILL); }),
-      ::testing::KilledBySignal(SIGKILL), "");
+  EXPECT_EXIT(write_trace(path, 5000, [] { std::raise(SIGKILL); }), ::testing::KilledBySignal(SIGKILL), "");
   EXPECT_FALSE(fs::exists(path));
   ASSERT_TRUE(fs::exists(path + ".part"));
   EXPECT_GT(fs::file_size(path + ".part"), 4096u) << "completed chunks are on disk";

@@ -129,9 +129,8 @@ TEST_F(RoundTrip, StatisticsAndChunkIndexes) {
   EXPECT_EQ(s.channel_count, 4u);
   EXPECT_EQ(s.attachment_count, 0u);
   EXPECT_EQ(s.metadata_count, 0u);
-  const auto [first, last] = std::minmax_element(sent_.begin(), sent_.end(), [](const Message& x, const Message& y) {
-    return x.log_time < y.log_time;
-  });
+  const auto [first, last] = std::minmax_element(
+      sent_.begin(), sent_.end(), [](const Message& x, const Message& y) { return x.log_time < y.log_time; });
   EXPECT_EQ(s.message_start_time, first->log_time);
   EXPECT_EQ(s.message_end_time, last->log_time);
   std::map<std::uint16_t, std::uint64_t> counts = {{unused_, 0}};
@@ -258,7 +257,7 @@ TEST(McapWriter, ChannelsWithoutMessages) {
     const auto s = writer.add_schema("m::A", "omgidl", kSchemaA);
     writer.add_channel("a", "cdr", s);
     writer.add_channel("raw", "x-bytes", 0);  // no schema
-  }  // the destructor finalises the file
+  }                                           // the destructor finalises the file
   Reader reader(path);
   EXPECT_EQ(reader.channels().size(), 2u);
   EXPECT_EQ(reader.find_channel("raw")->schema_id, 0);

@@ -11,8 +11,8 @@
 namespace hyq::test {
 
 struct RobotTrace {
-  static constexpr int kJointStates = 500;  // 1 kHz for 0.5 s
-  static constexpr int kStatuses = 3;       // 2 Hz
+  static constexpr int kJointStates = 500;     // 1 kHz for 0.5 s
+  static constexpr int kStatuses = 3;          // 2 Hz
   static constexpr int kMotionCommands = 125;  // 250 Hz
   static constexpr std::uint64_t kStart = 5'000'000'000ull;
 

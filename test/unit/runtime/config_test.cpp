@@ -3,10 +3,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cstdio>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 
 #include "hyq/runtime/config.hpp"
 
@@ -312,9 +312,9 @@ TEST(ConfigExtends, ProcessListsMergeByNameOrExecutableAndNewEntriesAreAppended)
   EXPECT_EQ(p[0]["executable"].as<std::string>(), "hyq_recorder");
   EXPECT_EQ(p[1]["config"].as<std::string>(), "sim.yaml");  // kept from the base
   EXPECT_EQ(p[1]["nice"].as<int>(), -10);
-  EXPECT_TRUE(p[1]["set"]["noise.enabled"].as<bool>());       // added by the variant
+  EXPECT_TRUE(p[1]["set"]["noise.enabled"].as<bool>());  // added by the variant
   EXPECT_EQ(p[2]["name"].as<std::string>(), "impedance_a");
-  EXPECT_EQ(p[3]["name"].as<std::string>(), "impedance_b");   // no partner: appended
+  EXPECT_EQ(p[3]["name"].as<std::string>(), "impedance_b");  // no partner: appended
 }
 
 TEST(ConfigExtends, ListsWithoutKeysAreReplaced) {
@@ -382,9 +382,10 @@ TEST(ConfigUnusedKeys, HasAndAFallbackGetOfAMissingKeyReadNothingThatIsThere) {
 }
 
 TEST(ConfigUnusedKeys, AValueReadWholeCoversEverythingUnderIt) {
-  const auto c = Config::from_string("phases:\n  - {kind: balance, y_h: [[0, 1], [2, 3]]}\n  - {kind: lift_off}\n"
-                                     "posture: {q: [1, 2]}\n",
-                                     "m.yaml");
+  const auto c = Config::from_string(
+      "phases:\n  - {kind: balance, y_h: [[0, 1], [2, 3]]}\n  - {kind: lift_off}\n"
+      "posture: {q: [1, 2]}\n",
+      "m.yaml");
   c.get<std::string>("phases[0].kind");
   c.get_vector("phases[0].y_h[0]", 2);
   c.get<YAML::Node>("posture");

@@ -28,11 +28,11 @@ TEST(LatencyHistogram, MedianAndTailOfTwoClusters) {
   for (int i = 0; i < 39; ++i) h.add(200.2);
   h.add(25'000.0);
   EXPECT_EQ(h.count(), 100u);
-  EXPECT_DOUBLE_EQ(h.percentile(0.5), 11.0);    // 50th and 51st samples are in [10, 11)
+  EXPECT_DOUBLE_EQ(h.percentile(0.5), 11.0);  // 50th and 51st samples are in [10, 11)
   EXPECT_DOUBLE_EQ(h.percentile(0.25), 11.0);
   EXPECT_DOUBLE_EQ(h.percentile(0.75), 201.0);  // 75th/76th in [200, 201)
   EXPECT_DOUBLE_EQ(h.percentile(0.95), 201.0);
-  EXPECT_GE(h.percentile(0.999), 20'000.0);     // the overflow sample: beyond the last bin
+  EXPECT_GE(h.percentile(0.999), 20'000.0);  // the overflow sample: beyond the last bin
 }
 
 TEST(LatencyHistogram, UniformData) {

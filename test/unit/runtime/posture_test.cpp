@@ -76,7 +76,10 @@ TEST(Posture, AMisspeltKeyInThePosturesFileIsRefused) {
   const std::string saved = previous ? previous : "";
   setenv("HYQ_CONFIG_DIR", dir.c_str(), 1);
   const std::string e = error_of(yaml("p: crouch\n"), "p");
-  if (previous) setenv("HYQ_CONFIG_DIR", saved.c_str(), 1); else unsetenv("HYQ_CONFIG_DIR");
+  if (previous)
+    setenv("HYQ_CONFIG_DIR", saved.c_str(), 1);
+  else
+    unsetenv("HYQ_CONFIG_DIR");
   std::filesystem::remove_all(dir);
   EXPECT_NE(e.find("postures.yaml: key 'crouch.base_orientaton'"), std::string::npos) << e;
 }

@@ -57,8 +57,8 @@ TEST(StampPairer, OlderUnmatchedSamplesAreDroppedAndCountedWhenALaterPairComplet
   Pairer p(8);
   Imu i;
   Js j;
-  EXPECT_FALSE(p.offer_first(js(1), i));   // its IMU never comes
-  EXPECT_FALSE(p.offer_second(imu(2), j)); // its joint state never comes
+  EXPECT_FALSE(p.offer_first(js(1), i));    // its IMU never comes
+  EXPECT_FALSE(p.offer_second(imu(2), j));  // its joint state never comes
   EXPECT_FALSE(p.offer_first(js(3), i));
   EXPECT_TRUE(p.offer_second(imu(3), j));
   EXPECT_EQ(p.unpaired(), 2u);

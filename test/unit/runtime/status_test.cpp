@@ -94,10 +94,11 @@ TEST(StatusBoard, SetStampWithoutAStep) {
 TEST(StatusBoard, StateEnumMatchesTheMessageConstants) {
   StatusBoard b;
   hyq::msg::Status msg;
-  const std::pair<ProcessState, std::uint8_t> pairs[] = {
-      {ProcessState::starting, hyq::msg::PROCESS_STARTING}, {ProcessState::waiting, hyq::msg::PROCESS_WAITING},
-      {ProcessState::running, hyq::msg::PROCESS_RUNNING},   {ProcessState::degraded, hyq::msg::PROCESS_DEGRADED},
-      {ProcessState::stopping, hyq::msg::PROCESS_STOPPING}};
+  const std::pair<ProcessState, std::uint8_t> pairs[] = {{ProcessState::starting, hyq::msg::PROCESS_STARTING},
+                                                         {ProcessState::waiting, hyq::msg::PROCESS_WAITING},
+                                                         {ProcessState::running, hyq::msg::PROCESS_RUNNING},
+                                                         {ProcessState::degraded, hyq::msg::PROCESS_DEGRADED},
+                                                         {ProcessState::stopping, hyq::msg::PROCESS_STOPPING}};
   for (const auto& [s, octet] : pairs) {
     b.set_state(s);
     b.fill(msg);

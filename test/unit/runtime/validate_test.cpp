@@ -34,9 +34,7 @@ TEST(Validate, WithinIsInclusive) {
   EXPECT_FALSE(all_within(std::array<double, 2>{-1.5, 0.0}, -1.0, 1.0));
 }
 
-TEST(Validate, NaNIsNeverWithin) {
-  EXPECT_FALSE(all_within(std::array<double, 2>{0.0, kNaN}, -kInf, kInf));
-}
+TEST(Validate, NaNIsNeverWithin) { EXPECT_FALSE(all_within(std::array<double, 2>{0.0, kNaN}, -kInf, kInf)); }
 
 TEST(Validate, EmptyArrayPasses) {
   EXPECT_TRUE(all_finite(std::array<double, 0>{}));

@@ -21,8 +21,8 @@ sc::TruthSample on_rf_lh(double t_s, const Eigen::Vector3d& com) {
   s.stamp_ns = ns(t_s);
   s.base_position = {0.0, 0.0, 0.6};
   s.com_position = com;
-  s.feet_position = {Eigen::Vector3d(0.4, 0.2, 0.1), Eigen::Vector3d(0.4, -0.2, 0.02),
-                     Eigen::Vector3d(-0.4, 0.2, 0.02), Eigen::Vector3d(-0.4, -0.2, 0.1)};
+  s.feet_position = {Eigen::Vector3d(0.4, 0.2, 0.1), Eigen::Vector3d(0.4, -0.2, 0.02), Eigen::Vector3d(-0.4, 0.2, 0.02),
+                     Eigen::Vector3d(-0.4, -0.2, 0.1)};
   s.foot_contact = {false, true, true, false};
   return s;
 }
@@ -37,7 +37,9 @@ sc::BalancerSample balancing(double t_s) {
 
 // The unit normal of the RF-LH line in the ground plane: the line's
 // direction is (0.8, -0.4), so a CoM at d * (0.4, 0.8)/|.| is d off it.
-Eigen::Vector3d off_line(double d) { return Eigen::Vector3d(0.4, 0.8, 0.0).normalized() * d + Eigen::Vector3d(0, 0, 0.55); }
+Eigen::Vector3d off_line(double d) {
+  return Eigen::Vector3d(0.4, 0.8, 0.0).normalized() * d + Eigen::Vector3d(0, 0, 0.55);
+}
 
 }  // namespace
 

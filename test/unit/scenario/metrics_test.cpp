@@ -96,14 +96,30 @@ class FlatJson {
       if (i_ >= s_.size()) return false;
       const char e = s_[i_++];
       switch (e) {
-        case '"': out += '"'; break;
-        case '\\': out += '\\'; break;
-        case '/': out += '/'; break;
-        case 'b': out += '\b'; break;
-        case 'f': out += '\f'; break;
-        case 'n': out += '\n'; break;
-        case 'r': out += '\r'; break;
-        case 't': out += '\t'; break;
+        case '"':
+          out += '"';
+          break;
+        case '\\':
+          out += '\\';
+          break;
+        case '/':
+          out += '/';
+          break;
+        case 'b':
+          out += '\b';
+          break;
+        case 'f':
+          out += '\f';
+          break;
+        case 'n':
+          out += '\n';
+          break;
+        case 'r':
+          out += '\r';
+          break;
+        case 't':
+          out += '\t';
+          break;
         case 'u': {
           if (i_ + 4 > s_.size()) return false;
           for (int k = 0; k < 4; ++k)
@@ -112,7 +128,8 @@ class FlatJson {
           i_ += 4;
           break;
         }
-        default: return false;
+        default:
+          return false;
       }
     }
     return false;
@@ -259,8 +276,7 @@ TEST(Evaluate, PassingCriteria) {
 
 TEST(Evaluate, EachFailureIsOneLineNamingTheMetric) {
   const sc::Metrics m{{"fell", true}, {"err", 0.05}, {"rtf", 0.5}};
-  const sc::Verdict v =
-      sc::evaluate(m, {{"fell", "equals", false}, {"err", "max", 0.01}, {"rtf", "min", 1.0}});
+  const sc::Verdict v = sc::evaluate(m, {{"fell", "equals", false}, {"err", "max", 0.01}, {"rtf", "min", 1.0}});
   EXPECT_FALSE(v.pass);
   ASSERT_EQ(v.failures.size(), 3u);
   EXPECT_EQ(v.failures[0].rfind("fell", 0), 0u) << v.failures[0];
@@ -406,11 +422,11 @@ TEST(TrackingMetrics, FindsRampsAndMeasuresOvershootAndLean) {
   const double dt = 0.004;
   auto y_d_at = [](double t) {
     if (t < 2.0) return 0.0;
-    if (t < 2.5) return 0.1 * (t - 2.0) / 0.5;   // fast ramp up
+    if (t < 2.5) return 0.1 * (t - 2.0) / 0.5;  // fast ramp up
     if (t < 6.0) return 0.1;
     if (t < 9.0) return 0.1 - 0.1 * (t - 6.0) / 3.0;  // slow ramp down
     if (t < 12.0) return 0.0;
-    return 0.02 * std::sin(t - 12.0);               // a sine: not a ramp
+    return 0.02 * std::sin(t - 12.0);  // a sine: not a ramp
   };
   for (int k = 0; k < 4000; ++k) {
     const double t = k * dt;

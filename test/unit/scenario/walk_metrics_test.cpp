@@ -43,7 +43,7 @@ sc::TruthSample feet_at(double t_s, double x, double y = 0.015) {
 // final FullStance at 6 s.
 sc::WalkMetrics short_walk() {
   sc::WalkMetrics w(bridge(), 0.9);
-  const std::pair<double, int> modes[] = {{0.0, FS}, {1.0, LO14}, {1.5, MAL23}, {2.5, LI14},
+  const std::pair<double, int> modes[] = {{0.0, FS},   {1.0, LO14}, {1.5, MAL23}, {2.5, LI14},
                                           {3.0, TD14}, {4.0, LO23}, {6.0, FS}};
   for (const auto& [t, m] : modes) w.add_mode({ns(t), m});
   return w;
@@ -135,12 +135,12 @@ TEST(WalkMetrics, StanceJointMarginIsTheClosestStanceJointToItsLimitWhileWalking
     j.q[index] = q;
     return j;
   };
-  w.add_joints(joints(0.5, 3, 0.49));  // rf_haa 0.01 from its stop, but before the first lift-off
-  w.add_joints(joints(2.0, 0, 0.45));  // lf_haa: a swing leg then, not counted
-  w.add_joints(joints(2.5, 6, 0.40));  // lh_haa: stance, 0.1 from its stop
-  w.add_joints(joints(4.5, 9, 0.42));  // rh_haa: stance after the change of pair, 0.08
-  w.add_joints(joints(4.6, 4, -0.95)); // rf_hfe: swing now, not counted
-  w.add_joints(joints(6.5, 9, 0.49));  // after the final FullStance, not counted
+  w.add_joints(joints(0.5, 3, 0.49));   // rf_haa 0.01 from its stop, but before the first lift-off
+  w.add_joints(joints(2.0, 0, 0.45));   // lf_haa: a swing leg then, not counted
+  w.add_joints(joints(2.5, 6, 0.40));   // lh_haa: stance, 0.1 from its stop
+  w.add_joints(joints(4.5, 9, 0.42));   // rh_haa: stance after the change of pair, 0.08
+  w.add_joints(joints(4.6, 4, -0.95));  // rf_hfe: swing now, not counted
+  w.add_joints(joints(6.5, 9, 0.49));   // after the final FullStance, not counted
   sc::Metrics m;
   w.write(m);
   EXPECT_NEAR(num(m, "stance_joint_limit_margin_min_rad"), 0.08, 1e-12);

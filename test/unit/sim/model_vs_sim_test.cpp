@@ -49,8 +49,8 @@ Comparison compare(int trials, double dt, unsigned seed, double spin_up_s = 2e-3
   Comparison c;
   for (int t = 0; t < trials; ++t) {
     // random angles 0.15 rad inside the limits (the stops never act), at rest, high in the air
-    w.reset(simtest::posture(Eigen::Vector3d(0, 0, 50.0), simtest::random_q(rng, 0.15),
-                             simtest::random_orientation(rng)));
+    w.reset(
+        simtest::posture(Eigen::Vector3d(0, 0, 50.0), simtest::random_q(rng, 0.15), simtest::random_orientation(rng)));
     // small random joint velocities: a few steps of random torques from rest
     Eigen::VectorXd spin(12);
     for (int j = 0; j < 12; ++j) spin[j] = 5.0 * u(rng);
@@ -68,7 +68,9 @@ Comparison compare(int trials, double dt, unsigned seed, double spin_up_s = 2e-3
     model_state(before, q, v);
     hm::TangentVector tau_m = hm::TangentVector::Zero();
     // the simulator adds the URDF's viscous damping (0.1 N m s/rad), evaluated at the step's start
-    for (int j = 0; j < 12; ++j) tau_m[6 + j] = tau[j] - (with_damping ? 1.0 : 0.0) * simtest::robot().joints[static_cast<std::size_t>(j)].damping * before.qd[j];
+    for (int j = 0; j < 12; ++j)
+      tau_m[6 + j] = tau[j] - (with_damping ? 1.0 : 0.0) *
+                                  simtest::robot().joints[static_cast<std::size_t>(j)].damping * before.qd[j];
     const hm::TangentVector qdd_model = hm::forward_dynamics(model, data, q, v, tau_m);
     const Eigen::VectorXd qj_model = qdd_model.tail<12>();
     const double rel = (qj_model - qdd_sim).norm() / qj_model.norm();
@@ -95,8 +97,8 @@ constexpr double kTolerance = 1e-4;
 
 TEST(ModelVsSim, JointAccelerationsAgreeInTheAir) {
   const Comparison c = compare(50, 1e-4, 2024);
-  std::printf("model vs ODE, dt 1e-4: worst relative error %.3g, mean %.3g (|qdd| >= %.3g rad/s^2)\n",
-              c.worst_relative, c.mean_relative, c.qdd_norm_min);
+  std::printf("model vs ODE, dt 1e-4: worst relative error %.3g, mean %.3g (|qdd| >= %.3g rad/s^2)\n", c.worst_relative,
+              c.mean_relative, c.qdd_norm_min);
   EXPECT_LT(c.worst_relative, kTolerance);
 }
 

@@ -3,13 +3,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <random>
 #include <sstream>
 #include <stdexcept>
-#include <unistd.h>
 
 #include "hyq/model/hyq_model.hpp"
 #include "sim_test_util.hpp"
@@ -179,7 +179,8 @@ TEST(RobotDescriptionErrors, UnknownFootNamesFileAndFoot) {
 
 TEST(RobotDescriptionErrors, JointWithoutLimitNamesTheFile) {
   std::string xml = read(HYQ_URDF);
-  const std::string limit = "<limit lower=\"-1.2217304763960306\" upper=\"0.4363323129985824\" effort=\"150.0\" velocity=\"12.0\"/>";
+  const std::string limit =
+      "<limit lower=\"-1.2217304763960306\" upper=\"0.4363323129985824\" effort=\"150.0\" velocity=\"12.0\"/>";
   const auto at = xml.find(limit);
   ASSERT_NE(at, std::string::npos);
   xml.replace(at, limit.size(), "");  // lf_haa_joint loses its <limit>

@@ -220,8 +220,7 @@ TEST(TorqueSensorModel, EachJointHasItsOwnOffsetAndGain) {
   EXPECT_NE(sensor.offsets()[0], sensor.offsets()[1]);
   Eigen::VectorXd tau = Eigen::VectorXd::LinSpaced(12, -100, 100), measured(12);
   sensor.measure(tau, noise, measured);
-  for (int i = 0; i < 12; ++i)
-    EXPECT_NEAR(measured[i], sensor.gains()[i] * tau[i] + sensor.offsets()[i], 1e-12);
+  for (int i = 0; i < 12; ++i) EXPECT_NEAR(measured[i], sensor.gains()[i] * tau[i] + sensor.offsets()[i], 1e-12);
   EXPECT_GT((measured - tau).cwiseAbs().maxCoeff(), 0.5);  // the measured torque is no longer the command
 }
 

@@ -52,7 +52,7 @@ TEST(SimBackend, ACommandDrivesTheStepsFromItsStampPlusTheDelay) {
   EXPECT_EQ(b.step(), SimBackend::Watchdog::unchanged);  // t = 0: not due before 3 ms
   EXPECT_EQ(b.step(), SimBackend::Watchdog::unchanged);
   EXPECT_EQ(b.step(), SimBackend::Watchdog::unchanged);
-  EXPECT_EQ(b.step(), SimBackend::Watchdog::resumed);     // t = 3 ms
+  EXPECT_EQ(b.step(), SimBackend::Watchdog::resumed);  // t = 3 ms
   EXPECT_EQ(b.time_ns(), 4 * kMs);
 }
 

@@ -35,7 +35,8 @@ TEST(SimWorldReset, ReadsBackThePostureJointAngles) {
   SimWorld w(robot(), params());
   std::mt19937 rng(11);
   for (int trial = 0; trial < 20; ++trial) {
-    const auto p = posture(Eigen::Vector3d(0.5, 0.2, 3.0), simtest::random_q(rng, 0.0), simtest::random_orientation(rng));
+    const auto p =
+        posture(Eigen::Vector3d(0.5, 0.2, 3.0), simtest::random_q(rng, 0.0), simtest::random_orientation(rng));
     w.reset(p);
     for (int j = 0; j < 12; ++j) EXPECT_NEAR(w.state().q[j], p.q[j], 1e-9) << "trial " << trial << " joint " << j;
     EXPECT_LT(w.state().qd.norm(), 1e-12);
@@ -46,7 +47,8 @@ TEST(SimWorldReset, BasePoseAndFeetMatchForwardKinematics) {
   SimWorld w(robot(), params());
   std::mt19937 rng(12);
   for (int trial = 0; trial < 10; ++trial) {
-    const auto p = posture(Eigen::Vector3d(-0.3, 0.1, 2.0), simtest::random_q(rng, 0.0), simtest::random_orientation(rng));
+    const auto p =
+        posture(Eigen::Vector3d(-0.3, 0.1, 2.0), simtest::random_q(rng, 0.0), simtest::random_orientation(rng));
     w.reset(p);
     EXPECT_LT((w.state().base_position - p.base_position).norm(), 1e-9);
     EXPECT_LT(w.state().base_orientation.angularDistance(p.base_orientation), 1e-9);

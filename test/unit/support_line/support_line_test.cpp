@@ -40,7 +40,8 @@ Stance stance_of(hl::StancePair pair) {
   hm::forward_kinematics(m, d, s.q);
   hm::update_frame_placements(m, d);
   const hl::StanceLegs legs = hl::stance_legs(pair);
-  s.line = hl::make_support_line(d.foot_pos_world[hm::leg_index(legs.front)], d.foot_pos_world[hm::leg_index(legs.hind)]);
+  s.line =
+      hl::make_support_line(d.foot_pos_world[hm::leg_index(legs.front)], d.foot_pos_world[hm::leg_index(legs.hind)]);
   return s;
 }
 
@@ -51,9 +52,9 @@ TEST(SupportLine, FrameIsRightHandedFromTheHindToTheFrontFoot) {
   ASSERT_TRUE(l.valid);
   EXPECT_NEAR(l.length, std::hypot(0.8, 0.4), 1e-12);
   EXPECT_LT((l.a - Eigen::Vector3d(0.8, -0.4, 0.0).normalized()).norm(), 1e-12);
-  EXPECT_NEAR(l.n.z(), 0.0, 1e-12);                   // n is horizontal
-  EXPECT_GT(l.n.y(), 0.0);                            // to the left of a forward line
-  EXPECT_LT((l.a.cross(l.n) - l.z).norm(), 1e-12);    // z_v = a x n
+  EXPECT_NEAR(l.n.z(), 0.0, 1e-12);                 // n is horizontal
+  EXPECT_GT(l.n.y(), 0.0);                          // to the left of a forward line
+  EXPECT_LT((l.a.cross(l.n) - l.z).norm(), 1e-12);  // z_v = a x n
   EXPECT_NEAR(l.R_v.determinant(), 1.0, 1e-12);
   EXPECT_LT(l.pivot.norm(), 1e-12);
 }

@@ -16,28 +16,43 @@ using detail::FormatError;
 
 namespace {
 
-constexpr std::uint64_t kRecordPrefix = 1 + 8;                 // opcode + uint64 content length
+constexpr std::uint64_t kRecordPrefix = 1 + 8;  // opcode + uint64 content length
 constexpr std::uint64_t kFooterRecord = kRecordPrefix + 8 + 8 + 4;
 constexpr std::uint64_t kFooterAndMagic = kFooterRecord + sizeof kMagic;
 constexpr std::uint64_t kMinFileSize = sizeof kMagic + kRecordPrefix + 4 + 4 + kFooterAndMagic;
 
 std::string opcode_name(std::uint8_t op) {
   switch (op) {
-    case kOpHeader: return "Header";
-    case kOpFooter: return "Footer";
-    case kOpSchema: return "Schema";
-    case kOpChannel: return "Channel";
-    case kOpMessage: return "Message";
-    case kOpChunk: return "Chunk";
-    case kOpMessageIndex: return "MessageIndex";
-    case kOpChunkIndex: return "ChunkIndex";
-    case kOpAttachment: return "Attachment";
-    case kOpAttachmentIndex: return "AttachmentIndex";
-    case kOpStatistics: return "Statistics";
-    case kOpMetadata: return "Metadata";
-    case kOpMetadataIndex: return "MetadataIndex";
-    case kOpSummaryOffset: return "SummaryOffset";
-    case kOpDataEnd: return "DataEnd";
+    case kOpHeader:
+      return "Header";
+    case kOpFooter:
+      return "Footer";
+    case kOpSchema:
+      return "Schema";
+    case kOpChannel:
+      return "Channel";
+    case kOpMessage:
+      return "Message";
+    case kOpChunk:
+      return "Chunk";
+    case kOpMessageIndex:
+      return "MessageIndex";
+    case kOpChunkIndex:
+      return "ChunkIndex";
+    case kOpAttachment:
+      return "Attachment";
+    case kOpAttachmentIndex:
+      return "AttachmentIndex";
+    case kOpStatistics:
+      return "Statistics";
+    case kOpMetadata:
+      return "Metadata";
+    case kOpMetadataIndex:
+      return "MetadataIndex";
+    case kOpSummaryOffset:
+      return "SummaryOffset";
+    case kOpDataEnd:
+      return "DataEnd";
     default: {
       char buf[16];
       std::snprintf(buf, sizeof buf, "opcode 0x%02X", op);
@@ -243,8 +258,8 @@ Reader::Reader(const std::string& path) : path_(path) {
     if (footer_.summary_start != 0) {
       if (footer_.summary_start < header_end_ || footer_.summary_start > footer_offset)
         fail("malformed Footer: summary_start " + std::to_string(footer_.summary_start) + " is outside the file");
-      if (footer_.summary_offset_start != 0 && (footer_.summary_offset_start < footer_.summary_start ||
-                                                footer_.summary_offset_start > footer_offset))
+      if (footer_.summary_offset_start != 0 &&
+          (footer_.summary_offset_start < footer_.summary_start || footer_.summary_offset_start > footer_offset))
         fail("malformed Footer: summary_offset_start " + std::to_string(footer_.summary_offset_start) +
              " is outside the summary");
       std::vector<std::uint8_t> summary;
@@ -262,9 +277,15 @@ Reader::Reader(const std::string& path) : path_(path) {
       try {
         for_each_record(summary.data(), summary.size(), [&](std::uint8_t rop, ByteReader content, std::size_t) {
           switch (rop) {
-            case kOpSchema: add_schema(parse_schema(content)); break;
-            case kOpChannel: add_channel(parse_channel(content)); break;
-            case kOpChunkIndex: chunk_indexes_.push_back(parse_chunk_index(content)); break;
+            case kOpSchema:
+              add_schema(parse_schema(content));
+              break;
+            case kOpChannel:
+              add_channel(parse_channel(content));
+              break;
+            case kOpChunkIndex:
+              chunk_indexes_.push_back(parse_chunk_index(content));
+              break;
             case kOpStatistics:
               if (statistics_) throw FormatError("more than one Statistics record");
               statistics_ = parse_statistics(content);
@@ -276,7 +297,8 @@ Reader::Reader(const std::string& path) : path_(path) {
             case kOpMessageIndex:
             case kOpDataEnd:
               throw FormatError(opcode_name(rop) + " record in the summary section");
-            default: break;  // indexes of attachments/metadata, Summary Offsets, unknown
+            default:
+              break;  // indexes of attachments/metadata, Summary Offsets, unknown
           }
         });
       } catch (const FormatError& e) {
@@ -350,7 +372,9 @@ void Reader::scan_data_section(std::uint64_t footer_offset) {
           else
             add_channel(parse_channel(ByteReader(buf.data(), buf.size())));
           break;
-        case kOpMessage: loose_messages_.push_back(pos); break;
+        case kOpMessage:
+          loose_messages_.push_back(pos);
+          break;
         case kOpChunk: {
           // Index the chunk as a Chunk Index would and pick up its Schema and
           // Channel records.
@@ -369,7 +393,8 @@ void Reader::scan_data_section(std::uint64_t footer_offset) {
           chunk_indexes_.push_back(std::move(index));
           break;
         }
-        default: break;  // Message Index, Attachment, Metadata, unknown: not needed here
+        default:
+          break;  // Message Index, Attachment, Metadata, unknown: not needed here
       }
     } catch (const FormatError& e) {
       fail("malformed " + opcode_name(op) + " record at offset " + std::to_string(pos) + ": " + e.what());
@@ -401,13 +426,17 @@ void Reader::load_chunk(const ChunkIndex& index, const std::set<std::uint16_t>* 
     if (chunk.uncompressed_crc != 0) {
       const std::uint32_t crc = crc32(chunk.records, chunk.records_size);
       if (crc != chunk.uncompressed_crc)
-        fail("corrupt: " + where + ": CRC mismatch (stored " + std::to_string(chunk.uncompressed_crc) +
-             ", computed " + std::to_string(crc) + ")");
+        fail("corrupt: " + where + ": CRC mismatch (stored " + std::to_string(chunk.uncompressed_crc) + ", computed " +
+             std::to_string(crc) + ")");
     }
     for_each_record(chunk.records, chunk.records_size, [&](std::uint8_t rop, ByteReader content, std::size_t) {
       switch (rop) {
-        case kOpSchema: add_schema(parse_schema(content)); break;
-        case kOpChannel: add_channel(parse_channel(content)); break;
+        case kOpSchema:
+          add_schema(parse_schema(content));
+          break;
+        case kOpChannel:
+          add_channel(parse_channel(content));
+          break;
         case kOpMessage: {
           const MessageFields m = parse_message(content);
           if (channel_ids != nullptr && channel_ids->count(m.channel_id) == 0) break;
@@ -415,7 +444,8 @@ void Reader::load_chunk(const ChunkIndex& index, const std::set<std::uint16_t>* 
                               static_cast<std::size_t>(m.data - out.bytes.data()), m.size});
           break;
         }
-        default: break;
+        default:
+          break;
       }
     });
   } catch (const FormatError& e) {

@@ -134,8 +134,7 @@ std::uint16_t Writer::add_schema(std::string_view name, std::string_view encodin
   return schemas_.back().id;
 }
 
-std::uint16_t Writer::add_channel(std::string_view topic, std::string_view message_encoding,
-                                  std::uint16_t schema_id,
+std::uint16_t Writer::add_channel(std::string_view topic, std::string_view message_encoding, std::uint16_t schema_id,
                                   const std::map<std::string, std::string>& metadata) {
   require_open("add_channel");
   if (schema_id > schemas_.size())
@@ -341,9 +340,7 @@ void Writer::write_summary_and_footer() {
     std::uint64_t length;
   };
   std::vector<Group> groups;
-  auto begin_group = [&](std::uint8_t opcode) {
-    groups.push_back({opcode, summary_start + scratch_.size(), 0});
-  };
+  auto begin_group = [&](std::uint8_t opcode) { groups.push_back({opcode, summary_start + scratch_.size(), 0}); };
   auto end_group = [&]() { groups.back().length = summary_start + scratch_.size() - groups.back().start; };
 
   if (!schemas_.empty()) {

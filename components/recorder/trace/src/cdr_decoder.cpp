@@ -32,10 +32,14 @@ std::uint64_t Value::as_uint() const {
 
 double Value::as_double() const {
   switch (kind_) {
-    case Kind::kFloat: return scalar_.d;
-    case Kind::kInt: return static_cast<double>(scalar_.i);
-    case Kind::kUInt: return static_cast<double>(scalar_.u);
-    default: wrong_kind("a number");
+    case Kind::kFloat:
+      return scalar_.d;
+    case Kind::kInt:
+      return static_cast<double>(scalar_.i);
+    case Kind::kUInt:
+      return static_cast<double>(scalar_.u);
+    default:
+      wrong_kind("a number");
   }
 }
 
@@ -153,10 +157,14 @@ class Decoder {
 
   Value decode(const Type& type) {
     switch (type.kind) {
-      case Type::Kind::kPrimitive: return primitive(type.primitive);
-      case Type::Kind::kString: return Value::make_string(string());
-      case Type::Kind::kEnum: return Value::make_enum(static_cast<std::int32_t>(u32()), type.enum_def);
-      case Type::Kind::kStruct: return structure(*type.struct_def);
+      case Type::Kind::kPrimitive:
+        return primitive(type.primitive);
+      case Type::Kind::kString:
+        return Value::make_string(string());
+      case Type::Kind::kEnum:
+        return Value::make_enum(static_cast<std::int32_t>(u32()), type.enum_def);
+      case Type::Kind::kStruct:
+        return structure(*type.struct_def);
       case Type::Kind::kArray: {
         std::vector<Value> items;
         items.reserve(type.size);
@@ -255,18 +263,30 @@ class Decoder {
 
   Value primitive(Primitive p) {
     switch (p) {
-      case Primitive::kBool: return Value::make_bool(read<std::uint8_t>() != 0);
-      case Primitive::kOctet: return Value::make_uint(read<std::uint8_t>(), p);
-      case Primitive::kChar: return Value::make_int(read<char>(), p);
-      case Primitive::kInt8: return Value::make_int(read<std::int8_t>(), p);
-      case Primitive::kInt16: return Value::make_int(read<std::int16_t>(), p);
-      case Primitive::kUInt16: return Value::make_uint(read<std::uint16_t>(), p);
-      case Primitive::kInt32: return Value::make_int(read<std::int32_t>(), p);
-      case Primitive::kUInt32: return Value::make_uint(read<std::uint32_t>(), p);
-      case Primitive::kInt64: return Value::make_int(read<std::int64_t>(), p);
-      case Primitive::kUInt64: return Value::make_uint(read<std::uint64_t>(), p);
-      case Primitive::kFloat32: return Value::make_float(read<float>(), p);
-      case Primitive::kFloat64: return Value::make_float(read<double>(), p);
+      case Primitive::kBool:
+        return Value::make_bool(read<std::uint8_t>() != 0);
+      case Primitive::kOctet:
+        return Value::make_uint(read<std::uint8_t>(), p);
+      case Primitive::kChar:
+        return Value::make_int(read<char>(), p);
+      case Primitive::kInt8:
+        return Value::make_int(read<std::int8_t>(), p);
+      case Primitive::kInt16:
+        return Value::make_int(read<std::int16_t>(), p);
+      case Primitive::kUInt16:
+        return Value::make_uint(read<std::uint16_t>(), p);
+      case Primitive::kInt32:
+        return Value::make_int(read<std::int32_t>(), p);
+      case Primitive::kUInt32:
+        return Value::make_uint(read<std::uint32_t>(), p);
+      case Primitive::kInt64:
+        return Value::make_int(read<std::int64_t>(), p);
+      case Primitive::kUInt64:
+        return Value::make_uint(read<std::uint64_t>(), p);
+      case Primitive::kFloat32:
+        return Value::make_float(read<float>(), p);
+      case Primitive::kFloat64:
+        return Value::make_float(read<double>(), p);
     }
     fail("unknown primitive");
   }

@@ -14,9 +14,12 @@ std::size_t width(const Type& type) {
       for (const Member& m : type.struct_def->members) n += width(m.type);
       return n;
     }
-    case Type::Kind::kArray: return type.size * width(*type.element);
-    case Type::Kind::kSequence: return type.size == 0 ? 1 : 1 + type.size * width(*type.element);
-    default: return 1;
+    case Type::Kind::kArray:
+      return type.size * width(*type.element);
+    case Type::Kind::kSequence:
+      return type.size == 0 ? 1 : 1 + type.size * width(*type.element);
+    default:
+      return 1;
   }
 }
 
@@ -42,7 +45,9 @@ void add_columns(const Type& type, const std::string& name, std::vector<std::str
       for (std::uint32_t i = 0; i < type.size; ++i)
         add_columns(*type.element, name + "[" + std::to_string(i) + "]", out);
       return;
-    default: out.push_back(name); return;
+    default:
+      out.push_back(name);
+      return;
   }
 }
 
@@ -79,7 +84,9 @@ void add_cells(const Type& type, const Value& value, std::vector<std::string>& c
       cells.insert(cells.end(), empty, std::string());
       return;
     }
-    default: cells.push_back(format_scalar(value)); return;
+    default:
+      cells.push_back(format_scalar(value));
+      return;
   }
 }
 
@@ -99,22 +106,27 @@ void CsvLayout::row(const Value& message, std::vector<std::string>& cells) const
 std::string format_scalar(const Value& value) {
   char buf[64];
   switch (value.kind()) {
-    case Value::Kind::kBool: return value.as_bool() ? "1" : "0";
+    case Value::Kind::kBool:
+      return value.as_bool() ? "1" : "0";
     case Value::Kind::kInt:
       if (value.primitive() == Primitive::kChar)
         return value.as_int() == 0 ? std::string() : std::string(1, static_cast<char>(value.as_int()));
       std::snprintf(buf, sizeof buf, "%" PRId64, value.as_int());
       return buf;
-    case Value::Kind::kUInt: std::snprintf(buf, sizeof buf, "%" PRIu64, value.as_uint()); return buf;
+    case Value::Kind::kUInt:
+      std::snprintf(buf, sizeof buf, "%" PRIu64, value.as_uint());
+      return buf;
     case Value::Kind::kFloat:
       std::snprintf(buf, sizeof buf, value.primitive() == Primitive::kFloat32 ? "%.9g" : "%.17g", value.as_double());
       return buf;
-    case Value::Kind::kString: return value.as_string();
+    case Value::Kind::kString:
+      return value.as_string();
     case Value::Kind::kEnum: {
       const std::string_view name = value.enum_name();
       return name.empty() ? std::to_string(value.enum_value()) : std::string(name);
     }
-    default: return "";
+    default:
+      return "";
   }
 }
 

@@ -16,43 +16,63 @@ std::size_t primitive_size(Primitive p) {
     case Primitive::kBool:
     case Primitive::kOctet:
     case Primitive::kChar:
-    case Primitive::kInt8: return 1;
+    case Primitive::kInt8:
+      return 1;
     case Primitive::kInt16:
-    case Primitive::kUInt16: return 2;
+    case Primitive::kUInt16:
+      return 2;
     case Primitive::kInt32:
     case Primitive::kUInt32:
-    case Primitive::kFloat32: return 4;
+    case Primitive::kFloat32:
+      return 4;
     case Primitive::kInt64:
     case Primitive::kUInt64:
-    case Primitive::kFloat64: return 8;
+    case Primitive::kFloat64:
+      return 8;
   }
   return 1;
 }
 
 const char* primitive_name(Primitive p) {
   switch (p) {
-    case Primitive::kBool: return "boolean";
-    case Primitive::kOctet: return "octet";
-    case Primitive::kChar: return "char";
-    case Primitive::kInt8: return "int8";
-    case Primitive::kInt16: return "short";
-    case Primitive::kUInt16: return "unsigned short";
-    case Primitive::kInt32: return "long";
-    case Primitive::kUInt32: return "unsigned long";
-    case Primitive::kInt64: return "long long";
-    case Primitive::kUInt64: return "unsigned long long";
-    case Primitive::kFloat32: return "float";
-    case Primitive::kFloat64: return "double";
+    case Primitive::kBool:
+      return "boolean";
+    case Primitive::kOctet:
+      return "octet";
+    case Primitive::kChar:
+      return "char";
+    case Primitive::kInt8:
+      return "int8";
+    case Primitive::kInt16:
+      return "short";
+    case Primitive::kUInt16:
+      return "unsigned short";
+    case Primitive::kInt32:
+      return "long";
+    case Primitive::kUInt32:
+      return "unsigned long";
+    case Primitive::kInt64:
+      return "long long";
+    case Primitive::kUInt64:
+      return "unsigned long long";
+    case Primitive::kFloat32:
+      return "float";
+    case Primitive::kFloat64:
+      return "double";
   }
   return "?";
 }
 
 std::string type_name(const Type& type) {
   switch (type.kind) {
-    case Type::Kind::kPrimitive: return primitive_name(type.primitive);
-    case Type::Kind::kString: return type.size ? "string<" + std::to_string(type.size) + ">" : "string";
-    case Type::Kind::kStruct: return type.struct_def->name;
-    case Type::Kind::kEnum: return type.enum_def->name;
+    case Type::Kind::kPrimitive:
+      return primitive_name(type.primitive);
+    case Type::Kind::kString:
+      return type.size ? "string<" + std::to_string(type.size) + ">" : "string";
+    case Type::Kind::kStruct:
+      return type.struct_def->name;
+    case Type::Kind::kEnum:
+      return type.enum_def->name;
     case Type::Kind::kSequence:
       return "sequence<" + type_name(*type.element) + (type.size ? ", " + std::to_string(type.size) : "") + ">";
     case Type::Kind::kArray: {
@@ -250,25 +270,34 @@ class Lexer {
     if (i_ >= s_.size()) fail_at(t.line, t.column, "unterminated escape sequence");
     c = s_[i_++];
     switch (c) {
-      case 'n': return '\n';
-      case 't': return '\t';
-      case 'v': return '\v';
-      case 'b': return '\b';
-      case 'r': return '\r';
-      case 'f': return '\f';
-      case 'a': return '\a';
-      case '0': return '\0';
+      case 'n':
+        return '\n';
+      case 't':
+        return '\t';
+      case 'v':
+        return '\v';
+      case 'b':
+        return '\b';
+      case 'r':
+        return '\r';
+      case 'f':
+        return '\f';
+      case 'a':
+        return '\a';
+      case '0':
+        return '\0';
       case 'x': {
         int v = 0, n = 0;
         while (n < 2 && i_ < s_.size() && std::isxdigit(static_cast<unsigned char>(s_[i_]))) {
-          v = v * 16 + (std::isdigit(static_cast<unsigned char>(s_[i_])) ? s_[i_] - '0'
-                                                                         : std::tolower(s_[i_]) - 'a' + 10);
+          v = v * 16 +
+              (std::isdigit(static_cast<unsigned char>(s_[i_])) ? s_[i_] - '0' : std::tolower(s_[i_]) - 'a' + 10);
           ++i_;
           ++n;
         }
         return static_cast<char>(v);
       }
-      default: return c;  // \\ \" \' \?
+      default:
+        return c;  // \\ \" \' \?
     }
   }
 
@@ -315,14 +344,15 @@ class Parser {
     next();
     return true;
   }
-  [[noreturn]] void error(const Token& at, const std::string& message) const {
-    fail_at(at.line, at.column, message);
-  }
+  [[noreturn]] void error(const Token& at, const std::string& message) const { fail_at(at.line, at.column, message); }
   static std::string describe(const Token& t) {
     switch (t.kind) {
-      case Token::Kind::kEnd: return "end of text";
-      case Token::Kind::kString: return "string literal";
-      default: return "'" + t.text + "'";
+      case Token::Kind::kEnd:
+        return "end of text";
+      case Token::Kind::kString:
+        return "string literal";
+      default:
+        return "'" + t.text + "'";
     }
   }
   void expect(const char* p, const char* context) {
@@ -407,9 +437,9 @@ class Parser {
       typedef_def();
     } else if (word == "const") {
       const_def();
-    } else if (word == "union" || word == "bitmask" || word == "bitset" || word == "interface" ||
-               word == "exception" || word == "valuetype" || word == "native" || word == "import" ||
-               word == "abstract" || word == "local" || word == "eventtype" || word == "component") {
+    } else if (word == "union" || word == "bitmask" || word == "bitset" || word == "interface" || word == "exception" ||
+               word == "valuetype" || word == "native" || word == "import" || word == "abstract" || word == "local" ||
+               word == "eventtype" || word == "component") {
       error(t, "unsupported IDL construct '" + word + "'");
     } else {
       error(t, "expected a definition, found " + describe(t));
@@ -601,11 +631,11 @@ class Parser {
     if (t.kind != Token::Kind::kIdent && !is_punct("::")) error(t, "expected a type, found " + describe(t));
     const std::string word = t.kind == Token::Kind::kIdent ? t.text : "";
     static const std::map<std::string, Primitive> kSimple = {
-        {"boolean", Primitive::kBool},   {"octet", Primitive::kOctet},    {"char", Primitive::kChar},
-        {"int8", Primitive::kInt8},      {"uint8", Primitive::kOctet},    {"short", Primitive::kInt16},
-        {"int16", Primitive::kInt16},    {"uint16", Primitive::kUInt16},  {"int32", Primitive::kInt32},
-        {"uint32", Primitive::kUInt32},  {"int64", Primitive::kInt64},    {"uint64", Primitive::kUInt64},
-        {"float", Primitive::kFloat32},  {"double", Primitive::kFloat64},
+        {"boolean", Primitive::kBool},  {"octet", Primitive::kOctet},    {"char", Primitive::kChar},
+        {"int8", Primitive::kInt8},     {"uint8", Primitive::kOctet},    {"short", Primitive::kInt16},
+        {"int16", Primitive::kInt16},   {"uint16", Primitive::kUInt16},  {"int32", Primitive::kInt32},
+        {"uint32", Primitive::kUInt32}, {"int64", Primitive::kInt64},    {"uint64", Primitive::kUInt64},
+        {"float", Primitive::kFloat32}, {"double", Primitive::kFloat64},
     };
     if (const auto it = kSimple.find(word); it != kSimple.end()) {
       next();
@@ -656,8 +686,8 @@ class Parser {
       expect(">", "closing the sequence");
       return s;
     }
-    if (word == "wchar" || word == "wstring" || word == "fixed" || word == "any" || word == "map" ||
-        word == "Object" || word == "ValueBase")
+    if (word == "wchar" || word == "wstring" || word == "fixed" || word == "any" || word == "map" || word == "Object" ||
+        word == "ValueBase")
       error(t, "unsupported type '" + word + "'");
 
     const std::string name = scoped_name("naming a type");
@@ -787,7 +817,8 @@ class Parser {
         c.kind = Constant::Kind::kString;
         while (peek().kind == Token::Kind::kString) c.text += next().text;  // "a" "b" concatenates
         return c;
-      default: break;
+      default:
+        break;
     }
     if (accept("(")) {
       c = expression();
@@ -802,9 +833,8 @@ class Parser {
     }
     if (t.kind == Token::Kind::kIdent || is_punct("::")) {
       const std::string name = scoped_name("in an expression");
-      const std::string q = resolve(name, [&](const std::string& s) {
-        return schema_.constants_.count(s) > 0 || enumerators_.count(s) > 0;
-      });
+      const std::string q = resolve(
+          name, [&](const std::string& s) { return schema_.constants_.count(s) > 0 || enumerators_.count(s) > 0; });
       if (const auto it = schema_.constants_.find(q); it != schema_.constants_.end()) return it->second;
       if (const auto it = enumerators_.find(q); it != enumerators_.end()) {
         c.integer = it->second;
@@ -833,11 +863,21 @@ class Parser {
     if (a.kind == Constant::Kind::kInteger && b.kind == Constant::Kind::kInteger) {
       if ((op == '/' || op == '%') && b.integer == 0) error(at, "division by zero");
       switch (op) {
-        case '+': c.integer = a.integer + b.integer; break;
-        case '-': c.integer = a.integer - b.integer; break;
-        case '*': c.integer = a.integer * b.integer; break;
-        case '/': c.integer = a.integer / b.integer; break;
-        default: c.integer = a.integer % b.integer; break;
+        case '+':
+          c.integer = a.integer + b.integer;
+          break;
+        case '-':
+          c.integer = a.integer - b.integer;
+          break;
+        case '*':
+          c.integer = a.integer * b.integer;
+          break;
+        case '/':
+          c.integer = a.integer / b.integer;
+          break;
+        default:
+          c.integer = a.integer % b.integer;
+          break;
       }
       return c;
     }
@@ -845,11 +885,20 @@ class Parser {
     const double y = b.kind == Constant::Kind::kFloat ? b.real : static_cast<double>(b.integer);
     c.kind = Constant::Kind::kFloat;
     switch (op) {
-      case '+': c.real = x + y; break;
-      case '-': c.real = x - y; break;
-      case '*': c.real = x * y; break;
-      case '/': c.real = x / y; break;
-      default: error(at, "'%' needs integer operands");
+      case '+':
+        c.real = x + y;
+        break;
+      case '-':
+        c.real = x - y;
+        break;
+      case '*':
+        c.real = x * y;
+        break;
+      case '/':
+        c.real = x / y;
+        break;
+      default:
+        error(at, "'%' needs integer operands");
     }
     return c;
   }

@@ -60,8 +60,8 @@ int run_csv(const std::string& file, const std::string& topic, const std::string
         try {
           layout.row(idl::decode_cdr(*root, m.data, m.size), cells);
         } catch (const idl::CdrError& e) {
-          throw std::runtime_error(file + ": topic '" + topic + "', message " + std::to_string(index) +
-                                   " (log time " + std::to_string(m.log_time) + " ns): " + e.what());
+          throw std::runtime_error(file + ": topic '" + topic + "', message " + std::to_string(index) + " (log time " +
+                                   std::to_string(m.log_time) + " ns): " + e.what());
         }
         *os << m.log_time << ',' << m.publish_time;
         for (const std::string& cell : cells) *os << ',' << idl::csv_escape(cell);

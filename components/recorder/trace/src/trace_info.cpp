@@ -32,11 +32,21 @@ std::string json_string(const std::string& s) {
   std::string out = "\"";
   for (const char c : s) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           char buf[8];
@@ -96,8 +106,7 @@ int run_info(const std::string& file, bool json, std::ostream& out) {
       first = false;
       out << "    {\"topic\": " << json_string(t.channel->topic) << ", \"type\": " << json_string(t.type)
           << ", \"message_encoding\": " << json_string(t.channel->message_encoding)
-          << ", \"message_count\": " << t.count
-          << ", \"rate_hz\": " << (t.has_rate() ? fixed(t.rate_hz(), 3) : "null")
+          << ", \"message_count\": " << t.count << ", \"rate_hz\": " << (t.has_rate() ? fixed(t.rate_hz(), 3) : "null")
           << ", \"first_log_time_ns\": " << (t.count ? std::to_string(t.first) : "null")
           << ", \"last_log_time_ns\": " << (t.count ? std::to_string(t.last) : "null") << "}";
     }
@@ -126,8 +135,10 @@ int run_info(const std::string& file, bool json, std::ostream& out) {
     std::ostringstream line;
     for (std::size_t c = 0; c < row.size(); ++c) {
       const std::size_t pad = widths[c] - row[c].size();
-      if (c >= 2) line << std::string(pad, ' ') << row[c];  // numbers right-aligned
-      else line << row[c] << std::string(pad, ' ');
+      if (c >= 2)
+        line << std::string(pad, ' ') << row[c];  // numbers right-aligned
+      else
+        line << row[c] << std::string(pad, ' ');
       if (c + 1 < row.size()) line << "  ";
     }
     out << line.str() << '\n';

@@ -28,9 +28,7 @@ class NoiseSource {
   double gauss(double std) { return std > 0 ? std * normal_(rng_) : 0.0; }
   Eigen::Vector3d gauss3(double std) { return Eigen::Vector3d(gauss(std), gauss(std), gauss(std)); }
   /// Uniform in [-half_width, half_width]; nothing drawn when half_width is 0.
-  double uniform(double half_width) {
-    return half_width > 0 ? half_width * (2.0 * uniform_(rng_) - 1.0) : 0.0;
-  }
+  double uniform(double half_width) { return half_width > 0 ? half_width * (2.0 * uniform_(rng_) - 1.0) : 0.0; }
 
  private:
   std::mt19937_64 rng_;

@@ -17,17 +17,17 @@
 namespace hyq::sim {
 
 struct ContactParams {
-  double mu = 1.0;     // Coulomb friction
-  double kp = 1e6;     // contact stiffness, N/m
-  double kd = 100.0;   // contact damping, N s/m
+  double mu = 1.0;    // Coulomb friction
+  double kp = 1e6;    // contact stiffness, N/m
+  double kd = 100.0;  // contact damping, N s/m
 };
 
 struct SimParams {
-  double dt = 0.001;         // control period, s
-  int substeps = 1;          // physics steps per control period
-  bool quickstep = false;    // ODE's iterative solver instead of the exact LCP
+  double dt = 0.001;       // control period, s
+  int substeps = 1;        // physics steps per control period
+  bool quickstep = false;  // ODE's iterative solver instead of the exact LCP
   int quickstep_iterations = 50;
-  ContactParams foot, leg, body;   // feet; lower legs; other links
+  ContactParams foot, leg, body;  // feet; lower legs; other links
   // Contacts between the robot's own bodies: those of different legs, and a
   // lower leg (with its foot) and the trunk. Not tested: the bodies of one
   // leg (their joint limits keep them apart), and the trunk with a hip
@@ -50,20 +50,20 @@ struct Posture {
 
 // What the world knows after a step.
 struct WorldState {
-  Eigen::VectorXd q, qd;                 // joint angles and rates
+  Eigen::VectorXd q, qd;  // joint angles and rates
   Eigen::Vector3d base_position = Eigen::Vector3d::Zero();
   Eigen::Quaterniond base_orientation = Eigen::Quaterniond::Identity();
-  Eigen::Vector3d base_linear_velocity = Eigen::Vector3d::Zero();   // world
-  Eigen::Vector3d base_angular_velocity = Eigen::Vector3d::Zero();  // world
-  Eigen::Vector3d base_linear_acceleration = Eigen::Vector3d::Zero();  // world, of the base origin
-  Eigen::Vector3d base_angular_acceleration = Eigen::Vector3d::Zero(); // world, over the last step
+  Eigen::Vector3d base_linear_velocity = Eigen::Vector3d::Zero();       // world
+  Eigen::Vector3d base_angular_velocity = Eigen::Vector3d::Zero();      // world
+  Eigen::Vector3d base_linear_acceleration = Eigen::Vector3d::Zero();   // world, of the base origin
+  Eigen::Vector3d base_angular_acceleration = Eigen::Vector3d::Zero();  // world, over the last step
   Eigen::Vector3d com = Eigen::Vector3d::Zero(), com_velocity = Eigen::Vector3d::Zero();
   std::array<Eigen::Vector3d, 4> feet{};
-  std::array<Eigen::Vector3d, 4> foot_force{};   // ground force on each foot, world
+  std::array<Eigen::Vector3d, 4> foot_force{};  // ground force on each foot, world
   std::array<bool, 4> foot_contact{};
   bool non_foot_contact = false;
-  std::uint32_t non_foot_contact_bodies = 0;     // bit i: body i
-  std::uint32_t self_contact_bodies = 0;         // bit i: body i touches another body of the robot
+  std::uint32_t non_foot_contact_bodies = 0;  // bit i: body i
+  std::uint32_t self_contact_bodies = 0;      // bit i: body i touches another body of the robot
 };
 
 class SimWorld {

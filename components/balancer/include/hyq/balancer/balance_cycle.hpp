@@ -70,9 +70,9 @@ struct CycleOutput {
                      kd = model::JointVector::Zero();
   model::StanceSet stance{true, true, true, true};
   CycleMode mode = CycleMode::idle;
-  bool mode_changed = false;   ///< the mode, the pair, the refusal or the base state's use changed
-  bool balancing = false;      ///< the balancer ran this cycle (state.stance_pair is the pair)
-  bool valid = false;          ///< balancing and not refused: the virtual states below mean something
+  bool mode_changed = false;  ///< the mode, the pair, the refusal or the base state's use changed
+  bool balancing = false;     ///< the balancer ran this cycle (state.stance_pair is the pair)
+  bool valid = false;         ///< balancing and not refused: the virtual states below mean something
   std::optional<StancePair> pair;
   BalancerVerdict verdict = BalancerVerdict::Ok;
   bool base_state_usable = false;

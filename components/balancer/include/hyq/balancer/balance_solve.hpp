@@ -19,6 +19,6 @@ struct BalanceSolution {
 
 /// Fails (ok = false, no division) when |det| <= min_abs_det.
 bool solve_balance(const VirtualMatrix& Hv, const VirtualVector& Cv, double L_dddot, const MotionVector& ydd_m,
-                  double gravity, BalanceSolution& out, double min_abs_det = 1e-12);
+                   double gravity, BalanceSolution& out, double min_abs_det = 1e-12);
 
 }  // namespace hyq::balancer

@@ -8,7 +8,7 @@
 //     of the measured v; v = G_j y_dot (feet-fixed projection of the measurement)
 //  3. model terms at (q, v); g_j; virtual dynamics Hv, Cv, J_d, L, L_dot, L_ddot,
 //     T_c, G_v, Y1, Y2 (docs/balance_controller.md §1, §5); refuse if |G_v| or T_c^2 too small
-//  4. gains (docs/balance_controller.md §2), preview y_c (docs/balance_controller.md §3), L_dddot from the four-term law
+//  4. gains (docs/balance_controller.md §2), preview y_c (§3), L_dddot from the four-term law
 //  5. y_ddot_m = y_ddot_m,ff + Kp_m (y_m,ref - y_m) + Kd_m (y_dot_m,ref - y_dot_m)
 //  6. eq. 23 -> y_ddot_p, y_ddot_h, w_h, w_m; q_ddot = G_j y_ddot + g_j (q_ddot_bal)
 //  7. q_dot_vip = joints of G_j [0, y_dot_p, y_dot_h, y_dot_m,ref]; q_vip = q(y)
@@ -46,9 +46,9 @@ struct BalancerParams {
   /// pole_factor > 0, else p = pole.
   double pole = 10.0;
   double pole_factor = 0.0;
-  double min_abs_G_v = 1e-3;              ///< [m/rad] refuse below
-  double min_T_c2 = 1e-4;                 ///< [s^2] refuse below (T_c^2 <= 0: cannot balance)
-  double min_foot_distance = 0.1;         ///< [m] stance feet apart
+  double min_abs_G_v = 1e-3;                ///< [m/rad] refuse below
+  double min_T_c2 = 1e-4;                   ///< [s^2] refuse below (T_c^2 <= 0: cannot balance)
+  double min_foot_distance = 0.1;           ///< [m] stance feet apart
   double min_leg_inverse_condition = 0.02;  ///< stance leg Jacobians
   Feedforward feedforward = Feedforward::InverseDynamics;
   /// Impedance gains per joint (haa, hfe, kfe), stance and swing legs.
@@ -102,10 +102,10 @@ struct ExternalMomentObserver {
 };
 
 struct BalancerInput {
-  Eigen::Vector3d base_position = Eigen::Vector3d::Zero();            ///< world
+  Eigen::Vector3d base_position = Eigen::Vector3d::Zero();               ///< world
   Eigen::Quaterniond base_orientation = Eigen::Quaterniond::Identity();  ///< base -> world
-  Eigen::Vector3d base_linear_velocity = Eigen::Vector3d::Zero();     ///< WORLD coordinates
-  Eigen::Vector3d base_angular_velocity = Eigen::Vector3d::Zero();    ///< BASE coordinates
+  Eigen::Vector3d base_linear_velocity = Eigen::Vector3d::Zero();        ///< WORLD coordinates
+  Eigen::Vector3d base_angular_velocity = Eigen::Vector3d::Zero();       ///< BASE coordinates
   model::JointVector q = model::JointVector::Zero(), qd = model::JointVector::Zero();
   StancePair stance = StancePair::RF_LH;
   PreviewWindow y_h_reference;  ///< y_d samples from now (docs/balance_controller.md §3)
@@ -124,14 +124,14 @@ struct BalancerInput {
 
 enum class BalancerVerdict : int {
   Ok = 0,
-  InvalidInput,       ///< NaN/Inf, bad quaternion, bad preview window
-  FeetTooClose,       ///< or support line vertical
+  InvalidInput,  ///< NaN/Inf, bad quaternion, bad preview window
+  FeetTooClose,  ///< or support line vertical
   TrunkOnLine,
   SingularStanceLeg,
-  TcNotPositive,      ///< T_c^2 <= min_T_c2: the posture topples the wrong way / cannot balance
-  GvTooSmall,         ///< |G_v| < min_abs_G_v: the hip cannot move the CoM across the line
+  TcNotPositive,  ///< T_c^2 <= min_T_c2: the posture topples the wrong way / cannot balance
+  GvTooSmall,     ///< |G_v| < min_abs_G_v: the hip cannot move the CoM across the line
   SolveFailed,
-  IkFailed,           ///< q_vip unreachable (beyond the joint limits only: clamped, see q_vip_saturated)
+  IkFailed,  ///< q_vip unreachable (beyond the joint limits only: clamped, see q_vip_saturated)
 };
 const char* to_string(BalancerVerdict v);
 
@@ -147,11 +147,13 @@ struct BalancerOutput {
   bool tau_ff_saturated = false;
   /// q_vip was reachable only beyond a joint limit and is clamped to it
   bool q_vip_saturated = false;
-  model::JointVector qdd_bal = model::JointVector::Zero();    ///< joint part of G_j y_ddot + g_j
+  model::JointVector qdd_bal = model::JointVector::Zero();               ///< joint part of G_j y_ddot + g_j
   model::JointVector tau_inverse_dynamics = model::JointVector::Zero();  ///< feedforward (a) and (b), both
   model::JointVector tau_paper = model::JointVector::Zero();
-  std::array<Eigen::Vector3d, 2> foot_force{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  ///< front, hind ground reaction (world) of the inverse dynamics
-  double base_wrench_residual = 0.0;            ///< |unbalanced base wrench| of that split (0 = consistent)
+  std::array<Eigen::Vector3d, 2> foot_force{
+      Eigen::Vector3d::Zero(),
+      Eigen::Vector3d::Zero()};       ///< front, hind ground reaction (world) of the inverse dynamics
+  double base_wrench_residual = 0.0;  ///< |unbalanced base wrench| of that split (0 = consistent)
   // Published state (hyq/balancer/state).
   StancePair stance = StancePair::RF_LH;
   double y_p = 0.0, y_h = 0.0, yd_p = 0.0, yd_h = 0.0;
@@ -182,7 +184,7 @@ struct BalancerWorkspace {
   model::TangentVector vdot;
   model::GravityCompensation gravity_compensation;
   model::ConfigVector q_vip;
-  SupportLine line;   ///< of the stance feet
+  SupportLine line;    ///< of the stance feet
   int k1 = 0, k2 = 0;  ///< the stance feet's leg indices (front, hind)
 };
 

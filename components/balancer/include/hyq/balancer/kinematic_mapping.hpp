@@ -47,8 +47,8 @@ enum class MappingStatus : int { Ok = 0, BadLine, TrunkOnLine, SingularStanceLeg
 const char* to_string(MappingStatus s);
 
 struct KinematicMapping {
-  MappingMatrix G = MappingMatrix::Zero();                 ///< G_j (eq. 6; eqs. 10, 18)
-  model::TangentVector g = model::TangentVector::Zero();   ///< g_j = G_dot y_dot (eq. 6; eqs. 11, 19)
+  MappingMatrix G = MappingMatrix::Zero();                ///< G_j (eq. 6; eqs. 10, 18)
+  model::TangentVector g = model::TangentVector::Zero();  ///< g_j = G_dot y_dot (eq. 6; eqs. 11, 19)
   SupportLine line;
   StanceLegs legs{};
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  ///< base -> world
@@ -58,10 +58,10 @@ struct KinematicMapping {
   /// Stance leg Jacobians (base coordinates) and G_a = J^-1 (eq. 16).
   std::array<Eigen::Matrix3d, 2> J{Eigen::Matrix3d::Zero(), Eigen::Matrix3d::Zero()};
   std::array<Eigen::Matrix3d, 2> J_inv{Eigen::Matrix3d::Zero(), Eigen::Matrix3d::Zero()};
-  double min_inverse_condition = 0.0;               ///< of the two stance leg Jacobians
-  double l = 0.0;                                   ///< virtual leg length
-  Eigen::Vector3d l_hat = Eigen::Vector3d::UnitZ();   ///< line -> trunk origin, world
-  Eigen::Vector3d l_perp = Eigen::Vector3d::UnitY();  ///< a x l_hat
+  double min_inverse_condition = 0.0;                     ///< of the two stance leg Jacobians
+  double l = 0.0;                                         ///< virtual leg length
+  Eigen::Vector3d l_hat = Eigen::Vector3d::UnitZ();       ///< line -> trunk origin, world
+  Eigen::Vector3d l_perp = Eigen::Vector3d::UnitY();      ///< a x l_hat
   Eigen::Vector3d pitch_axis = Eigen::Vector3d::UnitY();  ///< y_1 = unit(z_t x a), world
   Eigen::Vector3d trunk_z = Eigen::Vector3d::UnitZ();     ///< z_t, world
 };
@@ -70,7 +70,7 @@ struct KinematicMapping {
 /// foot_jacobians_from_kinematics). Stance legs with an inverse condition number
 /// below min_inverse_condition are refused (no inversion).
 MappingStatus compute_mapping(const model::Data& data, const SupportLine& line, StancePair pair,
-                             double min_inverse_condition, KinematicMapping& m);
+                              double min_inverse_condition, KinematicMapping& m);
 
 /// g_j for the feet-fixed velocity v = G_j yd. `data` must hold the kinematics
 /// of (q, v) with foot J_dot v (e.g. compute_all_terms(q, G_j yd)). yd_0 is ignored.
@@ -87,7 +87,7 @@ VirtualVector decompose_velocity(const KinematicMapping& m, const model::Tangent
 /// from the feet-fixed constraint. Exact (weights irrelevant) when v keeps
 /// the stance feet fixed. No allocation.
 VirtualVector weighted_virtual_velocity(const KinematicMapping& m, const model::TangentVector& v,
-                                      const model::TangentVector& weights);
+                                        const model::TangentVector& weights);
 /// All 13 components by least squares of v = G_j yd.
 VirtualVector virtual_velocity(const KinematicMapping& m, const model::TangentVector& v);
 

@@ -25,11 +25,11 @@ struct VirtualDynamics {
   double Jd_dot_yd = 0.0;               ///< d_ddot = J_d y_ddot + Jd_dot_yd
   double mass = 0.0, gravity = 0.0;     ///< m, g = |gravity|
   double L = 0.0, L_dot = 0.0, L_ddot = 0.0;
-  double d = 0.0, d_dot = 0.0;          ///< CoM distance across the line (along n) and its rate
-  double T_c2 = 0.0;                    ///< T_c^2 (may be <= 0: not balanceable)
-  double T_c = 0.0;                     ///< sqrt(T_c^2) when positive, else 0
+  double d = 0.0, d_dot = 0.0;  ///< CoM distance across the line (along n) and its rate
+  double T_c2 = 0.0;            ///< T_c^2 (may be <= 0: not balanceable)
+  double T_c = 0.0;             ///< sqrt(T_c^2) when positive, else 0
   double G_v = 0.0;
-  double Y1 = 0.0, Y2 = 0.0;            ///< 0 unless T_c^2 > 0 and G_v != 0
+  double Y1 = 0.0, Y2 = 0.0;  ///< 0 unless T_c^2 > 0 and G_v != 0
 };
 
 /// `data` must hold compute_all_terms(q, v) for the feet-fixed v = G_j y_dot and

@@ -21,25 +21,25 @@
 namespace hyq::balancer {
 
 struct VirtualPendulumState {
-  bool valid = false;        ///< feet apart and the trunk origin off the line
-  double phi_t = 0.0;        ///< eq. 1: atan2(p_f1,y - p_f2,y, p_f1,x - p_f2,x)
-  Eigen::Matrix3d E = Eigen::Matrix3d::Identity();  ///< rtorso -> vtorso
-  Eigen::Vector3d a_base = Eigen::Vector3d::UnitX();  ///< line direction, base coordinates (E's first row)
-  double foot_distance = 0.0;                         ///< |p_f1 - p_f2|
+  bool valid = false;                                      ///< feet apart and the trunk origin off the line
+  double phi_t = 0.0;                                      ///< eq. 1: atan2(p_f1,y - p_f2,y, p_f1,x - p_f2,x)
+  Eigen::Matrix3d E = Eigen::Matrix3d::Identity();         ///< rtorso -> vtorso
+  Eigen::Vector3d a_base = Eigen::Vector3d::UnitX();       ///< line direction, base coordinates (E's first row)
+  double foot_distance = 0.0;                              ///< |p_f1 - p_f2|
   Eigen::Vector3d pivot_base = Eigen::Vector3d::Zero();    ///< midpoint of the stance feet, base
   Eigen::Vector3d pivot_vtorso = Eigen::Vector3d::Zero();  ///< (p_x, p_y, p_z)
   Eigen::Vector3d up_vtorso = Eigen::Vector3d::UnitZ();    ///< E up
-  double y_p = 0.0, y_h = 0.0;          ///< eqs. 3-4
-  double yd_p = 0.0, yd_h = 0.0;        ///< eqs. 2, 5
-  double psi = 0.0, psi_dot = 0.0;      ///< y_p + y_h (torso angle about the line) and its rate
-  double psi_dot_eq2 = 0.0;             ///< the paper's (E omega)_x, for comparison
+  double y_p = 0.0, y_h = 0.0;                             ///< eqs. 3-4
+  double yd_p = 0.0, yd_h = 0.0;                           ///< eqs. 2, 5
+  double psi = 0.0, psi_dot = 0.0;                         ///< y_p + y_h (torso angle about the line) and its rate
+  double psi_dot_eq2 = 0.0;                                ///< the paper's (E omega)_x, for comparison
 };
 
 /// p_f1, p_f2: stance feet (front, hind) in base coordinates; v_f1, v_f2 their
 /// velocities relative to the trunk in base coordinates (J_leg q_dot_leg);
 /// up = R^T e_z; omega = base angular velocity, base coordinates.
 VirtualPendulumState compute_virtual_states(const Eigen::Vector3d& p_f1, const Eigen::Vector3d& p_f2,
-                                          const Eigen::Vector3d& v_f1, const Eigen::Vector3d& v_f2,
-                                          const Eigen::Vector3d& up, const Eigen::Vector3d& omega);
+                                            const Eigen::Vector3d& v_f1, const Eigen::Vector3d& v_f2,
+                                            const Eigen::Vector3d& up, const Eigen::Vector3d& omega);
 
 }  // namespace hyq::balancer

@@ -13,11 +13,11 @@
 namespace hyq::estimator {
 
 struct ComOffsetParams {
-  double time_constant_s = 2.0;       ///< low-pass over the still moments [s]
-  double max_speed_mps = 0.05;        ///< still: base speed below this [m/s] ...
-  double max_rate_rps = 0.2;          ///< ... and rotation rate below this [rad/s]
-  double min_load_fraction = 0.8;     ///< ... and the feet carry at least this of the weight
-  double max_offset_m = 0.05;         ///< larger estimates are clamped (a bad force reading)
+  double time_constant_s = 2.0;    ///< low-pass over the still moments [s]
+  double max_speed_mps = 0.05;     ///< still: base speed below this [m/s] ...
+  double max_rate_rps = 0.2;       ///< ... and rotation rate below this [rad/s]
+  double min_load_fraction = 0.8;  ///< ... and the feet carry at least this of the weight
+  double max_offset_m = 0.05;      ///< larger estimates are clamped (a bad force reading)
 };
 
 /// Empty when usable, else the first problem.

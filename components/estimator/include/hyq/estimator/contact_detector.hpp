@@ -20,7 +20,7 @@ namespace hyq::estimator {
 /// of h). A damped inverse ((J J^T + lambda^2 I)^-1 J) keeps it bounded near a
 /// singular leg; lambda in m. No allocation.
 Eigen::Vector3d estimate_foot_force(const Eigen::Matrix3d& leg_jacobian, const Eigen::Vector3d& tau_leg,
-                                  const Eigen::Vector3d& bias_leg, double damping);
+                                    const Eigen::Vector3d& bias_leg, double damping);
 
 /// Per-foot hysteresis on the normal force: on above on_n, off below off_n.
 class ContactDetector {

@@ -41,14 +41,14 @@ namespace hyq::estimator {
 
 /// One joint state + IMU sample.
 struct EstimatorInput {
-  int64_t stamp_ns = 0;                ///< robot time of the joint state [ns]
+  int64_t stamp_ns = 0;                                 ///< robot time of the joint state [ns]
   model::JointVector q = model::JointVector::Zero();    ///< encoders [rad], joint order of types.hpp
   model::JointVector qd = model::JointVector::Zero();   ///< joint rates [rad/s]
   model::JointVector tau = model::JointVector::Zero();  ///< measured (applied) torque [N m]
   bool imu_has_orientation = false;
   Eigen::Quaterniond imu_orientation = Eigen::Quaterniond::Identity();  ///< IMU frame in world, w x y z
-  Eigen::Vector3d gyro = Eigen::Vector3d::Zero();   ///< angular velocity [rad/s], IMU frame
-  Eigen::Vector3d accel = Eigen::Vector3d::Zero();  ///< specific force (a - g) [m/s^2], IMU frame
+  Eigen::Vector3d gyro = Eigen::Vector3d::Zero();                       ///< angular velocity [rad/s], IMU frame
+  Eigen::Vector3d accel = Eigen::Vector3d::Zero();                      ///< specific force (a - g) [m/s^2], IMU frame
   /// Where the IMU is on the trunk: its frame in the base frame (as the
   /// backend reports it). gyro, accel and imu_orientation are the IMU frame's.
   Eigen::Vector3d imu_mount_position = Eigen::Vector3d::Zero();
@@ -57,8 +57,8 @@ struct EstimatorInput {
 
 /// An IMU sample moved to the base origin and frame.
 struct BaseImu {
-  Eigen::Vector3d gyro = Eigen::Vector3d::Zero();    ///< base frame [rad/s]
-  Eigen::Vector3d accel = Eigen::Vector3d::Zero();   ///< specific force of the base origin, base frame [m/s^2]
+  Eigen::Vector3d gyro = Eigen::Vector3d::Zero();   ///< base frame [rad/s]
+  Eigen::Vector3d accel = Eigen::Vector3d::Zero();  ///< specific force of the base origin, base frame [m/s^2]
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< base -> world
 };
 /// The rates and the orientation are rotated by the mount; the specific
@@ -71,14 +71,14 @@ struct BaseImu {
 BaseImu imu_at_base(const EstimatorInput& in, const Eigen::Vector3d* previous_gyro_base, double dt);
 
 struct EstimatorOutput {
-  int64_t stamp_ns = 0;   ///< of the last accepted input
+  int64_t stamp_ns = 0;  ///< of the last accepted input
   bool converged = false;
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();                       ///< base origin, world [m]
-  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();         ///< base -> world
-  Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();                ///< of the base origin, world [m/s]
-  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();               ///< base frame [rad/s] (gyro - bias)
-  Eigen::Vector3d com_position = Eigen::Vector3d::Zero();                   ///< world [m]
-  Eigen::Vector3d com_velocity = Eigen::Vector3d::Zero();                   ///< world [m/s]
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();               ///< base origin, world [m]
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< base -> world
+  Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();        ///< of the base origin, world [m/s]
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();       ///< base frame [rad/s] (gyro - bias)
+  Eigen::Vector3d com_position = Eigen::Vector3d::Zero();           ///< world [m]
+  Eigen::Vector3d com_velocity = Eigen::Vector3d::Zero();           ///< world [m/s]
   /// Foot (sphere centre) positions from the kinematics at the estimated pose,
   /// lf, rf, lh, rh: world [m] and base frame [m].
   std::array<Eigen::Vector3d, model::kNumLegs> feet_position_world{}, feet_position_base{};
@@ -105,10 +105,10 @@ enum class StepVerdict { Ok, Rejected /* NaN/Inf/bad dt/bad quaternion */ };
 /// Why the last step() was rejected (None after an accepted one).
 enum class RejectReason {
   None,
-  NonFinite,         ///< NaN or Inf in any field
-  NonPositiveDt,     ///< stamp not after the last accepted one
-  DtTooLarge,        ///< gap above max_dt_s: the caller should reset()
-  BadQuaternion,     ///< the IMU mount, or the IMU orientation when used: | |q| - 1 | > tolerance
+  NonFinite,      ///< NaN or Inf in any field
+  NonPositiveDt,  ///< stamp not after the last accepted one
+  DtTooLarge,     ///< gap above max_dt_s: the caller should reset()
+  BadQuaternion,  ///< the IMU mount, or the IMU orientation when used: | |q| - 1 | > tolerance
 };
 const char* to_string(RejectReason reason);
 
@@ -145,15 +145,15 @@ class Estimator {
   /// with the measured joints; then foot forces (world axes with R) and the
   /// per-foot kinematic quantities.
   void compute_kinematics_and_forces(const EstimatorInput& in, const Eigen::Vector3d& position,
-                                  const Eigen::Matrix3d& R, const Eigen::Vector3d& linear_velocity_world,
-                                  const Eigen::Vector3d& angular_velocity_body);
+                                     const Eigen::Matrix3d& R, const Eigen::Vector3d& linear_velocity_world,
+                                     const Eigen::Vector3d& angular_velocity_body);
   /// Rolling foot-centre velocities foot_roll_vel_world_ (world) for the base
   /// orientation R and angular velocity omega_body (base frame), with the
   /// shank rates of the last compute_kinematics_and_forces; zero when disabled.
   void compute_rolling_velocities(const Eigen::Matrix3d& R, const Eigen::Vector3d& omega_body);
   bool rolling_compensated() const { return params_.foot_rolling_compensation && params_.foot_radius > 0.0; }
   void initialise(const EstimatorInput& in);
-  BaseImu imu_;  ///< this step's IMU sample at the base (imu_at_base)
+  BaseImu imu_;                                                   ///< this step's IMU sample at the base (imu_at_base)
   Eigen::Vector3d previous_gyro_base_ = Eigen::Vector3d::Zero();  ///< the last accepted sample's imu_.gyro
   void fill_output(const EstimatorInput& in, const Eigen::Vector3d& angular_velocity_body, double dt);
 
@@ -177,8 +177,8 @@ class Estimator {
   model::TangentVector v_fk_, zero_accel_;
   Eigen::Matrix3d R_fk_;
   Eigen::Vector3d p_fk_;
-  FeetVectors foot_base_{};         ///< foot centre, base frame
-  FeetVectors foot_rel_vel_base_{}; ///< J_i qd_i: foot velocity relative to the base, base frame
+  FeetVectors foot_base_{};          ///< foot centre, base frame
+  FeetVectors foot_rel_vel_base_{};  ///< J_i qd_i: foot velocity relative to the base, base frame
   FeetVectors foot_force_base_{};
   FeetVectors shank_rel_omega_base_{};  ///< lower-leg angular velocity relative to the base (joints), base frame
   FeetVectors foot_roll_vel_world_{};   ///< rolling velocity of each foot centre, world (compute_rolling_velocities)

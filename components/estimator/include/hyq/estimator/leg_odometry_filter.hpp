@@ -77,7 +77,7 @@ class LegOdometryFilter {
  private:
   /// x += K innovation, P -= K (P H^T)^T with K = P H^T S^-1.
   void apply_update(const Eigen::Matrix<double, kStateSize, 3>& PHt, const Eigen::Matrix3d& S,
-                   const Eigen::Vector3d& innovation);
+                    const Eigen::Vector3d& innovation);
 
   const EstimatorParams* params_;
   Eigen::Vector3d gravity_;

@@ -52,7 +52,7 @@ class OrientationFilter {
   /// then follows the accelerometer: no correction). Returns whether a
   /// correction was applied (false when outside gravity_tolerance).
   bool correct_with_gravity(const Eigen::Vector3d& specific_force_body, const Eigen::Vector3d* odometry_velocity_world,
-                          double dt, bool apply);
+                            double dt, bool apply);
 
   /// Restart the gravity reference from "no information" (its low-passes at
   /// the accelerometer's own acceleration): a change of contact set (a
@@ -75,8 +75,8 @@ class OrientationFilter {
   /// (world; the rolling of the foot centres): a held foothold moves by it
   /// times dt, as the filter's foot states do.
   bool correct_yaw_with_footholds(const FeetVectors& feet_base, const Eigen::Vector3d& base_position_world,
-                               const model::StanceSet& stance, double dt, bool apply,
-                               const FeetVectors* foot_velocity_world = nullptr);
+                                  const model::StanceSet& stance, double dt, bool apply,
+                                  const FeetVectors* foot_velocity_world = nullptr);
 
   /// The angular velocity of the estimated orientation over the last step
   /// (base frame): gyro - bias (before the step's corrections) + the
@@ -101,7 +101,7 @@ class OrientationFilter {
   /// align: the alignment's faster gains apply while it lasts;
   /// learn_only_slow: the bias learns only below bias_learning_max_rate.
   void apply_correction(const Eigen::Vector3d& error_body, double kp, double ki, double dt, bool align = true,
-                       bool learn_only_slow = false);
+                        bool learn_only_slow = false);
   void clamp_bias();
 
   const EstimatorParams* params_;

@@ -106,9 +106,9 @@ struct EstimatorParams {
   /// the simulator, plus impacts, and foot rolling unless compensated).
   double odometry_velocity_noise = 0.05;
   /// Initial standard deviations (at (re)initialisation).
-  double initial_position_std = 0.01;     ///< [m]
-  double initial_velocity_std = 0.2;      ///< [m/s]
-  double initial_accel_bias_std = 0.1;    ///< [m/s^2]
+  double initial_position_std = 0.01;   ///< [m]
+  double initial_velocity_std = 0.2;    ///< [m/s]
+  double initial_accel_bias_std = 0.1;  ///< [m/s^2]
 
   // --- contact detection ---------------------------------------------------
   /// A foot goes into contact when its estimated ground reaction force's

@@ -16,16 +16,16 @@ namespace hyq::joint_impedance {
 using Vec12 = Eigen::Matrix<double, 12, 1>;
 
 struct Limits {
-  Vec12 lower, upper;   // position limits, rad
-  Vec12 effort;         // torque limits, N m
+  Vec12 lower, upper;  // position limits, rad
+  Vec12 effort;        // torque limits, N m
 };
 
 struct Params {
   Limits limits;
-  Vec12 q_stand;                      // the standing posture held without a reference
-  Vec12 kp_default, kd_default;       // its gains
-  double kp_max = 2000, kd_max = 200; // references asking for more are rejected
-  double q_margin = 0.1;              // q_des may exceed a limit by this much (then clamped)
+  Vec12 q_stand;                                  // the standing posture held without a reference
+  Vec12 kp_default, kd_default;                   // its gains
+  double kp_max = 2000, kd_max = 200;             // references asking for more are rejected
+  double q_margin = 0.1;                          // q_des may exceed a limit by this much (then clamped)
   std::uint64_t stale_after_ns = 20'000'000;      // 5 balancer periods
   std::uint64_t fallback_after_ns = 500'000'000;  // then bring the legs to the standing posture
   double fallback_ramp_s = 1.0;
@@ -74,7 +74,7 @@ class JointImpedance {
   bool has_ref_ = false;
   bool has_session_ = false;
   std::uint64_t session_ = 0;
-  Vec12 hold_q_ = Vec12::Zero();       // measured posture held after a backend swap
+  Vec12 hold_q_ = Vec12::Zero();  // measured posture held after a backend swap
   bool holding_measured_ = false;
   Vec12 fallback_from_ = Vec12::Zero();
   bool fallback_started_ = false;

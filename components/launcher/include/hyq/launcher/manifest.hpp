@@ -63,6 +63,6 @@ Manifest read_manifest(const hyq::runtime::Config& cfg);
 /// The command line of one process of a host: the runtime's common options
 /// (--name, --domain, --profile, --config) and the manifest's own.
 ChildSpec child_spec(const ManifestProcess& p, const ManifestHost& host, int domain, const std::string& bin_dir,
-                    const std::string& config_dir, const std::string& log_dir);
+                     const std::string& config_dir, const std::string& log_dir);
 
 }  // namespace hyq::launcher

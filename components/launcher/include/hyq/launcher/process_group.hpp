@@ -13,21 +13,21 @@
 namespace hyq::launcher {
 
 struct ChildSpec {
-  std::string name;                     // for messages and the log file name
-  std::string executable;               // path
+  std::string name;        // for messages and the log file name
+  std::string executable;  // path
   std::vector<std::string> args;
   std::map<std::string, std::string> env;  // added to the inherited environment
-  std::string log_path;                 // stdout and stderr; empty: inherit
-  int nice = 0;                         // scheduling niceness (-20..19); < 0 needs the privilege
-  int rt_priority = 0;                  // > 0: SCHED_FIFO at this priority (1..99), needs the privilege
-  std::vector<int> cpus;                // not empty: the CPUs it may run on (sched_setaffinity)
+  std::string log_path;                    // stdout and stderr; empty: inherit
+  int nice = 0;                            // scheduling niceness (-20..19); < 0 needs the privilege
+  int rt_priority = 0;                     // > 0: SCHED_FIFO at this priority (1..99), needs the privilege
+  std::vector<int> cpus;                   // not empty: the CPUs it may run on (sched_setaffinity)
 };
 
 struct ExitInfo {
-  bool exited = false;     // false while running
-  int code = -1;           // exit status, when exited normally
-  int signal = 0;          // terminating signal, if any
-  bool killed = false;     // we had to SIGKILL it
+  bool exited = false;  // false while running
+  int code = -1;        // exit status, when exited normally
+  int signal = 0;       // terminating signal, if any
+  bool killed = false;  // we had to SIGKILL it
 };
 
 class ProcessGroup {

@@ -14,7 +14,7 @@ ConfigVector neutral_configuration();
 JointVector home_joint_positions();
 /// q from base position, orientation (normalized here) and joint angles.
 ConfigVector make_configuration(const Eigen::Vector3d& position, const Eigen::Quaterniond& orientation,
-                               const JointVector& joints);
+                                const JointVector& joints);
 /// q from [position (3), roll, pitch, yaw (URDF convention R = Rz(yaw) Ry(pitch) Rx(roll)), joints (12)].
 ConfigVector configuration_from_rpy(const RpyConfigVector& x);
 /// Inverse of configuration_from_rpy (yaw, roll in (-pi, pi], pitch in [-pi/2, pi/2]).

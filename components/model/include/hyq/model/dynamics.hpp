@@ -17,8 +17,7 @@ const MatrixNv& crba(const Model& model, Data& data, const ConfigVector& q);
 const TangentVector& rnea(const Model& model, Data& data, const ConfigVector& q, const TangentVector& v,
                           const TangentVector& a);
 /// Bias forces C(q, v) v + g(q) (RNEA with a = 0): data.nle.
-const TangentVector& non_linear_effects(const Model& model, Data& data, const ConfigVector& q,
-                                      const TangentVector& v);
+const TangentVector& non_linear_effects(const Model& model, Data& data, const ConfigVector& q, const TangentVector& v);
 /// Generalized gravity g(q) (RNEA with v = a = 0): data.g. Its joint part is
 /// the gravity-only joint torques (with no contact), its base part the wrench
 /// that would hold the base against gravity.
@@ -27,8 +26,8 @@ const TangentVector& compute_generalized_gravity(const Model& model, Data& data,
 JointVector joint_gravity_torques(const Model& model, Data& data, const ConfigVector& q);
 /// Forward dynamics: solves M v_dot = tau - C v - g with a Cholesky (LLT)
 /// factorization of M: data.ddq.
-const TangentVector& forward_dynamics(const Model& model, Data& data, const ConfigVector& q,
-                                     const TangentVector& v, const TangentVector& tau);
+const TangentVector& forward_dynamics(const Model& model, Data& data, const ConfigVector& q, const TangentVector& v,
+                                      const TangentVector& tau);
 
 /// Everything a controller tick needs from one FK pass: placements,
 /// velocities, M, nle, g, foot Jacobians with J-dot v, CoM with Jacobian and
@@ -38,7 +37,7 @@ void compute_all_terms(const Model& model, Data& data, const ConfigVector& q, co
 /// The same passes, from the kinematics already in data (for composition).
 void crba_from_kinematics(const Model& model, Data& data);
 void rnea_from_kinematics(const Model& model, Data& data, const TangentVector& v, const TangentVector& a,
-                        TangentVector& tau_out);
+                          TangentVector& tau_out);
 void gravity_from_kinematics(const Model& model, Data& data);
 
 /// 1/2 v^T M v (FK(q, v) + sum over bodies).

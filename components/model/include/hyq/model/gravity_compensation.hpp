@@ -29,9 +29,9 @@
 namespace hyq::model {
 
 struct GravityCompensation {
-  JointVector tau = JointVector::Zero();  ///< joint feedforward torques
+  JointVector tau = JointVector::Zero();               ///< joint feedforward torques
   std::array<Eigen::Vector3d, kNumLegs> foot_force{};  ///< ground reaction on each foot, world; zero in swing
-  Vector6d residual = Vector6d::Zero();  ///< unbalanced base wrench [force; moment about p_ref], world
+  Vector6d residual = Vector6d::Zero();                ///< unbalanced base wrench [force; moment about p_ref], world
   Eigen::Vector3d reference_point = Eigen::Vector3d::Zero();  ///< p_ref (centroid of the stance feet), world
   int num_stance = 0;
   bool balanced = false;  ///< residual negligible (<= 1e-9 m |g| (1 + scale))
@@ -40,6 +40,6 @@ struct GravityCompensation {
 /// Fills `out`; uses data (FK, foot Jacobians, g). With no stance foot,
 /// tau = g_joints and residual = the whole gravity wrench.
 void compute_gravity_compensation(const Model& model, Data& data, const ConfigVector& q, const StanceSet& stance,
-                                GravityCompensation& out);
+                                  GravityCompensation& out);
 
 }  // namespace hyq::model

@@ -66,6 +66,6 @@ SpatialMomentum centroidal_momentum(const Data& data);
 /// Angular momentum about the axis through point_world with direction
 /// (normalized here), e.g. the support line between two feet: u . L_point.
 double angular_momentum_about_axis(const Data& data, const Eigen::Vector3d& point_world,
-                                const Eigen::Vector3d& direction_world);
+                                   const Eigen::Vector3d& direction_world);
 
 }  // namespace hyq::model

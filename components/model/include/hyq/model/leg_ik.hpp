@@ -49,7 +49,7 @@ std::string describe(const Model& model, Leg leg, const LegIkResult& result);
 
 /// IK with the branch (haa candidate, knee sign) of the current leg angles.
 LegIkResult leg_inverse_kinematics(const Model& model, Leg leg, const Eigen::Vector3d& foot_base,
-                                 const Eigen::Vector3d& q_current);
+                                   const Eigen::Vector3d& q_current);
 /// IK with the branch given by the middle of the joint limits.
 LegIkResult leg_inverse_kinematics(const Model& model, Leg leg, const Eigen::Vector3d& foot_base);
 

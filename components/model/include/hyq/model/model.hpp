@@ -31,18 +31,18 @@ inline Eigen::Vector3d default_gravity() { return {0.0, 0.0, -9.81}; }
 class Model {
  public:
   struct Body {
-    std::string name;        ///< URDF link name
-    int parent = -1;         ///< parent body, -1 for the floating base
-    int joint = -1;          ///< joint index 0..11 moving this body, -1 for the base
-    SE3 joint_placement;     ///< joint frame (= this body's frame at q = 0) in the parent body frame
+    std::string name;                     ///< URDF link name
+    int parent = -1;                      ///< parent body, -1 for the floating base
+    int joint = -1;                       ///< joint index 0..11 moving this body, -1 for the base
+    SE3 joint_placement;                  ///< joint frame (= this body's frame at q = 0) in the parent body frame
     Eigen::Vector3d axis{0.0, 0.0, 1.0};  ///< unit joint axis in this body's frame
-    bool axis_is_z = true;   ///< fast path for axis (0, 0, 1)
-    Inertia inertia;         ///< merged spatial inertia in this body's frame
+    bool axis_is_z = true;                ///< fast path for axis (0, 0, 1)
+    Inertia inertia;                      ///< merged spatial inertia in this body's frame
   };
   struct Joint {
     std::string name;
     int body = -1;
-    double lower = 0.0, upper = 0.0;   ///< position limits [rad] (+-inf for continuous)
+    double lower = 0.0, upper = 0.0;  ///< position limits [rad] (+-inf for continuous)
     double effort = 0.0, velocity = 0.0;
     double damping = 0.0, friction = 0.0;  ///< from <dynamics>; NOT included in the algorithms
   };
@@ -55,22 +55,22 @@ class Model {
   /// analytic inverse kinematics (see leg_ik.hpp).
   struct LegGeometry {
     int haa_body = -1, hfe_body = -1, kfe_body = -1, foot_frame = -1;
-    SE3 haa, hfe, kfe;            ///< joint placements (haa in the base frame)
-    Eigen::Vector3d foot;         ///< foot point (foot frame origin) in the lower-leg frame
-    double foot_radius = 0.0;     ///< of the foot link's collision sphere (0: the URDF gives none)
-    bool ik_supported = false;    ///< geometry fits the analytic IK (z axes, HAA _|_ HFE || KFE)
-    Eigen::Vector2d e2{0.0, 0.0}; ///< HFE axis in the HAA (hip) frame, xy (z component is 0)
-    double d = 0.0;               ///< constant offset of the foot along the HFE axis
-    double L1 = 0.0, L2 = 0.0;    ///< planar lengths HFE->KFE and KFE->foot
+    SE3 haa, hfe, kfe;                          ///< joint placements (haa in the base frame)
+    Eigen::Vector3d foot;                       ///< foot point (foot frame origin) in the lower-leg frame
+    double foot_radius = 0.0;                   ///< of the foot link's collision sphere (0: the URDF gives none)
+    bool ik_supported = false;                  ///< geometry fits the analytic IK (z axes, HAA _|_ HFE || KFE)
+    Eigen::Vector2d e2{0.0, 0.0};               ///< HFE axis in the HAA (hip) frame, xy (z component is 0)
+    double d = 0.0;                             ///< constant offset of the foot along the HFE axis
+    double L1 = 0.0, L2 = 0.0;                  ///< planar lengths HFE->KFE and KFE->foot
     double phi1 = 0.0, phi2 = 0.0, beta = 0.0;  ///< planar angle offsets
-    double reach_max = 0.0, reach_min = 0.0;     ///< planar reach |L1 +- L2|
+    double reach_max = 0.0, reach_min = 0.0;    ///< planar reach |L1 +- L2|
   };
 
   /// Build from a URDF file / XML string. Throws ModelError naming the source
   /// and the problem (unreadable file, malformed XML, missing joints, ...).
   static Model from_urdf_file(const std::string& path, const Eigen::Vector3d& gravity = default_gravity());
   static Model from_urdf_string(const std::string& xml, const std::string& source_name = "<urdf string>",
-                              const Eigen::Vector3d& gravity = default_gravity());
+                                const Eigen::Vector3d& gravity = default_gravity());
   /// A copy with another gravity vector (world frame), e.g. zero for tests.
   Model with_gravity(const Eigen::Vector3d& gravity) const;
 

@@ -29,13 +29,21 @@ struct Motion {
   Motion operator+(const Motion& o) const { return {lin + o.lin, ang + o.ang}; }
   Motion operator-(const Motion& o) const { return {lin - o.lin, ang - o.ang}; }
   Motion operator*(double s) const { return {lin * s, ang * s}; }
-  Motion& operator+=(const Motion& o) { lin += o.lin; ang += o.ang; return *this; }
+  Motion& operator+=(const Motion& o) {
+    lin += o.lin;
+    ang += o.ang;
+    return *this;
+  }
   /// Motion cross product  this x m   (RBDA eq. 2.31).
   Motion cross(const Motion& m) const { return {ang.cross(m.lin) + lin.cross(m.ang), ang.cross(m.ang)}; }
   /// Force cross product  this x* f  (RBDA eq. 2.32).
   inline Force cross_force(const Force& f) const;
   double dot(const Force& f) const;
-  Vector6d vector() const { Vector6d r; r << lin, ang; return r; }
+  Vector6d vector() const {
+    Vector6d r;
+    r << lin, ang;
+    return r;
+  }
 };
 
 /// Spatial force vector (wrench): force and moment about the frame origin.
@@ -46,8 +54,16 @@ struct Force {
   static Force Zero() { return {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}; }
   Force operator+(const Force& o) const { return {lin + o.lin, ang + o.ang}; }
   Force operator-(const Force& o) const { return {lin - o.lin, ang - o.ang}; }
-  Force& operator+=(const Force& o) { lin += o.lin; ang += o.ang; return *this; }
-  Vector6d vector() const { Vector6d r; r << lin, ang; return r; }
+  Force& operator+=(const Force& o) {
+    lin += o.lin;
+    ang += o.ang;
+    return *this;
+  }
+  Vector6d vector() const {
+    Vector6d r;
+    r << lin, ang;
+    return r;
+  }
 };
 
 inline Force Motion::cross_force(const Force& f) const {
@@ -73,16 +89,12 @@ struct SE3 {
     const Eigen::Vector3d w = R * m.ang;
     return {R * m.lin + p.cross(w), w};
   }
-  Motion act_inv(const Motion& m) const {
-    return {R.transpose() * (m.lin - p.cross(m.ang)), R.transpose() * m.ang};
-  }
+  Motion act_inv(const Motion& m) const { return {R.transpose() * (m.lin - p.cross(m.ang)), R.transpose() * m.ang}; }
   Force act(const Force& f) const {
     const Eigen::Vector3d fl = R * f.lin;
     return {fl, R * f.ang + p.cross(fl)};
   }
-  Force act_inv(const Force& f) const {
-    return {R.transpose() * f.lin, R.transpose() * (f.ang - p.cross(f.lin))};
-  }
+  Force act_inv(const Force& f) const { return {R.transpose() * f.lin, R.transpose() * (f.ang - p.cross(f.lin))}; }
 };
 
 /// Spatial rigid-body inertia (RBDA eq. 2.63), stored as mass m, first mass
@@ -111,8 +123,17 @@ struct Inertia {
   }
 
   Force operator*(const Motion& v) const { return {m * v.lin - h.cross(v.ang), Ibar * v.ang + h.cross(v.lin)}; }
-  Inertia& operator+=(const Inertia& o) { m += o.m; h += o.h; Ibar += o.Ibar; return *this; }
-  Inertia operator+(const Inertia& o) const { Inertia r = *this; r += o; return r; }
+  Inertia& operator+=(const Inertia& o) {
+    m += o.m;
+    h += o.h;
+    Ibar += o.Ibar;
+    return *this;
+  }
+  Inertia operator+(const Inertia& o) const {
+    Inertia r = *this;
+    r += o;
+    return r;
+  }
 
   /// This inertia (given in frame B) expressed in frame A, where X = pose of B in A.
   Inertia transformed_by(const SE3& X) const {

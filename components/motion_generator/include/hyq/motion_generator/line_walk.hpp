@@ -37,10 +37,10 @@
 #include <array>
 #include <cstdint>
 
-#include "hyq/support_line/chart.hpp"
-#include "hyq/support_line/types.hpp"
 #include "hyq/model/hyq_model.hpp"
 #include "hyq/motion_generator/motion_generator.hpp"
+#include "hyq/support_line/chart.hpp"
+#include "hyq/support_line/types.hpp"
 
 namespace hyq::motion_generator {
 
@@ -55,21 +55,23 @@ enum class WalkMode : int {
 const char* to_string(WalkMode m);
 
 struct LineWalkParams {
-  double distance_m = 1.0;          ///< the trunk's travel along the line (user-given)
-  double step_m = 0.2;              ///< trunk travel of one MoveAlongLine
-  hl::StancePair first_pair = hl::StancePair::RF_LH;  ///< first stance pair (RF_LH: LiftOff14 first)
+  double distance_m = 1.0;                             ///< the trunk's travel along the line (user-given)
+  double step_m = 0.2;                                 ///< trunk travel of one MoveAlongLine
+  hl::StancePair first_pair = hl::StancePair::RF_LH;   ///< first stance pair (RF_LH: LiftOff14 first)
   std::array<double, 2> foot_x_base{0.3435, -0.3435};  ///< nominal foot x in the base frame: front, hind [m]
-  double lateral_offset_m = 0.015;  ///< left feet at +, right feet at - this from the line
-  double max_lateral_correction_m = 0.01;  ///< limit of the hind foothold's shift that puts the swing line under the CoM
-  double max_foothold_offset_m = 1.0;      ///< and of its distance from the walk's line (the bridge's half width less the landing error)
+  double lateral_offset_m = 0.015;                     ///< left feet at +, right feet at - this from the line
+  double max_lateral_correction_m =
+      0.01;  ///< limit of the hind foothold's shift that puts the swing line under the CoM
+  double max_foothold_offset_m =
+      1.0;  ///< and of its distance from the walk's line (the bridge's half width less the landing error)
   /// A swing foot lands at least this far (along the walk) ahead of the other
   /// foot of its end: the two feet of one end, 2 lateral_offset_m apart,
   /// would overlap side by side (the walk's last, shorter step put them so).
   double min_stagger_m = 0.0;
-  double full_stance_s = 1.0;       ///< the initial full stance
+  double full_stance_s = 1.0;  ///< the initial full stance
   double lift_off_s = 0.6;
-  double lift_m = 0.06;             ///< swing feet rise (above their foothold)
-  double spread_m = 0.04;           ///< and move outwards, away from the line
+  double lift_m = 0.06;    ///< swing feet rise (above their foothold)
+  double spread_m = 0.04;  ///< and move outwards, away from the line
   /// hold_heading: the trunk heads along the walk (else each lift-off keeps
   /// the yaw it has, which drifts), turned by stance_yaw_rad towards the
   /// stance pair (RF_LH: +, to the left) during each MoveAlongLine and back
@@ -79,14 +81,14 @@ struct LineWalkParams {
   /// The lift-off's spread starts only once the foot is out of contact and
   /// 1 cm up (else the path goes up and out at once).
   bool spread_when_clear = false;
-  double move_s = 1.5;              ///< MoveAlongLine, for a full step (shorter steps: proportionally, at least half)
+  double move_s = 1.5;  ///< MoveAlongLine, for a full step (shorter steps: proportionally, at least half)
   double intersection_s = 0.8;
-  double clearance_m = 0.02;        ///< LineIntersection ends this far above the foothold
+  double clearance_m = 0.02;  ///< LineIntersection ends this far above the foothold
   /// LineIntersection: the swing feet come in across the walk over the path's
   /// last part (s^3), not along a straight line (the foot passes the other
   /// foot of its end further out)
   bool pass_wide = false;
-  double touch_down_s = 0.5;        ///< descent to depth_m below the foothold
+  double touch_down_s = 0.5;  ///< descent to depth_m below the foothold
   double touch_down_depth_m = 0.03;
   double touch_down_timeout_s = 1.0;  ///< after the descent: go on without contact (counted)
   /// A foot that has made contact is held this far below where it stands,
@@ -95,7 +97,7 @@ struct LineWalkParams {
   /// grown by then: ~2 cm with the estimator's 80 N contact threshold, and
   /// the balanced pair's law reads the landed feet's support as a push)
   double touch_down_hold_depth_m = 0.005;
-  double hold_depth_m = 0.01;       ///< FullStance: the unbalanced pair's feet pressed this far down
+  double hold_depth_m = 0.01;  ///< FullStance: the unbalanced pair's feet pressed this far down
   // after a touch-down, before the next lift-off: the trunk moves along the
   // stance line to where it crosses the new one, so that the next pair takes
   // the CoM on its line (a CoM a few mm off it costs the new pair's hip a
@@ -110,13 +112,13 @@ struct LineWalkParams {
   double balanced_timeout_s = 4.0;  ///< then go on anyway (counted)
   // "position reached" (end of MoveAlongLine)
   double position_tolerance_m = 0.01;
-  double position_timeout_s = 1.0;  ///< after the trajectory; then go on (counted)
+  double position_timeout_s = 1.0;            ///< after the trajectory; then go on (counted)
   bool balanced_before_intersection = false;  ///< MoveAlongLine also waits for "balanced" (at most balanced_timeout_s)
   bool balanced_before_lift_off = false;      ///< the alignment on four feet too, before the pair changes
   // those two waits' "balanced" may be stricter (settled.*); by default the
   // lift-off's (stricter ones, 0.3 / 3.0, made the walk fail more under pushes)
-  double settled_max_L = 1.0;       ///< N m s
-  double settled_max_Ld = 6.0;      ///< N m
+  double settled_max_L = 1.0;   ///< N m s
+  double settled_max_Ld = 6.0;  ///< N m
   /// and the balancer's estimate of the external moment about the line
   /// below this (0 = not checked): a push carried by the hip (balancer
   /// external_moment.hip_share) leaves |L|, |L_dot| and d small but holds
@@ -128,18 +130,18 @@ struct LineWalkParams {
 /// estimated posture and feet), the estimated contacts and CoM, and the
 /// balancer's virtual-pendulum feedback of the same stamp.
 struct WalkInput : MotionInput {
-  std::array<bool, 4> contact{};                 ///< estimated contacts
+  std::array<bool, 4> contact{};                                    ///< estimated contacts
   Eigen::Vector3d base_linear_velocity = Eigen::Vector3d::Zero();   ///< estimated, world frame
   Eigen::Vector3d base_angular_velocity = Eigen::Vector3d::Zero();  ///< estimated, base frame
   Eigen::Vector3d com_world = Eigen::Vector3d::Zero();
-  bool balancing = false;                        ///< the balancer balances (not refused) on the commanded pair
+  bool balancing = false;  ///< the balancer balances (not refused) on the commanded pair
   double L = 0.0, L_dot = 0.0, com_line_distance = 0.0;
   double external_moment = 0.0;  ///< the balancer's estimate about the line, N m
 };
 
 struct WalkCounters {
-  std::uint32_t steps = 0;                      ///< touch-downs completed
-  std::uint32_t align_clamped = 0;              ///< alignments cut to align_max_shift_m (or lines too parallel)
+  std::uint32_t steps = 0;          ///< touch-downs completed
+  std::uint32_t align_clamped = 0;  ///< alignments cut to align_max_shift_m (or lines too parallel)
   std::uint32_t balanced_timeouts = 0;
   std::uint32_t position_timeouts = 0;
   std::uint32_t touch_down_timeouts = 0;
@@ -152,8 +154,8 @@ struct WalkCounters {
 /// the cut (or lines within ~1 degree of parallel, where no shift helps) left
 /// the CoM off the new line.
 double align_shift(const Eigen::Vector3d& stance_front, const Eigen::Vector3d& stance_hind,
-                  const Eigen::Vector3d& new_front, const Eigen::Vector3d& new_hind, const Eigen::Vector3d& com,
-                  double max_shift, bool* clamped = nullptr);
+                   const Eigen::Vector3d& new_front, const Eigen::Vector3d& new_hind, const Eigen::Vector3d& com,
+                   double max_shift, bool* clamped = nullptr);
 
 class LineWalk {
  public:
@@ -176,16 +178,16 @@ class LineWalk {
     Eigen::Vector3d p0 = Eigen::Vector3d::Zero(), p1 = Eigen::Vector3d::Zero();
     /// the part of p1 - p0 that waits until the foot is off the ground (the lift-off's spread)
     Eigen::Vector3d late = Eigen::Vector3d::Zero();
-    double late_g = 1.0;     ///< its progress in [0, 1]
+    double late_g = 1.0;  ///< its progress in [0, 1]
     /// the part of p1 - p0 across the walk that follows s^3 instead of s (the
     /// line intersection's move in: the foot stays out while it passes the
     /// other foot of its end)
     Eigen::Vector3d across = Eigen::Vector3d::Zero();
-    double late_t0 = -1.0;   ///< when it started (robot time); < 0: not yet
-    int free_steps = 0;      ///< samples in a row without contact
-    double start_z = 0.0;    ///< world height of the foot when the path began (estimated)
-    bool world = false;   ///< p0, p1 in the world frame (else the base frame)
-    bool frozen = false;  ///< on the ground: held at p_world
+    double late_t0 = -1.0;  ///< when it started (robot time); < 0: not yet
+    int free_steps = 0;     ///< samples in a row without contact
+    double start_z = 0.0;   ///< world height of the foot when the path began (estimated)
+    bool world = false;     ///< p0, p1 in the world frame (else the base frame)
+    bool frozen = false;    ///< on the ground: held at p_world
     Eigen::Vector3d p_world = Eigen::Vector3d::Zero();
   };
   void enter(WalkMode m, const WalkInput& in);
@@ -217,22 +219,22 @@ class LineWalk {
   double mode_start_ = 0.0, last_t_ = 0.0, balanced_for_ = 0.0;
   double travelled_ = 0.0, move_ = 0.0, move_duration_ = 0.0;
   int contact_steps_[2] = {0, 0};
-  bool aligning_ = false;     ///< TouchDown: both feet down, the trunk moving to the lines' crossing
+  bool aligning_ = false;  ///< TouchDown: both feet down, the trunk moving to the lines' crossing
   double align_start_ = 0.0;
   // the walk frame: origin on the line, x along the heading (horizontal)
   Eigen::Vector3d walk_origin_ = Eigen::Vector3d::Zero();
   Eigen::Matrix3d walk_R_ = Eigen::Matrix3d::Identity();  ///< walk -> world
-  Eigen::Matrix3d R_ = Eigen::Matrix3d::Identity();      ///< the trunk's orientation of this step (base -> world)
-  double surface_z_ = 0.0;                                 ///< foot-centre height of the stance feet
-  hl::VirtualVector y_lift_ = hl::VirtualVector::Zero();   ///< latched at lift-off
+  Eigen::Matrix3d R_ = Eigen::Matrix3d::Identity();       ///< the trunk's orientation of this step (base -> world)
+  double surface_z_ = 0.0;                                ///< foot-centre height of the stance feet
+  hl::VirtualVector y_lift_ = hl::VirtualVector::Zero();  ///< latched at lift-off
   bool y_lift_valid_ = false;
-  double l_nominal_ = 0.0, pitch_nominal_ = 0.0;           ///< of the first lift-off
-  double y_h_level_ = 0.0;                                 ///< y_h of a level trunk, at the latch
-  double y_yaw_target_ = 0.0;                              ///< chart yaw of the heading latched
-  bool turn_pending_ = false;                              ///< the latched heading is set at the MoveAlongLine
-  bool reached_ = false;                                   ///< MoveAlongLine: the position was reached
+  double l_nominal_ = 0.0, pitch_nominal_ = 0.0;  ///< of the first lift-off
+  double y_h_level_ = 0.0;                        ///< y_h of a level trunk, at the latch
+  double y_yaw_target_ = 0.0;                     ///< chart yaw of the heading latched
+  bool turn_pending_ = false;                     ///< the latched heading is set at the MoveAlongLine
+  bool reached_ = false;                          ///< MoveAlongLine: the position was reached
   double latch_t_ = 0.0;
-  std::array<Eigen::Vector3d, 2> swing_q_{};               ///< swing legs' joint references
+  std::array<Eigen::Vector3d, 2> swing_q_{};  ///< swing legs' joint references
   hl::MotionVector y_m_from_ = hl::MotionVector::Zero(), y_m_to_ = hl::MotionVector::Zero();
   std::array<SwingPath, 2> swing_{};
   std::array<Eigen::Vector3d, 2> foothold_{};

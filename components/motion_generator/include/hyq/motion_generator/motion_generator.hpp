@@ -20,10 +20,10 @@
 #include <string>
 #include <vector>
 
+#include "hyq/model/hyq_model.hpp"
 #include "hyq/support_line/chart.hpp"
 #include "hyq/support_line/motion_mode.hpp"
 #include "hyq/support_line/types.hpp"
-#include "hyq/model/hyq_model.hpp"
 
 namespace hyq::motion_generator {
 
@@ -42,10 +42,10 @@ struct Phase {
   PhaseKind kind = PhaseKind::FullStance;
   hl::StancePair pair = hl::StancePair::RF_LH;  ///< stance pair (LiftOff, Balance, TouchDown)
   double duration_s = 1.0;
-  double swing_lift_m = 0.10;    ///< LiftOff: swing feet rise (world z)
-  double swing_spread_m = 0.0;   ///< LiftOff: and move outwards (away from the body's sagittal plane)
-  double trunk_l_offset_m = 0.0; ///< LiftOff: change of the virtual leg length (trunk height) over the phase
-  std::vector<YhKeypoint> y_h;   ///< Balance: reference keypoints (empty: hold)
+  double swing_lift_m = 0.10;     ///< LiftOff: swing feet rise (world z)
+  double swing_spread_m = 0.0;    ///< LiftOff: and move outwards (away from the body's sagittal plane)
+  double trunk_l_offset_m = 0.0;  ///< LiftOff: change of the virtual leg length (trunk height) over the phase
+  std::vector<YhKeypoint> y_h;    ///< Balance: reference keypoints (empty: hold)
   double sine_amplitude = 0.0, sine_frequency_hz = 0.0, sine_start_s = 0.0, sine_end_s = 0.0;
 };
 
@@ -55,22 +55,22 @@ struct MotionParams {
 };
 
 struct MotionInput {
-  double t_s = 0.0;                 ///< robot time
-  hm::ConfigVector q;               ///< estimated base pose + measured joints
+  double t_s = 0.0;                             ///< robot time
+  hm::ConfigVector q;                           ///< estimated base pose + measured joints
   std::array<Eigen::Vector3d, 4> feet_world{};  ///< estimated
 };
 
 struct MotionOutput {
   PhaseKind kind = PhaseKind::FullStance;
   int phase = 0;
-  bool finished = false;            ///< past the last phase (its last output is held)
-  bool balancing = false;           ///< a stance pair is commanded
+  bool finished = false;   ///< past the last phase (its last output is held)
+  bool balancing = false;  ///< a stance pair is commanded
   hl::StancePair pair = hl::StancePair::RF_LH;
   hl::MotionMode paper_mode = hl::MotionMode::FullStance;  ///< the paper's Fig. 3 name
   hl::PreviewWindow preview;
   hl::MotionVector y_m_ref = hl::MotionVector::Zero(), yd_m_ref = hl::MotionVector::Zero(),
                    ydd_m_ff = hl::MotionVector::Zero();
-  double y_h_ref = 0.0;             ///< y_d now
+  double y_h_ref = 0.0;  ///< y_d now
   bool ik_failed = false;
 };
 

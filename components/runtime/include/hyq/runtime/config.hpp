@@ -48,8 +48,7 @@ class Config {
   T get(const std::string& key, const T& fallback) const;
   // A fixed-size list of numbers.
   std::vector<double> get_vector(const std::string& key, std::size_t size) const;
-  std::vector<double> get_vector(const std::string& key, std::size_t size,
-                                 const std::vector<double>& fallback) const;
+  std::vector<double> get_vector(const std::string& key, std::size_t size, const std::vector<double>& fallback) const;
   // A sub-tree, keeping the file name for errors.
   Config child(const std::string& key) const;
 

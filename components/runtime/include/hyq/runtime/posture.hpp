@@ -14,8 +14,8 @@
 namespace hyq::runtime {
 
 struct Posture {
-  Eigen::Vector3d base_position = Eigen::Vector3d::Zero();                 ///< world [m]
-  Eigen::Quaterniond base_orientation = Eigen::Quaterniond::Identity();    ///< base -> world
+  Eigen::Vector3d base_position = Eigen::Vector3d::Zero();                ///< world [m]
+  Eigen::Quaterniond base_orientation = Eigen::Quaterniond::Identity();   ///< base -> world
   Eigen::Matrix<double, 12, 1> q = Eigen::Matrix<double, 12, 1>::Zero();  ///< lf_haa ... rh_kfe [rad]
 };
 

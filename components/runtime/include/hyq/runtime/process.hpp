@@ -44,13 +44,13 @@ class StartupError : public std::runtime_error {
 };
 
 struct CommandLine {
-  std::string name;                    // instance name (default: the process kind)
-  std::string config_path;             // --config
-  std::vector<std::string> overrides;  // --set KEY=VALUE
-  int domain = -1;                     // --domain (default: $HYQ_DOMAIN or 0)
-  std::string profile = "hyq";         // --profile: participant profile name
-  std::string qos_file;                // --qos-file (default: config/dds/hyq_qos.xml)
-  std::string log_level = "info";      // --log-level
+  std::string name;                       // instance name (default: the process kind)
+  std::string config_path;                // --config
+  std::vector<std::string> overrides;     // --set KEY=VALUE
+  int domain = -1;                        // --domain (default: $HYQ_DOMAIN or 0)
+  std::string profile = "hyq";            // --profile: participant profile name
+  std::string qos_file;                   // --qos-file (default: config/dds/hyq_qos.xml)
+  std::string log_level = "info";         // --log-level
   std::optional<std::uint32_t> strength;  // --strength: ownership strength of this instance's writers
   // --discovery-server ADDR:PORT[;ADDR:PORT...]: discover the other participants
   // through these Fast DDS discovery servers (a CLIENT of each; the position
@@ -82,18 +82,15 @@ class Process {
 
   // Endpoints from the topic's profile family: "<family>.writer" and
   // "<family>.<reader_suffix>" ("reader" or "record.reader").
-  eprosima::fastdds::dds::DataWriter* create_writer(const TopicInfo& topic,
-                                                    eprosima::fastdds::dds::TypeSupport type);
-  eprosima::fastdds::dds::DataReader* create_reader(const TopicInfo& topic,
-                                                    eprosima::fastdds::dds::TypeSupport type,
+  eprosima::fastdds::dds::DataWriter* create_writer(const TopicInfo& topic, eprosima::fastdds::dds::TypeSupport type);
+  eprosima::fastdds::dds::DataReader* create_reader(const TopicInfo& topic, eprosima::fastdds::dds::TypeSupport type,
                                                     const std::string& reader_suffix = "reader");
   template <class PubSub>
   Writer<PubSub> make_writer(const TopicInfo& topic) {
     return Writer<PubSub>(create_writer(topic, eprosima::fastdds::dds::TypeSupport(new PubSub())));
   }
   template <class PubSub>
-  eprosima::fastdds::dds::DataReader* reader_for(const TopicInfo& topic,
-                                                 const std::string& suffix = "reader") {
+  eprosima::fastdds::dds::DataReader* reader_for(const TopicInfo& topic, const std::string& suffix = "reader") {
     return create_reader(topic, eprosima::fastdds::dds::TypeSupport(new PubSub()), suffix);
   }
 
@@ -121,8 +118,7 @@ class Process {
   static std::string config_path(const std::string& relative);
 
  private:
-  eprosima::fastdds::dds::Topic* topic_for(const TopicInfo& topic,
-                                           eprosima::fastdds::dds::TypeSupport& type);
+  eprosima::fastdds::dds::Topic* topic_for(const TopicInfo& topic, eprosima::fastdds::dds::TypeSupport& type);
   void status_loop();
   void apply_discovery(eprosima::fastdds::dds::DomainParticipantQos& pqos);
   // Logs a warning when an endpoint meets a remote one of incompatible QoS
@@ -166,10 +162,8 @@ class Process {
 // ConfigError (printed as one line: "<kind>: error: <file>: <problem>").
 // adjust, if given, may change the parsed common options before the Process
 // is built (e.g. a runner choosing its own domain).
-int run_process(const std::string& kind, int argc, char** argv,
-                const std::function<void(CLI::App&)>& add_options,
-                const std::function<int(Process&)>& body,
-                const std::function<void(CommandLine&)>& adjust = {});
+int run_process(const std::string& kind, int argc, char** argv, const std::function<void(CLI::App&)>& add_options,
+                const std::function<int(Process&)>& body, const std::function<void(CommandLine&)>& adjust = {});
 
 // True for a dotted-quad IPv4 address (the discovery settings' addresses).
 bool is_ipv4_address(const std::string& address);

@@ -1,8 +1,8 @@
 #pragma once
 // Typed writers and readers over Fast DDS, created from XML profiles by
 // hyq::runtime::Process. T is a fastddsgen PubSubType (T::type the message).
-#include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/core/condition/StatusCondition.hpp>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -10,10 +10,10 @@
 
 #include <atomic>
 #include <chrono>
-#include <thread>
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <thread>
 
 namespace hyq::runtime {
 

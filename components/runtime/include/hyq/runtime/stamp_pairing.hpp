@@ -41,7 +41,8 @@ class StampPairer {
   bool offer(const X& x, Side<X> own, Side<Y> other, Y& partner) {
     const std::uint64_t stamp = x.header().stamp_ns();
     for (std::size_t i = 0; i < other.n; ++i)
-      if (other.ring[i].header().stamp_ns() == stamp && other.ring[i].header().session_id() == x.header().session_id()) {
+      if (other.ring[i].header().stamp_ns() == stamp &&
+          other.ring[i].header().session_id() == x.header().session_id()) {
         partner = other.ring[i];
         drop_up_to(other, stamp);
         drop_up_to(own, stamp);

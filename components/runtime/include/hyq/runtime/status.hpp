@@ -4,20 +4,20 @@
 // Updated from the process's loop, published from the runtime's status
 // thread; nothing here allocates after the counters are registered.
 #include <array>
-#include <type_traits>
-#include <cstring>
 #include <atomic>
 #include <cstdint>
+#include <cstring>
 #include <mutex>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 #include "hyq/runtime/loop_stats.hpp"
 
 namespace hyq::msg {
 class Status;
 class LockstepProgress;
-}
+}  // namespace hyq::msg
 
 namespace hyq::runtime {
 
@@ -45,9 +45,7 @@ class StatusBoard {
     std::memcpy(&out, ids.data(), sizeof out);
     return out;
   }
-  void increment(CounterId id, std::uint64_t n = 1) {
-    counters_[id].fetch_add(n, std::memory_order_relaxed);
-  }
+  void increment(CounterId id, std::uint64_t n = 1) { counters_[id].fetch_add(n, std::memory_order_relaxed); }
   // For gauges reported beside the counters (e.g. a latency percentile).
   void set(CounterId id, std::uint64_t value) { counters_[id].store(value, std::memory_order_relaxed); }
   std::uint64_t counter(CounterId id) const { return counters_[id].load(std::memory_order_relaxed); }

@@ -65,9 +65,8 @@ class ScheduledInput final : public StepInput {
   using Msg = typename PubSub::type;
   using Convert = bool (*)(const Msg&, T&);
 
-  ScheduledInput(std::string what, Process& p, const TopicInfo& topic, std::uint64_t delay_ns,
-                 std::uint64_t period_ns, Convert convert, StatusBoard::CounterId rejected,
-                 const std::string& reader_profile = "stream.reader")
+  ScheduledInput(std::string what, Process& p, const TopicInfo& topic, std::uint64_t delay_ns, std::uint64_t period_ns,
+                 Convert convert, StatusBoard::CounterId rejected, const std::string& reader_profile = "stream.reader")
       : StepInput(std::move(what)),
         reader_(p.reader_for<PubSub>(topic, reader_profile)),
         status_(p.status()),
@@ -137,8 +136,10 @@ class StampedInput final : public StepInput {
     while (pending_.pop_due(stamp, due_)) keep_newest(due_.msg);
     while (reader_.take(in_)) {
       if (in_.header().session_id() != session_) continue;
-      if (in_.header().stamp_ns() <= stamp) keep_newest(in_);
-      else if (!pending_.push({in_.header().stamp_ns(), in_}) && dropped_) status_.increment(*dropped_);
+      if (in_.header().stamp_ns() <= stamp)
+        keep_newest(in_);
+      else if (!pending_.push({in_.header().stamp_ns(), in_}) && dropped_)
+        status_.increment(*dropped_);
     }
     return ready(stamp);
   }

@@ -18,7 +18,8 @@ inline constexpr TopicInfo joint_state{"hyq/robot/joint_state", "hyq::msg::Joint
 inline constexpr TopicInfo imu{"hyq/robot/imu", "hyq::msg::Imu", "robot"};
 inline constexpr TopicInfo torque_command{"hyq/robot/torque_command", "hyq::msg::TorqueCommand", "command"};
 inline constexpr TopicInfo base_state{"hyq/estimator/base_state", "hyq::msg::BaseState", "estimate"};
-inline constexpr TopicInfo impedance_reference{"hyq/balancer/impedance_reference", "hyq::msg::ImpedanceReference", "control"};
+inline constexpr TopicInfo impedance_reference{"hyq/balancer/impedance_reference", "hyq::msg::ImpedanceReference",
+                                               "control"};
 inline constexpr TopicInfo balancer_state{"hyq/balancer/state", "hyq::msg::BalancerState", "control"};
 inline constexpr TopicInfo motion_command{"hyq/motion/command", "hyq::msg::MotionCommand", "control"};
 inline constexpr TopicInfo ground_truth{"hyq/sim/ground_truth", "hyq::msg::GroundTruth", "truth"};
@@ -30,9 +31,16 @@ inline constexpr TopicInfo lockstep_progress{"hyq/system/lockstep_progress", "hy
 
 // The topics a trace records. Not hyq/system/lockstep_progress: it paces a
 // lockstep backend (docs/lockstep.md) and says nothing about the robot.
-inline constexpr std::array<TopicInfo, 11> kAllTopics{
-    topic::joint_state,  topic::imu,          topic::torque_command, topic::base_state,
-    topic::impedance_reference, topic::balancer_state, topic::motion_command,
-    topic::ground_truth, topic::disturbance,  topic::sim_control,    topic::status};
+inline constexpr std::array<TopicInfo, 11> kAllTopics{topic::joint_state,
+                                                      topic::imu,
+                                                      topic::torque_command,
+                                                      topic::base_state,
+                                                      topic::impedance_reference,
+                                                      topic::balancer_state,
+                                                      topic::motion_command,
+                                                      topic::ground_truth,
+                                                      topic::disturbance,
+                                                      topic::sim_control,
+                                                      topic::status};
 
 }  // namespace hyq::runtime

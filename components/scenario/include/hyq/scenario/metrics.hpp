@@ -25,8 +25,8 @@ struct TruthSample {
   Eigen::Vector3d base_linear_velocity = Eigen::Vector3d::Zero();  ///< world
   Eigen::Vector3d com_position = Eigen::Vector3d::Zero();
   std::array<bool, 4> foot_contact{};
-  std::array<Eigen::Vector3d, 4> feet_position{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
-                                               Eigen::Vector3d::Zero()};  ///< world
+  std::array<Eigen::Vector3d, 4> feet_position{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                               Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  ///< world
   bool non_foot_contact = false;
   bool self_contact = false;  ///< two of the robot's own bodies touch
 };
@@ -34,8 +34,8 @@ struct TruthSample {
 // One balancer state (hyq/balancer/state), as the metrics need it.
 struct BalancerSample {
   std::uint64_t stamp_ns = 0;
-  int mode = 0;          ///< hyq::msg::BalancerMode value
-  int stance_pair = 0;   ///< hyq::msg::StancePair value: 0 none, 1 LF-RH, 2 RF-LH
+  int mode = 0;         ///< hyq::msg::BalancerMode value
+  int stance_pair = 0;  ///< hyq::msg::StancePair value: 0 none, 1 LF-RH, 2 RF-LH
   double L = 0, L_dot = 0, y_p = 0, y_h = 0, y_c = 0, com_line_distance = 0;
 };
 
@@ -178,7 +178,7 @@ class TrackingMetrics {
 // newest motion command not after it.
 struct BridgeGeometry {
   double start_x = 0.0, length = 1.5, width = 0.06, height = 0.6;  ///< m; the bridge along +x centred on y = 0
-  double foot_radius = 0.0;  ///< the URDF's foot sphere
+  double foot_radius = 0.0;                                        ///< the URDF's foot sphere
 };
 
 struct ModeSample {
@@ -208,7 +208,10 @@ class WalkMetrics {
   /// joint limit while walking (in the in-line posture the stance HAA joints
   /// work close to their adduction stop; how close bounds the pushes the walk
   /// can take).
-  void set_joint_limits(const JointLimits& l) { limits_ = l; has_limits_ = true; }
+  void set_joint_limits(const JointLimits& l) {
+    limits_ = l;
+    has_limits_ = true;
+  }
   void add_joints(const JointSample& s) { joints_.push_back(s); }
   void write(Metrics& m) const;
   /// Metric-name suffix of a motion mode: FS, LO14, MAL23, LI14, TD14, LO23, MAL14, LI23, TD23, BAL.
@@ -221,7 +224,8 @@ class WalkMetrics {
   };
   Span write_timing(const std::vector<ModeSample>& modes, Metrics& m) const;
   void write_mode_peaks(const std::vector<ModeSample>& modes, const std::vector<BalancerSample>& bal, Metrics& m) const;
-  void write_swing_touches(const std::vector<ModeSample>& modes, const std::vector<TruthSample>& truth, Metrics& m) const;
+  void write_swing_touches(const std::vector<ModeSample>& modes, const std::vector<TruthSample>& truth,
+                           Metrics& m) const;
   void write_joint_margins(const std::vector<BalancerSample>& bal, const Span& span, Metrics& m) const;
   void write_bridge_contacts(const std::vector<TruthSample>& truth, Metrics& m) const;
   BridgeGeometry bridge_;
@@ -236,7 +240,7 @@ class WalkMetrics {
 
 struct Criterion {
   std::string metric;
-  std::string op;     // "equals", "max", "min"
+  std::string op;  // "equals", "max", "min"
   Value value;
 };
 

@@ -23,17 +23,17 @@ namespace hyq::scenario {
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 
 struct PostureKeyframe {
-  double t_s = 0.0;                                   ///< reached at this time
-  Vector6d trunk = Vector6d::Zero();                  ///< x, y, z (m), roll, pitch, yaw (rad), stance frame
-  std::array<Eigen::Vector3d, 4> foot_offset{};       ///< per foot (lf, rf, lh, rh), stance frame, m
-  model::StanceSet stance{true, true, true, true};    ///< feet that carry the weight from this keyframe on
+  double t_s = 0.0;                                 ///< reached at this time
+  Vector6d trunk = Vector6d::Zero();                ///< x, y, z (m), roll, pitch, yaw (rad), stance frame
+  std::array<Eigen::Vector3d, 4> foot_offset{};     ///< per foot (lf, rf, lh, rh), stance frame, m
+  model::StanceSet stance{true, true, true, true};  ///< feet that carry the weight from this keyframe on
 };
 
 struct PostureSway {
   double start_s = 0.0, end_s = 0.0;
   Vector6d amplitude = Vector6d::Zero();  ///< same axes as PostureKeyframe::trunk
   double frequency_hz = 0.5;
-  double ramp_s = 1.0;                    ///< amplitude fades in and out over this time
+  double ramp_s = 1.0;  ///< amplitude fades in and out over this time
 };
 
 struct PostureSample {
@@ -42,7 +42,7 @@ struct PostureSample {
   model::JointVector tau_ff = model::JointVector::Zero();
   model::StanceSet stance{true, true, true, true};
   Vector6d trunk = Vector6d::Zero();
-  bool ok = false;           ///< false: IK failed (q_des then holds the last good targets)
+  bool ok = false;  ///< false: IK failed (q_des then holds the last good targets)
   int failed_leg = -1;
 };
 
@@ -51,8 +51,8 @@ class PostureScript {
   // q_nominal: the joint posture that defines the stance frame (feet fixed).
   // Throws std::invalid_argument for unordered keyframes or an unreachable
   // keyframe (checked at every keyframe and at the sway extremes).
-  PostureScript(const model::Model& model, const model::JointVector& q_nominal,
-                std::vector<PostureKeyframe> keyframes, std::vector<PostureSway> sways = {});
+  PostureScript(const model::Model& model, const model::JointVector& q_nominal, std::vector<PostureKeyframe> keyframes,
+                std::vector<PostureSway> sways = {});
 
   // Targets at script time t (s). Before the first keyframe the first is
   // held; after the last, the last.

@@ -31,7 +31,7 @@ struct SupportLine {
 };
 /// up_world: unit vector against gravity.
 SupportLine make_support_line(const Eigen::Vector3d& foot_front, const Eigen::Vector3d& foot_hind,
-                            const Eigen::Vector3d& up_world = Eigen::Vector3d::UnitZ());
+                              const Eigen::Vector3d& up_world = Eigen::Vector3d::UnitZ());
 
 /// Chart coordinates y of configuration q (y_0 = 0): y_p = leg angle, y_h =
 /// (torso angle) - y_p, s, l, pitch, yaw, swing joints. Equal to eqs. 3-4 of
@@ -44,7 +44,7 @@ void trunk_pose_from_virtual(const SupportLine& line, const VirtualVector& y, Ei
 /// feet p_fi(y) in base coordinates (branch of q_branch), swing joints from y.
 /// Returns the first IK failure (Ok if none); q_out is filled in any case.
 model::IkStatus configuration_from_virtual(const model::Model& model, const SupportLine& line, StancePair pair,
-                                         const VirtualVector& y, const model::JointVector& q_branch,
-                                         model::ConfigVector& q_out);
+                                           const VirtualVector& y, const model::JointVector& q_branch,
+                                           model::ConfigVector& q_out);
 
 }  // namespace hyq::support_line

@@ -28,8 +28,8 @@ constexpr bool in_walk_sequence(MotionMode m) { return m >= MotionMode::LiftOff1
 constexpr bool is_touch_down(MotionMode m) { return m == MotionMode::TouchDown14 || m == MotionMode::TouchDown23; }
 /// Moving along the line or towards the line intersection: no swing foot may touch.
 constexpr bool is_moving(MotionMode m) {
-  return m == MotionMode::MoveAlongLine23 || m == MotionMode::LineIntersection14 ||
-         m == MotionMode::MoveAlongLine14 || m == MotionMode::LineIntersection23;
+  return m == MotionMode::MoveAlongLine23 || m == MotionMode::LineIntersection14 || m == MotionMode::MoveAlongLine14 ||
+         m == MotionMode::LineIntersection23;
 }
 /// The stance pair of a mode of the walk's sequence: RF-LH while the 14 legs are lifted.
 constexpr StancePair stance_pair(MotionMode m) {

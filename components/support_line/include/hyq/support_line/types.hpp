@@ -43,7 +43,7 @@ enum class StancePair : int {
 };
 
 struct StanceLegs {
-  model::Leg front, hind;     ///< stance feet 1 and 2
+  model::Leg front, hind;           ///< stance feet 1 and 2
   std::array<model::Leg, 2> swing;  ///< in leg order
 };
 StanceLegs stance_legs(StancePair pair);

@@ -77,8 +77,8 @@ struct Statistics {
 struct ChunkIndex {
   std::uint64_t message_start_time = 0;
   std::uint64_t message_end_time = 0;
-  std::uint64_t chunk_start_offset = 0;  // file offset of the Chunk record
-  std::uint64_t chunk_length = 0;        // whole record, opcode and length included
+  std::uint64_t chunk_start_offset = 0;                          // file offset of the Chunk record
+  std::uint64_t chunk_length = 0;                                // whole record, opcode and length included
   std::map<std::uint16_t, std::uint64_t> message_index_offsets;  // channel -> file offset
   std::uint64_t message_index_length = 0;
   std::string compression;

@@ -46,25 +46,22 @@ class Writer {
 
   // Creates PATH.part (replacing a stale one) and writes Magic and Header.
   // Throws Error naming the file if it cannot be created.
-  void open(const std::string& path, const std::string& profile = "",
-            const std::string& library = "hyq_recorder");
+  void open(const std::string& path, const std::string& profile = "", const std::string& library = "hyq_recorder");
 
   // Registers a schema and returns its id (1, 2, ...). Adding the same
   // name/encoding/data again returns the existing id.
-  std::uint16_t add_schema(std::string_view name, std::string_view encoding,
-                           std::string_view data);
+  std::uint16_t add_schema(std::string_view name, std::string_view encoding, std::string_view data);
 
   // Registers a channel and returns its id (1, 2, ...). schema_id is 0 (no
   // schema) or an id from add_schema(); anything else throws
   // std::invalid_argument.
-  std::uint16_t add_channel(std::string_view topic, std::string_view message_encoding,
-                            std::uint16_t schema_id,
+  std::uint16_t add_channel(std::string_view topic, std::string_view message_encoding, std::uint16_t schema_id,
                             const std::map<std::string, std::string>& metadata = {});
 
   // Appends one Message record. Does not allocate in the steady state.
   // Throws std::invalid_argument for an unknown channel, Error on I/O errors.
-  void write(std::uint16_t channel_id, std::uint32_t sequence, std::uint64_t log_time_ns,
-             std::uint64_t publish_time_ns, const std::uint8_t* data, std::size_t size);
+  void write(std::uint16_t channel_id, std::uint32_t sequence, std::uint64_t log_time_ns, std::uint64_t publish_time_ns,
+             const std::uint8_t* data, std::size_t size);
 
   // Flushes the last chunk, writes Data End, the summary and the Footer,
   // closes and renames PATH.part to PATH. No-op if not open.
