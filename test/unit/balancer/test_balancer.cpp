@@ -49,7 +49,8 @@ TEST(Balancer, StandingPostureOutputs) {
     EXPECT_GT(out.G_v, 0.0);
     EXPECT_NEAR(out.T_c * out.T_c, out.T_c2, 1e-12);
     EXPECT_EQ(out.y_c, 0.0);
-    EXPECT_DOUBLE_EQ(out.pole, hb::BalancerParams{}.pole);
+    // the poles at -pole_factor / T_c (the shipped tuning)
+    EXPECT_DOUBLE_EQ(out.pole, hb::BalancerParams{}.pole_factor / out.T_c);
     // Holding the posture: q_vip = q, q_dot_vip = 0.
     EXPECT_LT((out.q_vip - q.tail<hm::kNumJoints>()).norm(), 1e-10);
     EXPECT_LT(out.qd_vip.norm(), 1e-12);

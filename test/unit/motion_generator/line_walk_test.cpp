@@ -182,7 +182,8 @@ TEST(LineWalk, ModesFollowThePapersStateMachine) {
 }
 
 TEST(LineWalk, TheTrunkTravelsTheDistanceAlongTheLine) {
-  const WalkRun r = walk(walk_params(1.0));
+  const mg::LineWalkParams p = walk_params(1.0);
+  const WalkRun r = walk(p);
   ASSERT_EQ(r.final_mode, mg::WalkMode::Done);
   EXPECT_NEAR(r.travelled, 1.0, 1e-9);
   EXPECT_NEAR(r.base_end.x() - r.base_start.x(), 1.0, 0.02);
@@ -191,12 +192,13 @@ TEST(LineWalk, TheTrunkTravelsTheDistanceAlongTheLine) {
   // the trunk sideways by a few mm per step)
   EXPECT_NEAR(r.base_end.y(), 0.0, 0.015);
   // the feet moved forward by the distance on average, each within a step
-  // of it (five steps: the last pair put down ends a step ahead)
+  // of it (five steps: the last pair put down ends a step ahead), and the
+  // stagger that keeps the feet of one end from landing side by side
   const IdealRobot start;
   double mean = 0;
   for (int f = 0; f < 4; ++f) {
     const double dx = r.feet_end[f].x() - start.feet[f].x();
-    EXPECT_NEAR(dx, 1.0, 0.2 + 0.01) << "foot " << f;
+    EXPECT_NEAR(dx, 1.0, p.step_m + p.min_stagger_m + 0.01) << "foot " << f;
     mean += dx / 4;
   }
   EXPECT_NEAR(mean, 1.0, 0.01);
@@ -318,6 +320,7 @@ TEST(LineWalk, TheFeetOfOneEndNeverStandSideBySide) {
   for (const double distance : {0.44, 0.645, 0.85}) {
     SCOPED_TRACE(distance);
     mg::LineWalkParams p = walk_params(distance);
+    p.min_stagger_m = 0.0;
     const WalkRun r0 = walk(p);
     least_without = std::min(least_without, r0.min_stagger_down);
     p.min_stagger_m = 0.08;
@@ -334,6 +337,7 @@ TEST(LineWalk, TheFeetOfOneEndNeverStandSideBySide) {
 // would have.
 TEST(LineWalk, PassWideKeepsASwingFootOutWhilePassingTheOtherFootOfItsEnd) {
   mg::LineWalkParams p = walk_params(0.6);
+  p.pass_wide = false;
   const WalkRun straight = walk(p);
   p.pass_wide = true;
   const WalkRun wide = walk(p);

@@ -44,8 +44,8 @@ const char* to_string(Feedforward f);
 struct BalancerParams {
   /// Closed-loop pole p [1/s] (all four at -p): p = pole_factor / T_c when
   /// pole_factor > 0, else p = pole.
-  double pole = 10.0;
-  double pole_factor = 0.0;
+  double pole = 7.5;
+  double pole_factor = 2.0;
   double min_abs_G_v = 1e-3;                ///< [m/rad] refuse below
   double min_T_c2 = 1e-4;                   ///< [s^2] refuse below (T_c^2 <= 0: cannot balance)
   double min_foot_distance = 0.1;           ///< [m] stance feet apart
@@ -53,7 +53,7 @@ struct BalancerParams {
   Feedforward feedforward = Feedforward::InverseDynamics;
   /// Impedance gains per joint (haa, hfe, kfe), stance and swing legs.
   Eigen::Vector3d kp_stance{400.0, 400.0, 400.0}, kd_stance{12.0, 12.0, 12.0};
-  Eigen::Vector3d kp_swing{400.0, 400.0, 400.0}, kd_swing{12.0, 12.0, 12.0};
+  Eigen::Vector3d kp_swing{400.0, 400.0, 400.0}, kd_swing{8.0, 8.0, 4.0};
   /// K_B of eq. 20 (diagonal) [N m s^2 / rad], for Feedforward::Paper.
   Eigen::Vector3d kb_stance{1.0, 1.0, 0.5}, kb_swing{0.2, 0.2, 0.1};
   /// Motion controller PD on y_m (types.hpp order) [1/s^2], [1/s]; zero = y_ddot_m,ff only.
@@ -64,13 +64,13 @@ struct BalancerParams {
   /// v (weighted_virtual_velocity) with these standard deviations of the base
   /// linear velocity [m/s], base angular velocity [rad/s] and joint rates
   /// [rad/s] (noisy encoder rates then count less than the estimator's twist).
-  double sigma_base_linear = 0.0, sigma_base_angular = 0.0, sigma_joint_rate = 0.0;
+  double sigma_base_linear = 0.005, sigma_base_angular = 0.005, sigma_joint_rate = 0.05;
   /// External moment about the support line (a push, a cable): a momentum
   /// observer estimates it from L and the gravity moment, L_dot = -m g d + M,
   /// and the law uses L_dot with M included, so a constant push is carried
   /// by leaning the whole robot (y_p) instead of bending the hip (y_h).
   /// Observer poles both at -observer_bandwidth [1/s]; 0 = off (M = 0).
-  double observer_bandwidth = 0.0;
+  double observer_bandwidth = 2.0;
   double max_external_moment = 50.0;  ///< [N m] the estimate is clamped to +-this
   /// Share of M_hat the hip carries: the hip command becomes
   /// y_c + hip_share M_hat / (m g G_v), the hip offset that at constant L
@@ -86,7 +86,7 @@ struct BalancerParams {
   /// blends from the last one of the old pair to the new pair's over this
   /// long (smoothstep), so the legs that were carrying the robot are not
   /// unloaded in one cycle; 0 = off (the paper: an abrupt switch).
-  double load_transfer_s = 0.0;
+  double load_transfer_s = 0.15;
 };
 
 /// Momentum observer of the external moment M about the support line:

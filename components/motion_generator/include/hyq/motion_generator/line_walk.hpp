@@ -67,11 +67,11 @@ struct LineWalkParams {
   /// A swing foot lands at least this far (along the walk) ahead of the other
   /// foot of its end: the two feet of one end, 2 lateral_offset_m apart,
   /// would overlap side by side (the walk's last, shorter step put them so).
-  double min_stagger_m = 0.0;
-  double full_stance_s = 1.0;  ///< the initial full stance
+  double min_stagger_m = 0.06;
+  double full_stance_s = 0.05;  ///< the initial full stance
   double lift_off_s = 0.6;
   double lift_m = 0.06;    ///< swing feet rise (above their foothold)
-  double spread_m = 0.04;  ///< and move outwards, away from the line
+  double spread_m = 0.10;  ///< and move outwards, away from the line
   /// hold_heading: the trunk heads along the walk (else each lift-off keeps
   /// the yaw it has, which drifts), turned by stance_yaw_rad towards the
   /// stance pair (RF_LH: +, to the left) during each MoveAlongLine and back
@@ -87,7 +87,7 @@ struct LineWalkParams {
   /// LineIntersection: the swing feet come in across the walk over the path's
   /// last part (s^3), not along a straight line (the foot passes the other
   /// foot of its end further out)
-  bool pass_wide = false;
+  bool pass_wide = true;
   double touch_down_s = 0.5;  ///< descent to depth_m below the foothold
   double touch_down_depth_m = 0.03;
   double touch_down_timeout_s = 1.0;  ///< after the descent: go on without contact (counted)
