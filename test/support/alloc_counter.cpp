@@ -16,6 +16,7 @@ std::atomic<long> g_news{0};
 std::atomic<long> g_mallocs{0};
 }  // namespace
 
+#if HYQ_ALLOCATION_COUNTING
 void* operator new(std::size_t n) {
   g_news.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(n ? n : 1)) return p;
@@ -69,6 +70,8 @@ int posix_memalign(void** out, std::size_t a, std::size_t n) {
   return *out ? 0 : ENOMEM;
 }
 }
+
+#endif  // HYQ_ALLOCATION_COUNTING
 
 namespace hyq::test {
 long new_calls() { return g_news.load(); }

@@ -13,6 +13,7 @@ namespace {
 using namespace esttest;
 
 TEST(NoAllocation, CountersWork) {
+  HYQ_SKIP_WITHOUT_ALLOCATION_COUNTING();
   AllocationCount c;
   auto* p = new std::vector<int>(100);
   Eigen::VectorXd x(1000);
@@ -23,6 +24,7 @@ TEST(NoAllocation, CountersWork) {
 }
 
 TEST(NoAllocation, Step) {
+  HYQ_SKIP_WITHOUT_ALLOCATION_COUNTING();
   for (bool imu : {true, false}) {
     synth::Config cfg;
     cfg.noise = synth::Noise::realistic();

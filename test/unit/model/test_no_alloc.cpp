@@ -7,6 +7,7 @@
 using hyq::test::AllocationCount;
 
 TEST(NoAllocation, CountersWork) {
+  HYQ_SKIP_WITHOUT_ALLOCATION_COUNTING();
   AllocationCount c;
   auto* p = new std::vector<int>(100);
   Eigen::VectorXd x(1000);
@@ -17,6 +18,7 @@ TEST(NoAllocation, CountersWork) {
 }
 
 TEST(NoAllocation, HotCalls) {
+  HYQ_SKIP_WITHOUT_ALLOCATION_COUNTING();
   const hm::Model& m = testutil::hyq_model();
   hm::Data d(m);
   std::mt19937 rng(40);
