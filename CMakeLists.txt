@@ -27,7 +27,10 @@ option(HYQ_BENCHMARKS "Build the benchmarks (test/bench)" ON)
 # HYQ_SANITIZE: "address,undefined" or "thread" (CMakePresets.json, deploy/hyq check).
 set(HYQ_SANITIZE "" CACHE STRING "Sanitizers to build with (-fsanitize=...)")
 if(HYQ_SANITIZE)
-  add_compile_options(-fsanitize=${HYQ_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # GCC's maybe-uninitialized analysis misfires on sanitizer-instrumented code
+  # (std::regex, std::function); the release build keeps the warning.
+  add_compile_options(-fsanitize=${HYQ_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all
+                      -Wno-maybe-uninitialized)
   add_link_options(-fsanitize=${HYQ_SANITIZE})
 endif()
 

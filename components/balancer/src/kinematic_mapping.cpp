@@ -13,14 +13,6 @@ namespace hyq::balancer {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-inline double wrap_angle(double x) { return (x > kPi || x <= -kPi) ? std::remainder(x, 2.0 * kPi) : x; }
-
-inline Eigen::Matrix3d rot_x(double t) { return Eigen::AngleAxisd(t, Eigen::Vector3d::UnitX()).toRotationMatrix(); }
-inline Eigen::Matrix3d rot_y(double t) { return Eigen::AngleAxisd(t, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
-inline Eigen::Matrix3d rot_z(double t) { return Eigen::AngleAxisd(t, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
-
 inline int first_joint_of(model::Leg leg) { return model::joint_index(leg, model::LegJoint::HAA); }
 
 }  // namespace

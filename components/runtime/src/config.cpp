@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace hyq::runtime {
@@ -90,6 +91,27 @@ YAML::Node merge_yaml(const YAML::Node& base, const YAML::Node& over) {
 }
 
 namespace {
+// yaml-cpp keeps both entries of a key given twice in one mapping and finds
+// the first: the second would be silently ignored, so the file is refused.
+void reject_duplicate_keys(const YAML::Node& node, const std::string& origin, const std::string& path) {
+  if (node.IsMap()) {
+    std::map<std::string, int> line_of;
+    for (const auto& kv : node) {
+      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : to_flow_yaml(kv.first);
+      const std::string where = path.empty() ? key : path + "." + key;
+      const int line = kv.first.Mark().line + 1;
+      const auto [it, first] = line_of.emplace(key, line);
+      if (!first)
+        throw ConfigError(origin + ": key '" + where + "' given twice (lines " + std::to_string(it->second) + " and " +
+                          std::to_string(line) + ")");
+      reject_duplicate_keys(kv.second, origin, where);
+    }
+  } else if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i)
+      reject_duplicate_keys(node[i], origin, path + "[" + std::to_string(i) + "]");
+  }
+}
+
 Config load_extending(const std::string& path, int depth) {
   std::ifstream in(path);
   if (!in) throw ConfigError(path + ": cannot open the file");
@@ -147,6 +169,7 @@ Config Config::from_string(const std::string& text, const std::string& origin) {
   }
   if (!c.root_ || c.root_.IsNull()) c.root_ = YAML::Node(YAML::NodeType::Map);
   if (!c.root_.IsMap()) throw ConfigError(origin + ": the top level must be a mapping");
+  reject_duplicate_keys(c.root_, origin, "");
   return c;
 }
 

@@ -425,3 +425,19 @@ TEST(ConfigOverride, AListElementCannotBeSetAndTheKeysOfOverridesAreKnown) {
   EXPECT_FALSE(c.overridden("walk.step_m"));
   EXPECT_FALSE(c.overridden("walk.settled.max_L"));
 }
+
+TEST(ConfigDuplicateKeys, AKeyGivenTwiceIsRefusedWithBothLines) {
+  try {
+    Config::from_string("a: 1\nb:\n  c: 2\n  d: 3\n  c: 4\n", "dup.yaml");
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "dup.yaml: key 'b.c' given twice (lines 3 and 5)");
+  }
+  try {
+    Config::from_string("list:\n  - {x: 1, x: 2}\n", "dup.yaml");
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("'list[0].x' given twice"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(Config::from_string("a: 1\nb: {a: 2}\n", "ok.yaml"));  // the same name at two levels
+}

@@ -48,6 +48,13 @@ struct Posture {
   Eigen::VectorXd q;
 };
 
+// Four zero vectors (a default-constructed Eigen vector is left uninitialised).
+inline std::array<Eigen::Vector3d, 4> zero_per_foot() {
+  std::array<Eigen::Vector3d, 4> v;
+  for (Eigen::Vector3d& x : v) x.setZero();
+  return v;
+}
+
 // What the world knows after a step.
 struct WorldState {
   Eigen::VectorXd q, qd;  // joint angles and rates
@@ -58,8 +65,8 @@ struct WorldState {
   Eigen::Vector3d base_linear_acceleration = Eigen::Vector3d::Zero();   // world, of the base origin
   Eigen::Vector3d base_angular_acceleration = Eigen::Vector3d::Zero();  // world, over the last step
   Eigen::Vector3d com = Eigen::Vector3d::Zero(), com_velocity = Eigen::Vector3d::Zero();
-  std::array<Eigen::Vector3d, 4> feet{};
-  std::array<Eigen::Vector3d, 4> foot_force{};  // ground force on each foot, world
+  std::array<Eigen::Vector3d, 4> feet = zero_per_foot();
+  std::array<Eigen::Vector3d, 4> foot_force = zero_per_foot();  // ground force on each foot, world
   std::array<bool, 4> foot_contact{};
   bool non_foot_contact = false;
   std::uint32_t non_foot_contact_bodies = 0;  // bit i: body i

@@ -196,7 +196,7 @@ class Balancer {
   BalancerVerdict step(const BalancerInput& in, BalancerOutput& out);
 
   const BalancerParams& params() const { return params_; }
-  void setParams(const BalancerParams& p) { params_ = p; }
+  void set_params(const BalancerParams& p) { params_ = p; }
   const BalancerWorkspace& workspace() const { return ws_; }
   const model::Model& model() const { return model_; }
 

@@ -81,9 +81,10 @@ struct EstimatorOutput {
   Eigen::Vector3d com_velocity = Eigen::Vector3d::Zero();           ///< world [m/s]
   /// Foot (sphere centre) positions from the kinematics at the estimated pose,
   /// lf, rf, lh, rh: world [m] and base frame [m].
-  std::array<Eigen::Vector3d, model::kNumLegs> feet_position_world{}, feet_position_base{};
+  std::array<Eigen::Vector3d, model::kNumLegs> feet_position_world = model::zero_per_leg(),
+                                               feet_position_base = model::zero_per_leg();
   /// Estimated ground reaction force on each foot, world axes [N] (qdd ignored).
-  std::array<Eigen::Vector3d, model::kNumLegs> foot_force_world{};
+  std::array<Eigen::Vector3d, model::kNumLegs> foot_force_world = model::zero_per_leg();
   model::StanceSet contact{false, false, false, false};
   /// True when exactly one diagonal pair (LF-RH or RF-LH) is in contact and
   /// no other foot: support_line = those two feet (sphere centres), world,

@@ -29,9 +29,10 @@
 namespace hyq::model {
 
 struct GravityCompensation {
-  JointVector tau = JointVector::Zero();               ///< joint feedforward torques
-  std::array<Eigen::Vector3d, kNumLegs> foot_force{};  ///< ground reaction on each foot, world; zero in swing
-  Vector6d residual = Vector6d::Zero();                ///< unbalanced base wrench [force; moment about p_ref], world
+  JointVector tau = JointVector::Zero();  ///< joint feedforward torques
+  std::array<Eigen::Vector3d, kNumLegs> foot_force =
+      zero_per_leg();                    ///< ground reaction on each foot, world; zero in swing
+  Vector6d residual = Vector6d::Zero();  ///< unbalanced base wrench [force; moment about p_ref], world
   Eigen::Vector3d reference_point = Eigen::Vector3d::Zero();  ///< p_ref (centroid of the stance feet), world
   int num_stance = 0;
   bool balanced = false;  ///< residual negligible (<= 1e-9 m |g| (1 + scale))

@@ -46,6 +46,14 @@ inline constexpr std::array<Leg, kNumLegs> kAllLegs{Leg::LF, Leg::RF, Leg::LH, L
 /// Which feet are in stance, indexed by Leg.
 using StanceSet = std::array<bool, kNumLegs>;
 
+/// One vector per leg, all zero (a default-constructed Eigen vector is
+/// left uninitialised).
+inline std::array<Eigen::Vector3d, kNumLegs> zero_per_leg() {
+  std::array<Eigen::Vector3d, kNumLegs> v;
+  for (Eigen::Vector3d& x : v) x.setZero();
+  return v;
+}
+
 /// Joint within a leg.
 enum class LegJoint : int { HAA = 0, HFE = 1, KFE = 2 };
 

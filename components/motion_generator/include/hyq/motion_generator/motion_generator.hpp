@@ -55,9 +55,9 @@ struct MotionParams {
 };
 
 struct MotionInput {
-  double t_s = 0.0;                             ///< robot time
-  hm::ConfigVector q;                           ///< estimated base pose + measured joints
-  std::array<Eigen::Vector3d, 4> feet_world{};  ///< estimated
+  double t_s = 0.0;                                                ///< robot time
+  hm::ConfigVector q;                                              ///< estimated base pose + measured joints
+  std::array<Eigen::Vector3d, 4> feet_world = hm::zero_per_leg();  ///< estimated
 };
 
 struct MotionOutput {

@@ -23,9 +23,9 @@ namespace hyq::scenario {
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 
 struct PostureKeyframe {
-  double t_s = 0.0;                                 ///< reached at this time
-  Vector6d trunk = Vector6d::Zero();                ///< x, y, z (m), roll, pitch, yaw (rad), stance frame
-  std::array<Eigen::Vector3d, 4> foot_offset{};     ///< per foot (lf, rf, lh, rh), stance frame, m
+  double t_s = 0.0;                   ///< reached at this time
+  Vector6d trunk = Vector6d::Zero();  ///< x, y, z (m), roll, pitch, yaw (rad), stance frame
+  std::array<Eigen::Vector3d, 4> foot_offset = model::zero_per_leg();  ///< per foot (lf, rf, lh, rh), stance frame, m
   model::StanceSet stance{true, true, true, true};  ///< feet that carry the weight from this keyframe on
 };
 
@@ -73,7 +73,7 @@ class PostureScript {
   std::vector<PostureKeyframe> keyframes_;
   std::vector<PostureSway> sways_;
   model::JointVector q_nominal_;
-  std::array<Eigen::Vector3d, 4> feet_nominal_{};  ///< stance frame
+  std::array<Eigen::Vector3d, 4> feet_nominal_ = model::zero_per_leg();  ///< stance frame
   model::GravityCompensation gc_;
   PostureSample sample_;
 };
