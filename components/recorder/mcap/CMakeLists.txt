@@ -3,6 +3,7 @@
 add_library(hyq_mcap STATIC
   src/crc32.cpp
   src/writer.cpp
-  src/reader.cpp)
+  src/reader.cpp
+  src/recover.cpp)
 target_include_directories(hyq_mcap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(hyq_mcap PUBLIC cxx_std_17)

@@ -11,5 +11,6 @@ target_compile_features(hyq_idl_cdr PUBLIC cxx_std_17)
 add_executable(hyq_trace
   src/main.cpp
   src/trace_info.cpp
-  src/trace_csv.cpp)
+  src/trace_csv.cpp
+  src/trace_recover.cpp)
 target_link_libraries(hyq_trace PRIVATE hyq_mcap hyq_idl_cdr CLI11::CLI11)

@@ -3,6 +3,7 @@
 // progress, stops every process cleanly, and writes DIR/trace.mcap (by the
 // recorder) and DIR/metrics.json. Exit status 0 iff the pass criteria hold
 // and every process exited 0 (docs/scenarios.md).
+#include <spdlog/fmt/fmt.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -112,6 +113,10 @@ int run(Process& p, const Options& opt, const std::string& scenario_path) {
   sc::Metrics m;
   trace_metrics.write(m);
   const double sim_time = trace_metrics.last_stamp_ns() * 1e-9;
+  // A pass needs the whole run in the trace: ground truth up to the run's end
+  // (a trace that lost its end would measure only what it kept).
+  if (failure.empty() && outcome.finished && sim_time < spec.duration_s - 0.01)
+    failure = fmt::format("the trace's ground truth ends at {:.3f} s of the run's {:.3f} s", sim_time, spec.duration_s);
   m["scenario"] = spec.name;
   for (const auto& [key, v] : spec.drawn) m[key] = v;
   m["mode"] = spec.mode;

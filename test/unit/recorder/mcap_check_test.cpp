@@ -5,6 +5,7 @@
 
 #include <filesystem>
 
+#include "hyq/mcap/recover.hpp"
 #include "robot_trace.hpp"
 #include "test_util.hpp"
 
@@ -95,3 +96,17 @@ TEST_F(McapCheck, DetectsCorruptionAndWrongStatistics) {
 }
 
 }  // namespace
+
+TEST_F(McapCheck, ARecoveredTraceIsValid) {
+  const std::string path = dir_.file("robot.mcap");
+  hyq::test::RobotTrace::write(path, 8 * 1024);
+  std::vector<std::uint8_t> bytes = hyq::test::read_bytes(path);
+  bytes.resize(bytes.size() / 2);
+  hyq::test::write_bytes(path + ".part", bytes);
+  const hyq::mcap::RecoveryReport report = hyq::mcap::recover(path + ".part", dir_.file("recovered.mcap"));
+  ASSERT_GT(report.messages, 100u);
+  const auto r = check(dir_.file("recovered.mcap"));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("messages: " + std::to_string(report.messages)));
+  EXPECT_THAT(r.output, HasSubstr("\nok\n"));
+}

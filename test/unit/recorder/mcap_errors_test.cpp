@@ -5,8 +5,11 @@
 
 #include <csignal>
 #include <filesystem>
+#include <tuple>
+#include <vector>
 
 #include "hyq/mcap/reader.hpp"
+#include "hyq/mcap/recover.hpp"
 #include "hyq/mcap/writer.hpp"
 #include "test_util.hpp"
 
@@ -270,3 +273,91 @@ TEST_F(McapCorruptFile, FooterPointingOutside) {
 }
 
 }  // namespace
+
+// --- recovery of unfinished files (hyq/mcap/recover.hpp)
+
+namespace {
+
+// Every message of a file as (sequence, log time, first data byte, channel topic).
+std::vector<std::tuple<std::uint32_t, std::uint64_t, std::uint8_t, std::string>> messages_of(const std::string& path) {
+  Reader reader(path);
+  std::vector<std::tuple<std::uint32_t, std::uint64_t, std::uint8_t, std::string>> out;
+  reader.read_messages(
+      [&](const hyq::mcap::MessageView& m) { out.emplace_back(m.sequence, m.log_time, m.data[0], m.channel->topic); });
+  return out;
+}
+
+}  // namespace
+
+TEST(McapRecover, AKilledWritersPartKeepsEveryCompleteChunk) {
+  hyq::test::TempDir dir;
+  const std::string path = dir.file("killed.mcap");
+  EXPECT_EXIT(write_trace(path, 5000, [] { std::raise(SIGKILL); }), ::testing::KilledBySignal(SIGKILL), "");
+  ASSERT_TRUE(fs::exists(path + ".part"));
+  const std::string out = dir.file("recovered.mcap");
+  const hyq::mcap::RecoveryReport r = hyq::mcap::recover(path + ".part", out);
+  EXPECT_FALSE(r.complete);
+  EXPECT_THAT(r.stopped_at, HasSubstr("offset"));
+  EXPECT_EQ(r.file_size, fs::file_size(path + ".part"));
+  EXPECT_LE(r.bytes_used, r.file_size);
+  EXPECT_GT(r.bytes_used, r.file_size - 4096 - 1024) << "at most the last, unfinished chunk is lost";
+  EXPECT_GE(r.chunks, 40u);
+  EXPECT_EQ(r.channels, 2u);
+  EXPECT_EQ(r.messages_without_channel, 0u);
+  // the messages are the first ones written, unchanged, in order
+  const auto got = messages_of(out);
+  ASSERT_EQ(got.size(), r.messages);
+  ASSERT_GT(got.size(), 4500u);
+  ASSERT_LT(got.size(), 5000u);
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    ASSERT_EQ(std::get<0>(got[i]), i);
+    ASSERT_EQ(std::get<1>(got[i]), 1000 + i);
+    ASSERT_EQ(std::get<2>(got[i]), static_cast<std::uint8_t>(i));
+    ASSERT_EQ(std::get<3>(got[i]), i % 2 ? "a" : "b");
+  }
+  EXPECT_EQ(r.first_log_time, 1000u);
+  EXPECT_EQ(r.last_log_time, 1000 + got.size() - 1);
+}
+
+TEST(McapRecover, ACompleteFileIsCopiedWhole) {
+  hyq::test::TempDir dir;
+  const std::string path = dir.file("whole.mcap");
+  write_trace(path);
+  const hyq::mcap::RecoveryReport r = hyq::mcap::recover(path, dir.file("copy.mcap"));
+  EXPECT_TRUE(r.complete);
+  EXPECT_TRUE(r.stopped_at.empty());
+  EXPECT_EQ(r.messages, 600u);
+  EXPECT_EQ(messages_of(dir.file("copy.mcap")), messages_of(path));
+}
+
+TEST(McapRecover, ADamagedChunkEndsTheRecoveryThere) {
+  hyq::test::TempDir dir;
+  const std::string path = dir.file("damaged.mcap");
+  write_trace(path);
+  std::uint64_t middle_chunk_byte = 0;
+  {
+    Reader reader(path);
+    const auto& chunk = reader.chunk_indexes()[reader.chunk_indexes().size() / 2];
+    middle_chunk_byte = chunk.chunk_start_offset + chunk.chunk_length - 20;  // in its last message's data
+  }
+  std::vector<std::uint8_t> bytes = hyq::test::read_bytes(path);
+  // one byte of a message in the middle chunk flipped: that chunk's CRC fails
+  bytes[middle_chunk_byte] ^= 0xFF;
+  hyq::test::write_bytes(path, bytes);
+  const hyq::mcap::RecoveryReport r = hyq::mcap::recover(path, dir.file("out.mcap"));
+  EXPECT_FALSE(r.complete);
+  EXPECT_THAT(r.stopped_at, HasSubstr("damaged Chunk record"));
+  EXPECT_THAT(r.stopped_at, HasSubstr("CRC mismatch"));
+  EXPECT_GT(r.messages, 100u);
+  EXPECT_LT(r.messages, 600u);
+  EXPECT_EQ(messages_of(dir.file("out.mcap")).size(), r.messages);
+}
+
+TEST(McapRecover, NotAnMcapFileIsAnErrorNamingIt) {
+  hyq::test::TempDir dir;
+  const std::string path = dir.file("text.mcap.part");
+  hyq::test::write_bytes(path, {'h', 'e', 'l', 'l', 'o'});
+  EXPECT_THAT(error_of([&] { hyq::mcap::recover(path, dir.file("out.mcap")); }),
+              HasSubstr(path + ": not an MCAP file"));
+  EXPECT_FALSE(fs::exists(dir.file("out.mcap")));
+}

@@ -184,3 +184,29 @@ TEST_F(TraceCli, Errors) {
 }
 
 }  // namespace
+
+TEST_F(TraceCli, RecoverAnUnfinishedTrace) {
+  // a trace cut short, as a killed recorder leaves it
+  std::vector<std::uint8_t> bytes = hyq::test::read_bytes(trace_);
+  bytes.resize(bytes.size() * 7 / 10);
+  const std::string part = dir_->file("unfinished.mcap.part");
+  hyq::test::write_bytes(part, bytes);
+
+  const auto info = run(trace_cmd("info " + quote(part)));
+  EXPECT_EQ(info.exit_code, 1);
+  EXPECT_THAT(info.output, HasSubstr("hyq_trace recover " + part));
+
+  const auto r = run(trace_cmd("recover " + quote(part)));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string recovered = dir_->file("unfinished.mcap");
+  EXPECT_THAT(r.output, StartsWith(recovered + ": "));
+  EXPECT_THAT(r.output, HasSubstr(" channels in "));
+  EXPECT_THAT(r.output, HasSubstr("the rest is lost, from an incomplete"));
+  const auto again = run(trace_cmd("recover " + quote(part)));
+  EXPECT_EQ(again.exit_code, 1);
+  EXPECT_THAT(again.output, HasSubstr("exists (--force replaces it)"));
+
+  const auto recovered_info = run(trace_cmd("info " + quote(recovered)));
+  EXPECT_EQ(recovered_info.exit_code, 0) << recovered_info.output;
+  EXPECT_THAT(recovered_info.output, HasSubstr("hyq/robot/joint_state"));
+}

@@ -25,14 +25,25 @@ int main(int argc, char** argv) {
   csv->add_option("TOPIC", topic, "Topic to export, e.g. hyq/robot/joint_state")->required();
   csv->add_option("-o,--output", out_path, "Output file (default: standard output)");
 
+  bool force = false;
+  CLI::App* recover =
+      app.add_subcommand("recover", "A complete trace from an unfinished one (a killed recorder's .part)");
+  recover->add_option("FILE", file, "unfinished MCAP file")->required();
+  recover->add_option("-o,--output", out_path, "Output file (default: FILE without .part)");
+  recover->add_flag("--force", force, "Replace the output file if it exists");
+
   CLI11_PARSE(app, argc, argv);
 
   try {
     if (info->parsed()) return hyq::trace::run_info(file, json, std::cout);
+    if (recover->parsed()) return hyq::trace::run_recover(file, out_path, force, std::cout);
     return hyq::trace::run_csv(file, topic, out_path, std::cout);
   } catch (const std::exception& e) {
     std::cout.flush();
-    std::cerr << "hyq_trace: " << e.what() << '\n';
+    std::cerr << "hyq_trace: " << e.what();
+    if (!recover->parsed() && file.size() > 5 && file.compare(file.size() - 5, 5, ".part") == 0)
+      std::cerr << " (an unfinished trace: `hyq_trace recover " << file << "` writes what it holds)";
+    std::cerr << '\n';
     return 1;
   }
 }
