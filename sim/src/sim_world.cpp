@@ -62,6 +62,8 @@ constexpr std::size_t kMaxContactJoints = 512;
 }  // namespace
 
 struct SimWorld::Impl {
+  void add_static_world(const WorldParams& world);
+
   dWorldID world = nullptr;
   dSpaceID space = nullptr;
   dJointGroupID contacts = nullptr;
@@ -151,6 +153,31 @@ struct SimWorld::Impl {
   }
 };
 
+// The static world: flat ground, or the bridge between two platforms (Fig. 1).
+void SimWorld::Impl::add_static_world(const WorldParams& world) {
+  Impl& w = *this;
+  w.world_tag.robot = false;
+  auto add_static_box = [&](double cx, double cy, double cz, double lx, double ly, double lz) {
+    dGeomID g = dCreateBox(w.space, lx, ly, lz);
+    dGeomSetPosition(g, cx, cy, cz);
+    dGeomSetData(g, &w.world_tag);
+    w.geoms.push_back(g);
+  };
+  {
+    dGeomID ground = dCreatePlane(w.space, 0, 0, 1, 0);
+    dGeomSetData(ground, &w.world_tag);
+    w.geoms.push_back(ground);
+  }
+  if (world.kind == WorldParams::Kind::bridge) {
+    const WorldParams& b = world;
+    const double H = b.height;
+    add_static_box(b.bridge_start_x - b.platform_length / 2, 0, H / 2, b.platform_length, b.platform_width, H);
+    add_static_box(b.bridge_start_x + b.bridge_length / 2, 0, H / 2, b.bridge_length, b.bridge_width, H);
+    add_static_box(b.bridge_start_x + b.bridge_length + b.platform_length / 2, 0, H / 2, b.platform_length,
+                   b.platform_width, H);
+  }
+}
+
 SimWorld::SimWorld(RobotDescription robot, const SimParams& params)
     : robot_(std::move(robot)), params_(params), impl_(std::make_unique<Impl>()) {
   init_ode_once();
@@ -169,27 +196,7 @@ SimWorld::SimWorld(RobotDescription robot, const SimParams& params)
   w.space = dHashSpaceCreate(nullptr);
   w.contacts = dJointGroupCreate(0);
 
-  // The static world: flat ground, or the bridge between two platforms (Fig. 1).
-  w.world_tag.robot = false;
-  auto add_static_box = [&](double cx, double cy, double cz, double lx, double ly, double lz) {
-    dGeomID g = dCreateBox(w.space, lx, ly, lz);
-    dGeomSetPosition(g, cx, cy, cz);
-    dGeomSetData(g, &w.world_tag);
-    w.geoms.push_back(g);
-  };
-  {
-    dGeomID ground = dCreatePlane(w.space, 0, 0, 1, 0);
-    dGeomSetData(ground, &w.world_tag);
-    w.geoms.push_back(ground);
-  }
-  if (params_.world.kind == WorldParams::Kind::bridge) {
-    const WorldParams& b = params_.world;
-    const double H = b.height;
-    add_static_box(b.bridge_start_x - b.platform_length / 2, 0, H / 2, b.platform_length, b.platform_width, H);
-    add_static_box(b.bridge_start_x + b.bridge_length / 2, 0, H / 2, b.bridge_length, b.bridge_width, H);
-    add_static_box(b.bridge_start_x + b.bridge_length + b.platform_length / 2, 0, H / 2, b.platform_length,
-                   b.platform_width, H);
-  }
+  w.add_static_world(params_.world);
 
   // The robot, built at q = 0 so that ODE's hinge angles start at zero.
   const std::size_t nb = robot_.bodies.size();

@@ -44,25 +44,30 @@ void log_footholds(spdlog::logger& log, const mg::LineWalk& walk) {
            f[1].x(), f[1].y(), f[1].z());
 }
 
+// One of the two motion sources: the scripted phases or the line walk.
+void read_motion_source(const hyq::runtime::Config& cfg, const hm::Model& model,
+                        std::optional<mg::MotionGenerator>& gen, std::optional<mg::LineWalk>& walk) {
+  mg::MotionParams params;
+  params.preview_dt_s = cfg.get<double>("preview.dt_s", params.preview_dt_s);
+  params.preview_samples = cfg.get<int>("preview.samples", params.preview_samples);
+  if (cfg.has("walk") == cfg.has("phases")) cfg.fail("walk", "give either `phases` or `walk`");
+  try {
+    if (cfg.has("walk"))
+      walk.emplace(model, io::read_walk(cfg), params);
+    else
+      gen.emplace(model, io::read_phases(cfg), params);
+  } catch (const std::invalid_argument& e) {
+    throw hyq::runtime::StartupError(cfg.origin() + ": " + e.what());
+  }
+}
+
 int run(Process& p) {
   const auto& cfg = p.config();
   auto& log = p.log();
   const std::optional<hm::Model> model = hyq::runtime::load_robot_model(cfg);
-  mg::MotionParams params;
-  params.preview_dt_s = cfg.get<double>("preview.dt_s", params.preview_dt_s);
-  params.preview_samples = cfg.get<int>("preview.samples", params.preview_samples);
-  // one of the two motion sources: the scripted phases or the line walk
   std::optional<mg::MotionGenerator> gen;
   std::optional<mg::LineWalk> walk;
-  if (cfg.has("walk") == cfg.has("phases")) cfg.fail("walk", "give either `phases` or `walk`");
-  try {
-    if (cfg.has("walk"))
-      walk.emplace(*model, io::read_walk(cfg), params);
-    else
-      gen.emplace(*model, io::read_phases(cfg), params);
-  } catch (const std::invalid_argument& e) {
-    throw hyq::runtime::StartupError(cfg.origin() + ": " + e.what());
-  }
+  read_motion_source(cfg, *model, gen, walk);
 
   const double lockstep_wait_s = cfg.get<double>("lockstep_wait_s", 0.2);
   if (lockstep_wait_s < 0) cfg.fail("lockstep_wait_s", "must not be negative");
