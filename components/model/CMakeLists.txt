@@ -13,7 +13,7 @@ target_link_libraries(hyq_model PUBLIC Eigen3::Eigen PRIVATE urdfdom::urdfdom_mo
 target_compile_features(hyq_model PUBLIC cxx_std_17)
 
 # Command-line tool: build/bin/hyq_model (target name differs from the library's).
-add_executable(hyq_model_cli tools/hyq_model_main.cpp)
+add_executable(hyq_model_cli tools/hyq_model_main.cpp tools/eval_json.cpp)
 set_target_properties(hyq_model_cli PROPERTIES OUTPUT_NAME hyq_model)
 target_link_libraries(hyq_model_cli PRIVATE hyq_model CLI11::CLI11)
 target_compile_definitions(hyq_model_cli PRIVATE

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "eval_json.hpp"
 #include "hyq/model/hyq_model.hpp"
 
 namespace hm = hyq::model;
@@ -23,34 +24,6 @@ std::string default_urdf() {
   std::error_code ec;
   if (std::filesystem::exists(local, ec)) return local;
   return HYQ_DEFAULT_URDF;
-}
-
-// --- minimal JSON output ---
-std::string num(double x) {
-  if (!std::isfinite(x)) return "null";
-  std::ostringstream os;
-  os << std::setprecision(17) << x;
-  return os.str();
-}
-template <typename Derived>
-std::string vec(const Eigen::MatrixBase<Derived>& v) {
-  std::string s = "[";
-  for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + num(v(i));
-  return s + "]";
-}
-template <typename Derived>
-std::string mat(const Eigen::MatrixBase<Derived>& m) {
-  std::string s = "[";
-  for (Eigen::Index r = 0; r < m.rows(); ++r) s += (r ? ", " : "") + vec(m.row(r).transpose());
-  return s + "]";
-}
-std::string str(const std::string& x) {
-  std::string s = "\"";
-  for (char c : x) {
-    if (c == '"' || c == '\\') s += '\\';
-    s += c;
-  }
-  return s + "\"";
 }
 
 void print_info(const hm::Model& model, const std::string& path) {
@@ -93,44 +66,12 @@ void print_eval(const hm::Model& model, const std::string& path, const hm::Confi
     std::printf("(use --json for H, the bias vector and the Jacobians)\n");
     return;
   }
-  std::ostringstream o;
-  o << "{\n";
-  o << "  \"urdf\": " << str(path) << ",\n";
-  o << "  \"conventions\": "
-    << str("q = [p_world(3), quaternion w x y z (4), 12 joints]; v = [base linear "
-           "velocity (base frame), base angular velocity (base frame), 12 joint rates]; "
-           "matrices row-major as arrays of rows")
-    << ",\n";
-  o << "  \"q\": " << vec(q) << ",\n";
-  o << "  \"v\": " << vec(v) << ",\n";
-  o << "  \"mass\": " << num(model.total_mass()) << ",\n";
-  o << "  \"base\": {\"position\": " << vec(base.p) << ", \"rpy\": " << vec(hm::rotation_to_rpy(base.R))
-    << ", \"quaternion_wxyz\": " << vec(q.segment<4>(3)) << ", \"rotation\": " << mat(base.R) << "},\n";
-  o << "  \"feet\": {\n";
-  for (hm::Leg leg : hm::kAllLegs) {
-    const int k = hm::leg_index(leg);
-    const hm::SE3& F = data.oMf[static_cast<size_t>(model.foot_frame(leg))];
-    o << "    " << str(hm::leg_name(leg)) << ": {\"position_world\": " << vec(F.p)
-      << ", \"rotation_world\": " << mat(F.R) << ", \"position_base\": " << vec(data.foot_pos_base[k])
-      << ", \"velocity_world\": " << vec(data.foot_vel_world[k])
-      << ", \"jacobian_world\": " << mat(data.J_foot_world[k]) << ", \"jacobian_base\": " << mat(data.J_foot_base[k])
-      << ", \"jdot_v_world\": " << vec(data.foot_Jdot_v_world[k]) << "}" << (k + 1 < hm::kNumLegs ? "," : "") << "\n";
-  }
-  o << "  },\n";
-  o << "  \"com\": {\"position\": " << vec(data.com) << ", \"velocity\": " << vec(data.com_vel)
-    << ", \"jacobian\": " << mat(data.J_com) << "},\n";
-  o << "  \"H\": " << mat(data.M) << ",\n";
-  o << "  \"bias\": " << vec(data.nle) << ",\n";
-  o << "  \"gravity\": " << vec(data.g) << ",\n";
-  o << "  \"linear_momentum\": " << vec(data.h_world.lin) << ",\n";
-  o << "  \"angular_momentum_base_origin\": " << vec(L_base) << "\n";
-  o << "}\n";
-  std::fputs(o.str().c_str(), stdout);
+  print_eval_json(model, path, q, v, data, L_base);
 }
 
 // Joint angles that put the four feet (sphere centres, world) where asked
 // with the base at the given pose; one line per leg, then the 12 angles as a
-// YAML list (what a scenario's initial_posture.q takes). Exit 1 if a foot is
+// YAML list (a posture's q in config/robot/postures.yaml). Exit 1 if a foot is
 // out of reach or a joint out of its limits.
 int print_ik(const hm::Model& model, const std::vector<double>& base, const std::vector<double>& feet) {
   const Eigen::Vector3d p(base[0], base[1], base[2]);
