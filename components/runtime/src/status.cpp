@@ -41,7 +41,7 @@ void StatusBoard::set_state(ProcessState state, std::string_view detail) {
   std::lock_guard<std::mutex> lock(mutex_);
   state_ = state;
   const std::size_t n = std::min(detail.size(), detail_.size() - 1);
-  std::memcpy(detail_.data(), detail.data(), n);
+  if (n > 0) std::memcpy(detail_.data(), detail.data(), n);  // an empty view may hold no pointer
   detail_[n] = '\0';
 }
 
