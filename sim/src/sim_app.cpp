@@ -252,8 +252,7 @@ bool SimApp::finish_if_done() {
   const double wall_s = (wall_ns() - wall_first_step_) * 1e-9;
   st.set(c_wall_, wall_ns() - wall_first_step_);
   report_gauges();
-  st.set_state(ProcessState::waiting, "finished");
-  p_.publish_status();
+  if (!setup_.lockstep) announce_finished();
   if (setup_.lockstep)
     p_.log().info(
         "stopped stepping at t = {:.3f} s ({} steps) after {:.2f} s wall (real-time factor {:.1f}); "
@@ -264,6 +263,19 @@ bool SimApp::finish_if_done() {
     p_.log().info("stopped stepping at t = {:.3f} s ({} steps) after {:.2f} s wall; {} steps without their command",
                   t_ns * 1e-9, st.counter(c_steps_), wall_s, st.counter(c_missed_));
   return true;
+}
+
+// A scenario ends its processes once the backend says "finished": in
+// lockstep, only once every follower has read the last state (or is gone),
+// else its last outputs would be lost.
+void SimApp::announce_finished() {
+  finish_announced_ = true;
+  p_.status().set_state(ProcessState::waiting, "finished");
+  p_.publish_status();
+}
+
+void SimApp::announce_finished_once_read() {
+  if (!live_follower_behind(0)) announce_finished();
 }
 
 // --- real time: steps paced by the wall clock, with the newest command
@@ -362,18 +374,22 @@ int SimApp::run_lockstep() {
   return 0;
 }
 
+// Each sample is taken before step_mutex_ is locked: the delivery thread
+// holds the reader's own lock while it calls this, and a take under
+// step_mutex_ would order the two locks both ways.
 void SimApp::on_command() {
-  std::lock_guard<std::mutex> lock(step_mutex_);
-  bool answered = false;
+  std::optional<std::uint64_t> answered;  // the state the answer is for
   std::uint64_t received_utc = 0;
   eprosima::fastdds::dds::SampleInfo info;
   while (cmd_reader_.take(cmd_, info)) {
+    std::lock_guard<std::mutex> lock(step_mutex_);
     if (!accept(cmd_) || cmd_.header().stamp_ns() != awaiting_) continue;  // late answers to older states
-    answered = true;
+    answered = awaiting_;
     received_utc = static_cast<std::uint64_t>(info.reception_timestamp.to_ns());
     tau_received_ = hyq::runtime::to_vector<12>(cmd_.tau());
   }
-  if (!answered || !cycling_ || finished_ || held_) return;
+  std::lock_guard<std::mutex> lock(step_mutex_);
+  if (answered != awaiting_ || !cycling_ || finished_ || held_) return;
   backend_.command(awaiting_, tau_received_);
   // from the state's write to the command's arrival in this process
   round_trip_->add(received_utc > published_at_utc_ ? (received_utc - published_at_utc_) * 1e-3 : 0.0);
@@ -399,7 +415,10 @@ void SimApp::lockstep_tick() {
     p_.status().set_state(ProcessState::waiting, "paused");
     return;
   }
-  if (finished_) return;
+  if (finished_) {
+    if (!finish_announced_) announce_finished_once_read();
+    return;
+  }
   if (!cycling_) {
     start_cycle();
   } else if (was_paused) {
@@ -415,22 +434,28 @@ void SimApp::lockstep_tick() {
   }
 }
 
-// Held for a follower: go on once none is behind (or the late one is gone).
-void SimApp::release_hold() {
-  const auto* late = follower_behind();
-  const double t = backend_.time_ns() * 1e-9;
-  if (late && !hold_logged_ && wall_ns() - held_since_ > 1'000'000'000) {
-    p_.log().info("t = {:.3f} s: waiting for {}, which has read up to t = {:.3f} s", t, late->name,
-                  late->stamp_ns * 1e-9);
-    hold_logged_ = true;
-  }
-  // one that has not reported for the timeout is gone (killed)
+// The first follower more than lag_ns behind that has reported within
+// follower_timeout_s; one silent longer is gone (killed) and forgotten.
+const hyq::runtime::LockstepFollowers::Follower* SimApp::live_follower_behind(std::uint64_t lag_ns) {
+  const auto* late = follower_behind(lag_ns);
   while (late && wall_ns() - late->reported_at_ns > follower_timeout_ns_) {
     p_.status().increment(c_follower_timeouts_);
     p_.log().warn("{} has reported nothing past t = {:.3f} s for {:.1f} s of wall time: going on without it",
                   late->name, late->stamp_ns * 1e-9, setup_.follower_timeout_s);
     followers_.forget(late->key);
-    late = follower_behind();
+    late = follower_behind(lag_ns);
+  }
+  return late;
+}
+
+// Held for a follower: go on once none is behind (or the late one is gone).
+void SimApp::release_hold() {
+  const auto* late = live_follower_behind(follower_lag_ns_);
+  const double t = backend_.time_ns() * 1e-9;
+  if (late && !hold_logged_ && wall_ns() - held_since_ > 1'000'000'000) {
+    p_.log().info("t = {:.3f} s: waiting for {}, which has read up to t = {:.3f} s", t, late->name,
+                  late->stamp_ns * 1e-9);
+    hold_logged_ = true;
   }
   if (late) return;
   held_ = false;
@@ -458,7 +483,7 @@ void SimApp::answer_missed() {
   advance_or_hold();
 }
 
-const hyq::runtime::LockstepFollowers::Follower* SimApp::follower_behind() {
+const hyq::runtime::LockstepFollowers::Follower* SimApp::follower_behind(std::uint64_t lag_ns) {
   eprosima::fastdds::dds::SampleInfo info;
   while (progress_reader_.take(progress_, info)) {
     hyq::runtime::LockstepFollowers::Key key{};
@@ -467,7 +492,7 @@ const hyq::runtime::LockstepFollowers::Follower* SimApp::follower_behind() {
     followers_.report(key, progress_.name().to_string(), progress_.header().session_id(), progress_.header().stamp_ns(),
                       wall_ns());
   }
-  return followers_.behind(backend_.time_ns(), session_, follower_lag_ns_);
+  return followers_.behind(backend_.time_ns(), session_, lag_ns);
 }
 
 void SimApp::arm_deadline() {
@@ -499,7 +524,7 @@ void SimApp::advance() {
 
 // Every step on goes through here: held while a follower is behind.
 void SimApp::advance_or_hold() {
-  if (const auto* late = follower_behind()) {
+  if (const auto* late = follower_behind(follower_lag_ns_)) {
     held_for_ = late->name;
     held_ = true;
     hold_logged_ = false;

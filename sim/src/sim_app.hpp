@@ -12,6 +12,7 @@
 #include <hyq/msgs/SimControlPubSubTypes.h>
 #include <hyq/msgs/TorqueCommandPubSubTypes.h>
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -50,7 +51,10 @@ class SimApp {
   void lockstep_tick();
   void release_hold();
   void answer_missed();
-  const hyq::runtime::LockstepFollowers::Follower* follower_behind();
+  const hyq::runtime::LockstepFollowers::Follower* follower_behind(std::uint64_t lag_ns);
+  const hyq::runtime::LockstepFollowers::Follower* live_follower_behind(std::uint64_t lag_ns);
+  void announce_finished();
+  void announce_finished_once_read();
   void arm_deadline();
   void advance();
   void advance_or_hold();
@@ -81,7 +85,8 @@ class SimApp {
   Eigen::VectorXd tau_received_;
 
   bool paused_;
-  bool finished_ = false;
+  bool finished_ = false;           // stepping has stopped
+  bool finish_announced_ = false;  // ... and the status says so
   bool world_reset_pending_ = false;  // a reset came: the lockstep cycle restarts from it
   std::optional<std::uint64_t> last_cmd_stamp_;
   std::uint64_t wall_first_step_ = 0;
@@ -90,7 +95,7 @@ class SimApp {
 
   // lockstep: everything below, and the backend, under step_mutex_
   std::mutex step_mutex_;
-  bool degraded_ = false;       // after a miss: short waits
+  std::atomic<bool> degraded_{false};  // after a miss: short waits (also read by the main thread's pacing)
   std::uint64_t awaiting_ = 0;  // stamp of the published state whose answer is due
   bool cycling_ = false;        // states are out and answers expected
   bool answered_while_paused_ = false;

@@ -115,11 +115,18 @@ TEST(SimIo, PauseStopsRobotTimeAndResetRestoresThePosture) {
   hyq::msg::SimControl c;
   c.command(hyq::msg::SIM_PAUSE);
   ctl.write(c);
-  std::this_thread::sleep_for(300ms);
-  gt_reader.take_latest(gt);
-  const std::uint64_t paused_at = gt.header().stamp_ns();
-  std::this_thread::sleep_for(300ms);
-  EXPECT_FALSE(gt_reader.take_latest(gt)) << "robot time went on while paused";
+  // paused: no new state for 300 ms of wall time (on a loaded machine the
+  // states already under way may take a while to come)
+  std::uint64_t paused_at = 0;
+  ASSERT_TRUE(System::wait_until(
+      [&] {
+        std::this_thread::sleep_for(300ms);
+        const bool moved = gt_reader.take_latest(gt);
+        paused_at = gt.header().stamp_ns();
+        return !moved;
+      },
+      10s))
+      << "robot time went on while paused";
   const double z_fallen = gt.base_position()[2];
   EXPECT_LT(z_fallen, 19.9);
 

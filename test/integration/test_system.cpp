@@ -6,6 +6,8 @@
 #include <hyq/msgs/JointStatePubSubTypes.h>
 #include <hyq/msgs/TorqueCommandPubSubTypes.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <csignal>
 #include <mutex>
@@ -29,24 +31,43 @@ struct Watch {
         cmd_reader(p.reader_for<hyq::msg::TorqueCommandPubSubType>(topic::torque_command, "record.reader")) {
     // taken as they arrive: a writer that goes away takes its unread
     // data-sharing samples with it
-    cmd_reader.on_data([this] {
-      std::lock_guard<std::mutex> lock(cmd_mutex);
-      take_commands();
-    });
+    cmd_reader.on_data([this] { take_commands(); });
   }
   ~Watch() { cmd_reader.stop_callbacks(); }
 
+  // What the torque-command stream has shown so far.
+  struct Commands {
+    bool any = false;
+    std::uint64_t last_stamp = 0, max_gap_ns = 0, writer_change_stamp = 0;
+    int writer_changes = 0;
+    eprosima::fastrtps::rtps::InstanceHandle_t last_writer;
+    std::array<double, 12> last_tau{};
+  };
+  Commands commands() {
+    std::lock_guard<std::mutex> lock(cmd_mutex);
+    return commands_;
+  }
+  void reset_command_gap() {
+    std::lock_guard<std::mutex> lock(cmd_mutex);
+    commands_.max_gap_ns = 0;
+  }
+
+  // In the delivery thread. Each sample is taken before cmd_mutex is locked:
+  // Fast DDS calls this holding the reader's own lock.
   void take_commands() {
     eprosima::fastdds::dds::SampleInfo info;
     while (cmd_reader.take(cmd, info)) {
+      std::lock_guard<std::mutex> lock(cmd_mutex);
+      Commands& c = commands_;
       const std::uint64_t s = cmd.header().stamp_ns();
-      if (have_cmd && s > last_cmd_stamp) max_cmd_gap_ns = std::max(max_cmd_gap_ns, s - last_cmd_stamp);
-      have_cmd = true;
-      last_cmd_stamp = s;
-      if (!(info.publication_handle == last_writer)) {
-        ++writer_changes;
-        last_writer = info.publication_handle;
-        writer_change_stamp = s;
+      if (c.any && s > c.last_stamp) c.max_gap_ns = std::max(c.max_gap_ns, s - c.last_stamp);
+      c.any = true;
+      c.last_stamp = s;
+      std::copy(cmd.tau().begin(), cmd.tau().end(), c.last_tau.begin());
+      if (!(info.publication_handle == c.last_writer)) {
+        ++c.writer_changes;
+        c.last_writer = info.publication_handle;
+        c.writer_change_stamp = s;
       }
     }
   }
@@ -59,8 +80,7 @@ struct Watch {
         first_damping_stamp = js.header().stamp_ns();
       if (js.mode() == hyq::msg::BACKEND_TORQUE) last_torque_mode_stamp = js.header().stamp_ns();
     }
-    // the commands are taken by the callback only: Fast DDS calls it holding
-    // the reader's lock, so taking here under cmd_mutex could deadlock
+    // the commands are taken by the callback only
   }
   double trunk_height() {
     poll();
@@ -76,14 +96,14 @@ struct Watch {
   hyq::runtime::Reader<hyq::msg::TorqueCommandPubSubType> cmd_reader;
   hyq::msg::GroundTruth gt;
   hyq::msg::JointState js;
-  hyq::msg::TorqueCommand cmd;
-  std::mutex cmd_mutex;
-  bool have_gt = false, have_js = false, have_cmd = false;
+  hyq::msg::TorqueCommand cmd;  // the delivery thread's
+  bool have_gt = false, have_js = false;
   bool watch_damping = false;  // note the first damped state from now on
-  std::uint64_t last_cmd_stamp = 0, max_cmd_gap_ns = 0, writer_change_stamp = 0;
   std::uint64_t first_damping_stamp = 0, last_torque_mode_stamp = 0;
-  eprosima::fastrtps::rtps::InstanceHandle_t last_writer;
-  int writer_changes = 0;
+
+ private:
+  std::mutex cmd_mutex;
+  Commands commands_;
 };
 
 const double kStandingHeight = 0.5;  // m: the home posture stands at ~0.59
@@ -129,7 +149,7 @@ TEST(System, WatchdogDampsWhenTheImpedanceDiesAndARestartedOneResumes) {
       << "the simulator never reported damping";
   // The last command drives one period; damping must follow within 10 ms of
   // robot time without commands.
-  const double gap_ms = (w.first_damping_stamp - w.last_cmd_stamp) * 1e-6;
+  const double gap_ms = (w.first_damping_stamp - w.commands().last_stamp) * 1e-6;
   EXPECT_LE(gap_ms, 11.0 + 1e-9) << "damping " << gap_ms << " ms after the last command";
   EXPECT_GE(gap_ms, 9.0) << "damping came before the watchdog's 10 ms";
   EXPECT_TRUE(System::wait_until([&] { return status.counter("sim", "watchdog_trips") >= 1; }, 5s));
@@ -161,27 +181,29 @@ TEST(System, StrongerImpedanceTakesOverWithoutAGap) {
   const auto weak = sys.start("hyq_joint_impedance", "impedance_weak", {"--strength", "10"});
   sys.start("hyq_sim", "sim", {"--lockstep", "--set", "lockstep.timeout_s=0.05"});
   ASSERT_TRUE(System::wait_until([&] { return w.robot_time() >= 1'500'000'000ull; }, 30s));
-  const int changes_before = w.writer_changes;
-  w.max_cmd_gap_ns = 0;
+  const int changes_before = w.commands().writer_changes;
+  w.reset_command_gap();
   const std::uint64_t missed_before = status.counter("sim", "torque_commands_missed");
 
   sys.start("hyq_joint_impedance", "impedance_strong", {"--strength", "20"});
   ASSERT_TRUE(System::wait_until(
       [&] {
         w.poll();
-        return w.writer_changes > changes_before;
+        return w.commands().writer_changes > changes_before;
       },
       20s))
       << "the stronger impedance never took over";
-  const std::uint64_t takeover = w.writer_change_stamp;
+  const std::uint64_t takeover = w.commands().writer_change_stamp;
   ASSERT_TRUE(System::wait_until([&] { return w.robot_time() > takeover + 1'000'000'000ull; }, 10s));
-  EXPECT_LE(w.max_cmd_gap_ns, 5'000'000u) << "gap of " << w.max_cmd_gap_ns * 1e-6 << " ms in the commands";
+  const std::uint64_t gap_ns = w.commands().max_gap_ns;
+  EXPECT_LE(gap_ns, 5'000'000u) << "gap of " << gap_ns * 1e-6 << " ms in the commands";
 
   // The weak one can go; the strong one keeps the robot standing.
   EXPECT_EQ(sys.group().stop(weak).code, 0);
   const std::uint64_t stopped = w.robot_time();
   ASSERT_TRUE(System::wait_until([&] { return w.robot_time() > stopped + 2'000'000'000ull; }, 10s));
-  EXPECT_LE(w.max_cmd_gap_ns, 5'000'000u) << "gap of " << w.max_cmd_gap_ns * 1e-6 << " ms after the weak one stopped";
+  const std::uint64_t gap_after_ns = w.commands().max_gap_ns;
+  EXPECT_LE(gap_after_ns, 5'000'000u) << "gap of " << gap_after_ns * 1e-6 << " ms after the weak one stopped";
   EXPECT_GT(w.trunk_height(), kStandingHeight);
   EXPECT_EQ(status.counter("sim", "watchdog_trips"), 0u);
   // A step whose command was late went on with the previous one: the sim's
@@ -223,10 +245,9 @@ TEST(System, NonFiniteReferencesAreRejectedAndCounted) {
       << "rejected: " << status.counter("impedance", "rejected_nan");
   EXPECT_EQ(status.counter("impedance", "references"), 0u);
   w.poll();
-  {
-    std::lock_guard<std::mutex> lock(w.cmd_mutex);
-    for (int i = 0; i < 12; ++i) EXPECT_TRUE(std::isfinite(w.cmd.tau()[i]));
-  }
+  const auto commands = w.commands();
+  EXPECT_TRUE(commands.any);
+  for (double tau : commands.last_tau) EXPECT_TRUE(std::isfinite(tau));
   const std::uint64_t t = w.robot_time();
   ASSERT_TRUE(System::wait_until([&] { return w.robot_time() > t + 500'000'000ull; }, 10s));
   EXPECT_GT(w.trunk_height(), kStandingHeight);

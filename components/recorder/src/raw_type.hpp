@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstring>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 namespace hyq::recorder {
@@ -50,7 +51,10 @@ class RawType : public eprosima::fastdds::dds::TopicDataType {
   void deleteData(void* data) override { delete static_cast<RawSample*>(data); }
   bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle, bool force_md5) override {
     if (!m_isGetKeyDefined) return false;
-    // keyed types (status, 2 Hz): decode into the real type for its key
+    // keyed types (status, 2 Hz): decode into the real type for its key,
+    // one at a time (its getKey has one buffer; readers of several writers
+    // deliver in several threads)
+    std::lock_guard<std::mutex> lock(key_mutex_);
     auto* s = static_cast<RawSample*>(data);
     eprosima::fastrtps::rtps::SerializedPayload_t payload(s->size);
     std::memcpy(payload.data, s->bytes.data(), s->size);
@@ -64,6 +68,7 @@ class RawType : public eprosima::fastdds::dds::TopicDataType {
 
  private:
   std::unique_ptr<eprosima::fastdds::dds::TopicDataType> real_;
+  std::mutex key_mutex_;
 };
 
 }  // namespace hyq::recorder

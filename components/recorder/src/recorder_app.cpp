@@ -105,60 +105,68 @@ bool TraceRecorder::take(Channel& ch) {
   return true;
 }
 
-// Writes what the channel's reader holds.
-TraceRecorder::Drained TraceRecorder::drain_locked(Channel& ch) {
-  std::lock_guard<std::mutex> lock(file_mutex_);
-  auto& st = p_.status();
-  Drained d;
-  if (!write_error_.empty()) return d;
+// Writes what the channel's reader holds. Each sample is taken before
+// file_mutex_ is locked: the delivery thread holds the reader's own lock
+// while it calls this, and a take under file_mutex_ would order the two
+// locks both ways. The channel's buffers need no lock of ours: its reader's
+// deliveries come one at a time, and finish() drains once they have stopped.
+std::int64_t TraceRecorder::drain(Channel& ch) {
+  std::int64_t newest_source_ns = 0;
   while (take(ch)) {
     if (!ch.info.valid_data) continue;
-    // every topic starts with its header: stamp_ns, seq after the 4-byte encapsulation
-    if (ch.sample.size < 4 + 24 || ch.sample.bytes[1] != 0x01) {
-      st.increment(c_bad_);
-      continue;
-    }
-    std::uint64_t stamp = 0, seq = 0, session = 0;
-    std::memcpy(&stamp, ch.sample.bytes.data() + 4, 8);
-    std::memcpy(&seq, ch.sample.bytes.data() + 12, 8);
-    std::memcpy(&session, ch.sample.bytes.data() + 20, 8);
-    const std::uint64_t log_time = static_cast<std::uint64_t>(ch.info.reception_timestamp.to_ns());
-    try {
-      writer_.write(ch.channel_id, static_cast<std::uint32_t>(seq), log_time, stamp, ch.sample.bytes.data(),
-                    ch.sample.size);
-    } catch (const std::exception& e) {
-      write_error_ = e.what();
-      p_.request_stop();
-      return d;
-    }
-    ++ch.count;
-    st.increment(c_messages_);
-    d.newest_source_ns = ch.info.source_timestamp.to_ns();
-    ch.newest_stamp_ns = stamp;
-    ch.newest_session = session;
+    std::lock_guard<std::mutex> lock(file_mutex_);
+    if (!write_error_.empty()) return newest_source_ns;
+    if (!write_sample(ch)) continue;
+    newest_source_ns = ch.info.source_timestamp.to_ns();
   }
-  if (ch.from_backend && ch.count > 0) {
-    // recorded up to the oldest of the backend's newest states (same session)
-    std::uint64_t upto = ch.newest_stamp_ns;
-    bool one_session = true;
-    for (const Channel& other : channels_)
-      if (other.from_backend && other.count > 0) {
-        one_session = one_session && other.newest_session == ch.newest_session;
-        upto = std::min(upto, other.newest_stamp_ns);
-      }
-    d.progress = one_session;
-    d.upto = upto;
-    d.session = ch.newest_session;
+  if (!ch.from_backend) return newest_source_ns;
+  // recorded up to the oldest of the backend's newest states (same session)
+  bool progress = false;
+  std::uint64_t upto = 0, session = 0;
+  {
+    std::lock_guard<std::mutex> lock(file_mutex_);
+    if (ch.count > 0) {
+      progress = true;
+      upto = ch.newest_stamp_ns;
+      session = ch.newest_session;
+      for (const Channel& other : channels_)
+        if (other.from_backend && other.count > 0) {
+          progress = progress && other.newest_session == session;
+          upto = std::min(upto, other.newest_stamp_ns);
+        }
+    }
   }
-  return d;
+  // outside file_mutex_: the progress writer delivers to this process's own
+  // reader of it in the writing thread
+  if (progress) p_.report_progress(upto, session);
+  return newest_source_ns;
 }
 
-// Reports outside file_mutex_: the progress writer delivers to this
-// process's own reader of it in the writing thread.
-std::int64_t TraceRecorder::drain(Channel& ch) {
-  const Drained d = drain_locked(ch);
-  if (d.progress) p_.report_progress(d.upto, d.session);
-  return d.newest_source_ns;
+// The sample just taken into the file (under file_mutex_); false when it is malformed.
+bool TraceRecorder::write_sample(Channel& ch) {
+  // every topic starts with its header: stamp_ns, seq after the 4-byte encapsulation
+  if (ch.sample.size < 4 + 24 || ch.sample.bytes[1] != 0x01) {
+    p_.status().increment(c_bad_);
+    return false;
+  }
+  std::uint64_t stamp = 0, seq = 0, session = 0;
+  std::memcpy(&stamp, ch.sample.bytes.data() + 4, 8);
+  std::memcpy(&seq, ch.sample.bytes.data() + 12, 8);
+  std::memcpy(&session, ch.sample.bytes.data() + 20, 8);
+  const std::uint64_t log_time = static_cast<std::uint64_t>(ch.info.reception_timestamp.to_ns());
+  try {
+    writer_.write(ch.channel_id, static_cast<std::uint32_t>(seq), log_time, stamp, ch.sample.bytes.data(),
+                  ch.sample.size);
+  } catch (const std::exception& e) {
+    write_error_ = e.what();
+    p_.request_stop();
+    return false;
+  }
+  ++ch.count;
+  p_.status().increment(c_messages_);
+  ch.newest_stamp_ns = stamp;
+  ch.newest_session = session;
+  return true;
 }
 
 // Once a reader of a periodic stream has caught up with its writers (the

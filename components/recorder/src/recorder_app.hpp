@@ -42,22 +42,17 @@ class TraceRecorder {
     // process's lockstep progress.
     bool from_backend = false;
     std::uint64_t newest_stamp_ns = 0, newest_session = 0;
-    // Each channel's buffers of its own (drained one at a time: file_mutex_).
+    // Each channel's buffers of its own (its deliveries come one at a time).
     RawSample sample;
     std::unique_ptr<eprosima::fastrtps::rtps::SerializedPayload_t> payload;
     eprosima::fastdds::dds::SampleInfo info;
     std::unique_ptr<hyq::runtime::DataCallback> callback;
   };
-  struct Drained {
-    std::int64_t newest_source_ns = 0;  // the source time of the newest sample written (0: none)
-    bool progress = false;              // the backend's streams are recorded up to `upto`
-    std::uint64_t upto = 0, session = 0;
-  };
-
   void add_channel(const hyq::runtime::TopicInfo& topic);
   static bool take(Channel& ch);
-  Drained drain_locked(Channel& ch);
+  // Returns the source time of the newest sample written (0: none).
   std::int64_t drain(Channel& ch);
+  bool write_sample(Channel& ch);
   void start_callbacks();
   void update_counters();
   void finish();

@@ -153,11 +153,11 @@ Process::Process(std::string kind, const CommandLine& cli) : kind_(std::move(kin
 
   host_ = hostname();
   status_msg_ = std::make_unique<hyq::msg::Status>();
-  status_writer_ = create_writer(topic::status, dds::TypeSupport(new hyq::msg::StatusPubSubType()));
+  status_writer_ = create_writer(topic::status, type_support<hyq::msg::StatusPubSubType>());
   progress_msg_ = std::make_unique<hyq::msg::LockstepProgress>();
   progress_msg_->name(cli_.name);
   progress_writer_ =
-      create_writer(topic::lockstep_progress, dds::TypeSupport(new hyq::msg::LockstepProgressPubSubType()));
+      create_writer(topic::lockstep_progress, type_support<hyq::msg::LockstepProgressPubSubType>());
   g_signal_target.store(this);
   log_->debug("up: domain {}, participant profile '{}', qos {}", domain_, cli_.profile, qos_file_);
   status_thread_ = std::thread([this] { status_loop(); });
@@ -241,6 +241,7 @@ dds::DataReader* Process::create_reader(const TopicInfo& topic, dds::TypeSupport
 
 void Process::publish_status() {
   if (!status_writer_) return;
+  std::lock_guard<std::mutex> lock(status_msg_mutex_);  // the status thread's and the body's
   hyq::msg::Status& m = *status_msg_;
   status_.fill(m);
   m.name(cli_.name);
@@ -255,14 +256,31 @@ void Process::publish_status() {
 
 void Process::report_progress(std::uint64_t stamp_ns, std::uint64_t session_id) {
   std::lock_guard<std::mutex> lock(progress_mutex_);
-  hyq::msg::LockstepProgress& m = *progress_msg_;
-  const auto& h = m.header();
+  progress_pending_ = {stamp_ns, session_id};
+  const auto& h = progress_msg_->header();
   if (h.seq() != 0 && session_id == h.session_id() && stamp_ns >= h.stamp_ns() &&
       stamp_ns < h.stamp_ns() + kProgressPeriodNs)
     return;
-  m.header().stamp_ns(stamp_ns);
-  m.header().session_id(session_id);
-  m.header().seq(h.seq() + 1);
+  write_progress_locked();
+}
+
+// What the rate limit held back goes out within a status tick (50 ms of
+// wall time): a backend that has stopped stepping waits for its followers to
+// have read its last state.
+void Process::flush_progress() {
+  std::lock_guard<std::mutex> lock(progress_mutex_);
+  if (!progress_pending_) return;
+  const auto& h = progress_msg_->header();
+  if (h.seq() != 0 && progress_pending_->session_id == h.session_id() && progress_pending_->stamp_ns == h.stamp_ns())
+    return;
+  write_progress_locked();
+}
+
+void Process::write_progress_locked() {
+  hyq::msg::LockstepProgress& m = *progress_msg_;
+  m.header().stamp_ns(progress_pending_->stamp_ns);
+  m.header().session_id(progress_pending_->session_id);
+  m.header().seq(m.header().seq() + 1);
   progress_writer_->write(&m);
 }
 
@@ -324,8 +342,10 @@ void Process::status_loop() {
   while (!status_thread_stop_.load()) {
     publish_status();
     check_qos_matches();
-    for (int i = 0; i < 10 && !status_thread_stop_.load(); ++i)
+    for (int i = 0; i < 10 && !status_thread_stop_.load(); ++i) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      flush_progress();
+    }
   }
 }
 

@@ -62,7 +62,7 @@ void StatusBoard::fill(hyq::msg::Status& msg) const {
   msg.header().session_id(session_id_.load(std::memory_order_relaxed));
   msg.state(static_cast<std::uint8_t>(state_));
   msg.detail(detail_.data());
-  msg.ownership_strength(strength_);
+  msg.ownership_strength(strength_.load(std::memory_order_relaxed));
   msg.loop_count(loop_.count());
   msg.loop_period_mean_us(loop_.period_mean_us());
   msg.loop_period_max_us(loop_.period_max_us());

@@ -84,10 +84,13 @@ void BM_LoopRoundTrip(benchmark::State& state) {
     js_writer.write(js);
   };
   cmd_reader.on_data([&] {
-    std::lock_guard<std::mutex> lock(mutex);
+    // each sample taken before `mutex` is locked: Fast DDS calls this holding the reader's own lock
     bool answered = false;
-    while (cmd_reader.take(cmd))
+    while (cmd_reader.take(cmd)) {
+      std::lock_guard<std::mutex> lock(mutex);
       if (cmd.header().stamp_ns() == stamp) answered = true;
+    }
+    std::lock_guard<std::mutex> lock(mutex);
     if (!answered || remaining <= 0) return;
     if (timing) hist->add(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t_sent).count());
     if (--remaining > 0)

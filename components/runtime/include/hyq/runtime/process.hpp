@@ -26,6 +26,7 @@
 #include "hyq/runtime/pubsub.hpp"
 #include "hyq/runtime/status.hpp"
 #include "hyq/runtime/topics.hpp"
+#include "hyq/runtime/type_support.hpp"
 
 namespace CLI {
 class App;
@@ -87,11 +88,11 @@ class Process {
                                                     const std::string& reader_suffix = "reader");
   template <class PubSub>
   Writer<PubSub> make_writer(const TopicInfo& topic) {
-    return Writer<PubSub>(create_writer(topic, eprosima::fastdds::dds::TypeSupport(new PubSub())));
+    return Writer<PubSub>(create_writer(topic, type_support<PubSub>()));
   }
   template <class PubSub>
   eprosima::fastdds::dds::DataReader* reader_for(const TopicInfo& topic, const std::string& suffix = "reader") {
-    return create_reader(topic, eprosima::fastdds::dds::TypeSupport(new PubSub()), suffix);
+    return create_reader(topic, type_support<PubSub>(), suffix);
   }
 
   bool stop_requested() const { return stop_.load(std::memory_order_relaxed); }
@@ -111,7 +112,8 @@ class Process {
   // recorder): the stamp and session of the newest state it has taken. Sent
   // on hyq/system/lockstep_progress every kProgressPeriodNs of robot time, so
   // that a lockstep backend waits for it instead of overrunning the history
-  // of its readers. Thread-safe; cheap when nothing is due.
+  // of its readers, and within 50 ms of wall time when no later state comes
+  // (the backend's last). Thread-safe; cheap when nothing is due.
   void report_progress(std::uint64_t stamp_ns, std::uint64_t session_id);
   static constexpr std::uint64_t kProgressPeriodNs = 50'000'000;
   // Resolves a path relative to the configuration directory.
@@ -120,6 +122,8 @@ class Process {
  private:
   eprosima::fastdds::dds::Topic* topic_for(const TopicInfo& topic, eprosima::fastdds::dds::TypeSupport& type);
   void status_loop();
+  void flush_progress();
+  void write_progress_locked();
   void apply_discovery(eprosima::fastdds::dds::DomainParticipantQos& pqos);
   // Logs a warning when an endpoint meets a remote one of incompatible QoS
   // (e.g. processes started with different QoS files): DDS then silently
@@ -147,9 +151,14 @@ class Process {
   StatusBoard status_;
   eprosima::fastdds::dds::DataWriter* status_writer_ = nullptr;
   std::unique_ptr<hyq::msg::Status> status_msg_;
+  std::mutex status_msg_mutex_;
   std::mutex progress_mutex_;
   eprosima::fastdds::dds::DataWriter* progress_writer_ = nullptr;
   std::unique_ptr<hyq::msg::LockstepProgress> progress_msg_;
+  struct Progress {
+    std::uint64_t stamp_ns, session_id;
+  };
+  std::optional<Progress> progress_pending_;  // the newest reported, written or not
   std::string host_;
   std::atomic<bool> stop_{false};
   std::atomic<bool> status_thread_stop_{false};

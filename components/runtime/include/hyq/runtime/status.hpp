@@ -57,7 +57,7 @@ class StatusBoard {
   void record_step(std::uint64_t stamp_ns, double exec_us);
   void set_session(std::uint64_t session_id) { session_id_.store(session_id, std::memory_order_relaxed); }
   void set_stamp(std::uint64_t stamp_ns) { stamp_ns_.store(stamp_ns, std::memory_order_relaxed); }
-  void set_ownership_strength(std::uint32_t s) { strength_ = s; }
+  void set_ownership_strength(std::uint32_t s) { strength_.store(s, std::memory_order_relaxed); }
 
   // Fills a Status message (name, host and pid come from the caller).
   void fill(hyq::msg::Status& msg) const;
@@ -72,7 +72,7 @@ class StatusBoard {
   LoopStats loop_;
   std::atomic<std::uint64_t> session_id_{0};
   std::atomic<std::uint64_t> stamp_ns_{0};
-  std::uint32_t strength_ = 0;
+  std::atomic<std::uint32_t> strength_{0};
 };
 
 }  // namespace hyq::runtime
