@@ -30,6 +30,13 @@
   joint state -> torque command: RELIABLE 151 us median, BEST_EFFORT 94 us.
   Events and status are RELIABLE.
 
+  The swappable streams' plain readers (robot, command, estimate, control
+  .reader) keep 16 samples, not 1: Fast DDS 2.9's KEEP_LAST history evicts
+  its oldest sample, from any writer, before it applies EXCLUSIVE ownership,
+  so at depth 1 a weaker standby's samples replaced the owner's before they
+  were taken (the simulator went 15 022 steps without a command). 16 holds a
+  few periods of the owner's and of several standbys'.
+
   Writers' ownership strength here is the default; a process instance takes
   its own with `dds.ownership_strength` in its YAML or `strength` on its
   command line (the strongest live writer is the one every reader hears).
@@ -104,7 +111,7 @@
     </data_writer>
     <data_reader profile_name="robot.reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
@@ -172,7 +179,7 @@
     </data_writer>
     <data_reader profile_name="command.reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
@@ -220,7 +227,7 @@
     </data_writer>
     <data_reader profile_name="estimate.reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
@@ -274,7 +281,7 @@
     </data_writer>
     <data_reader profile_name="control.reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>

@@ -85,8 +85,8 @@ class SimApp {
   Eigen::VectorXd tau_received_;
 
   bool paused_;
-  bool finished_ = false;           // stepping has stopped
-  bool finish_announced_ = false;  // ... and the status says so
+  bool finished_ = false;             // stepping has stopped
+  bool finish_announced_ = false;     // ... and the status says so
   bool world_reset_pending_ = false;  // a reset came: the lockstep cycle restarts from it
   std::optional<std::uint64_t> last_cmd_stamp_;
   std::uint64_t wall_first_step_ = 0;
@@ -96,8 +96,8 @@ class SimApp {
   // lockstep: everything below, and the backend, under step_mutex_
   std::mutex step_mutex_;
   std::atomic<bool> degraded_{false};  // after a miss: short waits (also read by the main thread's pacing)
-  std::uint64_t awaiting_ = 0;  // stamp of the published state whose answer is due
-  bool cycling_ = false;        // states are out and answers expected
+  std::uint64_t awaiting_ = 0;         // stamp of the published state whose answer is due
+  bool cycling_ = false;               // states are out and answers expected
   bool answered_while_paused_ = false;
   std::uint64_t deadline_ = 0;  // wall time the answer is due by
   hyq::runtime::LockstepFollowers followers_;

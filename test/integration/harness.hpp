@@ -90,6 +90,18 @@ class StatusWatch {
       if (c.name().to_string() == counter) return c.value();
     return 0;
   }
+  // Waits until `name` has reported robot time `stamp_ns` or later: in
+  // lockstep robot time runs ahead of the 2 Hz status.
+  bool wait_fresh(const std::string& name, std::uint64_t stamp_ns, std::chrono::milliseconds timeout) {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    do {
+      poll();
+      auto it = last_.find(name);
+      if (it != last_.end() && it->second.header().stamp_ns() >= stamp_ns) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    } while (std::chrono::steady_clock::now() < until);
+    return false;
+  }
   hyq::msg::Status status(const std::string& name) {
     poll();
     return last_[name];

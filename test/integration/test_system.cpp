@@ -11,6 +11,8 @@
 #include <cmath>
 #include <csignal>
 #include <mutex>
+#include <string>
+#include <vector>
 
 #include "harness.hpp"
 
@@ -252,6 +254,67 @@ TEST(System, NonFiniteReferencesAreRejectedAndCounted) {
   ASSERT_TRUE(System::wait_until([&] { return w.robot_time() > t + 500'000'000ull; }, 10s));
   EXPECT_GT(w.trunk_height(), kStandingHeight);
 }
+
+// A hot standby (a second impedance of lower strength, answering the same
+// states) must not disturb the primary: Fast DDS 2.9's KEEP_LAST history
+// evicts the oldest sample of any writer before it applies ownership, so a
+// reader of depth 1 lost the owner's commands to the standby's (the robot
+// fell). Then the primary stops and the standby takes over at once.
+class Standby : public ::testing::TestWithParam<bool> {};
+
+TEST_P(Standby, AWeakerImpedanceNeverDisturbsThePrimaryAndTakesOverWhenItStops) {
+  const bool lockstep = GetParam();
+  System sys(lockstep ? "standby-lockstep" : "standby-realtime");
+  Watch w(sys.dds());
+  StatusWatch status(sys.dds());
+  const auto primary = sys.start("hyq_joint_impedance", "impedance_primary", {"--strength", "20"});
+  sys.start("hyq_sim", "sim",
+            lockstep ? std::vector<std::string>{"--lockstep", "--set", "lockstep.timeout_s=0.05"}
+                     : std::vector<std::string>{"--realtime"});
+  ASSERT_TRUE(System::wait_until([&] { return w.robot_time() >= 1'000'000'000ull; }, 30s));
+  sys.start("hyq_joint_impedance", "impedance_standby", {"--strength", "10"});
+  ASSERT_TRUE(System::wait_until([&] { return status.counter("impedance_standby", "steps") >= 200; }, 20s))
+      << "the standby never answered";
+  const auto steps_before = status.counter("sim", "sim_steps");
+  const auto missed_before = status.counter("sim", "torque_commands_missed");
+  const auto trips_before = status.counter("sim", "watchdog_trips");
+  const int changes_before = w.commands().writer_changes;
+  const std::uint64_t t0 = w.robot_time();
+  ASSERT_TRUE(System::wait_until([&] { return w.robot_time() > t0 + 3'000'000'000ull; }, 60s));
+  ASSERT_TRUE(status.wait_fresh("sim", t0 + 3'000'000'000ull, 10s));
+  const auto steps = status.counter("sim", "sim_steps") - steps_before;
+  const auto missed = status.counter("sim", "torque_commands_missed") - missed_before;
+  EXPECT_GT(steps, 2500u);
+  EXPECT_EQ(status.counter("sim", "watchdog_trips"), trips_before) << "the standby cut the primary off";
+  EXPECT_EQ(w.commands().writer_changes, changes_before) << "the standby took over from a live primary";
+  if (lockstep) {
+    EXPECT_EQ(missed, 0u);
+  } else {
+    // late answers of a loaded 2-core machine, not lost ones (the fault
+    // this guards against left 64 % of the steps without their command)
+    EXPECT_LT(missed, steps / 10) << missed << " of " << steps << " steps without their command";
+  }
+  EXPECT_GT(w.trunk_height(), kStandingHeight);
+
+  // The primary stops; the standby's commands are the robot's at once.
+  w.reset_command_gap();
+  EXPECT_EQ(sys.group().stop(primary).code, 0);
+  const std::uint64_t stopped = w.robot_time();
+  ASSERT_TRUE(System::wait_until([&] { return w.robot_time() > stopped + 2'000'000'000ull; }, 30s));
+  ASSERT_TRUE(status.wait_fresh("sim", stopped + 2'000'000'000ull, 10s));
+  EXPECT_EQ(w.commands().writer_changes, changes_before + 1);
+  const std::uint64_t gap_ns = w.commands().max_gap_ns;
+  EXPECT_LE(gap_ns, 5'000'000u) << "gap of " << gap_ns * 1e-6 << " ms at the takeover";
+  EXPECT_EQ(status.counter("sim", "watchdog_trips"), trips_before);
+  EXPECT_GT(w.trunk_height(), kStandingHeight);
+  for (std::size_t i = 0; i < sys.group().size(); ++i)
+    if (i != primary) {
+      EXPECT_EQ(sys.group().stop(i).code, 0) << sys.group().spec(i).name;
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(System, Standby, ::testing::Values(true, false),
+                         [](const ::testing::TestParamInfo<bool>& i) { return i.param ? "Lockstep" : "Realtime"; });
 
 }  // namespace
 

@@ -13,7 +13,7 @@ namespace hyq::estimator {
 namespace {
 
 template <typename Derived>
-bool allFinite(const Eigen::MatrixBase<Derived>& m) {
+bool all_finite(const Eigen::MatrixBase<Derived>& m) {
   return m.allFinite();
 }
 
@@ -140,9 +140,9 @@ BaseImu imu_at_base(const EstimatorInput& in, const Eigen::Vector3d* previous_gy
 }
 
 RejectReason Estimator::validate(const EstimatorInput& in, double& dt) const {
-  if (!allFinite(in.q) || !allFinite(in.qd) || !allFinite(in.tau) || !allFinite(in.gyro) || !allFinite(in.accel) ||
-      !allFinite(in.imu_orientation.coeffs()) || !allFinite(in.imu_mount_position) ||
-      !allFinite(in.imu_mount_orientation.coeffs()))
+  if (!all_finite(in.q) || !all_finite(in.qd) || !all_finite(in.tau) || !all_finite(in.gyro) || !all_finite(in.accel) ||
+      !all_finite(in.imu_orientation.coeffs()) || !all_finite(in.imu_mount_position) ||
+      !all_finite(in.imu_mount_orientation.coeffs()))
     return RejectReason::NonFinite;
   if (!(std::abs(in.imu_mount_orientation.norm() - 1.0) <= params_.quaternion_norm_tolerance))
     return RejectReason::BadQuaternion;

@@ -46,7 +46,7 @@ void compute_gravity_compensation(const Model& model, Data& data, const ConfigVe
   // Minimum-norm least squares: lambda = A^T (A A^T)^+ w.
   const Matrix6d AAt = A * A.transpose();
   Eigen::SelfAdjointEigenSolver<Matrix6d> es(AAt);
-  const Vector6d ev = es.eigenvalues();
+  const Vector6d& ev = es.eigenvalues();
   const double tol = 1e-10 * std::max(1.0, ev.cwiseAbs().maxCoeff());
   Vector6d y = es.eigenvectors().transpose() * w;
   for (int i = 0; i < 6; ++i) y[i] = ev[i] > tol ? y[i] / ev[i] : 0.0;

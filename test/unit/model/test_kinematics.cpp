@@ -130,7 +130,7 @@ TEST(Kinematics, LegJacobianAndLegForwardKinematics) {
       EXPECT_LT(rel_err(ljd.J, lj.J), 1e-12);
       // Condition measures against an SVD.
       const Eigen::JacobiSVD<Eigen::Matrix3d> svd(fd);
-      const Eigen::Vector3d s = svd.singularValues();
+      const Eigen::Vector3d& s = svd.singularValues();
       EXPECT_NEAR(lj.inverse_condition, s[2] / s[0], 1e-6);
       EXPECT_NEAR(lj.manipulability, s.prod(), 1e-6);
       EXPECT_NEAR(ljd.inverse_condition, lj.inverse_condition, 1e-9);

@@ -125,7 +125,7 @@ TEST(ModelVsSim, TheFeetHaveTheSameRadius) {
   // The model's foot radius (the scenario runner's, for the bridge's contacts)
   // is the sphere the simulator collides with.
   const hm::Model model = hm::Model::from_urdf_file(HYQ_URDF);
-  const auto robot = simtest::robot();
+  const auto& robot = simtest::robot();
   for (int f = 0; f < 4; ++f) {
     EXPECT_GT(model.foot_radius(static_cast<hm::Leg>(f)), 0.01);
     EXPECT_EQ(model.foot_radius(static_cast<hm::Leg>(f)), robot.feet[static_cast<std::size_t>(f)].radius);

@@ -320,7 +320,7 @@ TEST(ModelError, APayloadAddsItsMassAtItsPlaceOnTheTrunk) {
 }
 
 TEST(ModelError, LinkMassErrorsAreBoundedAndSeeded) {
-  const RobotDescription nominal = simtest::robot();
+  const RobotDescription& nominal = simtest::robot();
   ModelErrorParams p;
   p.link_mass_error = 0.1;
   RobotDescription a = nominal, b = nominal, c = nominal;

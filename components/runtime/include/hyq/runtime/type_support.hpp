@@ -1,7 +1,7 @@
 #pragma once
 // The DDS type support every endpoint of the system is made with.
-#include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/rtps/common/InstanceHandle.h>
+#include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include <mutex>
 
