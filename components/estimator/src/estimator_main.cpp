@@ -64,7 +64,7 @@ int run(Process& p) {
   hyq::estimator::EstimatorInput in;
   hyq::msg::BaseState out;
 
-  auto step_pair = [&] {  // under mutex; js and imu share a stamp
+  auto estimate_pair = [&] {  // under mutex; js and imu share a stamp
     const std::uint64_t t0 = hyq::runtime::wall_ns();
     const std::uint64_t stamp = js.header().stamp_ns();
     const bool first = !loop.started();
@@ -79,7 +79,6 @@ int run(Process& p) {
       converged = false;
       have_stepped = false;
     }
-    p.report_progress(stamp, loop.session());  // both topics are taken up to here
     // a backend sends its first state again until a controller answers: a
     // repeat of a stamp already stepped is not new input
     if (have_stepped && stamp <= last_stepped) {
@@ -113,6 +112,12 @@ int run(Process& p) {
       st.set_state(ProcessState::running, converged ? "converged" : "converging");
       log.info("t = {:.3f} s: {}", stamp * 1e-9, converged ? "converged" : "not converged");
     }
+  };
+  // Both topics are taken up to this stamp, and its estimate is out: a
+  // lockstep backend ends a run once its followers have read its last state.
+  auto step_pair = [&] {
+    estimate_pair();
+    p.report_progress(js.header().stamp_ns(), loop.session());
   };
   // One topic's delivery thread may run ahead of the other's by up to the
   // writers' history (1000 samples in config/dds/hyq_qos*.xml): in lockstep a

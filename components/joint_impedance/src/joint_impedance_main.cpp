@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <utility>
 
 #include "hyq/joint_impedance/joint_impedance.hpp"
 #include "hyq/model/hyq_model.hpp"
@@ -125,9 +126,13 @@ int run(Process& p) {
   st.set_state(ProcessState::waiting, "waiting for joint states");
   bool running = false;
 
-  // Each joint state is answered in the thread that delivered it.
+  // Each joint state is answered in the thread that delivered it. In real
+  // time only the newest wants an answer: states that came meanwhile (after
+  // a stall) supersede the one taken. Lockstep answers each.
+  hyq::msg::JointState js_newer;
   js_reader.on_data([&] {
     while (js_reader.take(js)) {
+      while (!js.lockstep() && js_reader.take(js_newer)) std::swap(js, js_newer);
       const std::uint64_t t0 = hyq::runtime::wall_ns();
       const Vec12 q = to_vector<12>(js.q()), qd = to_vector<12>(js.qd());
       if (!q.allFinite() || !qd.allFinite()) {

@@ -158,8 +158,8 @@ bool TraceRecorder::write_sample(Channel& ch) {
     writer_.write(ch.channel_id, static_cast<std::uint32_t>(seq), log_time, stamp, ch.sample.bytes.data(),
                   ch.sample.size);
   } catch (const std::exception& e) {
-    write_error_ = e.what();
-    p_.request_stop();
+    write_error_ = e.what();  // the main thread stops the process (no stop from a delivery thread)
+    write_failed_.store(true);
     return false;
   }
   ++ch.count;
@@ -230,8 +230,8 @@ void TraceRecorder::finish() {
 
 int TraceRecorder::run() {
   start_callbacks();
-  while (!p_.stop_requested()) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(250));
+  while (!p_.stop_requested() && !write_failed_.load()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
     update_counters();
   }
   finish();

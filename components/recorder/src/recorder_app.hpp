@@ -6,6 +6,7 @@
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -68,6 +69,7 @@ class TraceRecorder {
   // A failure to write (a full disk) happens in a DDS thread: it is kept
   // here and ends the process from the main thread, with its one line.
   std::string write_error_;
+  std::atomic<bool> write_failed_{false};
 };
 
 }  // namespace hyq::recorder

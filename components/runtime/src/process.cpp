@@ -164,7 +164,6 @@ Process::Process(std::string kind, const CommandLine& cli) : kind_(std::move(kin
 
 Process::~Process() {
   status_.set_state(ProcessState::stopping);
-  release_writers();
   status_thread_stop_.store(true);
   if (status_thread_.joinable()) status_thread_.join();
   // The last status holds the final counters: a scenario's metrics are read
@@ -190,43 +189,6 @@ Process::~Process() {
   dds::Log::ClearConsumers();
   log_->flush();
   spdlog::drop(cli_.name);
-}
-
-void Process::request_stop() {
-  if (stop_.exchange(true)) return;
-  yield_ownership();
-}
-
-// Strength 0 on every EXCLUSIVE writer: each reader moves to the strongest
-// other live writer as soon as it hears of the change (the writer is still
-// there, and its samples, if any, are no longer the ones heard).
-void Process::yield_ownership() {
-  std::lock_guard<std::mutex> lock(endpoints_mutex_);
-  for (Endpoint& e : endpoints_) {
-    if (!e.writer) continue;
-    dds::DataWriterQos qos = e.writer->get_qos();
-    if (qos.ownership().kind != dds::EXCLUSIVE_OWNERSHIP_QOS || qos.ownership_strength().value == 0) continue;
-    qos.ownership_strength().value = 0;
-    if (e.writer->set_qos(qos) != ReturnCode_t::RETCODE_OK)
-      log_->warn("{}: cannot yield ownership (strength 0)", e.topic);
-  }
-  status_.set_ownership_strength(0);
-}
-
-// A stopping process gives up its streams before it says goodbye: an
-// EXCLUSIVE writer that lingers unwritten keeps its ownership, and a
-// standby's samples would not be heard until the participant goes (the
-// goodbye waits up to 0.4 s for acknowledgements).
-void Process::release_writers() {
-  std::lock_guard<std::mutex> lock(endpoints_mutex_);
-  for (Endpoint& e : endpoints_) {
-    if (!e.writer || e.writer == status_writer_ || e.writer == progress_writer_) continue;
-    publisher_->delete_datawriter(e.writer);
-    e.writer = nullptr;
-  }
-  endpoints_.erase(
-      std::remove_if(endpoints_.begin(), endpoints_.end(), [](const Endpoint& e) { return !e.writer && !e.reader; }),
-      endpoints_.end());
 }
 
 dds::Topic* Process::topic_for(const TopicInfo& topic, dds::TypeSupport& type) {

@@ -85,13 +85,13 @@ void BM_LoopRoundTrip(benchmark::State& state) {
   };
   cmd_reader.on_data([&] {
     // each sample taken before `mutex` is locked: Fast DDS calls this holding the reader's own lock
-    bool answered = false;
+    std::uint64_t answered = 0;  // the stamp answered
     while (cmd_reader.take(cmd)) {
       std::lock_guard<std::mutex> lock(mutex);
-      if (cmd.header().stamp_ns() == stamp) answered = true;
+      if (cmd.header().stamp_ns() == stamp) answered = stamp;
     }
     std::lock_guard<std::mutex> lock(mutex);
-    if (!answered || remaining <= 0) return;
+    if (answered == 0 || answered != stamp || remaining <= 0) return;
     if (timing) hist->add(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t_sent).count());
     if (--remaining > 0)
       send();

@@ -99,10 +99,7 @@ class Process {
   // Returns once SIGINT/SIGTERM (or request_stop) asked the process to stop:
   // the body of a process whose work runs in its readers' callbacks.
   void wait_for_stop() const;
-  // Asks the body to stop; the first call also yields this process's
-  // ownership of its streams at once (a standby is heard from now on, not
-  // once the body has wound down).
-  void request_stop();
+  void request_stop() { stop_.store(true); }
   // Stops the process at start (ConfigError, one line naming the file) when
   // its configuration holds a key that it has not read: a misspelt key, or
   // one meant for another process. Called once the body has read its
@@ -127,8 +124,6 @@ class Process {
   void status_loop();
   void flush_progress();
   void write_progress_locked();
-  void release_writers();
-  void yield_ownership();
   void apply_discovery(eprosima::fastdds::dds::DomainParticipantQos& pqos);
   // Logs a warning when an endpoint meets a remote one of incompatible QoS
   // (e.g. processes started with different QoS files): DDS then silently
